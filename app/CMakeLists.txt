@@ -1,0 +1,13 @@
+# app: the `dubravka` executable and its subcommands. Each command lives in its own file under src/.
+dubravka_module(dubravka_app
+  SOURCES
+    src/command_replay.cpp
+    src/command_session.cpp
+    src/synthetic_session.cpp
+  PUBLIC_DEPS dubravka_core CLI11::CLI11
+  PRIVATE_DEPS dubravka_motion_detector dubravka_face_orientation dubravka_asr dubravka_info_state
+               dubravka_realizer dubravka_render spdlog::spdlog PkgConfig::SNDFILE)
+
+add_executable(dubravka src/main.cpp)
+target_link_libraries(dubravka PRIVATE dubravka_app spdlog::spdlog)
+dubravka_target_defaults(dubravka)

@@ -1,0 +1,11 @@
+#pragma once
+// Registration of the `dubravka` subcommands. Each adds itself to the root CLI11 app and writes the
+// process exit status into `exit_code` when it runs.
+#include <CLI/CLI.hpp>
+
+namespace dubravka::app {
+
+void add_replay_command(CLI::App& root, int& exit_code);
+void add_session_command(CLI::App& root, int& exit_code);
+
+}  // namespace dubravka::app

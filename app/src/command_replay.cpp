@@ -1,0 +1,96 @@
+// `dubravka replay SESSION`: plays a recorded session through the bus on a virtual clock.
+#include <iostream>
+#include <memory>
+
+#include <spdlog/spdlog.h>
+
+#include "dubravka/app/commands.hpp"
+#include "dubravka/core/event_log.hpp"
+#include "dubravka/core/local_bus.hpp"
+#include "dubravka/core/session_reader.hpp"
+
+namespace dubravka::app {
+namespace {
+
+struct ReplayArgs {
+  std::string session;
+  std::string log;
+  double speed = 0;
+  int block_ms = 20;
+  bool quick = false;
+};
+
+void print_problems(const std::vector<Diagnostic>& problems) {
+  for (const auto& d : problems) std::cerr << d.to_string() << "\n";
+}
+
+int run_replay(const ReplayArgs& args) {
+  SessionLoadOptions load;
+  load.decode_all_frames = !args.quick;
+  Session session;
+  try {
+    session = load_session(args.session, load);
+  } catch (const InputError& e) {
+    std::cerr << "dubravka replay: cannot use the session:\n";
+    print_problems(e.diagnostics());
+    return 2;
+  }
+  print_problems(session.warnings);
+
+  VirtualClock clock(session.start);
+  SystemClock wall;
+  LocalBus bus;
+  std::unique_ptr<EventLogWriter> log;
+  if (!args.log.empty()) {
+    log = std::make_unique<EventLogWriter>(args.log == "-" ? "/dev/stdout" : args.log);
+    log->attach(bus);
+  }
+  // Until perception and ASR subscribe here, the replay counts what a pipeline would receive.
+  std::int64_t seen = 0;
+  SubscribeOptions count_options;
+  count_options.name = "replay counter";
+  count_options.delivery = Delivery::Inline;
+  auto counter = bus.subscribe("input.*", [&](const Message&) { ++seen; }, count_options);
+
+  ReplayOptions options;
+  options.reader.audio_block = std::chrono::milliseconds(args.block_ms);
+  options.speed = args.speed;
+  options.wall = &wall;
+  ReplayStats stats = replay_session(session, bus, clock, options);
+  bus.shutdown();
+  if (log) log->close();
+  const BusStats bus_stats = bus.stats();
+
+  std::ostream& out = args.log == "-" ? std::cerr : std::cout;
+  out << "session " << session.name << ": " << to_seconds(session.duration) << " s, " << session.cameras.size()
+      << " camera(s), " << session.microphones.size() << " microphone(s) (" << session.dir.string() << ")\n";
+  out << "replayed " << stats.frames << " frames and " << stats.audio_blocks << " audio blocks ("
+      << stats.audio_samples << " samples) over " << to_seconds(stats.played) << " s of session time\n";
+  out << "bus: " << bus_stats.published << " messages published, " << seen << " input messages delivered, "
+      << bus_stats.total_dropped() << " dropped\n";
+  if (session.expected)
+    out << "expected: " << session.expected->situations.size() << " situations, " << session.expected->actions.size()
+        << " agent actions (" << session.expected->file.filename().string() << ")\n";
+  if (log) out << "event log: " << log->written() << " messages in " << args.log << "\n";
+  print_problems(stats.problems);
+  return stats.problems.empty() && bus_stats.total_dropped() == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+void add_replay_command(CLI::App& root, int& exit_code) {
+  auto args = std::make_shared<ReplayArgs>();
+  CLI::App* cmd = root.add_subcommand("replay", "Play a recorded session (tests/recorded_sessions/<name>) through the pipeline");
+  cmd->add_option("session", args->session, "Session folder (or its session.json)")->required();
+  cmd->add_option("--log", args->log, "Write the bus traffic as JSON lines to this file ('-': standard output)");
+  cmd->add_option("--speed", args->speed, "0: as fast as possible; 1: real time; 2: twice as fast ...")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--block-ms", args->block_ms, "Audio block length in milliseconds")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  cmd->add_flag("--quick", args->quick, "Skip decoding every frame when checking the videos");
+  cmd->callback([args, &exit_code] { exit_code = run_replay(*args); });
+}
+
+}  // namespace dubravka::app

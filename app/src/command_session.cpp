@@ -1,0 +1,73 @@
+// `dubravka session info|check|synth`: look at, validate and make recorded sessions.
+#include <iostream>
+#include <memory>
+
+#include "dubravka/app/commands.hpp"
+#include "dubravka/app/synthetic_session.hpp"
+
+namespace dubravka::app {
+namespace {
+
+int check_sessions(const std::vector<std::string>& dirs) {
+  int failed = 0;
+  for (const auto& dir : dirs) {
+    try {
+      Session s = load_session(dir);
+      for (const auto& w : s.warnings) std::cout << "warning: " << w.to_string() << "\n";
+      std::cout << dir << ": ok (" << s.cameras.size() << " camera(s), " << s.microphones.size() << " microphone(s), "
+                << to_seconds(s.duration) << " s)\n";
+    } catch (const InputError& e) {
+      ++failed;
+      for (const auto& d : e.diagnostics()) std::cout << "error: " << d.to_string() << "\n";
+    }
+  }
+  return failed == 0 ? 0 : 1;
+}
+
+int print_info(const std::string& dir) {
+  try {
+    Session s = load_session(dir);
+    nlohmann::json j = session_to_json(s);
+    for (std::size_t i = 0; i < s.cameras.size(); ++i) j["cameras"][i]["frame_count"] = s.cameras[i].frame_count;
+    for (std::size_t i = 0; i < s.microphones.size(); ++i) j["microphones"][i]["sample_count"] = s.microphones[i].sample_count;
+    if (s.expected)
+      j["expected_counts"] = {{"situations", s.expected->situations.size()}, {"actions", s.expected->actions.size()}};
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  } catch (const InputError& e) {
+    for (const auto& d : e.diagnostics()) std::cerr << "error: " << d.to_string() << "\n";
+    return 2;
+  }
+}
+
+}  // namespace
+
+void add_session_command(CLI::App& root, int& exit_code) {
+  CLI::App* cmd = root.add_subcommand("session", "Inspect, validate or generate recorded sessions");
+  cmd->require_subcommand(1);
+
+  auto dirs = std::make_shared<std::vector<std::string>>();
+  CLI::App* check = cmd->add_subcommand("check", "Validate sessions: JSON, media files, expectations");
+  check->add_option("dirs", *dirs, "Session folders")->required();
+  check->callback([dirs, &exit_code] { exit_code = check_sessions(*dirs); });
+
+  auto info_dir = std::make_shared<std::string>();
+  CLI::App* info = cmd->add_subcommand("info", "Print a session's description with measured frame and sample counts");
+  info->add_option("dir", *info_dir, "Session folder")->required();
+  info->callback([info_dir, &exit_code] { exit_code = print_info(*info_dir); });
+
+  auto synth_dir = std::make_shared<std::string>();
+  auto options = std::make_shared<SyntheticSessionOptions>();
+  CLI::App* synth = cmd->add_subcommand("synth", "Generate a synthetic two-visitor session with ground truth");
+  synth->add_option("dir", *synth_dir, "Output folder (created)")->required();
+  synth->add_option("--seconds", options->seconds, "Length")->check(CLI::Range(10.0, 600.0))->capture_default_str();
+  synth->add_option("--fps", options->fps, "Camera frame rate")->check(CLI::Range(1.0, 60.0))->capture_default_str();
+  synth->add_option("--seed", options->seed, "Noise seed")->capture_default_str();
+  synth->callback([synth_dir, options, &exit_code] {
+    Session s = write_synthetic_session(*synth_dir, *options);
+    std::cout << "wrote " << s.file.string() << "\n";
+    exit_code = 0;
+  });
+}
+
+}  // namespace dubravka::app

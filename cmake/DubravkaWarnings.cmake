@@ -1,0 +1,30 @@
+# Project-wide compile settings applied to every Dubravka target (never to third-party code).
+
+if(DUBRAVKA_SANITIZE)
+  string(REPLACE "," ";" _dubravka_sanitizers "${DUBRAVKA_SANITIZE}")
+  foreach(_s IN LISTS _dubravka_sanitizers)
+    add_compile_options(-fsanitize=${_s})
+    add_link_options(-fsanitize=${_s})
+  endforeach()
+  # Stop at the first UB report instead of printing and carrying on: a test must fail on it.
+  if("undefined" IN_LIST _dubravka_sanitizers)
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
+  add_compile_options(-fno-omit-frame-pointer)
+endif()
+
+function(dubravka_target_defaults target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
+  target_compile_features(${target} PUBLIC cxx_std_20)
+endfunction()
+
+# dubravka_module(<target> [SOURCES ...] [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
+# A library for one top-level folder with its public headers under include/.
+function(dubravka_module target)
+  cmake_parse_arguments(M "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(${target} STATIC ${M_SOURCES})
+  target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(${target} PUBLIC ${M_PUBLIC_DEPS} PRIVATE ${M_PRIVATE_DEPS})
+  dubravka_target_defaults(${target})
+endfunction()

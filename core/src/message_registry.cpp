@@ -1,0 +1,25 @@
+#include "dubravka/core/message_registry.hpp"
+
+#include "dubravka/core/behaviour_messages.hpp"
+#include "dubravka/core/media.hpp"
+
+namespace dubravka {
+
+std::shared_ptr<const Payload> MessageRegistry::decode(const std::string& type, const nlohmann::json& payload) const {
+  auto it = decoders_.find(type);
+  if (it == decoders_.end()) return std::make_shared<JsonPayload>(payload);
+  return it->second(payload);
+}
+
+MessageRegistry MessageRegistry::with_core_types() {
+  MessageRegistry registry;
+  registry.add<VideoFrame>();
+  registry.add<AudioBlock>();
+  registry.add<SourceStatus>();
+  registry.add<BmlRequest>();
+  registry.add<Utterance>();
+  registry.add<RealizerFeedback>();
+  return registry;
+}
+
+}  // namespace dubravka

@@ -1,0 +1,37 @@
+# GoogleTest suites, one executable per module, discovered by ctest.
+include(GoogleTest)
+
+function(dubravka_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    DUBRAVKA_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}"
+    DUBRAVKA_DUBRAVKA_EXE="$<TARGET_FILE:dubravka>")
+  dubravka_target_defaults(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+dubravka_test(core_tests
+  SOURCES
+    core/clock_test.cpp
+    core/time_test.cpp
+    core/bus_test.cpp
+    core/bus_stress_test.cpp
+    core/origin_reorderer_test.cpp
+    core/event_log_test.cpp
+    core/session_test.cpp
+    core/session_reader_test.cpp
+  DEPS dubravka_core dubravka_app)
+
+dubravka_test(app_tests
+  SOURCES app/cli_test.cpp
+  DEPS dubravka_core)
+add_dependencies(app_tests dubravka)
+
+# Each module's own suite lives in tests/<module>/ with its own CMakeLists.txt (using dubravka_test).
+foreach(module dialogue realizer perception asr render)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()

@@ -1,0 +1,23 @@
+# libFuzzer targets (clang only): cmake --preset fuzz && cmake --build --preset fuzz, then see
+# tests/fuzz/README.md for the run commands.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "DUBRAVKA_BUILD_FUZZ needs clang (use the 'fuzz' preset)")
+endif()
+
+function(dubravka_fuzz_target name)
+  cmake_parse_arguments(F "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${F_SOURCES})
+  target_link_libraries(${name} PRIVATE ${F_DEPS})
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  dubravka_target_defaults(${name})
+endfunction()
+
+dubravka_fuzz_target(fuzz_session_json SOURCES fuzz_session_json.cpp DEPS dubravka_core)
+dubravka_fuzz_target(fuzz_event_log SOURCES fuzz_event_log.cpp DEPS dubravka_core)
+
+foreach(module dialogue realizer perception asr render)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
