@@ -9,7 +9,7 @@ function(dubravka_test name)
     DUBRAVKA_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}"
     DUBRAVKA_DUBRAVKA_EXE="$<TARGET_FILE:dubravka>")
   dubravka_target_defaults(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 endfunction()
 
 dubravka_test(core_tests
@@ -31,7 +31,7 @@ add_dependencies(app_tests dubravka)
 
 # Each module's own suite lives in tests/<module>/ with its own CMakeLists.txt (using dubravka_test).
 foreach(module dialogue realizer perception asr render)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt AND NOT module IN_LIST DUBRAVKA_STUB_TESTS)
     add_subdirectory(${module})
   endif()
 endforeach()

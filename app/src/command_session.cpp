@@ -27,7 +27,7 @@ int check_sessions(const std::vector<std::string>& dirs) {
 int print_info(const std::string& dir) {
   try {
     Session s = load_session(dir);
-    nlohmann::json j = session_to_json(s);
+    auto j = session_to_json(s);
     for (std::size_t i = 0; i < s.cameras.size(); ++i) j["cameras"][i]["frame_count"] = s.cameras[i].frame_count;
     for (std::size_t i = 0; i < s.microphones.size(); ++i) j["microphones"][i]["sample_count"] = s.microphones[i].sample_count;
     if (s.expected)

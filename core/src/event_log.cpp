@@ -84,7 +84,12 @@ void EventLogReader::read_header() {
   std::string text;
   if (!std::getline(*in_, text)) throw InputError(Diagnostic{name_, 1, 0, "empty file: not a Dubravka event log"});
   line_ = 1;
-  json header = json::parse(text, nullptr, false);
+  json header;
+  try {
+    header = json::parse(text, nullptr, false);
+  } catch (const json::exception&) {
+    header = json::value_t::discarded;
+  }
   if (header.is_discarded() || !header.is_object() || !header.contains("dubravka_event_log"))
     throw InputError(Diagnostic{name_, 1, 1, "not a Dubravka event log (the first line must be {\"dubravka_event_log\":1})"});
   const auto& version = header["dubravka_event_log"];
@@ -125,6 +130,9 @@ std::optional<Message> EventLogReader::next() {
       auto [l, c] = line_column_at(text, e.byte > 0 ? e.byte - 1 : 0);
       (void)l;
       problem(complete ? std::string("malformed JSON: ") + e.what() : "truncated last line (the log was cut off)", c);
+      continue;
+    } catch (const json::exception& e) {  // e.g. a number too large for any type
+      problem(std::string("unreadable JSON: ") + e.what());
       continue;
     }
     if (!j.is_object()) {

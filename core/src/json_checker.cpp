@@ -16,6 +16,9 @@ std::optional<nlohmann::json> JsonChecker::parse() {
       what = what.substr(colon + 2);
     errors_.push_back(Diagnostic{file_, line, column, "invalid JSON: " + what});
     return std::nullopt;
+  } catch (const json::exception& e) {  // e.g. a number too large for any type
+    errors_.push_back(Diagnostic{file_, 0, 0, std::string("unreadable JSON: ") + e.what()});
+    return std::nullopt;
   }
 }
 

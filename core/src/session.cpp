@@ -258,7 +258,8 @@ std::string read_file(const std::filesystem::path& path, const char* what) {
 
 Session load_session(const std::filesystem::path& dir_or_file, const SessionLoadOptions& options) {
   std::error_code ec;
-  const auto file = std::filesystem::is_directory(dir_or_file, ec) ? dir_or_file / "session.json" : dir_or_file;
+  const bool names_file = std::filesystem::is_regular_file(dir_or_file, ec) || dir_or_file.extension() == ".json";
+  const auto file = names_file ? dir_or_file : dir_or_file / "session.json";
   Session session = parse_session(read_file(file, "session description"), file);
   verify_session_media(session, options);
   // An expected.json beside session.json is used even when session.json does not name it.
@@ -271,7 +272,8 @@ Session load_session(const std::filesystem::path& dir_or_file, const SessionLoad
   return session;
 }
 
-json session_to_json(const Session& s) {
+nlohmann::ordered_json session_to_json(const Session& s) {
+  using json = nlohmann::ordered_json;
   auto relative = [&](const std::filesystem::path& p) {
     auto rel = p.lexically_relative(s.dir);
     return (rel.empty() || rel.string().starts_with("..")) ? p.string() : rel.string();

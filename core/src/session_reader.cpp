@@ -121,12 +121,22 @@ SessionReader::SessionReader(const Session& session, VirtualClock& clock, Sessio
 
 SessionReader::~SessionReader() = default;
 
-std::optional<SessionEvent> SessionReader::next() {
+SessionReader::Stream* SessionReader::earliest() const {
   Stream* best = nullptr;
-  for (auto& s : streams_) {
+  for (const auto& s : streams_) {
     if (!s->head) continue;
     if (!best || s->head->time < best->head->time) best = s.get();  // equal times keep the earlier stream
   }
+  return best;
+}
+
+std::optional<TimePoint> SessionReader::next_time() const {
+  const Stream* best = earliest();
+  return best ? std::optional<TimePoint>(best->head->time) : std::nullopt;
+}
+
+std::optional<SessionEvent> SessionReader::next() {
+  Stream* best = earliest();
   if (!best) return std::nullopt;
   SessionEvent event = std::move(*best->head);
   const std::size_t before = problems_.size();
@@ -163,12 +173,13 @@ ReplayStats replay_session(const Session& session, Bus& bus, VirtualClock& clock
     }
   };
   announce(session.start);
-  while (auto event = reader.next()) {
+  while (auto due = reader.next_time()) {
     if (paced) {
-      const auto since_start = event->time - session.start;
+      const auto since_start = *due - session.start;
       const auto wall_due = wall_start + Duration(static_cast<std::int64_t>(since_start.count() / options.speed));
       if (!options.wall->sleep_until(wall_due)) break;  // interrupted: stop the replay
     }
+    auto event = reader.next();
     const TimePoint at = event->time;
     stats.played = at - session.start;
     if (auto* frame = std::get_if<VideoFrame>(&event->data)) {

@@ -1,11 +1,18 @@
 #include "dubravka/core/time.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 namespace dubravka {
 
-Duration from_seconds(double s) { return Duration(static_cast<std::int64_t>(std::llround(s * 1e9))); }
+Duration from_seconds(double s) {
+  // Saturate instead of overflowing: a nanosecond count in 64 bits spans about +-292 years.
+  constexpr double kLimit = 9.2e9;
+  if (!(s == s)) return Duration::zero();  // NaN
+  s = std::clamp(s, -kLimit, kLimit);
+  return Duration(static_cast<std::int64_t>(std::llround(s * 1e9)));
+}
 
 namespace {
 
@@ -65,7 +72,8 @@ std::optional<TimePoint> parse_iso8601(std::string_view text) {
   }
   if (!text.empty()) return std::nullopt;
   year_month_day ymd{year{y}, month{static_cast<unsigned>(mo)}, day{static_cast<unsigned>(d)}};
-  if (!ymd.ok() || h > 23 || mi > 59 || s > 60) return std::nullopt;
+  // Nanoseconds since 1970 in 64 bits reach to 2262; a kiosk recording lies well inside.
+  if (!ymd.ok() || y < 1970 || y > 2200 || h > 23 || mi > 59 || s > 60) return std::nullopt;
   auto t = sys_days(ymd) + hours(h) + minutes(mi) + seconds(s) - minutes(offset_minutes);
   return TimePoint(duration_cast<Duration>(t.time_since_epoch()) + Duration(fraction_ns));
 }

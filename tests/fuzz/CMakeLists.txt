@@ -17,7 +17,7 @@ dubravka_fuzz_target(fuzz_session_json SOURCES fuzz_session_json.cpp DEPS dubrav
 dubravka_fuzz_target(fuzz_event_log SOURCES fuzz_event_log.cpp DEPS dubravka_core)
 
 foreach(module dialogue realizer perception asr render)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt AND NOT module IN_LIST DUBRAVKA_STUB_TESTS)
     add_subdirectory(${module})
   endif()
 endforeach()

@@ -102,6 +102,6 @@ void verify_session_media(Session& session, const SessionLoadOptions& options = 
 Session load_session(const std::filesystem::path& dir_or_file, const SessionLoadOptions& options = {});
 
 // session.json text for a description (used by the recorder and the synthetic-session generator).
-nlohmann::json session_to_json(const Session& session);
+nlohmann::ordered_json session_to_json(const Session& session);
 
 }  // namespace dubravka

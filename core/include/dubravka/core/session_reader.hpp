@@ -33,6 +33,8 @@ class SessionReader {
   // clock to its time; nullopt when every stream has ended. A stream that fails mid-way ends there,
   // with a problem recorded and a SourceStatus in failed_sources().
   std::optional<SessionEvent> next();
+  // When the item next() would serve was captured (the clock is not moved); nullopt at the end.
+  std::optional<TimePoint> next_time() const;
   const std::vector<Diagnostic>& problems() const { return problems_; }
   // Streams that failed since the last call (for the replay to announce).
   std::vector<SourceStatus> take_status_changes();
@@ -40,6 +42,8 @@ class SessionReader {
   struct Stream;
 
  private:
+  Stream* earliest() const;
+
   const Session& session_;
   VirtualClock& clock_;
   std::vector<std::unique_ptr<Stream>> streams_;

@@ -1,0 +1,15 @@
+# Google Benchmark programs; numbers are reported in bench/README.md and in the issues' notes.
+add_executable(bench_bus bus_bench.cpp)
+target_link_libraries(bench_bus PRIVATE dubravka_core benchmark::benchmark)
+dubravka_target_defaults(bench_bus)
+
+add_executable(bench_session session_bench.cpp)
+target_link_libraries(bench_session PRIVATE dubravka_core benchmark::benchmark)
+target_compile_definitions(bench_session PRIVATE DUBRAVKA_TEST_DATA="${CMAKE_SOURCE_DIR}/tests")
+dubravka_target_defaults(bench_session)
+
+foreach(module dialogue realizer perception asr render)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt AND NOT module IN_LIST DUBRAVKA_STUB_TESTS)
+    add_subdirectory(${module})
+  endif()
+endforeach()

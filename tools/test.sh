@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# The README's second command (and what .ci/run calls): install what is missing, then build and run
+# every test three ways: a normal build, AddressSanitizer + UBSan, and ThreadSanitizer on the
+# concurrent core (bus, clock, reorderer).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash tools/install-deps.sh
+jobs=$(nproc)
+export CTEST_OUTPUT_ON_FAILURE=1
+
+echo "== default build"
+cmake --preset default -DDUBRAVKA_BUILD_TESTS=ON -DDUBRAVKA_BUILD_BENCH=ON >/dev/null
+cmake --build --preset default -j"$jobs"
+ctest --preset default
+
+echo "== AddressSanitizer + UndefinedBehaviorSanitizer"
+cmake --preset sanitize >/dev/null
+cmake --build --preset sanitize -j"$jobs"
+ctest --preset sanitize
+
+echo "== ThreadSanitizer (bus, clock, reorderer)"
+cmake --preset tsan >/dev/null
+cmake --build --preset tsan -j"$jobs" --target core_tests
+ctest --preset tsan
