@@ -49,8 +49,8 @@ void latency(benchmark::State& state, Delivery delivery) {
   for (auto _ : state) {
     received_at.store(0, std::memory_order_relaxed);
     bus.publish(make_message(Stamp{steady_ns()}, "bench", {}, clock));
-    while (received_at.load(std::memory_order_acquire) == 0) {
-    }
+    // Yield while waiting: on two cores a tight spin would steal the delivery thread's core.
+    while (received_at.load(std::memory_order_acquire) == 0) std::this_thread::yield();
     samples.push_back(latency_ns);
   }
   report_percentiles(state, samples);

@@ -2,6 +2,8 @@
 
 #include <atomic>
 
+#include <spdlog/spdlog.h>
+
 #include "subscription_impl.hpp"
 
 namespace dubravka {
@@ -16,7 +18,10 @@ struct LocalBus::State {
   std::vector<SubscriptionStats> final_stats;  // kept for stats() after shutdown
 };
 
-LocalBus::LocalBus() : state_(std::make_shared<State>()) {}
+LocalBus::LocalBus() : state_(std::make_shared<State>()) {
+  // Make the logger exist before any delivery thread may warn through it.
+  spdlog::default_logger_raw();
+}
 
 LocalBus::~LocalBus() { shutdown(); }
 

@@ -114,11 +114,19 @@ void Subscription::Impl::run() {
   for (;;) {
     {
       std::unique_lock lock(mutex_);
+      // A short yield-spin before sleeping: under a steady stream the next message usually comes
+      // before a futex sleep and wake-up would have finished.
+      for (int spin = 0; queue_.empty() && !stopping_ && spin < options_.spin_yields; ++spin) {
+        lock.unlock();
+        std::this_thread::yield();
+        lock.lock();
+      }
       consumer_waiting_ = true;
       not_empty_.wait(lock, [&] { return !queue_.empty() || stopping_; });
       consumer_waiting_ = false;
       if (stopping_ && (!deliver_rest_ || queue_.empty())) {
-        note_drop(queue_.size());
+        // Unsubscribed: what is still queued is counted, but the subscriber asked for it.
+        dropped_.fetch_add(queue_.size());
         queue_.clear();
         break;
       }

@@ -96,48 +96,44 @@ TEST(Bus, AssignsIncreasingSequenceNumbersAndKeepsPayloadType) {
   }
 }
 
+// A queued subscriber whose worker is stuck on message 0 while messages 1..10 arrive.
+struct StuckSubscriber {
+  StuckSubscriber(LocalBus& bus, const Clock& clock, std::size_t capacity, Overflow overflow) {
+    SubscribeOptions options;
+    options.capacity = capacity;
+    options.overflow = overflow;
+    subscription = bus.subscribe("test.ping", [this](const Message& m) {
+      if (first.exchange(false)) gate.wait();
+      got.push_back(m.get<Ping>()->n);
+    }, options);
+    bus.publish(ping(0, clock));
+    while (subscription.stats().queued != 0) std::this_thread::yield();  // the worker holds message 0
+    for (int i = 1; i <= 10; ++i) bus.publish(ping(i, clock));
+  }
+  Gate gate;
+  std::atomic<bool> first{true};
+  std::vector<int> got;
+  Subscription subscription;
+};
+
 TEST(Bus, DropOldestCountsEveryLostMessage) {
   VirtualClock clock;
   LocalBus bus;
-  Gate gate;
-  std::vector<int> got;
-  SubscribeOptions options;
-  options.capacity = 4;
-  options.overflow = Overflow::DropOldest;
-  std::atomic<bool> first{true};
-  auto s = bus.subscribe("test.ping", [&](const Message& m) {
-    if (first.exchange(false)) gate.wait();  // the first message blocks the worker
-    got.push_back(m.get<Ping>()->n);
-  }, options);
-  bus.publish(ping(0, clock));
-  while (s.stats().queued != 0) std::this_thread::yield();  // the worker holds message 0
-  for (int i = 1; i <= 10; ++i) bus.publish(ping(i, clock));
-  EXPECT_EQ(s.stats().dropped, 6u);
-  gate.release();
+  StuckSubscriber stuck(bus, clock, 4, Overflow::DropOldest);
+  EXPECT_EQ(stuck.subscription.stats().dropped, 6u);
+  stuck.gate.release();
   bus.shutdown();
-  EXPECT_EQ(got, (std::vector<int>{0, 7, 8, 9, 10}));  // the newest four survived
+  EXPECT_EQ(stuck.got, (std::vector<int>{0, 7, 8, 9, 10}));  // the newest four survived
   EXPECT_EQ(bus.stats().total_dropped(), 6u);
 }
 
 TEST(Bus, DropNewestKeepsTheQueuedOnes) {
   VirtualClock clock;
   LocalBus bus;
-  Gate gate;
-  std::vector<int> got;
-  SubscribeOptions options;
-  options.capacity = 3;
-  options.overflow = Overflow::DropNewest;
-  std::atomic<bool> first{true};
-  auto s = bus.subscribe("test.ping", [&](const Message& m) {
-    if (first.exchange(false)) gate.wait();
-    got.push_back(m.get<Ping>()->n);
-  }, options);
-  bus.publish(ping(0, clock));
-  while (s.stats().queued != 0) std::this_thread::yield();
-  for (int i = 1; i <= 10; ++i) bus.publish(ping(i, clock));
-  gate.release();
+  StuckSubscriber stuck(bus, clock, 3, Overflow::DropNewest);
+  stuck.gate.release();
   bus.shutdown();
-  EXPECT_EQ(got, (std::vector<int>{0, 1, 2, 3}));
+  EXPECT_EQ(stuck.got, (std::vector<int>{0, 1, 2, 3}));
   const auto stats = bus.stats().subscriptions.at(0);
   EXPECT_EQ(stats.dropped, 7u);
   EXPECT_EQ(stats.delivered, 4u);

@@ -45,6 +45,9 @@ struct SubscribeOptions {
   Delivery delivery = Delivery::Queued;
   std::size_t capacity = 4096;
   Overflow overflow = Overflow::DropOldest;
+  // Queued only: how many times the idle delivery thread yields before it sleeps. Spinning keeps
+  // latency low under a steady stream; 0 sleeps at once (least CPU when idle).
+  int spin_yields = 32;
 
   // Merging streams: deliver in origin-time order across sources. A message is held until every
   // source in `merge_sources` (or, when empty, every source seen so far) has published something at
