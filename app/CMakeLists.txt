@@ -1,6 +1,7 @@
 # app: the `dubravka` executable and its subcommands. Each command lives in its own file under src/.
 dubravka_module(dubravka_app
   SOURCES
+    src/command_bml.cpp
     src/command_replay.cpp
     src/command_session.cpp
     src/synthetic_session.cpp

@@ -1,4 +1,15 @@
-# realizer: built in issue 3, 4 and 5. Until its sources arrive the target only carries its dependencies,
-# so that app/ and tests can already link against it.
-add_library(dubravka_realizer INTERFACE)
-target_link_libraries(dubravka_realizer INTERFACE dubravka_core)
+# realizer: BML 1.0 (and RealActor dialect) parsing, planning, scheduling and feedback (issue 3).
+# Motion (issue 4) and speech synthesis (issue 5) plug in through the interfaces in include/.
+dubravka_module(dubravka_realizer
+  SOURCES
+    src/sync_ref.cpp
+    src/xml_names.cpp
+    src/bml_parser.cpp
+    src/realactor_dialect.cpp
+    src/speech_timing.cpp
+    src/behaviour_model.cpp
+    src/planner.cpp
+    src/feedback.cpp
+    src/realizer.cpp
+  PUBLIC_DEPS dubravka_core
+  PRIVATE_DEPS pugixml::pugixml)

@@ -1,0 +1,66 @@
+#pragma once
+// Resolves every sync point of every behaviour in a block to a time (seconds from block start).
+//
+// References and <synchronize> are equalities, solved with a weighted union-find over sync points;
+// each behaviour is then placed from the points that are fixed (anchored to the block start first,
+// speech first because it cannot stretch), stretching its duration model piecewise-linearly between
+// fixed points. Behaviours tied to nothing absolute float as a group, shifted so that none starts
+// before the block. <before>/<after> move floating groups when they are violated. A behaviour whose
+// timing is contradictory (cycles, reversed points, speech squeezed, before block start) is dropped
+// with a warning, unless it is <required>: then the whole block fails.
+#include <string>
+#include <vector>
+
+#include "dubravka/realizer/behaviour_model.hpp"
+#include "dubravka/realizer/bml_document.hpp"
+#include "dubravka/realizer/speech_timing.hpp"
+
+namespace dubravka::realizer {
+
+struct PlannedSync {
+  std::string name;
+  double time = 0;  // seconds from block start
+  bool reported = true;
+};
+
+struct PlannedBehaviour {
+  const BehaviourSpec* spec = nullptr;  // points into PlannedBlock::source
+  std::size_t spec_index = 0;           // its index in PlannedBlock::source.behaviours
+  std::vector<PlannedSync> syncs;       // canonical order (reported ones are in time order)
+  std::vector<std::string> body_parts;
+
+  const std::string& id() const { return spec->id; }
+  BehaviourType type() const { return spec->type; }
+  double start() const;
+  double end() const;
+  const PlannedSync* find(std::string_view name) const;
+};
+
+struct PlannedBlock {
+  BlockSpec source;
+  std::vector<PlannedBehaviour> behaviours;  // declaration order, dropped ones left out
+  std::vector<Warning> warnings;             // the parser's and the planner's
+  bool failed = false;                       // a required behaviour or constraint cannot be met
+  std::string failure;
+  double duration = 0;                       // latest end of a behaviour (0 for an empty block)
+
+  const std::string& id() const { return source.id; }
+  const PlannedBehaviour* find(std::string_view behaviour_id) const;
+
+  PlannedBlock() = default;
+  PlannedBlock(const PlannedBlock& other);
+  PlannedBlock& operator=(const PlannedBlock& other);
+  PlannedBlock(PlannedBlock&&) noexcept = default;
+  PlannedBlock& operator=(PlannedBlock&&) noexcept = default;
+
+ private:
+  void rebind();  // re-points spec after a copy
+};
+
+struct PlannerOptions {
+  ModelDefaults defaults;
+};
+
+PlannedBlock plan_block(BlockSpec block, const SpeechTiming& speech, const PlannerOptions& options = {});
+
+}  // namespace dubravka::realizer

@@ -1,0 +1,19 @@
+# Realizer suite (issue 3). The public BML test scripts are read in place from the shared folder.
+dubravka_test(realizer_tests
+  SOURCES
+    sync_ref_test.cpp
+    parser_test.cpp
+    planner_test.cpp
+    shared_scripts_test.cpp
+    realactor_test.cpp
+    realizer_test.cpp
+    cli_test.cpp
+  DEPS dubravka_realizer)
+
+# cli_test.cpp runs the `dubravka bml` command itself.
+add_dependencies(realizer_tests dubravka)
+
+target_compile_definitions(realizer_tests PRIVATE
+  DUBRAVKA_SHARED_BML="${DUBRAVKA_SHARED_DIR}/bml"
+  DUBRAVKA_SHARED_SEED="${DUBRAVKA_SHARED_DIR}/seed"
+  DUBRAVKA_BML_CLI="$<TARGET_FILE:dubravka>")
