@@ -2,6 +2,8 @@
 dubravka_module(dubravka_app
   SOURCES
     src/command_bml.cpp
+    src/command_chat.cpp
+    src/command_check.cpp
     src/command_replay.cpp
     src/command_session.cpp
     src/synthetic_session.cpp

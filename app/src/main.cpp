@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
 
   int exit_code = 0;
   dubravka::app::add_bml_command(root, exit_code);
+  dubravka::app::add_chat_command(root, exit_code);
+  dubravka::app::add_check_command(root, exit_code);
   dubravka::app::add_replay_command(root, exit_code);
   dubravka::app::add_session_command(root, exit_code);
 

@@ -1,4 +1,19 @@
-# dialogue/info_state: built in issue 9. Until its sources arrive the target only carries its dependencies,
-# so that app/ and tests can already link against it.
-add_library(dubravka_info_state INTERFACE)
-target_link_libraries(dubravka_info_state INTERFACE dubravka_core)
+# dialogue/info_state: the information-state script engine (AIML 1.0.1 plus Dubravka extensions).
+dubravka_module(dubravka_info_state
+  SOURCES
+    src/bml_builder.cpp
+    src/builtin_variables.cpp
+    src/condition.cpp
+    src/engine.cpp
+    src/grammar.cpp
+    src/graphmaster.cpp
+    src/input_event.cpp
+    src/line_index.cpp
+    src/pattern.cpp
+    src/script_checks.cpp
+    src/text_util.cpp
+    src/script_parser.cpp
+    src/template_parser.cpp
+    src/transcript.cpp
+  PUBLIC_DEPS dubravka_core
+  PRIVATE_DEPS pugixml::pugixml)

@@ -6,6 +6,8 @@
 namespace dubravka::app {
 
 void add_bml_command(CLI::App& root, int& exit_code);
+void add_chat_command(CLI::App& root, int& exit_code);
+void add_check_command(CLI::App& root, int& exit_code);
 void add_replay_command(CLI::App& root, int& exit_code);
 void add_session_command(CLI::App& root, int& exit_code);
 

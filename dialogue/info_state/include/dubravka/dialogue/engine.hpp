@@ -1,0 +1,68 @@
+#pragma once
+// The information-state engine: events in, utterances with their BML out.
+//
+// On each event it updates the built-in variables, then looks for a category of the current state
+// that the event triggers (recognized speech by AIML pattern priority, other events in file order),
+// then for one among the GlobalState categories, and runs the first template whose conditions all
+// hold. Timers run on the given Clock, never on the system clock directly.
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dubravka/core/behaviour_messages.hpp"
+#include "dubravka/core/bus.hpp"
+#include "dubravka/core/clock.hpp"
+#include "dubravka/dialogue/input_event.hpp"
+#include "dubravka/dialogue/script.hpp"
+
+namespace dubravka::dialogue {
+
+struct Output {
+  Utterance utterance;
+  BmlRequest bml;
+  TimePoint time{};
+  std::string trigger;  // what caused it, e.g. "speech left", "timer idle"
+};
+
+// What speech recognition should listen for in the current state.
+struct Grammar {
+  std::vector<std::string> keywords;  // every fixed word of the patterns that can match, sorted
+  std::string jsgf;                   // the same patterns as a JSGF grammar
+};
+
+struct EngineOptions {
+  std::uint32_t seed = 1;  // for <random>: the same seed gives the same choices
+  int srai_depth_limit = 16;
+  Bus* bus = nullptr;      // when given, every output is also published (dialogue.utterance, output.bml)
+};
+
+class Engine {
+ public:
+  // `script` comes from a usable() ScriptLoad; throws std::invalid_argument when it is null.
+  Engine(std::shared_ptr<const Script> script, Clock& clock, EngineOptions options = {});
+  ~Engine();
+  Engine(const Engine&) = delete;
+  Engine& operator=(const Engine&) = delete;
+
+  // Fires due timers, then handles the event. Returns everything the agent says, in order.
+  std::vector<Output> handle(const InputEvent& event);
+  // Fires the timers due at the clock's current time.
+  std::vector<Output> poll();
+
+  const std::string& state() const;
+  std::optional<std::string> variable(const std::string& name) const;
+  const std::map<std::string, std::string>& variables() const;
+  Grammar grammar() const;
+  // Run-time problems met so far (srai too deep, a value that does not fit its type, ...).
+  const std::vector<std::string>& warnings() const;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace dubravka::dialogue

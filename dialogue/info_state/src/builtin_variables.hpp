@@ -1,0 +1,18 @@
+#pragma once
+// The information-state variables the engine keeps up to date from events (thesis 5.3.2), and type
+// checks shared by the parser, the checks and the engine.
+#include <string>
+
+#include "script_model.hpp"
+
+namespace dubravka::dialogue {
+
+bool is_builtin_variable(const std::string& name);
+// Adds SpeechInput, Speaker, UserNumber, UserStatus, UserAttention, Addressee, GlobalState, EventArea,
+// FreePlace, Interrupted and topic to the script's declarations.
+void add_builtin_variables(Script& script);
+bool fits_type(VarType type, const std::string& value);
+// "true"/"false" for Bool (accepting yes/no/1/0), the number for Int, the text for String.
+std::string canonical_value(VarType type, const std::string& value);
+
+}  // namespace dubravka::dialogue

@@ -1,0 +1,502 @@
+#include "dubravka/dialogue/engine.hpp"
+
+#include <algorithm>
+#include <deque>
+#include <random>
+#include <set>
+#include <stdexcept>
+
+#include "bml_builder.hpp"
+#include "builtin_variables.hpp"
+#include "grammar.hpp"
+#include "graphmaster.hpp"
+#include "pattern.hpp"
+#include "script_model.hpp"
+#include "text_util.hpp"
+
+namespace dubravka::dialogue {
+
+namespace {
+
+struct Spoken {
+  std::string bml_id;
+  std::string text;  // what d:resume says again: for a resumed utterance, only the resumed part
+};
+
+struct PendingTimer {
+  std::string name;
+  TimePoint due;
+  std::uint64_t order = 0;
+};
+
+// What one category's template needs while it runs.
+struct Frame {
+  const Category* category = nullptr;
+  Captures captures;
+  int depth = 0;
+};
+
+struct Choice {
+  const Category* category = nullptr;
+  const Template* chosen = nullptr;
+  Captures captures;
+};
+
+std::string last_sentence(const std::string& text) {
+  // The AIML <that> is the agent's last sentence: split at the last end mark before the final one.
+  auto trimmed = squeeze_spaces(text);
+  while (!trimmed.empty() && (trimmed.back() == '.' || trimmed.back() == '?' || trimmed.back() == '!')) trimmed.pop_back();
+  auto cut = trimmed.find_last_of(".?!");
+  return cut == std::string::npos ? trimmed : trimmed.substr(cut + 1);
+}
+
+}  // namespace
+
+struct Engine::Impl {
+  Impl(std::shared_ptr<const Script> s, Clock& c, EngineOptions o)
+      : script(std::move(s)), clock(c), options(o), rng(o.seed) {
+    for (auto& [name, decl] : script->variables) vars[name] = decl.initial;
+    set_state(script->initial_state);
+    speech_order[""] = speech_of(script->global_categories);
+    for (auto& st : script->states) speech_order[st.name] = speech_of(st.categories);
+    tries[""] = trie_of(speech_order[""]);
+    for (auto& st : script->states) tries[st.name] = trie_of(speech_order[st.name]);
+  }
+
+  std::vector<std::size_t> speech_of(const std::vector<std::size_t>& scope) const {
+    std::vector<std::size_t> out;
+    for (auto i : scope) {
+      if (script->categories[i].trigger == EventKind::Speech) out.push_back(i);
+    }
+    return out;
+  }
+
+  Graphmaster trie_of(const std::vector<std::size_t>& scope) const {
+    Graphmaster g;
+    for (auto i : scope) g.add(script->categories[i], i);
+    return g;
+  }
+
+  // ---- information state ------------------------------------------------------------------
+
+  void set_state(const std::string& name) {
+    state = name;
+    vars["GlobalState"] = name;
+  }
+
+  void refresh_users() {
+    int n = (left_present ? 1 : 0) + (right_present ? 1 : 0);
+    vars["UserNumber"] = std::to_string(n);
+    vars["UserStatus"] = n == 2 ? "both" : left_present ? "left" : right_present ? "right" : "none";
+    vars["FreePlace"] = n != 1 ? "none" : left_present ? "right" : "left";
+    bool away = (left_present && left_away) || (right_present && right_away);
+    vars["UserAttention"] = away ? "low" : "high";
+  }
+
+  // Updates the variables from the event; false when the event is stale and must be ignored.
+  bool absorb(const InputEvent& e) {
+    bool about_one = e.kind == EventKind::Arrive || e.kind == EventKind::Leave || e.kind == EventKind::Attention;
+    if (about_one && e.area != "left" && e.area != "right") {
+      warnings.push_back("ignored a " + std::string(to_string(e.kind)) + " event for area '" + e.area + "'");
+      return false;
+    }
+    vars["EventArea"] = e.area.empty() ? "none" : e.area;
+    switch (e.kind) {
+      case EventKind::Arrive:
+      case EventKind::Leave: {
+        bool here = e.kind == EventKind::Arrive;
+        (e.area == "left" ? left_present : right_present) = here;
+        (e.area == "left" ? left_away : right_away) = false;
+        break;
+      }
+      case EventKind::Attention:
+        (e.area == "left" ? left_away : right_away) = e.value == "away";
+        break;
+      case EventKind::Speech:
+        vars["SpeechInput"] = e.text;
+        vars["Speaker"] = e.area.empty() ? "none" : e.area;
+        break;
+      case EventKind::Unrecognized:
+        vars["SpeechInput"] = "";
+        vars["Speaker"] = e.area.empty() ? "none" : e.area;
+        break;
+      case EventKind::Collision:
+        vars["EventArea"] = "both";
+        break;
+      case EventKind::Finished: {
+        if (queue.empty()) return false;
+        if (e.value.empty()) {
+          queue.pop_front();
+          return queue.empty();
+        }
+        auto it = std::find_if(queue.begin(), queue.end(), [&](const Spoken& s) { return s.bml_id == e.value; });
+        if (it == queue.end()) return false;  // a block that was replaced: it did not really finish
+        queue.erase(queue.begin(), it + 1);
+        // Only the end of the last queued block means the agent has stopped talking.
+        return queue.empty();
+      }
+      case EventKind::Timer:
+      case EventKind::Observer:
+        break;
+    }
+    refresh_users();
+    return true;
+  }
+
+  std::optional<std::string> lookup(const std::string& name) const {
+    auto it = vars.find(name);
+    if (it == vars.end()) return std::nullopt;
+    return it->second;
+  }
+
+  void assign(const std::string& name, const std::string& value, Position where) {
+    auto it = script->variables.find(name);
+    if (it != script->variables.end() && !fits_type(it->second.type, value)) {
+      warn(where, "'" + value + "' is not a valid value for '" + name + "'; it keeps '" + vars[name] + "'");
+      return;
+    }
+    vars[name] = it == script->variables.end() ? value : canonical_value(it->second.type, value);
+    assigned.insert(name);
+  }
+
+  // Understood speech answered by a template that leaves such a variable alone resets it, so a
+  // count of failures ("pardon?", then "I don't know") starts again after every real answer.
+  void reset_after_speech() {
+    for (auto& [name, decl] : script->variables) {
+      if (decl.reset_on_speech && !assigned.count(name)) vars[name] = decl.initial;
+    }
+  }
+
+  void warn(Position where, const std::string& what) {
+    warnings.push_back(script->file.string() + ":" + std::to_string(where.line) + ":" + std::to_string(where.column) +
+                       ": " + what);
+  }
+
+  // ---- choosing a category ------------------------------------------------------------------
+
+  const Template* first_valid(const Category& c) const {
+    auto look = [this](const std::string& n) { return lookup(n); };
+    for (auto& t : c.templates) {
+      if (!t.condition || evaluate(*t.condition, look)) return &t;
+    }
+    return nullptr;
+  }
+
+  std::vector<std::string> topic_words() const { return normalise_input(vars.at("topic")); }
+
+  std::optional<Choice> choose_speech(const std::vector<std::string>& input) const {
+    auto topic = topic_words();
+    for (const std::string* scope : {&state, &kGlobal}) {
+      auto it = tries.find(*scope);
+      if (it == tries.end()) continue;
+      Choice c;
+      bool found = it->second.search(input, that, topic, [&](std::size_t i, const Captures& caps) {
+        c.chosen = first_valid(script->categories[i]);
+        if (!c.chosen) return false;
+        c.category = &script->categories[i];
+        c.captures = caps;
+        return true;
+      });
+      if (found) return c;
+    }
+    return std::nullopt;
+  }
+
+  std::optional<Choice> choose_event(const InputEvent& e) const {
+    const std::vector<std::size_t>* scopes[2] = {nullptr, &script->global_categories};
+    if (auto* st = script->find_state(state)) scopes[0] = &st->categories;
+    for (auto* scope : scopes) {
+      if (!scope) continue;
+      for (auto i : *scope) {
+        auto& cat = script->categories[i];
+        if (cat.trigger != e.kind) continue;
+        if (!cat.event_value.empty() && cat.event_value != e.value) continue;
+        if (auto* t = first_valid(cat)) return Choice{&cat, t, {}};
+      }
+    }
+    return std::nullopt;
+  }
+
+  // ---- running a template ---------------------------------------------------------------------
+
+  std::string eval(const std::vector<Node>& nodes, Frame& f) {
+    std::string out;
+    for (auto& n : nodes) out += eval(n, f);
+    return out;
+  }
+
+  static std::string capture(const std::vector<std::string>& caps, int index) {
+    auto i = static_cast<std::size_t>(index - 1);
+    return i < caps.size() ? to_lower(caps[i]) : "";
+  }
+
+  bool branch_holds(const Branch& b, const std::string& default_name) const {
+    if (b.test && !evaluate(*b.test, [this](const std::string& n) { return lookup(n); })) return false;
+    if (!b.value) return true;
+    auto value = lookup(b.name ? *b.name : default_name).value_or("");
+    auto words = normalise_input(value);
+    if (*b.value == "*") return !words.empty();
+    std::vector<std::string> caps;
+    return match_words(split_words(*b.value), words, caps);
+  }
+
+  std::string srai(const std::string& text, Frame& f, Position where) {
+    if (f.depth >= options.srai_depth_limit) {
+      warn(where, "srai nested deeper than " + std::to_string(options.srai_depth_limit) + " levels; stopped");
+      return "";
+    }
+    auto choice = choose_speech(normalise_input(text));
+    if (!choice) return "";
+    Frame inner{choice->category, std::move(choice->captures), f.depth + 1};
+    return eval(choice->chosen->body, inner);
+  }
+
+  std::string eval(const Node& n, Frame& f) {
+    switch (n.kind) {
+      case NodeKind::Text: return n.text;
+      case NodeKind::Star: return capture(f.captures.stars, n.index);
+      case NodeKind::ThatStar: return capture(f.captures.thatstars, n.index);
+      case NodeKind::TopicStar: return capture(f.captures.topicstars, n.index);
+      case NodeKind::Srai: return srai(eval(n.children, f), f, n.where);
+      case NodeKind::Sr: return srai(capture(f.captures.stars, 1), f, n.where);
+      case NodeKind::Set: {
+        auto value = squeeze_spaces(eval(n.children, f));
+        assign(n.text, value, n.where);
+        return lookup(n.text).value_or("");
+      }
+      case NodeKind::Get: return lookup(n.text).value_or("");
+      case NodeKind::Think: eval(n.children, f); return "";
+      case NodeKind::Uppercase: return to_upper(eval(n.children, f));
+      case NodeKind::Lowercase: return to_lower(eval(n.children, f));
+      case NodeKind::Bot: {
+        auto it = script->bot.find(n.text);
+        return it == script->bot.end() ? "" : it->second;
+      }
+      case NodeKind::Condition:
+        for (auto& b : n.branches) {
+          if (branch_holds(b, n.condition_name)) return eval(b.body, f);
+        }
+        return "";
+      case NodeKind::Random: {
+        if (n.branches.empty()) return "";
+        auto pick = static_cast<std::size_t>(rng() % n.branches.size());
+        return eval(n.branches[pick].body, f);
+      }
+      case NodeKind::Effect: {
+        if (n.has_add) {
+          long sum = 0;
+          if (__builtin_add_overflow(std::stol(vars[n.text]), n.add, &sum)) {
+            warn(n.where, "'" + n.text + "' would overflow; it keeps " + vars[n.text]);
+          } else {
+            assign(n.text, std::to_string(sum), n.where);
+          }
+        } else {
+          assign(n.text, n.children.empty() ? n.value : squeeze_spaces(eval(n.children, f)), n.where);
+        }
+        return "";
+      }
+      case NodeKind::Goto:
+        // What was cut off belonged to the state left behind: it is not resumed in the new one.
+        if (n.text != state) {
+          interrupted.reset();
+          vars["Interrupted"] = "false";
+        }
+        set_state(n.text);
+        return "";
+      case NodeKind::StartTimer: {
+        cancel_timer(n.text);
+        timers.push_back({n.text, now + from_seconds(n.seconds), timer_order++});
+        return "";
+      }
+      case NodeKind::CancelTimer: cancel_timer(n.text); return "";
+      case NodeKind::Repeat: return " " + last_text + " ";
+      case NodeKind::Resume: {
+        if (!interrupted) return "";
+        auto text = interrupted->text;
+        resumed_text = text;  // so "As I was saying" does not pile up if this is interrupted too
+        interrupted.reset();
+        vars["Interrupted"] = "false";
+        return " " + text + " ";
+      }
+    }
+    return "";
+  }
+
+  void cancel_timer(const std::string& name) {
+    timers.erase(std::remove_if(timers.begin(), timers.end(), [&](const PendingTimer& t) { return t.name == name; }),
+                 timers.end());
+  }
+
+  // ---- output -----------------------------------------------------------------------------------
+
+  std::string resolve_addressee(const std::string& wanted, const InputEvent& e) const {
+    auto present = [&]() -> std::string {
+      if (left_present != right_present) return left_present ? "left" : "right";
+      return "both";
+    };
+    auto area_or_present = [&](const std::string& a) { return (a == "left" || a == "right") ? a : present(); };
+    std::string w = wanted;
+    if (w.empty()) {
+      bool spoken = e.kind == EventKind::Speech || e.kind == EventKind::Unrecognized;
+      bool about_one = e.kind == EventKind::Arrive || e.kind == EventKind::Leave || e.kind == EventKind::Attention;
+      w = spoken ? "speaker" : about_one ? "event" : "present";
+    }
+    if (w == "left" || w == "right" || w == "both") return w;
+    if (w == "speaker") return area_or_present(vars.at("Speaker"));
+    if (w == "event") return area_or_present(e.area);
+    if (w == "other") {
+      auto s = vars.at("Speaker");
+      std::string other = s == "left" ? "right" : s == "right" ? "left" : "";
+      bool there = other == "left" ? left_present : other == "right" ? right_present : false;
+      return there ? other : present();
+    }
+    return present();
+  }
+
+  BmlPriority default_priority(const InputEvent& e, bool has_text) const {
+    if (!has_text) return BmlPriority::Merge;  // gestures only: alongside whatever is going on
+    if (queue.empty()) return BmlPriority::Normal;
+    switch (e.kind) {
+      case EventKind::Speech:
+      case EventKind::Unrecognized:
+      case EventKind::Collision:
+      case EventKind::Arrive:
+      case EventKind::Leave:
+        return BmlPriority::Interrupt;  // someone needs an answer now
+      default:
+        return BmlPriority::Normal;  // e.g. low attention: finish the sentence, then ask (thesis 5.3.1)
+    }
+  }
+
+  void run(const InputEvent& e, std::vector<Output>& outs) {
+    now = e.time;
+    if (!absorb(e)) return;
+    std::optional<Choice> choice;
+    if (e.kind == EventKind::Speech) choice = choose_speech(normalise_input(e.text));
+    else choice = choose_event(e);
+    if (!choice) return;
+    std::string state_before = state;
+    const Template& t = *choice->chosen;
+    auto addressee = resolve_addressee(t.addressee, e);
+    vars["Addressee"] = addressee;
+    Frame frame{choice->category, std::move(choice->captures), 0};
+    assigned.clear();
+    resumed_text.reset();
+    auto text = squeeze_spaces(eval(t.body, frame));
+    if (e.kind == EventKind::Speech) reset_after_speech();
+    if (text.empty() && t.author_bml.empty()) return;  // effects only: nothing is cut off
+    auto priority = t.priority.value_or(default_priority(e, !text.empty()));
+    if (priority == BmlPriority::Interrupt && !queue.empty()) {
+      // Keep what was cut off for d:resume, unless an older interruption still waits or the
+      // template moved to another state (then it no longer belongs to the conversation).
+      if (!interrupted && state == state_before) {
+        interrupted = queue.front();
+        vars["Interrupted"] = "true";
+      }
+      queue.clear();
+    }
+
+    Output out;
+    out.time = e.time;
+    out.trigger = std::string(to_string(e.kind)) + (e.area.empty() ? "" : " " + e.area) +
+                  (e.kind == EventKind::Timer ? " " + e.value : "");
+    out.utterance.text = text;
+    out.utterance.addressee = addressee;
+    out.utterance.state = state_before;
+    out.utterance.bml_id = "bml" + std::to_string(++bml_count);
+    out.bml.priority = priority;
+    out.bml.xml = build_bml({out.utterance.bml_id, text, addressee, priority, t.author_bml});
+    if (!text.empty()) {
+      queue.push_back({out.utterance.bml_id, resumed_text.value_or(text)});
+      last_text = text;
+      that = normalise_input(last_sentence(text));
+    }
+    if (options.bus) {
+      options.bus->publish(make_message(out.utterance, "dialogue.info_state", out.time, clock));
+      options.bus->publish(make_message(out.bml, "dialogue.info_state", out.time, clock));
+    }
+    outs.push_back(std::move(out));
+  }
+
+  void fire_timers(TimePoint until, std::vector<Output>& outs) {
+    while (true) {
+      auto due = std::min_element(timers.begin(), timers.end(), [](const PendingTimer& a, const PendingTimer& b) {
+        return a.due != b.due ? a.due < b.due : a.order < b.order;
+      });
+      if (due == timers.end() || due->due > until) return;
+      InputEvent e;
+      e.kind = EventKind::Timer;
+      e.value = due->name;
+      e.time = due->due;
+      timers.erase(due);
+      run(e, outs);
+    }
+  }
+
+  static inline const std::string kGlobal;  // speech_order's key for the GlobalState categories
+
+  std::shared_ptr<const Script> script;
+  Clock& clock;
+  EngineOptions options;
+  std::mt19937 rng;
+  std::map<std::string, std::string> vars;
+  std::string state;
+  std::map<std::string, std::vector<std::size_t>> speech_order;  // speech categories per scope, file order
+  std::map<std::string, Graphmaster> tries;
+  std::vector<std::string> that;
+  bool left_present = false, right_present = false, left_away = false, right_away = false;
+  std::deque<Spoken> queue;  // blocks sent and not yet reported finished, oldest first
+  std::optional<Spoken> interrupted;
+  std::string last_text;              // for d:repeat
+  std::optional<std::string> resumed_text;  // set by d:resume in the running template
+  std::set<std::string> assigned;     // variables the running template set
+  std::vector<PendingTimer> timers;
+  std::uint64_t timer_order = 0;
+  int bml_count = 0;
+  TimePoint now{};
+  std::vector<std::string> warnings;
+};
+
+Engine::Engine(std::shared_ptr<const Script> script, Clock& clock, EngineOptions options) {
+  if (!script) throw std::invalid_argument("Engine needs a script");
+  impl_ = std::make_unique<Impl>(std::move(script), clock, options);
+}
+
+Engine::~Engine() = default;
+
+std::vector<Output> Engine::handle(const InputEvent& event) {
+  auto outs = poll();
+  impl_->run(event, outs);
+  return outs;
+}
+
+std::vector<Output> Engine::poll() {
+  std::vector<Output> outs;
+  impl_->fire_timers(impl_->clock.now(), outs);
+  return outs;
+}
+
+const std::string& Engine::state() const { return impl_->state; }
+std::optional<std::string> Engine::variable(const std::string& name) const { return impl_->lookup(name); }
+const std::map<std::string, std::string>& Engine::variables() const { return impl_->vars; }
+const std::vector<std::string>& Engine::warnings() const { return impl_->warnings; }
+
+Grammar Engine::grammar() const {
+  auto topic = impl_->topic_words();
+  std::vector<const Category*> live;
+  for (const std::string* scope : std::initializer_list<const std::string*>{&impl_->state, &Impl::kGlobal}) {
+    auto it = impl_->speech_order.find(*scope);
+    if (it == impl_->speech_order.end()) continue;
+    for (auto i : it->second) {
+      auto& c = impl_->script->categories[i];
+      std::vector<std::string> caps;
+      const auto& that = impl_->that.empty() ? std::vector<std::string>{"UNDEFINED"} : impl_->that;
+      if (match_words(c.that, that, caps) && match_words(c.topic, topic.empty() ? std::vector<std::string>{"UNDEFINED"} : topic, caps)) {
+        live.push_back(&c);
+      }
+    }
+  }
+  return build_grammar(live);
+}
+
+}  // namespace dubravka::dialogue

@@ -1,0 +1,108 @@
+#pragma once
+// The parsed script: what the parser builds and the engine and checks read.
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "condition.hpp"
+#include "dubravka/core/behaviour_messages.hpp"
+#include "dubravka/dialogue/input_event.hpp"
+
+namespace dubravka::dialogue {
+
+struct Position {
+  int line = 0;
+  int column = 0;
+};
+
+enum class VarType { String, Int, Bool };
+
+struct VariableDecl {
+  std::string name;
+  VarType type = VarType::String;
+  std::string initial;            // default value, already checked against the type
+  bool reset_on_speech = false;   // back to the default whenever speech is understood
+  bool builtin = false;           // maintained by the engine
+  Position where;
+};
+
+enum class NodeKind {
+  Text, Star, ThatStar, TopicStar, Srai, Sr, Set, Get, Think, Condition, Random, Bot,
+  Uppercase, Lowercase,
+  Effect,       // d:set: typed update of a variable (value, add)
+  Goto,         // d:goto: change the dialogue state
+  StartTimer,   // d:timer
+  CancelTimer,  // d:cancel
+  Resume,       // d:resume: the interrupted utterance again
+  Repeat,       // d:repeat: the last utterance again ("pardon?")
+};
+
+struct Node;
+
+// One <li> of a condition or random (or the block condition's single branch).
+struct Branch {
+  std::optional<std::string> name;   // predicate (multi-predicate form)
+  std::optional<std::string> value;  // simple pattern; absent: default branch
+  std::optional<Condition> test;     // d:if on the li: several variables at once
+  std::vector<Node> body;
+};
+
+struct Node {
+  NodeKind kind = NodeKind::Text;
+  std::string text;   // Text: the words; Set/Get/Effect/Bot: name; Goto: state; timers: name
+  std::string value;  // Effect: literal value; StartTimer: unused
+  long add = 0;       // Effect: increment when `has_add`
+  bool has_add = false;
+  double seconds = 0;  // StartTimer
+  int index = 1;       // Star/ThatStar/TopicStar
+  std::vector<Node> children;
+  std::string condition_name;  // Condition: single-predicate form
+  std::vector<Branch> branches;
+  Position where;
+};
+
+struct Template {
+  std::optional<Condition> condition;  // d:if: every comparison must hold
+  bool conditional = false;            // has a d:if, even one too broken to parse
+  std::vector<Node> body;
+  std::string addressee;               // d:to ("" = the situation's default)
+  std::optional<BmlPriority> priority;  // d:priority
+  std::string author_bml;              // d:bml children as XML text
+  Position where;
+};
+
+struct Category {
+  EventKind trigger = EventKind::Speech;
+  std::vector<std::string> pattern;  // normalised words and wildcards (Speech)
+  std::vector<std::string> that;     // {"*"} when absent
+  std::vector<std::string> topic;    // {"*"} when outside <topic>
+  std::string event_value;           // Attention value / timer name to match ("" = any)
+  std::vector<Template> templates;
+  std::string state;                 // "" for GlobalState categories
+  std::size_t order = 0;             // position in the file, for ties
+  Position where;
+};
+
+struct StateDecl {
+  std::string name;
+  std::vector<std::size_t> categories;  // indices into Script::categories, file order
+  Position where;
+};
+
+struct Script {
+  std::filesystem::path file;
+  std::map<std::string, VariableDecl> variables;
+  std::vector<StateDecl> states;
+  std::vector<std::size_t> global_categories;
+  std::vector<Category> categories;
+  std::map<std::string, std::string> bot;  // <d:bot name value>: read by <bot name>
+  std::string initial_state;
+
+  const StateDecl* find_state(const std::string& name) const;
+};
+
+inline constexpr const char* kGlobalStateName = "GlobalState";
+
+}  // namespace dubravka::dialogue

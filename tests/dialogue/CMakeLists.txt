@@ -1,0 +1,15 @@
+# The information-state engine: unit tests, bad-script diagnostics, and scenario tests that run
+# scripts/dubrovnik.aiml on the event files in data/ and compare with the expected transcripts.
+dubravka_test(dialogue_tests
+  SOURCES
+    matching_test.cpp
+    template_test.cpp
+    states_timers_test.cpp
+    bad_script_test.cpp
+    bml_output_test.cpp
+    grammar_test.cpp
+    transcript_test.cpp
+    scenario_test.cpp
+    commands_test.cpp
+  DEPS dubravka_info_state dubravka_app)
+target_compile_definitions(dialogue_tests PRIVATE DUBRAVKA_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../scripts")

@@ -1,0 +1,215 @@
+// Scenario tests: scripts/dubrovnik.aiml driven by the event files in data/, one per situation of
+// the thesis's interaction example (5.5). Each run is compared with its expected transcript
+// (utterances and BML); the targeted tests below check the point of each situation directly, so a
+// carelessly regenerated transcript cannot hide a regression.
+// Set DUBRAVKA_UPDATE_EXPECTED=1 to rewrite the expected files after a deliberate change, and
+// read the diff before committing it.
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "dubravka/dialogue/transcript.hpp"
+#include "test_support.hpp"
+
+namespace dubravka::dialogue::testing {
+namespace {
+
+const std::string kData = std::string(DUBRAVKA_TEST_DATA) + "/data/";
+
+std::shared_ptr<const Script> dubrovnik() {
+  static auto load = load_script(std::string(DUBRAVKA_SCRIPTS_DIR) + "/dubrovnik.aiml");
+  return load.script;
+}
+
+std::vector<Output> run_scenario(const std::string& name) {
+  VirtualClock clock;
+  Engine engine(dubrovnik(), clock);
+  std::ifstream in(kData + name + ".events.jsonl");
+  EXPECT_TRUE(in) << "missing " << name;
+  auto run = run_events(engine, clock, in, name, TimePoint{}, std::chrono::seconds(60));
+  for (auto& d : run.problems) ADD_FAILURE() << d.to_string();
+  for (auto& w : engine.warnings()) ADD_FAILURE() << "run-time warning: " << w;
+  return run.outputs;
+}
+
+std::string transcript(const std::vector<Output>& outputs) {
+  std::string out;
+  for (auto& o : outputs) out += format_output(o, TimePoint{}) + "\n    " + o.bml.xml + "\n";
+  return out;
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(Dubrovnik, ScriptLoadsWithoutProblems) {
+  auto load = load_script(std::string(DUBRAVKA_SCRIPTS_DIR) + "/dubrovnik.aiml");
+  std::string problems;
+  for (auto& p : load.problems) problems += p.to_string() + "\n";
+  EXPECT_TRUE(load.problems.empty()) << problems;
+  ASSERT_TRUE(load.usable());
+  EXPECT_GT(category_count(*load.script), 100u);
+}
+
+class Scenario : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Scenario, MatchesTheExpectedTranscript) {
+  auto actual = transcript(run_scenario(GetParam()));
+  auto path = kData + GetParam() + ".expected.txt";
+  if (std::getenv("DUBRAVKA_UPDATE_EXPECTED")) {
+    std::ofstream(path) << actual;
+    GTEST_SKIP() << "rewrote " << path;
+  }
+  EXPECT_EQ(read_file(path), actual) << "expected transcript " << path;
+}
+
+TEST_P(Scenario, IsTheSameOnEveryRun) { EXPECT_EQ(transcript(run_scenario(GetParam())), transcript(run_scenario(GetParam()))); }
+
+INSTANTIATE_TEST_SUITE_P(Dubrovnik, Scenario,
+                         ::testing::Values("01_waiting_and_welcome", "02_second_visitor_interrupts",
+                                           "03_request_recovery", "04_speech_collision", "05_decreased_attention",
+                                           "06_one_visitor_leaves", "07_last_visitor_leaves", "08_observer_invited",
+                                           "09_topic_questions", "10_interaction_example"));
+
+// ---- the point of each situation --------------------------------------------------------------
+
+bool says(const Output& o, const std::string& part) { return o.utterance.text.find(part) != std::string::npos; }
+bool bml_has(const Output& o, const std::string& part) { return o.bml.xml.find(part) != std::string::npos; }
+
+TEST(DubrovnikSituations, WelcomeApproachesAsksAndStartsTheTourUnanswered) {
+  auto outs = run_scenario("01_waiting_and_welcome");
+  ASSERT_EQ(outs.size(), 4u);
+  EXPECT_TRUE(says(outs[0], "Step a little closer"));
+  EXPECT_EQ(outs[1].utterance.addressee, "left");
+  EXPECT_TRUE(says(outs[1], "Is this your first time in Dubrovnik?"));
+  EXPECT_TRUE(bml_has(outs[1], R"(<locomotion id="approach" target="user.left" manner="WALK"/>)")) << outs[1].bml.xml;
+  EXPECT_TRUE(bml_has(outs[1], "WAVE"));
+  EXPECT_EQ(outs[2].trigger, "timer answer");  // nobody answered within 20 s
+  EXPECT_TRUE(says(outs[3], "Pile Gate"));     // the first stop
+}
+
+TEST(DubrovnikSituations, SecondVisitorIsWelcomedThenTheStopIsToldAgain) {
+  auto outs = run_scenario("02_second_visitor_interrupts");
+  ASSERT_GE(outs.size(), 6u);
+  EXPECT_TRUE(says(outs[2], "Pile Gate"));
+  EXPECT_EQ(outs[3].utterance.addressee, "right");
+  EXPECT_EQ(outs[3].bml.priority, BmlPriority::Interrupt);
+  EXPECT_TRUE(says(outs[3], "the city walls"));
+  EXPECT_TRUE(says(outs[4], "As I was saying: We are standing at the Pile Gate"));
+  EXPECT_EQ(outs[4].utterance.addressee, "both");
+  EXPECT_TRUE(says(outs[5], "Stradun"));  // then the tour goes on
+}
+
+TEST(DubrovnikSituations, TwoStageRecovery) {
+  auto outs = run_scenario("03_request_recovery");
+  std::vector<std::string> texts;
+  for (auto& o : outs) texts.push_back(o.utterance.text);
+  ASSERT_GE(texts.size(), 8u);
+  EXPECT_TRUE(says(outs[3], "Could you repeat your question"));
+  EXPECT_TRUE(says(outs[4], "between one and a half and two hours"));
+  EXPECT_TRUE(says(outs[5], "As I was saying: We are standing"));
+  EXPECT_TRUE(says(outs[6], "Could you repeat your question"));
+  EXPECT_TRUE(says(outs[7], "I'm sorry. I don't know a response to your question."));
+  for (int i : {3, 4, 6, 7}) EXPECT_EQ(outs[i].utterance.addressee, "left");
+}
+
+TEST(DubrovnikSituations, CollisionGivesTheTurnToOneVisitorThenTheOther) {
+  auto outs = run_scenario("04_speech_collision");
+  auto it = std::find_if(outs.begin(), outs.end(), [](const Output& o) { return says(o, "one by one"); });
+  ASSERT_NE(it, outs.end());
+  EXPECT_EQ(it->utterance.addressee, "left");
+  EXPECT_EQ(it->bml.priority, BmlPriority::Interrupt);
+  EXPECT_TRUE(bml_has(*it, R"(<pointing id="point1" target="user.left")"));
+  ASSERT_GE(outs.end() - it, 5);
+  EXPECT_TRUE(says(it[1], "twenty-five metres high"));
+  EXPECT_EQ(it[1].utterance.addressee, "left");
+  EXPECT_TRUE(says(it[2], "And now you, please"));
+  EXPECT_EQ(it[2].utterance.addressee, "right");
+  EXPECT_TRUE(says(it[3], "thirty-five to forty euros"));
+  EXPECT_EQ(it[3].utterance.addressee, "right");
+  EXPECT_TRUE(says(it[4], "As I was saying: We are standing"));
+}
+
+TEST(DubrovnikSituations, LowAttentionWaitsForTheSentenceThenOffersSomethingElse) {
+  auto outs = run_scenario("05_decreased_attention");
+  auto it = std::find_if(outs.begin(), outs.end(), [](const Output& o) { return says(o, "not interested"); });
+  ASSERT_NE(it, outs.end());
+  EXPECT_EQ(it->bml.priority, BmlPriority::Normal);  // appended after the current stop
+  EXPECT_TRUE(says(*it, "Would you like to hear something else?"));
+  ASSERT_NE(it + 1, outs.end());
+  EXPECT_TRUE(says(it[1], "founded in the seventh century"));
+  EXPECT_EQ(it[1].utterance.addressee, "right");
+  EXPECT_EQ(std::count_if(outs.begin(), outs.end(), [](const Output& o) { return says(o, "not interested"); }), 1);
+}
+
+TEST(DubrovnikSituations, OneLeavesAndGetsAGoodbyeTwoSecondsLater) {
+  auto outs = run_scenario("06_one_visitor_leaves");
+  auto it = std::find_if(outs.begin(), outs.end(), [](const Output& o) { return says(o, "Bye, bye"); });
+  ASSERT_NE(it, outs.end());
+  EXPECT_EQ(it->time, TimePoint{} + std::chrono::seconds(57));
+  EXPECT_EQ(it->utterance.addressee, "right");
+  EXPECT_EQ(it->bml.priority, BmlPriority::Interrupt);
+  ASSERT_NE(it + 1, outs.end());
+  EXPECT_TRUE(says(it[1], "As I was saying: Dubrovnik was founded"));
+  EXPECT_EQ(it[1].utterance.addressee, "left");
+}
+
+TEST(DubrovnikSituations, LastOneLeavesAndTheAgentReturnsToWait) {
+  auto outs = run_scenario("07_last_visitor_leaves");
+  auto it = std::find_if(outs.begin(), outs.end(), [](const Output& o) { return says(o, "Thank you for visiting"); });
+  ASSERT_NE(it, outs.end());
+  ASSERT_GE(outs.end() - it, 4);
+  // Goodbye was said already: leaving only walks her back to the gate, alongside the goodbye.
+  EXPECT_EQ(it[1].utterance.text, "");
+  EXPECT_EQ(it[1].bml.priority, BmlPriority::Merge);
+  EXPECT_TRUE(bml_has(it[1], R"(<locomotion id="return" target="city.gate" manner="WALK"/>)")) << it[1].bml.xml;
+  EXPECT_EQ(it[2].utterance.state, "Waiting");
+  EXPECT_TRUE(says(it[2], "Is this your first time in Dubrovnik?"));
+  EXPECT_EQ(it[2].utterance.addressee, "left");
+  EXPECT_EQ(it[3].trigger, "timer answer");
+}
+
+TEST(DubrovnikSituations, LastOneLeavesWithoutAWordAndGetsAGoodbye) {
+  auto outs = run_scenario("10_interaction_example");
+  ASSERT_FALSE(outs.empty());
+  auto& last = outs.back();
+  EXPECT_TRUE(says(last, "Goodbye, and enjoy Dubrovnik!"));
+  EXPECT_TRUE(bml_has(last, R"(<locomotion id="return" target="city.gate" manner="WALK" start="speech1:end"/>)"));
+  EXPECT_EQ(last.bml.priority, BmlPriority::Interrupt);
+}
+
+TEST(DubrovnikSituations, ObserverIsInvitedOnceToTheFreePlace) {
+  auto outs = run_scenario("08_observer_invited");
+  EXPECT_EQ(std::count_if(outs.begin(), outs.end(), [](const Output& o) { return says(o, "free place"); }), 1);
+  auto it = std::find_if(outs.begin(), outs.end(), [](const Output& o) { return says(o, "free place"); });
+  ASSERT_NE(it, outs.end());
+  EXPECT_EQ(it->utterance.addressee, "right");  // the free area
+  EXPECT_EQ(it->bml.priority, BmlPriority::Normal);
+  auto welcome = std::find_if(outs.begin(), outs.end(), [](const Output& o) { return says(o, "Please join us"); });
+  ASSERT_NE(welcome, outs.end());
+  EXPECT_EQ(welcome->utterance.addressee, "right");
+}
+
+TEST(DubrovnikSituations, TopicQuestionsUseTheLastTopic) {
+  auto outs = run_scenario("09_topic_questions");
+  auto answer_to = [&](double t) -> std::string {
+    for (auto& o : outs) {
+      if (o.time == TimePoint{} + from_seconds(t)) return o.utterance.text;
+    }
+    return "(no answer)";
+  };
+  EXPECT_NE(answer_to(41).find("three hundred metres long"), std::string::npos) << answer_to(41);  // topic Stradun
+  EXPECT_NE(answer_to(46).find("lower station"), std::string::npos) << answer_to(46);
+  EXPECT_NE(answer_to(50).find("twenty-seven euros"), std::string::npos) << answer_to(50);  // topic: cable car
+  EXPECT_NE(answer_to(54).find("1713"), std::string::npos) << answer_to(54);
+  EXPECT_NE(answer_to(58).find("behind the Rector's Palace"), std::string::npos) << answer_to(58);  // the cathedral
+  EXPECT_NE(answer_to(62).find("I said: The cathedral stands"), std::string::npos) << answer_to(62);
+  EXPECT_NE(answer_to(66).find("repeat your question"), std::string::npos) << answer_to(66);
+  EXPECT_NE(answer_to(70).find("My name is Dubravka"), std::string::npos) << answer_to(70);
+}
+
+}  // namespace
+}  // namespace dubravka::dialogue::testing

@@ -1,0 +1,190 @@
+// States, events, timers, built-in variables, addressees and interruption bookkeeping.
+#include "test_support.hpp"
+
+namespace dubravka::dialogue::testing {
+namespace {
+
+const std::string kTwoStates = aiml(R"(
+  <d:state name="Waiting" initial="true">
+    <category><d:event on="arrive"/><template><d:goto state="Talking"/>Hello!</template></category>
+    <category><pattern>YES</pattern><template>waiting yes</template></category>
+  </d:state>
+  <d:state name="Talking">
+    <category><pattern>YES</pattern><template>talking yes</template></category>
+    <category><d:event on="leave"/><template d:if="UserNumber == 0"><d:goto state="Waiting"/>Goodbye!</template></category>
+  </d:state>)");
+
+TEST(States, OnlyTheCurrentStatesCategoriesMatch) {
+  Harness h(kTwoStates);
+  EXPECT_EQ(h.engine().state(), "Waiting");
+  EXPECT_EQ(h.say("yes"), "waiting yes");
+  auto outs = h.send(EventKind::Arrive, "left");
+  ASSERT_EQ(outs.size(), 1u);
+  EXPECT_EQ(outs[0].utterance.state, "Waiting");  // the state that produced it
+  EXPECT_EQ(h.engine().state(), "Talking");
+  EXPECT_EQ(h.engine().variable("GlobalState"), "Talking");
+  EXPECT_EQ(h.say("yes"), "talking yes");
+}
+
+TEST(States, UserNumberAndStatusFollowArrivalsAndDepartures) {
+  Harness h(kTwoStates);
+  h.send(EventKind::Arrive, "left");
+  h.send(EventKind::Arrive, "right");
+  EXPECT_EQ(h.engine().variable("UserNumber"), "2");
+  EXPECT_EQ(h.engine().variable("UserStatus"), "both");
+  EXPECT_TRUE(h.send(EventKind::Leave, "left").empty());  // one still there: the d:if fails
+  EXPECT_EQ(h.engine().variable("UserStatus"), "right");
+  EXPECT_EQ(h.engine().variable("FreePlace"), "left");
+  auto outs = h.send(EventKind::Leave, "right");
+  ASSERT_EQ(outs.size(), 1u);
+  EXPECT_EQ(outs[0].utterance.text, "Goodbye!");
+  EXPECT_EQ(h.engine().state(), "Waiting");
+}
+
+TEST(States, EventsForAnUnknownAreaAreIgnoredWithAWarning) {
+  Harness h(kTwoStates);
+  EXPECT_TRUE(h.send(EventKind::Arrive, "middle").empty());
+  EXPECT_EQ(h.engine().variable("UserNumber"), "0");
+  EXPECT_EQ(h.engine().state(), "Waiting");
+  ASSERT_EQ(h.engine().warnings().size(), 1u);
+}
+
+TEST(States, CountersDoNotOverflow) {
+  Harness h(aiml(R"(
+    <d:variable name="Big" type="int" default="9223372036854775806"/>
+    <category><pattern>UP</pattern><template><d:set var="Big" add="1"/><get name="Big"/></template></category>)"));
+  EXPECT_EQ(h.say("up"), "9223372036854775807");
+  EXPECT_EQ(h.say("up"), "9223372036854775807");
+  EXPECT_EQ(h.engine().warnings().size(), 1u);
+}
+
+TEST(States, AttentionDropsAndRecovers) {
+  Harness h(aiml(R"(
+    <category><d:event on="attention" value="away"/><template>Are you still with me?</template></category>
+    <category><d:event on="attention" value="toward"/><template>Good.</template></category>)"));
+  h.send(EventKind::Arrive, "right");
+  auto away = h.send(EventKind::Attention, "right", "", "away");
+  ASSERT_EQ(away.size(), 1u);
+  EXPECT_EQ(away[0].utterance.addressee, "right");
+  EXPECT_EQ(h.engine().variable("UserAttention"), "low");
+  EXPECT_EQ(h.send(EventKind::Attention, "right", "", "toward").at(0).utterance.text, "Good.");
+  EXPECT_EQ(h.engine().variable("UserAttention"), "high");
+}
+
+const std::string kTimers = aiml(R"(
+  <category><pattern>START</pattern><template><d:timer name="nudge" after="10s"/>started</template></category>
+  <category><pattern>STOP</pattern><template><d:cancel name="nudge"/>stopped</template></category>
+  <category><d:event on="timer" name="nudge"/><template>Still there?<d:timer name="nudge" after="500ms"/></template></category>)");
+
+TEST(Timers, FireOnTheVirtualClockOnly) {
+  Harness h(kTimers);
+  h.say("start");
+  EXPECT_TRUE(h.wait(9.9).empty());
+  auto fired = h.wait(0.1);
+  ASSERT_EQ(fired.size(), 1u);
+  EXPECT_EQ(fired[0].utterance.text, "Still there?");
+  EXPECT_EQ(fired[0].trigger, "timer nudge");
+  EXPECT_EQ(fired[0].time, TimePoint{} + std::chrono::seconds(10));
+  // Re-armed from its own template: two more fire within the next second, each at its due time.
+  auto more = h.wait(1.0);
+  ASSERT_EQ(more.size(), 2u);
+  EXPECT_EQ(more[1].time, TimePoint{} + std::chrono::seconds(11));
+}
+
+TEST(Timers, CancelAndRestart) {
+  Harness h(kTimers);
+  h.say("start");
+  h.wait(5);
+  h.say("stop");
+  EXPECT_TRUE(h.wait(20).empty());
+  h.say("start");
+  h.wait(5);
+  h.say("start");  // restarting pushes the deadline back
+  EXPECT_TRUE(h.wait(9).empty());
+  EXPECT_EQ(h.wait(1).size(), 1u);
+}
+
+TEST(Timers, DueTimersFireBeforeTheNextEvent) {
+  Harness h(kTimers);
+  h.say("start");
+  h.advance(10.2);  // the clock moves, nobody polls
+  auto outs = h.send(EventKind::Speech, "left", "stop");
+  ASSERT_EQ(outs.size(), 2u);
+  EXPECT_EQ(outs[0].utterance.text, "Still there?");
+  EXPECT_EQ(outs[1].utterance.text, "stopped");
+}
+
+const std::string kInterrupts = aiml(R"(
+  <category><pattern>TELL</pattern><template>The walls are almost two kilometres long.</template></category>
+  <category><d:event on="arrive"/><template>Welcome!</template></category>
+  <category><d:event on="finished"/><template d:if="Interrupted == true">As I was saying: <d:resume/></template></category>)");
+
+TEST(Interruptions, AnArrivalInterruptsAndTheStoryResumesAfterwards) {
+  Harness h(kInterrupts);
+  h.send(EventKind::Arrive, "left");
+  h.send(EventKind::Finished, "", "", "bml1");
+  auto story = h.send(EventKind::Speech, "left", "tell");
+  ASSERT_EQ(story.size(), 1u);
+  EXPECT_EQ(story[0].bml.priority, BmlPriority::Normal);  // nothing was being said
+  auto welcome = h.send(EventKind::Arrive, "right");
+  ASSERT_EQ(welcome.size(), 1u);
+  EXPECT_EQ(welcome[0].bml.priority, BmlPriority::Interrupt);
+  EXPECT_EQ(welcome[0].utterance.addressee, "right");
+  EXPECT_EQ(h.engine().variable("Interrupted"), "true");
+  // The replaced story block never finishes; only the welcome does.
+  EXPECT_TRUE(h.send(EventKind::Finished, "", "", story[0].utterance.bml_id).empty());
+  auto resumed = h.send(EventKind::Finished, "", "", welcome[0].utterance.bml_id);
+  ASSERT_EQ(resumed.size(), 1u);
+  EXPECT_EQ(resumed[0].utterance.text, "As I was saying: The walls are almost two kilometres long.");
+  EXPECT_EQ(h.engine().variable("Interrupted"), "false");
+}
+
+TEST(Interruptions, ATemplateWithoutWordsCutsNothingOff) {
+  Harness h(aiml(R"(
+    <d:variable name="Seen" type="int"/>
+    <category><pattern>TELL</pattern><template>A long story.</template></category>
+    <category><d:event on="leave"/><template><d:set var="Seen" add="1"/></template></category>
+    <category><d:event on="finished"/><template d:if="Interrupted == true">Again: <d:resume/></template></category>)"));
+  h.send(EventKind::Arrive, "left");
+  h.send(EventKind::Arrive, "right");
+  h.say("tell");
+  EXPECT_TRUE(h.send(EventKind::Leave, "right").empty());
+  EXPECT_EQ(h.engine().variable("Interrupted"), "false");
+  EXPECT_TRUE(h.send(EventKind::Finished).empty());  // the story was not cut off, so nothing is resumed
+}
+
+TEST(Addressee, SpeakerOtherAndPresent) {
+  Harness h(aiml(R"(
+    <category><pattern>ME</pattern><template>you</template></category>
+    <category><pattern>OTHER</pattern><template d:to="other">the other one</template></category>
+    <category><pattern>ALL</pattern><template d:to="present">everyone</template></category>)"));
+  h.send(EventKind::Arrive, "left");
+  EXPECT_EQ(h.send(EventKind::Speech, "left", "other").at(0).utterance.addressee, "left");  // nobody else
+  h.send(EventKind::Arrive, "right");
+  EXPECT_EQ(h.send(EventKind::Speech, "right", "me").at(0).utterance.addressee, "right");
+  EXPECT_EQ(h.send(EventKind::Speech, "right", "other").at(0).utterance.addressee, "left");
+  EXPECT_EQ(h.send(EventKind::Speech, "right", "all").at(0).utterance.addressee, "both");
+  EXPECT_EQ(h.engine().variable("Addressee"), "both");
+}
+
+TEST(Bus, OutputsArePublishedWhenABusIsGiven) {
+  struct RecordingBus final : Bus {
+    std::vector<std::string> types;
+    bool publish(Message m) override {
+      types.push_back(m.type);
+      return true;
+    }
+    Subscription subscribe(const std::string&, Handler, SubscribeOptions) override { return {}; }
+    void end_of_stream(const std::string&) override {}
+    void shutdown() override {}
+    BusStats stats() const override { return {}; }
+  } bus;
+  EngineOptions o;
+  o.bus = &bus;
+  Harness h(aiml(R"(<category><pattern>HI</pattern><template>hello</template></category>)"), o);
+  h.say("hi");
+  EXPECT_EQ(bus.types, (std::vector<std::string>{"dialogue.utterance", "output.bml"}));
+}
+
+}  // namespace
+}  // namespace dubravka::dialogue::testing
