@@ -18,6 +18,7 @@ dubravka_module(dubravka_core
     src/subscription_impl.cpp
     src/time.cpp
     src/topic_pattern.cpp
+    src/xml_text.cpp
   PUBLIC_DEPS nlohmann_json::nlohmann_json dubravka_opencv Threads::Threads
   PRIVATE_DEPS spdlog::spdlog PkgConfig::SNDFILE)
 target_compile_definitions(dubravka_core PRIVATE

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "dubravka/core/xml_text.hpp"
+
 namespace dubravka::realizer {
 namespace {
 
@@ -17,23 +19,6 @@ std::string character_attr(const std::string& character) {
 }
 
 }  // namespace
-
-std::string xml_escape(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\n': out += "&#10;"; break;  // one feedback element per line
-      case '\r': out += "&#13;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 std::string format_seconds(double t) {
   if (std::abs(t) < 0.0005) t = 0;  // no "-0.000"

@@ -4,6 +4,7 @@
 #include <set>
 #include <vector>
 
+#include "dubravka/core/xml_text.hpp"
 #include "text_util.hpp"
 
 namespace dubravka::dialogue {

@@ -14,6 +14,5 @@ std::vector<std::string> split_words(std::string_view s);
 std::string join_words(const std::vector<std::string>& words, std::size_t from = 0, std::size_t to = std::string::npos);
 // AIML input normalisation: upper case, anything but letters, digits and apostrophes becomes a space.
 std::vector<std::string> normalise_input(std::string_view s);
-std::string xml_escape(std::string_view s);
 
 }  // namespace dubravka::dialogue

@@ -26,7 +26,6 @@ Feedback warning_feedback(const std::string& block, const Warning& warning, doub
 Feedback prediction_feedback(const PlannedBlock& block, double global_start, double global_time, const std::string& character);
 Feedback emit_event(const std::string& block, const BehaviourSpec& emit, double global_time, const std::string& character);
 
-std::string xml_escape(std::string_view text);
 std::string format_seconds(double t);
 
 }  // namespace dubravka::realizer
