@@ -20,9 +20,15 @@ for t in "${targets[@]}"; do
   work="build/fuzz-corpus/$name"
   mkdir -p "$work"
   seeds=()
+  extra=()
   [ -d "tests/fuzz/corpus/$name" ] && seeds=("tests/fuzz/corpus/$name")
+  # Real inputs make better seeds than random bytes: the shared BML scripts, the project's AIML.
+  case "$name" in
+    realizer_bml) seeds+=("${DUBRAVKA_SHARED:-../shared}/bml") ;;
+    script_parser) seeds+=(scripts tests/dialogue/data/bad); extra=(-dict=tests/fuzz/dialogue/aiml.dict) ;;
+  esac
   echo "== $t for ${seconds}s"
-  if ! "$exe" -max_total_time="$seconds" -artifact_prefix="$work/" -print_final_stats=1 "$work" "${seeds[@]}" \
+  if ! "$exe" -max_total_time="$seconds" -artifact_prefix="$work/" -print_final_stats=1 "${extra[@]}" "$work" "${seeds[@]}" \
        >"$work.log" 2>&1; then
     echo "!! $t found a problem: see $work.log and $work/crash-*"
     status=1
