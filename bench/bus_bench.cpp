@@ -76,6 +76,7 @@ void throughput(benchmark::State& state, Delivery delivery) {
       options.delivery = delivery;
       options.capacity = 1 << 16;
       options.overflow = Overflow::Block;
+      options.spin_yields = static_cast<int>(state.range(1));
       lat[i].reserve(static_cast<std::size_t>(batch) / 64 + 1);
       subs.push_back(bus.subscribe("bench.*", [&, i](const Message& m) {
         if ((m.sequence & 63) == 0) lat[i].push_back(steady_ns() - m.get<Stamp>()->sent_ns);
@@ -101,7 +102,8 @@ void BM_Throughput4Queued(benchmark::State& state) { throughput(state, Delivery:
 
 BENCHMARK(BM_LatencyInline)->Iterations(200000);
 BENCHMARK(BM_LatencyQueued)->Iterations(20000)->UseRealTime();
-BENCHMARK(BM_Throughput4Inline)->Arg(200000)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_Throughput4Queued)->Arg(200000)->Unit(benchmark::kMillisecond)->UseRealTime();
+// Second argument: the delivery threads' yield-spin before sleeping (SubscribeOptions::spin_yields).
+BENCHMARK(BM_Throughput4Inline)->Args({200000, 0})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Throughput4Queued)->Args({200000, 0})->Args({200000, 4})->Args({200000, 32})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();
