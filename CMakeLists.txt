@@ -40,6 +40,7 @@ foreach(m IN LISTS DUBRAVKA_STUB_MODULES)
 endforeach()
 
 add_subdirectory(core)
+dubravka_add_module(perception/camera dubravka_camera)
 dubravka_add_module(perception/motion_detector dubravka_motion_detector)
 dubravka_add_module(perception/face_orientation dubravka_face_orientation)
 dubravka_add_module(asr dubravka_asr)

@@ -1,14 +1,18 @@
 # app: the `dubravka` executable and its subcommands. Each command lives in its own file under src/.
 dubravka_module(dubravka_app
   SOURCES
+    src/command_asr.cpp
     src/command_bml.cpp
     src/command_chat.cpp
     src/command_check.cpp
+    src/command_perceive.cpp
+    src/command_render.cpp
     src/command_replay.cpp
     src/command_session.cpp
+    src/command_speech.cpp
     src/synthetic_session.cpp
   PUBLIC_DEPS dubravka_core CLI11::CLI11
-  PRIVATE_DEPS dubravka_motion_detector dubravka_face_orientation dubravka_asr dubravka_info_state
+  PRIVATE_DEPS dubravka_camera dubravka_motion_detector dubravka_face_orientation dubravka_asr dubravka_info_state
                dubravka_realizer dubravka_render spdlog::spdlog PkgConfig::SNDFILE)
 
 add_executable(dubravka src/main.cpp)

@@ -12,9 +12,12 @@ dubravka_module(dubravka_core
     src/message_registry.cpp
     src/origin_reorderer.cpp
     src/paths.cpp
+    src/perception_messages.cpp
+    src/pose.cpp
     src/session.cpp
     src/session_media.cpp
     src/session_reader.cpp
+    src/speech_messages.cpp
     src/subscription_impl.cpp
     src/time.cpp
     src/topic_pattern.cpp

@@ -13,3 +13,10 @@ dubravka_module(dubravka_realizer
     src/realizer.cpp
   PUBLIC_DEPS dubravka_core
   PRIVATE_DEPS pugixml::pugixml)
+
+# Speech (issue 5) and motion (issue 4) add their sources to this same target from their own folders.
+foreach(part speech motion)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()

@@ -15,11 +15,15 @@ int main(int argc, char** argv) {
   root.parse_complete_callback([&] { spdlog::set_level(spdlog::level::from_str(log_level)); });
 
   int exit_code = 0;
+  dubravka::app::add_asr_command(root, exit_code);
   dubravka::app::add_bml_command(root, exit_code);
   dubravka::app::add_chat_command(root, exit_code);
   dubravka::app::add_check_command(root, exit_code);
+  dubravka::app::add_perceive_command(root, exit_code);
+  dubravka::app::add_render_command(root, exit_code);
   dubravka::app::add_replay_command(root, exit_code);
   dubravka::app::add_session_command(root, exit_code);
+  dubravka::app::add_speech_command(root, exit_code);
 
   try {
     root.parse(argc, argv);

@@ -3,3 +3,10 @@
 add_executable(bench_realizer realizer_bench.cpp)
 target_link_libraries(bench_realizer PRIVATE dubravka_realizer benchmark::benchmark)
 dubravka_target_defaults(bench_realizer)
+
+# The speech (issue 5) and motion (issue 4) parts have their own suites in subfolders.
+foreach(part speech motion)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()

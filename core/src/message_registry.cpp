@@ -2,6 +2,9 @@
 
 #include "dubravka/core/behaviour_messages.hpp"
 #include "dubravka/core/media.hpp"
+#include "dubravka/core/perception_messages.hpp"
+#include "dubravka/core/pose.hpp"
+#include "dubravka/core/speech_messages.hpp"
 
 namespace dubravka {
 
@@ -19,6 +22,16 @@ MessageRegistry MessageRegistry::with_core_types() {
   registry.add<BmlRequest>();
   registry.add<Utterance>();
   registry.add<RealizerFeedback>();
+  registry.add<MotionArea>();
+  registry.add<FaceOrientation>();
+  registry.add<Users>();
+  registry.add<SpeechActivity>();
+  registry.add<SpeechRecognized>();
+  registry.add<SpeechUnrecognized>();
+  registry.add<SpeechCollision>();
+  registry.add<RecognitionGrammar>();
+  registry.add<AgentAudio>();
+  registry.add<CharacterPose>();
   return registry;
 }
 

@@ -17,3 +17,10 @@ target_compile_definitions(realizer_tests PRIVATE
   DUBRAVKA_SHARED_BML="${DUBRAVKA_SHARED_DIR}/bml"
   DUBRAVKA_SHARED_SEED="${DUBRAVKA_SHARED_DIR}/seed"
   DUBRAVKA_BML_CLI="$<TARGET_FILE:dubravka>")
+
+# The speech (issue 5) and motion (issue 4) parts have their own suites in subfolders.
+foreach(part speech motion)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()

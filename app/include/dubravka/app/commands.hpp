@@ -5,10 +5,14 @@
 
 namespace dubravka::app {
 
+void add_asr_command(CLI::App& root, int& exit_code);
 void add_bml_command(CLI::App& root, int& exit_code);
 void add_chat_command(CLI::App& root, int& exit_code);
 void add_check_command(CLI::App& root, int& exit_code);
+void add_perceive_command(CLI::App& root, int& exit_code);
+void add_render_command(CLI::App& root, int& exit_code);
 void add_replay_command(CLI::App& root, int& exit_code);
 void add_session_command(CLI::App& root, int& exit_code);
+void add_speech_command(CLI::App& root, int& exit_code);
 
 }  // namespace dubravka::app
