@@ -3,6 +3,7 @@ dubravka_module(dubravka_info_state
   SOURCES
     src/bml_builder.cpp
     src/builtin_variables.cpp
+    src/bus_adapter.cpp
     src/condition.cpp
     src/engine.cpp
     src/grammar.cpp
@@ -16,4 +17,4 @@ dubravka_module(dubravka_info_state
     src/template_parser.cpp
     src/transcript.cpp
   PUBLIC_DEPS dubravka_core
-  PRIVATE_DEPS pugixml::pugixml)
+  PRIVATE_DEPS pugixml::pugixml spdlog::spdlog)

@@ -11,5 +11,6 @@ dubravka_test(dialogue_tests
     transcript_test.cpp
     scenario_test.cpp
     commands_test.cpp
+    bus_adapter_test.cpp
   DEPS dubravka_info_state dubravka_app)
 target_compile_definitions(dialogue_tests PRIVATE DUBRAVKA_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../scripts")
