@@ -1,5 +1,6 @@
 #include "dubravka/realizer/bml_parser.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <set>
 
@@ -287,12 +288,74 @@ class Parser {
     read_attributes(node, spec, block, full_id);
     read_content(node, spec, block, full_id);
     normalise_realactor(spec, realactor_element);
+    if (pugi::xml_node alternative = chosen_description(node)) use_description(alternative, spec, block, full_id);
     // RealActor's <emit> is timed by whichever sync attribute it carries ("start" or "stroke").
     if (spec.type == BehaviourType::Emit) {
       for (auto& [name, ref] : spec.syncs) name = "start";
       if (spec.syncs.size() > 1) spec.syncs.resize(1);
     }
     block.behaviours.push_back(std::move(spec));
+  }
+
+  // The type of behaviour an element stands for, and whether it is a RealActor face/body element;
+  // nullopt when this realizer does not know it.
+  static std::optional<std::pair<BehaviourType, bool>> behaviour_kind(pugi::xml_node node) {
+    std::string_view local = split_qname(node.name()).local;
+    Vocabulary vocabulary = element_vocabulary(node);
+    if (vocabulary == Vocabulary::Core && core_behaviours().count(local)) return std::pair{core_behaviours().at(local), false};
+    if (vocabulary == Vocabulary::RealActor && (local == "face" || local == "body"))
+      return std::pair{local == "body" ? BehaviourType::Gesture : BehaviourType::FaceLexeme, true};
+    return std::nullopt;
+  }
+
+  // Description types whose content this realizer can realise: a behaviour in the RealActor dialect or
+  // in BML itself. Anything else (MURML, ...) falls back to the core behaviour, as BML 1.0 prescribes.
+  static bool supported_description_type(std::string_view type) {
+    std::string t(type);
+    for (char& c : t) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return t.find("realactor") != std::string::npos || t == "application/bml+xml" ||
+           t.find("bml-initiative.org/bml") != std::string::npos;
+  }
+
+  // The highest-priority <description> that is supported and holds a behaviour we know (the first
+  // such one on equal priority); an empty node when there is none.
+  static pugi::xml_node chosen_description(pugi::xml_node node) {
+    pugi::xml_node best;
+    double best_priority = 0;
+    for (pugi::xml_node d : node.children()) {
+      if (d.type() != pugi::node_element || split_qname(d.name()).local != "description") continue;
+      if (!supported_description_type(d.attribute("type").value())) continue;
+      pugi::xml_node content = d.find_child([](pugi::xml_node n) { return n.type() == pugi::node_element; });
+      if (!content || !behaviour_kind(content)) continue;
+      double priority = parse_number(d.attribute("priority").value()).value_or(0);
+      if (!best || priority > best_priority) {
+        best = content;
+        best_priority = priority;
+      }
+    }
+    return best;
+  }
+
+  // Realises the description's behaviour instead of the core one. It keeps the core element's id and
+  // its sync references (BML 1.0: they carry over); its own sync attributes come first.
+  void use_description(pugi::xml_node content, BehaviourSpec& spec, BlockSpec& block, const std::string& full_id) {
+    auto [type, realactor_element] = *behaviour_kind(content);
+    BehaviourSpec alt;
+    alt.type = type;
+    alt.element = content.name();
+    alt.id = spec.id;
+    alt.required = spec.required;
+    alt.pos = position_of(text_, content);
+    read_attributes(content, alt, block, full_id);
+    read_content(content, alt, block, full_id);
+    normalise_realactor(alt, realactor_element);
+    for (const auto& [name, ref] : spec.syncs) {
+      bool own = std::any_of(alt.syncs.begin(), alt.syncs.end(), [&](const auto& s) { return s.first == name; });
+      if (!own && is_sync_point_name(alt.type, name)) alt.syncs.emplace_back(name, ref);
+    }
+    alt.descriptions = spec.descriptions;
+    alt.description_used = std::string(content.parent().attribute("type").value());
+    spec = std::move(alt);
   }
 
   void read_attributes(pugi::xml_node node, BehaviourSpec& spec, BlockSpec& block, const std::string& full_id) {
@@ -317,7 +380,7 @@ class Parser {
       if (child.type() != pugi::node_element) continue;
       std::string_view local = split_qname(child.name()).local;
       if (local == "description") {
-        // Richer alternatives: none is supported yet, so the core behaviour is realised (BML's fallback).
+        // Richer alternatives: parse_behaviour picks one (chosen_description) or keeps the core behaviour.
         spec.descriptions.push_back(child.attribute("type").value());
       } else if (spec.type == BehaviourType::Speech && local == "text") {
         read_speech_text(child, spec, block, full_id);

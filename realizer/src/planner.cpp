@@ -84,7 +84,7 @@ struct Conflict {
 class BlockPlanner {
  public:
   BlockPlanner(PlannedBlock& out, const SpeechTiming& speech, const PlannerOptions& options)
-      : out_(out), block_(out.source) {
+      : out_(out), block_(out.source), external_(options.external) {
     std::size_t n = block_.behaviours.size();
     models_.reserve(n);
     first_node_.reserve(n);
@@ -151,9 +151,13 @@ class BlockPlanner {
       return std::nullopt;
     }
     if (!ref->block.empty() && ref->block != block_.id) {
-      reference_problem(owner, who, warning::kNoSuchTarget, pos,
-                        context + ": '" + text + "' points into block " + ref->block + "; only references inside a block are supported");
-      return std::nullopt;
+      std::string why = "no other block can be referred to here";
+      std::optional<double> at = external_ ? external_(*ref, why) : std::nullopt;
+      if (!at) {
+        reference_problem(owner, who, warning::kNoSuchTarget, pos, context + ": '" + text + "' points into block " + ref->block + ": " + why);
+        return std::nullopt;
+      }
+      return std::pair{kBlockStart, *at + ref->offset};
     }
     if (ref->absolute()) return std::pair{kBlockStart, ref->offset};
     auto it = index_of_.find(ref->behaviour);
@@ -456,6 +460,7 @@ class BlockPlanner {
 
   PlannedBlock& out_;
   const BlockSpec& block_;
+  const ExternalSyncLookup& external_;
   std::vector<BehaviourModel> models_;
   std::vector<std::vector<int>> orders_;  // point indices sorted by default offset
   std::vector<int> first_node_;

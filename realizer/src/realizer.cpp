@@ -72,7 +72,9 @@ std::vector<std::string> Realizer::submit(std::string_view xml, BmlPriority prio
         continue;
       }
       std::string id = spec.id;
-      PlannedBlock plan = plan_block(std::move(spec), speech_, options_.planner);
+      PlannerOptions planner = options_.planner;
+      planner.external = external_syncs(spec, priority);
+      PlannedBlock plan = plan_block(std::move(spec), speech_, planner);
       bool ok = !plan.failed;
       schedule(std::move(plan), priority, false);
       if (ok && find_active(id)) ids.push_back(id);
@@ -80,6 +82,37 @@ std::vector<std::string> Realizer::submit(std::string_view xml, BmlPriority prio
   }
   dispatch();
   return ids;
+}
+
+// Cross-block references are resolved against the times the other block is scheduled for, relative to
+// now, which is when a merging block starts. An appended or preplanned block starts at a time not known
+// yet, and a paused or waiting block has no fixed times: those references are refused with the reason.
+ExternalSyncLookup Realizer::external_syncs(const BlockSpec& spec, BmlPriority priority) {
+  bool merges = priority != BmlPriority::Normal || spec.composition == "MERGE" || spec.composition == "REPLACE";
+  if (spec.preplan && priority != BmlPriority::Interrupt) merges = false;
+  TimePoint now = clock_.now();
+  return [this, merges, now](const SyncRef& ref, std::string& why) -> std::optional<double> {
+    if (!merges) {
+      why = "the start of an appended or preplanned block is not known when it is planned";
+      return std::nullopt;
+    }
+    const Scheduled* other = find_active(ref.block);
+    if (!other) {
+      why = "no such block is scheduled (or it has ended)";
+      return std::nullopt;
+    }
+    if (other->paused() || other->waiting || other->held) {
+      why = "its timing is not fixed while it is paused or waiting";
+      return std::nullopt;
+    }
+    const PlannedBehaviour* behaviour = other->plan.find(ref.behaviour);
+    const PlannedSync* sync = behaviour ? behaviour->find(ref.sync) : nullptr;
+    if (!sync) {
+      why = behaviour ? ref.behaviour + " has no sync point '" + ref.sync + "'" : "it has no behaviour '" + ref.behaviour + "'";
+      return std::nullopt;
+    }
+    return to_seconds(other->at(sync->time) - now);
+  };
 }
 
 bool Realizer::play_element(std::string_view element_xml) {

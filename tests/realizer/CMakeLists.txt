@@ -7,6 +7,8 @@ dubravka_test(realizer_tests
     shared_scripts_test.cpp
     realactor_test.cpp
     realizer_test.cpp
+    description_test.cpp
+    cross_block_test.cpp
     cli_test.cpp
   DEPS dubravka_realizer)
 

@@ -61,6 +61,7 @@ struct BehaviourSpec {
   std::vector<SpeechMark> marks;
   std::string audio_file;                                  // RealActor <speech><file ref>
   std::vector<std::string> descriptions;                   // <description type> alternatives seen
+  std::string description_used;                            // the type realised instead of the core element, or ""
   std::string event_id, event_text;                        // RealActor <emit><event>
   bool required = false;
   SourcePos pos;

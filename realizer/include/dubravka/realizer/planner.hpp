@@ -8,12 +8,15 @@
 // before the block. <before>/<after> move floating groups when they are violated. A behaviour whose
 // timing is contradictory (cycles, reversed points, speech squeezed, before block start) is dropped
 // with a warning, unless it is <required>: then the whole block fails.
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "dubravka/realizer/behaviour_model.hpp"
 #include "dubravka/realizer/bml_document.hpp"
 #include "dubravka/realizer/speech_timing.hpp"
+#include "dubravka/realizer/sync_ref.hpp"
 
 namespace dubravka::realizer {
 
@@ -57,8 +60,15 @@ struct PlannedBlock {
   void rebind();  // re-points spec after a copy
 };
 
+// Where a sync point of another, already scheduled block falls, in seconds after the start of the block
+// being planned (before the reference's own offset is added); nullopt with `why` filled in when that
+// block, behaviour or point is unknown or its timing is not fixed. Core BML 1.0 only synchronises inside a
+// block; the realizer offers this for blocks that merge in while the referenced one runs.
+using ExternalSyncLookup = std::function<std::optional<double>(const SyncRef& ref, std::string& why)>;
+
 struct PlannerOptions {
   ModelDefaults defaults;
+  ExternalSyncLookup external;  // empty: references into other blocks are reported and ignored
 };
 
 PlannedBlock plan_block(BlockSpec block, const SpeechTiming& speech, const PlannerOptions& options = {});

@@ -85,6 +85,7 @@ class Realizer {
   struct Scheduled;
 
  private:
+  ExternalSyncLookup external_syncs(const BlockSpec& spec, BmlPriority priority);
   void schedule(PlannedBlock plan, BmlPriority priority, bool silent);
   void resolve_body_conflicts(Scheduled& block);
   void end_now(Scheduled& block, const std::string& why);
