@@ -10,6 +10,7 @@ dubravka_module(dubravka_app
     src/command_replay.cpp
     src/command_session.cpp
     src/command_speech.cpp
+    src/kiosk.cpp
     src/synthetic_session.cpp
   PUBLIC_DEPS dubravka_core CLI11::CLI11
   PRIVATE_DEPS dubravka_camera dubravka_motion_detector dubravka_face_orientation dubravka_asr dubravka_info_state

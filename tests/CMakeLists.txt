@@ -25,8 +25,8 @@ dubravka_test(core_tests
   DEPS dubravka_core dubravka_app)
 
 dubravka_test(app_tests
-  SOURCES app/cli_test.cpp
-  DEPS dubravka_core)
+  SOURCES app/cli_test.cpp app/kiosk_test.cpp
+  DEPS dubravka_core dubravka_app)
 add_dependencies(app_tests dubravka)
 
 # Each module's own suite lives in tests/<module>/ with its own CMakeLists.txt (using dubravka_test).

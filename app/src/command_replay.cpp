@@ -5,6 +5,8 @@
 #include <spdlog/spdlog.h>
 
 #include "dubravka/app/commands.hpp"
+#include "dubravka/app/kiosk.hpp"
+#include "dubravka/core/paths.hpp"
 #include "dubravka/core/event_log.hpp"
 #include "dubravka/core/local_bus.hpp"
 #include "dubravka/core/session_reader.hpp"
@@ -18,6 +20,9 @@ struct ReplayArgs {
   double speed = 0;
   int block_ms = 20;
   bool quick = false;
+  std::string script;
+  bool no_dialogue = false;
+  bool transcript = false;
 };
 
 void print_problems(const std::vector<Diagnostic>& problems) {
@@ -45,7 +50,21 @@ int run_replay(const ReplayArgs& args) {
     log = std::make_unique<EventLogWriter>(args.log == "-" ? "/dev/stdout" : args.log);
     log->attach(bus);
   }
-  // Until perception and ASR subscribe here, the replay counts what a pipeline would receive.
+  // The stages after the inputs: dialogue and realizer, ticking on the session's camera frames.
+  std::unique_ptr<Kiosk> kiosk;
+  if (!args.no_dialogue) {
+    KioskOptions kiosk_options;
+    kiosk_options.script = args.script.empty() ? project_dir() / "scripts/dubrovnik.aiml" : std::filesystem::path(args.script);
+    try {
+      kiosk = std::make_unique<Kiosk>(bus, clock, kiosk_options);
+    } catch (const InputError& e) {
+      std::cerr << "dubravka replay: the dialogue script cannot be used:\n";
+      print_problems(e.diagnostics());
+      return 2;
+    }
+    kiosk->tick_on_frames();
+  }
+  // What a pipeline receives from the recording (perception and ASR subscribe to the same messages).
   std::int64_t seen = 0;
   SubscribeOptions count_options;
   count_options.name = "replay counter";
@@ -71,6 +90,14 @@ int run_replay(const ReplayArgs& args) {
   if (session.expected)
     out << "expected: " << session.expected->situations.size() << " situations, " << session.expected->actions.size()
         << " agent actions (" << session.expected->file.filename().string() << ")\n";
+  if (kiosk) {
+    const auto lines = kiosk->spoken();
+    out << "agent: " << lines.size() << " utterance(s), dialogue state " << kiosk->dialogue_state() << "\n";
+    if (args.transcript)
+      for (const auto& line : lines)
+        out << "  [" << to_seconds(line.time - session.start) << " s] to " << line.utterance.addressee << ": "
+            << line.utterance.text << "\n";
+  }
   if (log) out << "event log: " << log->written() << " messages in " << args.log << "\n";
   print_problems(stats.problems);
   return stats.problems.empty() && bus_stats.total_dropped() == 0 ? 0 : 1;
@@ -90,6 +117,9 @@ void add_replay_command(CLI::App& root, int& exit_code) {
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   cmd->add_flag("--quick", args->quick, "Skip decoding every frame when checking the videos");
+  cmd->add_option("--script", args->script, "Dialogue script (default: scripts/dubrovnik.aiml of the project)");
+  cmd->add_flag("--no-dialogue", args->no_dialogue, "Only replay the inputs: no dialogue, no realizer");
+  cmd->add_flag("--transcript", args->transcript, "Print what the agent said, with session times");
   cmd->callback([args, &exit_code] { exit_code = run_replay(*args); });
 }
 

@@ -29,8 +29,24 @@ BusAdapter::~BusAdapter() {
 
 void BusAdapter::poll() {
   std::lock_guard lock(mutex_);
+  if (draining_) return;  // called back from a handler: the timers are looked at again next tick
+  draining_ = true;
   engine_.poll();
   publish_grammar_if_changed();
+  drain();
+  draining_ = false;
+}
+
+void BusAdapter::drain() {
+  while (!pending_.empty()) {
+    Message next = std::move(pending_.front());
+    pending_.pop_front();
+    try {
+      dispatch(next);
+    } catch (const std::exception& e) {  // one bad message must not stop the conversation
+      spdlog::error("dialogue: {} message from '{}' not handled: {}", next.type, next.source, e.what());
+    }
+  }
 }
 
 std::vector<InputEvent> BusAdapter::events() const {
@@ -40,6 +56,14 @@ std::vector<InputEvent> BusAdapter::events() const {
 
 void BusAdapter::on_message(const Message& m) {
   std::lock_guard lock(mutex_);
+  pending_.push_back(m);
+  if (draining_) return;
+  draining_ = true;
+  drain();
+  draining_ = false;
+}
+
+void BusAdapter::dispatch(const Message& m) {
   InputEvent e;
   e.time = m.origin;
   if (m.type == types::kUsers) {

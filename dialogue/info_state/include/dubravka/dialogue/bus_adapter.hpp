@@ -6,6 +6,7 @@
 // Users messages are compared with the last picture seen, so an arrival, departure or change of
 // attention becomes exactly one event even when perception repeats its state. Looking at the other
 // visitor counts as attention away from the agent (thesis 5.3.1: the visitors talk among themselves).
+#include <deque>
 #include <map>
 #include <mutex>
 #include <string>
@@ -33,6 +34,8 @@ class BusAdapter {
 
  private:
   void on_message(const Message& m);
+  void dispatch(const Message& m);
+  void drain();
   void handle(const InputEvent& e);
   void publish_grammar_if_changed();
   void absorb_users(const Message& m);
@@ -46,7 +49,12 @@ class BusAdapter {
   Bus& bus_;
   Clock& clock_;
   std::string source_;
-  mutable std::mutex mutex_;  // messages arrive on the publishers' threads
+  // Messages arrive on the publishers' threads, and also from inside handle(): the engine's BML goes to
+  // an inline realizer whose feedback comes straight back here. Such a message waits in `pending_` until
+  // the current one is done, so events reach the engine one at a time and in order.
+  mutable std::recursive_mutex mutex_;
+  std::deque<Message> pending_;
+  bool draining_ = false;
   std::map<std::string, Seen> areas_;
   std::string grammar_state_;
   bool grammar_sent_ = false;

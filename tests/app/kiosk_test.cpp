@@ -1,0 +1,103 @@
+// The kiosk's stages after the inputs, with the real script, engine and realizer on one bus: what
+// perception and ASR would publish goes in, the tour comes out and advances as utterances end.
+#include <gtest/gtest.h>
+
+#include "dubravka/app/kiosk.hpp"
+#include "dubravka/core/diagnostic.hpp"
+#include "dubravka/core/local_bus.hpp"
+#include "dubravka/core/perception_messages.hpp"
+#include "dubravka/core/speech_messages.hpp"
+
+namespace dubravka::app {
+namespace {
+
+const std::filesystem::path kTests = DUBRAVKA_TEST_DATA;
+
+Users one_visitor_left() {
+  Users u;
+  u.count = 1;
+  u.event = "arrival";
+  u.area = "left";
+  u.users = {{"left", true, "agent", 1}, {"right", false, "", -1}};
+  return u;
+}
+
+class KioskTest : public ::testing::Test {
+ protected:
+  KioskTest() : clock_(TimePoint{}) {
+    KioskOptions options;
+    options.script = kTests / "../scripts/dubrovnik.aiml";
+    kiosk_ = std::make_unique<Kiosk>(bus_, clock_, options);
+  }
+  ~KioskTest() override { kiosk_.reset(); }
+
+  template <class T>
+  void send(T value) {
+    bus_.publish(make_message(std::move(value), "test", clock_.now(), clock_));
+  }
+  // Ticks every 100 ms, as a 10 fps camera would.
+  void run_until(double seconds) {
+    while (to_seconds(clock_.now() - TimePoint{}) < seconds) {
+      clock_.advance(from_seconds(0.1));
+      kiosk_->tick();
+    }
+  }
+  bool said(const std::string& part) const {
+    for (const auto& line : kiosk_->spoken())
+      if (line.utterance.text.find(part) != std::string::npos) return true;
+    return false;
+  }
+
+  LocalBus bus_;
+  VirtualClock clock_;
+  std::unique_ptr<Kiosk> kiosk_;
+};
+
+TEST_F(KioskTest, AVisitorIsWelcomedAndTheTourRunsOnAsEachUtteranceEnds) {
+  run_until(2);
+  send(one_visitor_left());
+  run_until(3);
+  ASSERT_TRUE(said("welcome to Dubrovnik"));
+  EXPECT_EQ(kiosk_->dialogue_state(), "FirstTime");
+  // No answer within 20 s: the tour starts anyway, and each stop follows when the realizer reports the
+  // previous block's end (nobody sends "finished" by hand here).
+  run_until(140);
+  EXPECT_TRUE(said("Pile Gate"));
+  const auto lines = kiosk_->spoken();
+  ASSERT_GE(lines.size(), 4u) << "the tour did not advance on the realizer's block ends";
+  for (std::size_t i = 1; i < lines.size(); ++i) EXPECT_LE(lines[i - 1].time, lines[i].time);
+}
+
+TEST_F(KioskTest, AnAnswerFromTheVisitorIsRespondedTo) {
+  send(one_visitor_left());
+  run_until(12);  // the welcome is long; answer after it
+  SpeechRecognized yes;
+  yes.area = "left";
+  yes.text = "yes";
+  send(yes);
+  run_until(13);
+  const auto lines = kiosk_->spoken();
+  ASSERT_GE(lines.size(), 2u);
+  EXPECT_EQ(lines[1].utterance.addressee, "left");
+  EXPECT_NE(lines[1].utterance.text.find("in for a treat"), std::string::npos) << lines[1].utterance.text;
+}
+
+TEST(Kiosk, RefusesToStartWithABadScriptAndNamesTheProblem) {
+  LocalBus bus;
+  VirtualClock clock(TimePoint{});
+  KioskOptions options;
+  options.script = kTests / "dialogue/data/bad/unclosed_tag.aiml";
+  try {
+    Kiosk kiosk(bus, clock, options);
+    FAIL() << "a broken script was accepted";
+  } catch (const InputError& e) {
+    ASSERT_FALSE(e.diagnostics().empty());
+    EXPECT_EQ(e.diagnostics()[0].file.filename(), "unclosed_tag.aiml");
+    EXPECT_GT(e.diagnostics()[0].line, 0);
+  }
+  options.script = kTests / "no/such/script.aiml";
+  EXPECT_THROW(Kiosk(bus, clock, options), InputError);
+}
+
+}  // namespace
+}  // namespace dubravka::app
