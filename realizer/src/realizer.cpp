@@ -6,6 +6,7 @@
 #include "dubravka/core/message.hpp"
 #include "dubravka/core/message_types.hpp"
 #include "dubravka/realizer/bml_parser.hpp"
+#include "dubravka/realizer/sync_ref.hpp"
 
 namespace dubravka::realizer {
 
@@ -188,42 +189,94 @@ void Realizer::schedule(PlannedBlock plan, BmlPriority priority, bool silent) {
   prune_done();
 }
 
-// Two behaviours may not drive the same body part at once: the one already scheduled keeps it,
-// unless the newcomer is <required>, in which case the old one is stopped.
+namespace {
+
+// A behaviour that only refers to absolute times (or nothing), and that no other behaviour or constraint
+// of its block refers to, can move without breaking the author's synchronisation.
+bool movable(const PlannedBlock& plan, const PlannedBehaviour& behaviour) {
+  if (behaviour.type() == BehaviourType::Speech) return false;
+  for (const auto& [name, text] : behaviour.spec->syncs) {
+    auto ref = parse_sync_ref(text);
+    if (!ref || !ref->absolute() || !ref->block.empty()) return false;
+  }
+  auto names_it = [&](const std::string& text) {
+    auto ref = parse_sync_ref(text);
+    return ref && ref->behaviour == behaviour.id() && (ref->block.empty() || ref->block == plan.id());
+  };
+  for (const BehaviourSpec& other : plan.source.behaviours)
+    for (const auto& [name, text] : other.syncs)
+      if (names_it(text)) return false;
+  for (const ConstraintSpec& c : plan.source.constraints) {
+    if (names_it(c.ref)) return false;
+    for (const std::string& text : c.refs)
+      if (names_it(text)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+// Two behaviours may not drive the same body part at once: the one already scheduled keeps it, unless
+// the newcomer is <required>, in which case the old one is stopped. A newcomer that is free to move
+// (see movable()) waits for the part instead, up to RealizerOptions::max_retime.
 void Realizer::resolve_body_conflicts(Scheduled& b) {
   double gnow = global_seconds(clock_.now());
   std::vector<PlannedBehaviour> kept;
+  bool changed = false;
   for (std::size_t i = 0; i < b.plan.behaviours.size(); ++i) {
-    const PlannedBehaviour& mine = b.plan.behaviours[i];
-    double my_start = global_seconds(b.at(mine.start())), my_end = global_seconds(b.at(mine.end()));
+    PlannedBehaviour mine = b.plan.behaviours[i];
+    const bool can_move = !mine.spec->required && movable(b.plan, mine);
+    double moved = 0;
     bool drop = false;
-    for (auto& other : blocks_) {
-      if (!other->active() || other->held || other.get() == &b || drop || interrupts(b, other->plan.id())) continue;
-      for (std::size_t j = 0; j < other->plan.behaviours.size() && !drop; ++j) {
-        if (other->interrupted[j]) continue;
-        const PlannedBehaviour& theirs = other->plan.behaviours[j];
-        double their_start = global_seconds(other->at(theirs.start())), their_end = global_seconds(other->at(theirs.end()));
-        if (std::max(my_start, their_start) >= std::min(my_end, their_end) - kOverlapTolerance) continue;
-        auto shared = std::find_first_of(mine.body_parts.begin(), mine.body_parts.end(), theirs.body_parts.begin(), theirs.body_parts.end());
-        if (shared == mine.body_parts.end()) continue;
-        std::string who = other->plan.id() + ":" + theirs.id();
-        if (mine.spec->required) {
-          stop_behaviour(*other, j);
-          emit(other.get(), warning_feedback(other->plan.id(), {who, std::string(warning::kImpossibleToSchedule),
-                                                                 who + " stopped: required " + b.plan.id() + ":" + mine.id() + " needs the " + *shared, {}},
-                                             gnow, other->character));
-        } else {
-          drop = true;
-          emit(&b, warning_feedback(b.plan.id(), {b.plan.id() + ":" + mine.id(), std::string(warning::kImpossibleToSchedule),
-                                                  b.plan.id() + ":" + mine.id() + " dropped: the " + *shared + " is busy with " + who +
-                                                      " until " + format_seconds(their_end) + " s", {}},
-                                    gnow, b.character));
+    // Each pass finds the first conflict; a moved behaviour is checked again from its new place.
+    for (int pass = 0; pass < 8 && !drop; ++pass) {
+      double my_start = global_seconds(b.at(mine.start())), my_end = global_seconds(b.at(mine.end()));
+      std::optional<std::pair<std::string, double>> busy;  // who, until when
+      std::string part;
+      for (auto& other : blocks_) {
+        if (!other->active() || other->held || other.get() == &b || busy || interrupts(b, other->plan.id())) continue;
+        for (std::size_t j = 0; j < other->plan.behaviours.size() && !busy; ++j) {
+          if (other->interrupted[j]) continue;
+          const PlannedBehaviour& theirs = other->plan.behaviours[j];
+          double their_start = global_seconds(other->at(theirs.start())), their_end = global_seconds(other->at(theirs.end()));
+          if (std::max(my_start, their_start) >= std::min(my_end, their_end) - kOverlapTolerance) continue;
+          auto shared = std::find_first_of(mine.body_parts.begin(), mine.body_parts.end(), theirs.body_parts.begin(), theirs.body_parts.end());
+          if (shared == mine.body_parts.end()) continue;
+          std::string who = other->plan.id() + ":" + theirs.id();
+          if (mine.spec->required) {
+            stop_behaviour(*other, j);
+            emit(other.get(), warning_feedback(other->plan.id(), {who, std::string(warning::kImpossibleToSchedule),
+                                                                   who + " stopped: required " + b.plan.id() + ":" + mine.id() + " needs the " + *shared, {}},
+                                               gnow, other->character));
+            continue;
+          }
+          busy = std::pair{who, their_end};
+          part = *shared;
         }
       }
+      if (!busy) break;
+      double delay = busy->second - my_start;
+      const std::string me = b.plan.id() + ":" + mine.id();
+      if (can_move && moved + delay <= options_.max_retime + kOverlapTolerance) {
+        moved += delay;
+        for (PlannedSync& sync : mine.syncs) sync.time += delay;
+        emit(&b, warning_feedback(b.plan.id(), {me, std::string(warning::kImpossibleToSchedule),
+                                                me + " retimed: the " + part + " is busy with " + busy->first + " until " +
+                                                    format_seconds(busy->second) + " s; it starts " + format_seconds(moved) + " s later", {}},
+                                  gnow, b.character));
+        changed = true;
+        continue;
+      }
+      drop = true;
+      emit(&b, warning_feedback(b.plan.id(), {me, std::string(warning::kImpossibleToSchedule),
+                                              me + " dropped: the " + part + " is busy with " + busy->first + " until " +
+                                                  format_seconds(busy->second) + " s", {}},
+                                gnow, b.character));
     }
-    if (!drop) kept.push_back(mine);
+    if (drop) changed = true;
+    else kept.push_back(std::move(mine));
   }
-  if (kept.size() == b.plan.behaviours.size()) return;
+  if (!changed) return;
   b.plan.behaviours = std::move(kept);
   b.plan.duration = 0;
   for (const PlannedBehaviour& pb : b.plan.behaviours) b.plan.duration = std::max(b.plan.duration, pb.end());

@@ -9,6 +9,7 @@ dubravka_test(realizer_tests
     realizer_test.cpp
     description_test.cpp
     cross_block_test.cpp
+    body_conflict_test.cpp
     cli_test.cpp
   DEPS dubravka_realizer)
 

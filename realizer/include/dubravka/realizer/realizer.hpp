@@ -33,6 +33,9 @@ struct RealizerOptions {
   std::string character = "dubravka";  // characterId when a block names none
   std::optional<TimePoint> epoch;       // time base of globalTime; default: the clock at construction
   PlannerOptions planner;
+  // A merging behaviour whose body part is busy is moved later by up to this many seconds, when nothing
+  // else in its block is synchronised with it; otherwise (or if it would have to wait longer) it is dropped.
+  double max_retime = 2.0;
 };
 
 // A behaviour that is running now, for the animation and speech engines (issues 4 and 5).
