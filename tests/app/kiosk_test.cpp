@@ -101,3 +101,29 @@ TEST(Kiosk, RefusesToStartWithABadScriptAndNamesTheProblem) {
 
 }  // namespace
 }  // namespace dubravka::app
+
+namespace dubravka::app {
+namespace {
+
+TEST_F(KioskTest, AnInterruptedTourStopResumesFromTheSentenceThatWasCutOff) {
+  send(one_visitor_left());
+  run_until(45);  // the welcome, the answer timer, and well into the Pile Gate stop
+  ASSERT_TRUE(said("Pile Gate"));
+  Users both = one_visitor_left();
+  both.count = 2;
+  both.event = "arrival";
+  both.area = "right";
+  both.users[1] = {"right", true, "agent", 2};
+  send(both);
+  run_until(120);
+  std::string resumed;
+  for (const auto& line : kiosk_->spoken())
+    if (line.utterance.text.find("saying") != std::string::npos) resumed = line.utterance.text;
+  ASSERT_FALSE(resumed.empty()) << "the tour was not resumed";
+  // Not the whole stop again: the first sentence had been said before the interruption.
+  EXPECT_EQ(resumed.find("We are standing at the Pile Gate"), std::string::npos) << resumed;
+  EXPECT_NE(resumed.find("1464"), std::string::npos) << resumed;  // the stop's last sentence is there
+}
+
+}  // namespace
+}  // namespace dubravka::app

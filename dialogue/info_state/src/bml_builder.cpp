@@ -72,9 +72,10 @@ std::string build_bml(const BmlSpec& spec) {
     if (!author && beats.size() < kMaxBeats && is_stressed(words, i)) beats.push_back(i);
     if (i > 0 && ends_sentence(words[i - 1])) sentence_starts.push_back(i);
   }
+  // Every sentence start carries a mark, so the realizer's progress tells the engine where to resume.
   std::set<std::size_t> syncs(beats.begin(), beats.end());
+  syncs.insert(sentence_starts.begin(), sentence_starts.end());
   bool both = spec.addressee == "both";
-  if (both && !author_gaze) syncs.insert(sentence_starts.begin(), sentence_starts.end());
 
   std::string out = "<bml xmlns=\"http://www.bml-initiative.org/bml/bml-1.0\" id=\"" + xml_escape(spec.id) +
                     "\" characterId=\"dubravka\" composition=\"" + composition(spec.priority) + "\">";

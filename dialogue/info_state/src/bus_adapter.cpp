@@ -87,6 +87,15 @@ void BusAdapter::dispatch(const Message& m) {
       e.value = f->block;
       handle(e);
     }
+    // A sentence began: "<block>:speech1:w<index>" (the marks the engine's BML puts at sentence starts).
+    const std::string mark = f->block + ":speech1:w";
+    if (f->kind == "syncPointProgress" && f->id.rfind(mark, 0) == 0) {
+      try {
+        engine_.progress(f->block, std::stoul(f->id.substr(mark.size())));
+      } catch (const std::exception&) {
+        // a mark of the author's own with another name: not a sentence start
+      }
+    }
   } else {
     spdlog::warn("dialogue: '{}' message from '{}' without a readable payload, ignored", m.type, m.source);
   }

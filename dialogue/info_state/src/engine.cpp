@@ -20,7 +20,20 @@ namespace {
 
 struct Spoken {
   std::string bml_id;
-  std::string text;  // what d:resume says again: for a resumed utterance, only the resumed part
+  std::string text;         // what d:resume says again: for a resumed utterance, only the resumed part
+  std::string full_text;    // the words of its BML speech, which the realizer's progress counts
+  std::size_t reached = 0;  // index of the word starting the last sentence the realizer began to say
+
+  // After an interruption: the sentence that was cut off and all after it. A sentence not yet begun
+  // (reached 0) resumes the whole resumable part.
+  std::string rest() const {
+    if (reached == 0) return text;
+    auto words = split_words(full_text);
+    if (reached >= words.size()) return text;
+    std::string out;
+    for (std::size_t i = reached; i < words.size(); ++i) out += (out.empty() ? "" : " ") + words[i];
+    return out;
+  }
 };
 
 struct PendingTimer {
@@ -391,6 +404,7 @@ struct Engine::Impl {
       // template moved to another state (then it no longer belongs to the conversation).
       if (!interrupted && state == state_before) {
         interrupted = queue.front();
+        interrupted->text = interrupted->rest();
         vars["Interrupted"] = "true";
       }
       queue.clear();
@@ -407,7 +421,7 @@ struct Engine::Impl {
     out.bml.priority = priority;
     out.bml.xml = build_bml({out.utterance.bml_id, text, addressee, priority, t.author_bml});
     if (!text.empty()) {
-      queue.push_back({out.utterance.bml_id, resumed_text.value_or(text)});
+      queue.push_back({out.utterance.bml_id, resumed_text.value_or(text), text, 0});
       last_text = text;
       that = normalise_input(last_sentence(text));
     }
@@ -474,6 +488,11 @@ std::vector<Output> Engine::poll() {
   std::vector<Output> outs;
   impl_->fire_timers(impl_->clock.now(), outs);
   return outs;
+}
+
+void Engine::progress(const std::string& bml_id, std::size_t word_index) {
+  for (Spoken& s : impl_->queue)
+    if (s.bml_id == bml_id) s.reached = std::max(s.reached, word_index);
 }
 
 const std::string& Engine::state() const { return impl_->state; }

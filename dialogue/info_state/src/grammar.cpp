@@ -11,6 +11,7 @@ Grammar build_grammar(const std::vector<const Category*>& categories) {
   std::set<std::string> words;
   std::set<std::string> alternatives;  // a set: the same pattern in two states is listed once
   for (auto* c : categories) {
+    if (c->internal) continue;  // said by the script to itself (srai), never by a visitor
     std::string alt;
     for (auto& token : c->pattern) {
       if (!alt.empty()) alt += ' ';

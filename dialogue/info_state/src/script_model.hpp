@@ -82,6 +82,7 @@ struct Category {
   std::vector<Template> templates;
   std::string state;                 // "" for GlobalState categories
   std::size_t order = 0;             // position in the file, for ties
+  bool internal = false;             // d:internal="true": reached by srai only, left out of the ASR grammar
   Position where;
 };
 

@@ -225,6 +225,7 @@ class DocumentParser {
     c.state = state;
     c.topic = std::move(topic);
     c.that = {"*"};
+    if (auto a = ctx_.ext_attribute(el, "internal")) c.internal = a.as_bool();
     bool has_trigger = false, has_that = false;
     for (auto child : el.children()) {
       if (ignorable(child)) continue;

@@ -52,6 +52,11 @@ class Engine {
   // Fires the timers due at the clock's current time.
   std::vector<Output> poll();
 
+  // The realizer began to say the sentence starting at `word_index` of the speech in block `bml_id`
+  // (its syncPointProgress for the mark "w<index>" that every sentence start carries). An interrupted
+  // utterance is resumed from the sentence that was cut off, not from its beginning.
+  void progress(const std::string& bml_id, std::size_t word_index);
+
   const std::string& state() const;
   std::optional<std::string> variable(const std::string& name) const;
   const std::map<std::string, std::string>& variables() const;
