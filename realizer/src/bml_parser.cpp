@@ -142,8 +142,8 @@ class Parser {
       std::string_view name = a.name();
       if (is_namespace_declaration(a.name()) || name == "id" || name == "characterId" || name == "composition") continue;
       std::string_view bmla = attribute_vocabulary(node, a.name()) == Vocabulary::Bmla ? split_qname(a.name()).local : "";
-      if (bmla == "interrupt" || bmla == "onStart") {
-        std::vector<std::string>& to = bmla == "interrupt" ? block.interrupts : block.on_start;
+      if (bmla == "interrupt" || bmla == "onStart" || bmla == "chunkAfter") {
+        std::vector<std::string>& to = bmla == "interrupt" ? block.interrupts : bmla == "onStart" ? block.on_start : block.chunk_after;
         std::string list = a.value();
         for (std::size_t from = 0; from < list.size();) {
           std::size_t end = list.find_first_of(" \t\n,", from);

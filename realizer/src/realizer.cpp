@@ -38,7 +38,8 @@ struct Realizer::Scheduled {
   bool waiting = false;      // APPEND whose predecessor is paused: start unknown
   bool held = false;         // preplanned: waits for an activation
   bool predicted = false;
-  std::vector<std::string> after;  // APPEND / APPEND-AFTER predecessors
+  bool chunk = false;              // bmla:chunkAfter: starts at the predecessors' chunk_point()
+  std::vector<std::string> after;  // APPEND / APPEND-AFTER / chunkAfter predecessors
   std::vector<Event> events;
   std::size_t next = 0;
   std::vector<char> interrupted;  // per behaviour
@@ -173,9 +174,17 @@ void Realizer::schedule(PlannedBlock plan, BmlPriority priority, bool silent) {
     for (const std::string& id : b.plan.source.append_after)
       if (find_active(id)) b.after.push_back(id);
   }
+  // bmla:chunkAfter: the next chunk of an incremental utterance follows on without waiting for the
+  // previous chunk's retractions (AsapRealizer's chunking); it overrides the composition.
+  if (!b.high_priority && !b.plan.source.chunk_after.empty()) {
+    b.after.clear();
+    for (const std::string& id : b.plan.source.chunk_after)
+      if (find_active(id)) b.after.push_back(id);
+    b.chunk = !b.after.empty();
+  }
 
   b.interrupted.assign(b.plan.behaviours.size(), 0);
-  if (composition == "MERGE" && !b.high_priority && !b.held) resolve_body_conflicts(b);
+  if (composition == "MERGE" && !b.high_priority && !b.held && !b.chunk) resolve_body_conflicts(b);
   for (std::size_t i = 0; i < b.plan.behaviours.size(); ++i) {
     const PlannedBehaviour& pb = b.plan.behaviours[i];
     for (std::size_t s = 0; s < pb.syncs.size(); ++s)
@@ -331,7 +340,7 @@ void Realizer::reschedule_appends() {
       for (auto& other : blocks_) {
         if (other.get() == &b || other->plan.id() != id || other->seq > b.seq) continue;
         if (other->active() && (other->paused() || other->waiting || other->held)) waiting = true;
-        TimePoint end = other->active() ? other->at(other->end_local) : other->ended;
+        TimePoint end = other->active() ? other->at(b.chunk ? chunk_point(*other) : other->end_local) : other->ended;
         start = std::max(start, end);
       }
     }
@@ -339,6 +348,43 @@ void Realizer::reschedule_appends() {
     b.waiting = waiting;
     if (!waiting) b.start = start;
     if (changed && !waiting && b.predicted) predict(b);
+  }
+}
+
+// Where a chunk hands over to the next: when the last of its behaviours begins to retract (its relax
+// point; speech and behaviours without one, their end).
+double Realizer::chunk_point(const Scheduled& b) const {
+  double point = 0;
+  for (std::size_t i = 0; i < b.plan.behaviours.size(); ++i) {
+    if (b.interrupted[i]) continue;
+    const PlannedBehaviour& pb = b.plan.behaviours[i];
+    const PlannedSync* relax = pb.type() == BehaviourType::Speech ? nullptr : pb.find("relax");
+    point = std::max(point, relax ? relax->time : pb.end());
+  }
+  return std::min(point, b.end_local);
+}
+
+// A chunk that starts takes over the body parts its predecessors are still retracting.
+void Realizer::take_over_from_chunks(Scheduled& b) {
+  double gnow = global_seconds(clock_.now());
+  for (const std::string& id : b.after) {
+    Scheduled* before = find_active(id);
+    if (!before || before == &b) continue;
+    const double now_local = to_seconds(clock_.now() - before->start);
+    for (std::size_t j = 0; j < before->plan.behaviours.size(); ++j) {
+      const PlannedBehaviour& theirs = before->plan.behaviours[j];
+      if (before->interrupted[j] || theirs.end() <= now_local + kOverlapTolerance) continue;  // already over
+      for (const PlannedBehaviour& mine : b.plan.behaviours) {
+        auto shared = std::find_first_of(theirs.body_parts.begin(), theirs.body_parts.end(), mine.body_parts.begin(), mine.body_parts.end());
+        if (shared == theirs.body_parts.end()) continue;
+        stop_behaviour(*before, j);
+        std::string who = before->plan.id() + ":" + theirs.id();
+        emit(before, warning_feedback(before->plan.id(), {who, std::string(warning::kImpossibleToSchedule),
+                                                          who + " retraction cut: chunk " + b.plan.id() + ":" + mine.id() + " takes the " + *shared, {}},
+                                      gnow, before->character));
+        break;
+      }
+    }
   }
 }
 
@@ -500,6 +546,7 @@ void Realizer::process_due(TimePoint now) {
       b.started = true;
       b.state = BlockState::Running;
       emit(&b, block_progress(b.plan.id(), true, global, b.character));
+      if (b.chunk) take_over_from_chunks(b);
       for (const std::string& id : b.plan.source.on_start) activate_locked(id);
       continue;
     }

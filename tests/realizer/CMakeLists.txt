@@ -10,6 +10,7 @@ dubravka_test(realizer_tests
     description_test.cpp
     cross_block_test.cpp
     body_conflict_test.cpp
+    chunking_test.cpp
     cli_test.cpp
   DEPS dubravka_realizer)
 

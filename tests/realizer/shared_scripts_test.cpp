@@ -407,7 +407,7 @@ TEST(SharedScripts, UnsupportedExtensionsAreReportedNotFatal) {
   Planned transition = tester("bmlt/transition.xml");
   EXPECT_NEAR(transition.t("nod1:start"), 1, kMs2);
   EXPECT_TRUE(transition.has_warning("CUSTOM_BEHAVIOUR_NOT_SUPPORTED", "bmlt:transition"));
-  EXPECT_TRUE(tester("asap/chunking/secondchunk.xml").has_warning("CUSTOM_ATTRIBUTE_NOT_SUPPORTED", "bmla:chunkAfter"));
+  EXPECT_FALSE(tester("asap/chunking/secondchunk.xml").has_warning("CUSTOM_ATTRIBUTE_NOT_SUPPORTED"));  // chunking_test.cpp
   EXPECT_FALSE(tester("asap/activate/testpreplannedspeech1.xml").has_warning("CUSTOM_ATTRIBUTE_NOT_SUPPORTED"));  // preplan is supported
   EXPECT_TRUE(tester("bmlis/filler.xml").has_warning("CUSTOM_ATTRIBUTE_NOT_SUPPORTED", "bmlis:generatefiller"));
   // Speech cannot be retimed yet: start 0.5, s1 at 1 and end 2 do not fit the estimated speech.

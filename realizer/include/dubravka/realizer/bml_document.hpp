@@ -86,6 +86,7 @@ struct BlockSpec {
   std::string character;               // characterId; empty: the realizer's character
   std::string composition = "MERGE";   // MERGE, APPEND, REPLACE or APPEND-AFTER
   std::vector<std::string> append_after;
+  std::vector<std::string> chunk_after;  // bmla:chunkAfter="bml1": starts as bml1 retracts, cutting its retraction
   std::vector<std::string> interrupts;  // bmla:interrupt="bml1 bml2": blocks this one ends when scheduled
   std::vector<std::string> on_start;    // bmla:onStart="bml2": preplanned blocks this one starts with it
   bool preplan = false;                 // bmla:preplan="true": planned now, started by an activation

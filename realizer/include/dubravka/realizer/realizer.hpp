@@ -97,6 +97,8 @@ class Realizer {
   void set_paused(Scheduled& block, bool user, const std::string& suspended_by);
   void set_unpaused(Scheduled& block, bool user, const std::string& suspended_by);
   void reschedule_appends();
+  double chunk_point(const Scheduled& block) const;
+  void take_over_from_chunks(Scheduled& block);
   bool activate_locked(const std::string& block);
   void predict(Scheduled& block);
   void process_due(TimePoint now);
