@@ -1,6 +1,7 @@
 #include "dubravka/realizer/realizer.hpp"
 
 #include <algorithm>
+#include <set>
 #include <sstream>
 
 #include "dubravka/core/message.hpp"
@@ -351,6 +352,27 @@ void Realizer::reschedule_appends() {
   }
 }
 
+// bmla:interrupt: the whole target block, or only the behaviours in `include` (all but those in
+// `exclude`). A block left with nothing running ends now.
+void Realizer::interrupt_by(Scheduled& victim, const Scheduled& by, const PlannedBehaviour& interrupt) {
+  auto ids = [](const std::string& list) {
+    std::set<std::string> out;
+    std::istringstream in(list);
+    for (std::string id; in >> id;) out.insert(id);
+    return out;
+  };
+  const std::set<std::string> include = ids(interrupt.spec->attribute("include"));
+  const std::set<std::string> exclude = ids(interrupt.spec->attribute("exclude"));
+  const std::string why = "interrupted by " + by.plan.id() + ":" + interrupt.id();
+  if (include.empty() && exclude.empty()) return end_now(victim, why);
+  for (std::size_t j = 0; j < victim.plan.behaviours.size(); ++j) {
+    const std::string& id = victim.plan.behaviours[j].id();
+    bool hit = include.empty() ? !exclude.count(id) : include.count(id) && !exclude.count(id);
+    if (hit && !victim.interrupted[j]) stop_behaviour(victim, j);
+  }
+  if (std::all_of(victim.interrupted.begin(), victim.interrupted.end(), [](char c) { return c != 0; })) end_now(victim, why);
+}
+
 // Where a chunk hands over to the next: when the last of its behaviours begins to retract (its relax
 // point; speech and behaviours without one, their end).
 double Realizer::chunk_point(const Scheduled& b) const {
@@ -564,7 +586,7 @@ void Realizer::process_due(TimePoint now) {
       if (pb.type() == BehaviourType::Interrupt && sync.name == "start") {
         std::istringstream targets(pb.spec->attribute("target"));
         for (std::string target; targets >> target;)
-          if (Scheduled* victim = find_active(target); victim && victim != &b) end_now(*victim, "interrupted by " + b.plan.id() + ":" + pb.id());
+          if (Scheduled* victim = find_active(target); victim && victim != &b) interrupt_by(*victim, b, pb);
         reschedule_appends();
       }
       continue;

@@ -11,6 +11,7 @@ dubravka_test(realizer_tests
     cross_block_test.cpp
     body_conflict_test.cpp
     chunking_test.cpp
+    interrupt_behaviour_test.cpp
     cli_test.cpp
   DEPS dubravka_realizer)
 

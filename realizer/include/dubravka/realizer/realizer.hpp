@@ -98,6 +98,7 @@ class Realizer {
   void set_unpaused(Scheduled& block, bool user, const std::string& suspended_by);
   void reschedule_appends();
   double chunk_point(const Scheduled& block) const;
+  void interrupt_by(Scheduled& victim, const Scheduled& by, const PlannedBehaviour& interrupt);
   void take_over_from_chunks(Scheduled& block);
   bool activate_locked(const std::string& block);
   void predict(Scheduled& block);
