@@ -349,9 +349,9 @@ class Parser {
     read_attributes(content, alt, block, full_id);
     read_content(content, alt, block, full_id);
     normalise_realactor(alt, realactor_element);
-    for (const auto& [name, ref] : spec.syncs) {
-      bool own = std::any_of(alt.syncs.begin(), alt.syncs.end(), [&](const auto& s) { return s.first == name; });
-      if (!own && is_sync_point_name(alt.type, name)) alt.syncs.emplace_back(name, ref);
+    for (const auto& sync : spec.syncs) {
+      bool own = std::any_of(alt.syncs.begin(), alt.syncs.end(), [&](const auto& s) { return s.first == sync.first; });
+      if (!own && is_sync_point_name(alt.type, sync.first)) alt.syncs.push_back(sync);
     }
     alt.descriptions = spec.descriptions;
     alt.description_used = std::string(content.parent().attribute("type").value());
