@@ -1,4 +1,36 @@
-# render: built in issue 6. Until its sources arrive the target only carries its dependencies,
-# so that app/ and tests can already link against it.
-add_library(dubravka_render INTERFACE)
-target_link_libraries(dubravka_render INTERFACE dubravka_core)
+# render (issue 6): glTF characters drawn with OpenGL 3.3 core, offscreen through EGL (Mesa surfaceless) or
+# in a GLFW window, by one drawing path. Knows nothing of BML: it draws dubravka::CharacterPose values.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+find_package(glfw3 3.3 REQUIRED)
+find_package(glm REQUIRED)
+
+# tinygltf and stb are header-only here (TINYGLTF_IMPLEMENTATION in src/tinygltf_impl.cpp); their folders are
+# system includes so their warnings do not trip -Werror.
+find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
+find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
+
+dubravka_module(dubravka_render
+  SOURCES
+    src/tinygltf_impl.cpp
+    src/model.cpp
+    src/rig.cpp
+    src/camera.cpp
+    src/renderer.cpp
+    src/context_egl.cpp
+    src/context_glfw.cpp
+    src/offscreen.cpp
+    src/frame_writer.cpp
+    src/image_compare.cpp
+    src/visitor.cpp
+    src/scene.cpp
+  PUBLIC_DEPS dubravka_core dubravka_opencv glm::glm
+  PRIVATE_DEPS PkgConfig::EPOXY glfw nlohmann_json::nlohmann_json)
+target_include_directories(dubravka_render SYSTEM PRIVATE ${TINYGLTF_INCLUDE_DIR} ${STB_INCLUDE_DIR})
+# tinygltf's own JSON parser is nlohmann's; keep its implementation out of the sanitizer's way of -Werror.
+set_source_files_properties(src/tinygltf_impl.cpp PROPERTIES COMPILE_OPTIONS "-Wno-error")
+
+# Tools: the backdrop painter (writes assets/backdrops/dubrovnik.jpg).
+add_executable(dubravka_paint_backdrop tools/paint_backdrop.cpp)
+target_link_libraries(dubravka_paint_backdrop PRIVATE dubravka_opencv)
+dubravka_target_defaults(dubravka_paint_backdrop)

@@ -26,6 +26,9 @@ for t in "${targets[@]}"; do
   case "$name" in
     realizer_bml) seeds+=("${DUBRAVKA_SHARED:-../shared}/bml") ;;
     script_parser) seeds+=(scripts tests/dialogue/data/bad); extra=(-dict=tests/fuzz/dialogue/aiml.dict) ;;
+    jsgf) seeds+=(tests/asr/data); extra=(-dict=tests/fuzz/asr/jsgf.dict) ;;
+    motion_data) seeds+=(assets/rigs assets/gestures) ;;
+    render_glb) seeds+=("${DUBRAVKA_SHARED:-../shared}/assets/characters/robot_expressive"); extra=(-max_len=600000) ;;
   esac
   echo "== $t for ${seconds}s"
   if ! "$exe" -max_total_time="$seconds" -artifact_prefix="$work/" -print_final_stats=1 "${extra[@]}" "$work" "${seeds[@]}" \

@@ -9,8 +9,10 @@
 #include "dubravka/app/commands.hpp"
 #include "dubravka/core/clock.hpp"
 #include "dubravka/realizer/bml_parser.hpp"
+#include "dubravka/realizer/motion/engine.hpp"
 #include "dubravka/realizer/planner.hpp"
 #include "dubravka/realizer/realizer.hpp"
+#include "dubravka/realizer/speech/speech_engine.hpp"
 #include "dubravka/realizer/sync_ref.hpp"
 
 namespace dubravka::app {
@@ -46,7 +48,28 @@ bool read_file(const std::string& path, std::string& text) {
   return !in.bad();
 }
 
-int run_realize(const std::vector<std::string>& args) {
+// --pose-out FILE --fps N --rig PROFILE (issue 4): one pose per frame, frames being extra clock stops.
+struct PoseOutOptions {
+  std::string path;
+  double fps = 30;
+  std::string rig = "dubravka";
+};
+constexpr double kPoseTail = 1.0;  // seconds of poses after the last event, so decays settle
+
+// --audio-out FILE.wav --timing MODE (issue 5): speech is synthesized when it starts and mixed into one
+// WAV on the realizer's time base. MODE: exact, predicted, predicted+corrected or estimated (the default
+// without --audio-out; with it, exact).
+struct SpeechOutOptions {
+  std::string audio_out;
+  std::string timing;
+  std::string voice = "en+f3";
+};
+SpeechOutOptions& speech_out() {
+  static SpeechOutOptions options;
+  return options;
+}
+
+int run_realize(const std::vector<std::string>& args, const PoseOutOptions& pose_out) {
   int status = 0;
   std::vector<TimedFile> files;
   for (const std::string& arg : args) {
@@ -61,11 +84,38 @@ int run_realize(const std::vector<std::string>& args) {
   std::stable_sort(files.begin(), files.end(), [](const TimedFile& a, const TimedFile& b) { return a.at < b.at; });
 
   VirtualClock clock{TimePoint{}};
-  EstimatedSpeechTiming speech;
+  const SpeechOutOptions& speech_options = speech_out();
+  std::string mode_name = !speech_options.timing.empty() ? speech_options.timing : speech_options.audio_out.empty() ? "estimated" : "exact";
+  std::optional<speech::TimingMode> mode = speech::parse_timing_mode(mode_name);
+  if (!mode) {
+    std::cerr << "dubravka bml realize: unknown --timing '" << mode_name << "' (exact, predicted, predicted+corrected, estimated)\n";
+    return 2;
+  }
+  speech::Voice voice;
+  voice.name = speech_options.voice;
+  auto speech_cache = std::make_shared<speech::SpeechCache>();
+  std::vector<std::string> speech_warnings;
+  std::unique_ptr<SpeechTiming> speech_timing = speech::make_speech_timing(*mode, voice, speech_cache, &speech_warnings);
+  for (const std::string& w : speech_warnings) std::cerr << "dubravka bml realize: " << w << "\n";
+  const SpeechTiming& speech = *speech_timing;
   RealizerOptions options;
   options.epoch = TimePoint{};
   Realizer realizer(clock, speech, options);
   realizer.add_observer([](const Feedback& f) { std::cout << f.xml << "\n"; });
+  std::unique_ptr<speech::SpeechPlayer> speaker;
+  if (*mode != speech::TimingMode::Estimated || !speech_options.audio_out.empty())
+    speaker = std::make_unique<speech::SpeechPlayer>(realizer, speech::SpeechPlayer::Options{voice, *mode, !speech_options.audio_out.empty()}, speech_cache);
+
+  std::unique_ptr<motion::PoseRecorder> poses;
+  if (!pose_out.path.empty()) {
+    try {
+      poses = std::make_unique<motion::PoseRecorder>(pose_out.rig, pose_out.path, pose_out.fps);
+    } catch (const std::exception& e) {
+      std::cerr << "dubravka bml realize: " << e.what() << "\n";
+      return 1;
+    }
+  }
+  double busy_until = 0;  // the last event or file time seen, global seconds
 
   std::size_t next_file = 0;
   while (true) {
@@ -74,6 +124,11 @@ int run_realize(const std::vector<std::string>& args) {
       TimePoint file_time = TimePoint{} + from_seconds(files[next_file].at);
       if (!next || file_time <= *next) next = file_time;
     }
+    if (poses) {
+      if (next) busy_until = std::max(busy_until, realizer.global_seconds(*next));
+      TimePoint frame = TimePoint{} + from_seconds(poses->frame_time());
+      if (poses->frame_time() <= busy_until + kPoseTail && (!next || frame <= *next)) next = frame;
+    }
     if (!next) break;
     if (*next > clock.now()) clock.set(*next);
     while (next_file < files.size() && TimePoint{} + from_seconds(files[next_file].at) <= clock.now()) {
@@ -81,8 +136,24 @@ int run_realize(const std::vector<std::string>& args) {
       ++next_file;
     }
     realizer.update();
+    if (poses && TimePoint{} + from_seconds(poses->frame_time()) <= clock.now()) {
+      try {
+        poses->record(realizer.active_behaviours());
+      } catch (const std::exception& e) {
+        std::cerr << "dubravka bml realize: " << e.what() << "\n";
+        return 1;
+      }
+    }
   }
   std::cout.flush();
+  if (speaker) {
+    for (const std::string& w : speaker->warnings()) std::cerr << "dubravka bml realize: " << w << "\n";
+    std::string error;
+    if (!speech_options.audio_out.empty() && !speech::write_wav(speech_options.audio_out, speaker->timeline(), &error)) {
+      std::cerr << "dubravka bml realize: " << error << "\n";
+      status = 1;
+    }
+  }
   return status;
 }
 
@@ -123,7 +194,14 @@ void add_bml_command(CLI::App& root, int& exit_code) {
   auto realize_files = std::make_shared<std::vector<std::string>>();
   CLI::App* realize = bml->add_subcommand("realize", "Run BML files on a virtual clock and print every feedback element, one per line");
   realize->add_option("files", *realize_files, "FILE[@SECONDS]: send FILE's blocks at SECONDS (default 0)")->required();
-  realize->callback([realize_files, &exit_code] { exit_code = run_realize(*realize_files); });
+  realize->add_option("--audio-out", speech_out().audio_out, "Write the speech (espeak-ng, or the recordings) to FILE.wav on the realizer's time base");
+  realize->add_option("--timing", speech_out().timing, "Word timing: exact (TTS events), predicted (network), predicted+corrected, estimated");
+  realize->add_option("--voice", speech_out().voice, "espeak-ng voice (default en+f3)");
+  auto pose_out = std::make_shared<PoseOutOptions>();
+  realize->add_option("--pose-out", pose_out->path, "Write one pose per frame (JSON lines: realizer.pose plus standard joints) to FILE");
+  realize->add_option("--fps", pose_out->fps, "Frames per second of --pose-out (default 30)")->check(CLI::PositiveNumber);
+  realize->add_option("--rig", pose_out->rig, "Rig profile of --pose-out: a name in assets/rigs (dubravka, robot_expressive) or a path");
+  realize->callback([realize_files, pose_out, &exit_code] { exit_code = run_realize(*realize_files, *pose_out); });
 
   auto plan_file = std::make_shared<std::string>();
   CLI::App* plan = bml->add_subcommand("plan", "Print the resolved timeline of a BML file as a table");

@@ -1,4 +1,7 @@
-# perception/motion_detector: built in issue 7. Until its sources arrive the target only carries its dependencies,
-# so that app/ and tests can already link against it.
-add_library(dubravka_motion_detector INTERFACE)
-target_link_libraries(dubravka_motion_detector INTERFACE dubravka_core)
+# perception/motion_detector: motion and presence in the configured user areas of a camera (issue 7).
+dubravka_module(dubravka_motion_detector
+  SOURCES
+    src/motion_detector.cpp
+    src/user_areas.cpp
+  PUBLIC_DEPS dubravka_core dubravka_opencv
+  PRIVATE_DEPS spdlog::spdlog)

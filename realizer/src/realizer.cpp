@@ -621,6 +621,87 @@ bool Realizer::idle() const {
   return std::none_of(blocks_.begin(), blocks_.end(), [](const auto& b) { return b->active(); });
 }
 
+std::optional<BehaviourSpec> Realizer::behaviour_spec(const std::string& block, const std::string& behaviour) const {
+  std::lock_guard lock(mutex_);
+  for (auto it = blocks_.rbegin(); it != blocks_.rend(); ++it) {
+    if ((*it)->plan.id() != block) continue;
+    for (const PlannedBehaviour& pb : (*it)->plan.behaviours)
+      if (pb.id() == behaviour) return *pb.spec;
+  }
+  return std::nullopt;
+}
+
+namespace {
+// The timing of one speech replaced by its real times; every other speech as before.
+class RetimedSpeech final : public SpeechTiming {
+ public:
+  RetimedSpeech(const SpeechTiming& base, const BehaviourSpec& speech, const SpeechTimes& actual)
+      : base_(base), speech_(speech), actual_(actual) {}
+  SpeechTimes time(const std::vector<std::string>& words, const std::string& audio_file) const override {
+    if (words == speech_.words && audio_file == speech_.audio_file && actual_.word_starts.size() == words.size()) return actual_;
+    return base_.time(words, audio_file);
+  }
+
+ private:
+  const SpeechTiming& base_;
+  const BehaviourSpec& speech_;
+  const SpeechTimes& actual_;
+};
+}  // namespace
+
+bool Realizer::retime_speech(const std::string& block, const std::string& behaviour, const SpeechTimes& actual) {
+  bool found = false;
+  {
+    std::lock_guard lock(mutex_);
+    Scheduled* b = find_active(block);
+    const PlannedBehaviour* speech = nullptr;
+    if (b)
+      for (const PlannedBehaviour& pb : b->plan.behaviours)
+        if (pb.id() == behaviour && pb.type() == BehaviourType::Speech) speech = &pb;
+    if (b && speech && actual.word_starts.size() == speech->spec->words.size()) {
+      RetimedSpeech timing(speech_, *speech->spec, actual);
+      PlannedBlock again = plan_block(b->plan.source, timing, options_.planner);
+      if (!again.failed) {
+        found = true;
+        double now_local = b->started ? to_seconds(clock_.now() - b->start) : 0.0;
+        std::vector<std::vector<char>> reported(b->plan.behaviours.size());
+        for (std::size_t i = 0; i < b->plan.behaviours.size(); ++i) reported[i].assign(b->plan.behaviours[i].syncs.size(), 0);
+        for (std::size_t e = 0; e < b->next && e < b->events.size(); ++e)
+          reported[static_cast<std::size_t>(b->events[e].behaviour)][static_cast<std::size_t>(b->events[e].sync)] = 1;
+        // The new plan may place the speech elsewhere in the block; it has started where it was.
+        double shift = 0;
+        if (const PlannedBehaviour* fresh_speech = again.find(behaviour)) shift = speech->start() - fresh_speech->start();
+        for (std::size_t i = 0; i < b->plan.behaviours.size(); ++i) {
+          PlannedBehaviour& pb = b->plan.behaviours[i];
+          const PlannedBehaviour* fresh = again.find(pb.id());
+          if (!fresh) continue;
+          for (std::size_t s = 0; s < pb.syncs.size(); ++s) {
+            if (reported[i][s]) continue;
+            if (const PlannedSync* ns = fresh->find(pb.syncs[s].name)) pb.syncs[s].time = std::max(ns->time + shift, now_local);
+          }
+        }
+        for (std::size_t e = b->next; e < b->events.size(); ++e) {
+          Event& ev = b->events[e];
+          ev.local = b->plan.behaviours[static_cast<std::size_t>(ev.behaviour)].syncs[static_cast<std::size_t>(ev.sync)].time;
+        }
+        std::stable_sort(b->events.begin() + static_cast<std::ptrdiff_t>(std::min(b->next, b->events.size())), b->events.end(),
+                         [](const Event& x, const Event& y) { return x.local < y.local; });
+        double end = b->started ? std::max(0.0, now_local) : 0.0;
+        b->plan.duration = 0;
+        for (std::size_t i = 0; i < b->plan.behaviours.size(); ++i) {
+          b->plan.duration = std::max(b->plan.duration, b->plan.behaviours[i].end());
+          if (!b->interrupted[i]) end = std::max(end, b->plan.behaviours[i].end());
+        }
+        b->end_local = end;
+        reschedule_appends();
+        if (b->predicted) predict(*b);
+      }
+    }
+  }
+  dispatch();
+  return found;
+}
+
 std::optional<BlockState> Realizer::state(const std::string& block) const {
   std::lock_guard lock(mutex_);
   std::optional<BlockState> found;

@@ -81,6 +81,14 @@ class Realizer {
   // Takes output.bml requests from the bus and publishes feedback there as realizer.feedback.
   void attach(Bus& bus);
 
+  // Issue 5 (speech). The spec of a behaviour of an active block (e.g. the words of a speech that has
+  // just started); nullopt when there is none.
+  std::optional<BehaviourSpec> behaviour_spec(const std::string& block, const std::string& behaviour) const;
+  // The real word times of a speech behaviour have arrived (TTS events): the block is planned again
+  // with them, and every sync point not yet reported moves to its new time (at the earliest now);
+  // what has been reported stays. A predictionFeedback tells the new times. False: no such speech.
+  bool retime_speech(const std::string& block, const std::string& behaviour, const SpeechTimes& actual);
+
   std::optional<BlockState> state(const std::string& block) const;
   std::vector<ActiveBehaviour> active_behaviours() const;
   double global_seconds(TimePoint t) const;

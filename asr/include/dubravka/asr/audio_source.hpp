@@ -1,0 +1,100 @@
+#pragma once
+// Where microphone audio comes from, behind one interface: PortAudio capture (portaudio_source.hpp),
+// WAV files (here) and recorded sessions (session_source.hpp). Every source delivers 16 kHz mono
+// blocks stamped with the time their first sample was captured.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "dubravka/asr/audio.hpp"
+#include "dubravka/core/clock.hpp"
+#include "dubravka/core/time.hpp"
+
+namespace dubravka::asr {
+
+struct AudioChunk {
+  TimePoint time;                    // capture time of samples[0]
+  std::int64_t first_sample = 0;     // index of samples[0] in the source's stream
+  std::vector<std::int16_t> samples; // 16 kHz mono
+};
+
+// A source cannot deliver (missing device, unreadable file, device gone): the message says why.
+class SourceError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class AudioSource {
+ public:
+  virtual ~AudioSource() = default;
+  virtual const std::string& microphone() const = 0;  // id: messages come from "mic.<id>"
+  virtual const std::string& area() const = 0;        // the user area it serves
+  // Live sources (devices) are retried after a failure; files and recordings are not.
+  virtual bool live() const = 0;
+  virtual void open() = 0;                    // throws SourceError
+  virtual std::optional<AudioChunk> read() = 0;  // nullopt at the end; throws SourceError
+  virtual void close() = 0;
+};
+
+struct SourceSpec {
+  std::string microphone;
+  std::string area;
+};
+
+// A WAV file (any rate or channel count: mixed or one channel picked, resampled to 16 kHz).
+class WavSource final : public AudioSource {
+ public:
+  WavSource(std::filesystem::path file, SourceSpec spec, TimePoint start = TimePoint{}, int channel = -1,
+            Duration block = std::chrono::milliseconds(20));
+  const std::string& microphone() const override { return spec_.microphone; }
+  const std::string& area() const override { return spec_.area; }
+  bool live() const override { return false; }
+  void open() override;
+  std::optional<AudioChunk> read() override;
+  void close() override;
+
+ private:
+  std::filesystem::path file_;
+  SourceSpec spec_;
+  TimePoint start_;
+  int channel_;
+  std::size_t block_;
+  PcmAudio audio_;
+  std::size_t pos_ = 0;
+  bool open_ = false;
+};
+
+// Samples in memory (tests, benchmarks), optionally failing after `fail_after` samples as a device
+// that dies mid-utterance would.
+class MemorySource final : public AudioSource {
+ public:
+  MemorySource(std::vector<std::int16_t> samples, SourceSpec spec, TimePoint start = TimePoint{},
+               Duration block = std::chrono::milliseconds(20), std::int64_t fail_after = -1, bool live = false);
+  const std::string& microphone() const override { return spec_.microphone; }
+  const std::string& area() const override { return spec_.area; }
+  bool live() const override { return live_; }
+  void open() override;
+  std::optional<AudioChunk> read() override;
+  void close() override {}
+  int opens() const { return opens_; }
+  // Deliver in real time on `clock`, as a device does (each block when its last sample is due).
+  void pace_with(Clock& clock) { pace_ = &clock; }
+
+ private:
+  std::vector<std::int16_t> samples_;
+  SourceSpec spec_;
+  TimePoint start_;
+  std::size_t block_;
+  std::int64_t fail_after_;
+  bool live_;
+  std::size_t pos_ = 0;
+  int opens_ = 0;
+  bool failed_ = false;
+  Clock* pace_ = nullptr;
+  std::optional<TimePoint> paced_from_;
+};
+
+}  // namespace dubravka::asr

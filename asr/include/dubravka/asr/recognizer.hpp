@@ -1,0 +1,88 @@
+#pragma once
+// Whole-utterance recognition with pocketsphinx (en-us), constrained by the grammar and/or keyword
+// list the dialogue sends for its current state, with out-of-grammar rejection.
+//
+// One Recognizer holds one pocketsphinx decoder: use one per channel (a decoder is not thread-safe).
+// This header includes no pocketsphinx header (they clash with OpenCV's); only recognizer.cpp does.
+//
+// Decoding an utterance:
+//  1. the grammar's closed part (alternatives without `+`/`*`), when it has one;
+//  2. when it has repetitions (a word loop such as the dialogue's `<word>+`): the grammar with each
+//     repetition bounded to two (JsgfGrammar::bounded), with a stricter acceptance; the unbounded
+//     grammar only when `unbounded_pass` is set (slow, and it fits unrelated speech word by word);
+//  3. the keyword list, when there is one (keywords spot inside free speech);
+//  and otherwise: unrecognized. A grammar hypothesis is accepted when its acoustic score is close
+//  enough to that of an unconstrained phone loop decoded on the same audio, for the utterance as a
+//  whole and for its worst word (a log-likelihood-ratio test): speech the grammar cannot produce is
+//  flagged as unrecognized instead of being forced onto the nearest sentence.
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "dubravka/core/speech_messages.hpp"
+
+namespace dubravka::asr {
+
+struct RecognizerOptions {
+  std::filesystem::path model_dir;      // holds en-us/, cmudict-en-us.dict, en-us-phone.lm.bin; "" = Debian's
+  std::filesystem::path extra_dictionary;  // "" = the project's asr/data/dubravka.dict
+  // Acceptance: per-frame log-likelihood ratio (phone loop minus grammar path, pocketsphinx score
+  // units) for the utterance and for its worst word; larger means a worse fit.
+  double max_utterance_llr = 46.0;
+  double max_word_llr = 100.0;
+  double open_factor = 0.75;            // thresholds for the word-loop passes are multiplied by this
+  bool unbounded_pass = false;          // also try the grammar with its repetitions unbounded
+  bool open_decode = false;             // decode rejected speech with the en-us language model for the log
+  // Extra pocketsphinx options ("-beam", "1e-50", ...), applied after Dubravka's own (tuning only).
+  std::vector<std::string> decoder_args;
+};
+
+struct Decoded {
+  bool recognized = false;
+  std::string text;                     // lower case, single spaces (recognized) or ""
+  std::vector<RecognizedWord> words;    // times from the start of the decoded audio
+  double confidence = 0.0;              // 0..1
+  std::string grammar;                  // the grammar's name
+  std::string pass;                     // "closed", "bounded", "open", "keywords" or "" (rejected)
+  std::string hypothesis;               // rejected: the best grammar match (or the open decode)
+  double utterance_llr = 0.0;           // of the best grammar hypothesis (see RecognizerOptions)
+  double worst_word_llr = 0.0;
+  double audio_seconds = 0.0;
+  double cpu_seconds = 0.0;             // CPU spent decoding (both decoder threads)
+};
+
+// Thrown when the acoustic model or dictionary cannot be loaded.
+class ModelError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Recognizer {
+ public:
+  explicit Recognizer(RecognizerOptions options = {});  // throws ModelError
+  ~Recognizer();
+  Recognizer(const Recognizer&) = delete;
+  Recognizer& operator=(const Recognizer&) = delete;
+
+  // Installs what to listen for (takes effect for the next decode). Throws InputError for a bad
+  // grammar or keyword list, or a word with no pronunciation; the previous grammar stays in force.
+  void set_grammar(const RecognitionGrammar& grammar);
+  bool has_grammar() const;
+  const std::string& grammar_name() const;
+
+  // Decodes one whole utterance (16 kHz mono).
+  Decoded decode(std::span<const std::int16_t> samples);
+
+  // Words added to the dictionary so far, with the phones used (for the log and tests).
+  std::vector<std::pair<std::string, std::string>> added_words() const;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace dubravka::asr

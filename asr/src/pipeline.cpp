@@ -1,0 +1,342 @@
+#include "dubravka/asr/pipeline.hpp"
+
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+
+#include "dubravka/asr/audio.hpp"
+#include "dubravka/asr/jsgf.hpp"
+#include "dubravka/core/diagnostic.hpp"
+#include "dubravka/core/media.hpp"
+#include "dubravka/core/message.hpp"
+#include "dubravka/core/speech_messages.hpp"
+
+namespace dubravka::asr {
+namespace {
+using Steady = std::chrono::steady_clock;
+
+struct Job {
+  Utterance utterance;
+  Steady::time_point endpoint_time;
+};
+}  // namespace
+
+struct AsrPipeline::Impl {
+  Bus& bus;
+  Clock& clock;
+  AsrOptions options;
+  std::mutex ep_mutex;
+  Endpointer endpointer;
+  std::vector<Subscription> subscriptions;
+
+  std::mutex grammar_mutex;
+  RecognitionGrammar grammar;
+  int grammar_generation = 0;
+
+  mutable std::mutex stats_mutex;
+  AsrStats stats;
+
+  struct Worker {
+    std::thread thread;
+    std::mutex mutex;
+    std::condition_variable wake, idle;
+    std::deque<Job> jobs;
+    bool busy = false;
+    bool stop = false;
+    std::string microphone, area;
+  };
+  std::mutex workers_mutex;
+  std::vector<std::unique_ptr<Worker>> workers;
+
+  Impl(Bus& b, Clock& c, AsrOptions o) : bus(b), clock(c), options(std::move(o)), endpointer(options.endpoint) {}
+
+  ~Impl() {
+    for (auto& s : subscriptions) s.unsubscribe();
+    std::lock_guard lock(workers_mutex);
+    for (auto& w : workers) {
+      {
+        std::lock_guard wl(w->mutex);
+        w->stop = true;
+      }
+      w->wake.notify_all();
+    }
+    for (auto& w : workers)
+      if (w->thread.joinable()) w->thread.join();
+  }
+
+  template <class T>
+  void publish(T value, TimePoint origin) {
+    bus.publish(make_message(std::move(value), options.source, origin, clock));
+  }
+
+  // Called with ep_mutex held.
+  int channel_for(const std::string& microphone, const std::string& area) {
+    int c = endpointer.channel_of(microphone);
+    if (c >= 0) return c;
+    c = endpointer.add_channel(microphone, area);
+    std::lock_guard lock(workers_mutex);
+    auto w = std::make_unique<Worker>();
+    w->microphone = microphone;
+    w->area = area;
+    Worker* raw = w.get();
+    workers.push_back(std::move(w));
+    raw->thread = std::thread([this, raw] { run_worker(*raw); });
+    return c;
+  }
+
+  void handle(std::vector<EndpointEvent> events) {
+    for (auto& e : events) {
+      const auto& mic = endpointer_channel(e.channel);
+      switch (e.kind) {
+        case EndpointEvent::Kind::SpeechStart:
+        case EndpointEvent::Kind::SpeechEnd: {
+          SpeechActivity a;
+          a.microphone = mic.first;
+          a.area = mic.second;
+          a.speaking = e.kind == EndpointEvent::Kind::SpeechStart;
+          publish(std::move(a), e.time);
+          break;
+        }
+        case EndpointEvent::Kind::Collision: {
+          SpeechCollision c;
+          c.overlap = e.overlap;
+          {
+            std::lock_guard lock(stats_mutex);
+            ++stats.collisions;
+          }
+          publish(c, e.time);
+          break;
+        }
+        case EndpointEvent::Kind::Utterance: {
+          if (e.utterance->collided && !options.decode_collisions) break;
+          Worker* w = nullptr;
+          {
+            std::lock_guard lock(workers_mutex);
+            if (e.channel >= 0 && static_cast<std::size_t>(e.channel) < workers.size()) w = workers[static_cast<std::size_t>(e.channel)].get();
+          }
+          if (!w) break;
+          {
+            std::lock_guard lock(w->mutex);
+            w->jobs.push_back({std::move(*e.utterance), Steady::now()});
+          }
+          w->wake.notify_all();
+          break;
+        }
+      }
+    }
+  }
+
+  std::pair<std::string, std::string> endpointer_channel(int c) {
+    std::lock_guard lock(workers_mutex);
+    if (c < 0 || static_cast<std::size_t>(c) >= workers.size()) return {"", ""};
+    return {workers[static_cast<std::size_t>(c)]->microphone, workers[static_cast<std::size_t>(c)]->area};
+  }
+
+  void run_worker(Worker& w) {
+    std::unique_ptr<Recognizer> rec;
+    std::string load_error;
+    try {
+      rec = std::make_unique<Recognizer>(options.recognizer);
+    } catch (const std::exception& e) {
+      load_error = e.what();
+      spdlog::error("asr: mic.{}: cannot load the recognizer: {}", w.microphone, load_error);
+    }
+    int applied = 0;
+    while (true) {
+      Job job;
+      {
+        std::unique_lock lock(w.mutex);
+        w.wake.wait(lock, [&] { return w.stop || !w.jobs.empty(); });
+        if (w.jobs.empty()) return;  // stop requested and nothing left
+        job = std::move(w.jobs.front());
+        w.jobs.pop_front();
+        w.busy = true;
+      }
+      decode(w, rec.get(), applied, std::move(job));
+      {
+        std::lock_guard lock(w.mutex);
+        w.busy = false;
+      }
+      w.idle.notify_all();
+    }
+  }
+
+  void decode(Worker& w, Recognizer* rec, int& applied, Job job) {
+    const Utterance& u = job.utterance;
+    const double duration = to_seconds(u.end - u.start);
+    RecognitionGrammar g;
+    int gen = 0;
+    {
+      std::lock_guard lock(grammar_mutex);
+      gen = grammar_generation;
+      if (gen != applied) g = grammar;
+    }
+    if (rec && gen != applied) {
+      try {
+        rec->set_grammar(g);
+      } catch (const InputError& e) {
+        std::string why;
+        for (auto& d : e.diagnostics()) why += (why.empty() ? "" : "; ") + d.to_string();
+        spdlog::warn("asr: mic.{}: grammar '{}' refused, keeping the previous one: {}", w.microphone, g.name, why);
+        std::lock_guard lock(stats_mutex);
+        ++stats.grammar_errors;
+      }
+      applied = gen;
+    }
+    Decoded d;
+    if (rec && rec->has_grammar()) {
+      try {
+        d = rec->decode(u.samples);
+      } catch (const std::exception& e) {
+        spdlog::error("asr: mic.{}: decoding failed: {}", w.microphone, e.what());
+        d = Decoded{};
+        d.grammar = rec->grammar_name();
+      }
+    }
+    if (d.recognized) {
+      SpeechRecognized r;
+      r.area = u.area;
+      r.text = d.text;
+      for (auto wd : d.words) {
+        wd.start = std::max(0.0, wd.start - u.lead_in);
+        wd.end = std::max(wd.start, wd.end - u.lead_in);
+        r.words.push_back(wd);
+      }
+      r.duration = duration;
+      r.confidence = d.confidence;
+      r.grammar = d.grammar;
+      publish(std::move(r), u.start);
+    } else {
+      SpeechUnrecognized r;
+      r.area = u.area;
+      r.duration = duration;
+      r.hypothesis = d.hypothesis;
+      r.grammar = d.grammar;
+      publish(std::move(r), u.start);
+    }
+    const double latency = std::chrono::duration<double>(Steady::now() - job.endpoint_time).count();
+    std::lock_guard lock(stats_mutex);
+    ++stats.utterances;
+    ++(d.recognized ? stats.recognized : stats.unrecognized);
+    stats.audio_seconds += d.audio_seconds;
+    stats.cpu_seconds += d.cpu_seconds;
+    stats.latencies.push_back(latency);
+  }
+
+  void wait_idle() {
+    std::vector<Worker*> ws;
+    {
+      std::lock_guard lock(workers_mutex);
+      for (auto& w : workers) ws.push_back(w.get());
+    }
+    for (auto* w : ws) {
+      std::unique_lock lock(w->mutex);
+      w->idle.wait(lock, [&] { return w->jobs.empty() && !w->busy; });
+    }
+  }
+};
+
+AsrPipeline::AsrPipeline(Bus& bus, Clock& clock, AsrOptions options) : impl_(std::make_unique<Impl>(bus, clock, std::move(options))) {
+  auto& d = *impl_;
+  SubscribeOptions inline_options;
+  inline_options.delivery = Delivery::Inline;
+  inline_options.name = "asr audio";
+  d.subscriptions.push_back(bus.subscribe(
+      std::string(AudioBlock::kType),
+      [&d](const Message& m) {
+        const auto* b = m.get<AudioBlock>();
+        if (!b || b->samples.empty()) return;
+        std::lock_guard lock(d.ep_mutex);
+        if (b->sample_rate != kSampleRate) {
+          spdlog::warn("asr: mic.{} delivers {} Hz audio; 16000 expected, block ignored", b->microphone, b->sample_rate);
+          return;
+        }
+        const int c = d.channel_for(b->microphone, b->area);
+        d.handle(d.endpointer.push(c, m.origin, b->samples));
+      },
+      inline_options));
+  inline_options.name = "asr agent audio";
+  d.subscriptions.push_back(bus.subscribe(
+      std::string(AgentAudio::kType),
+      [&d](const Message& m) {
+        const auto* a = m.get<AgentAudio>();
+        if (!a) return;
+        std::lock_guard lock(d.ep_mutex);
+        d.endpointer.push_reference(m.origin, a->sample_rate, a->samples);
+      },
+      inline_options));
+  inline_options.name = "asr grammar";
+  d.subscriptions.push_back(bus.subscribe(
+      std::string(RecognitionGrammar::kType),
+      [this](const Message& m) {
+        RecognitionGrammar g;
+        if (const auto* typed = m.get<RecognitionGrammar>()) {
+          g = *typed;
+        } else {
+          try {
+            g = m.payload_json().get<RecognitionGrammar>();
+          } catch (const std::exception& e) {
+            spdlog::warn("asr: unreadable dialogue.grammar message: {}", e.what());
+            return;
+          }
+        }
+        try {
+          set_grammar(g);
+        } catch (const InputError& e) {
+          std::string why;
+          for (auto& diag : e.diagnostics()) why += (why.empty() ? "" : "; ") + diag.to_string();
+          spdlog::warn("asr: grammar '{}' refused, keeping the previous one: {}", g.name, why);
+          std::lock_guard lock(impl_->stats_mutex);
+          ++impl_->stats.grammar_errors;
+        }
+      },
+      inline_options));
+  inline_options.name = "asr source status";
+  d.subscriptions.push_back(bus.subscribe(
+      std::string(SourceStatus::kType),
+      [&d](const Message& m) {
+        const auto* s = m.get<SourceStatus>();
+        if (!s || s->device.rfind("mic.", 0) != 0) return;
+        if (s->state != SourceStatus::State::Failed && s->state != SourceStatus::State::Ended) return;
+        std::lock_guard lock(d.ep_mutex);
+        const int c = d.endpointer.channel_of(s->device.substr(4));
+        if (c >= 0) d.handle(d.endpointer.close_channel(c));
+      },
+      inline_options));
+}
+
+AsrPipeline::~AsrPipeline() = default;
+
+void AsrPipeline::set_grammar(const RecognitionGrammar& grammar) {
+  const std::filesystem::path source = grammar.name.empty() ? "grammar" : grammar.name;
+  if (grammar.jsgf.empty() && grammar.keywords.empty()) throw InputError(Diagnostic{source, 0, 0, "neither a JSGF grammar nor keywords"});
+  if (!grammar.jsgf.empty()) parse_jsgf(grammar.jsgf, source);  // throws with every problem
+  for (auto& k : grammar.keywords) parse_keywords(k, source);
+  std::lock_guard lock(impl_->grammar_mutex);
+  impl_->grammar = grammar;
+  ++impl_->grammar_generation;
+}
+
+void AsrPipeline::add_microphone(const std::string& microphone, const std::string& area) {
+  std::lock_guard lock(impl_->ep_mutex);
+  impl_->channel_for(microphone, area);
+}
+
+void AsrPipeline::finish() {
+  {
+    std::lock_guard lock(impl_->ep_mutex);
+    impl_->handle(impl_->endpointer.flush());
+  }
+  impl_->wait_idle();
+}
+
+AsrStats AsrPipeline::stats() const {
+  std::lock_guard lock(impl_->stats_mutex);
+  return impl_->stats;
+}
+
+}  // namespace dubravka::asr

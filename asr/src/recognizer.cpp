@@ -1,0 +1,485 @@
+// The only file that includes pocketsphinx/sphinxbase (their `int64` clashes with OpenCV's).
+#include "dubravka/asr/recognizer.hpp"
+
+#include <pocketsphinx.h>
+#include <sphinxbase/err.h>
+#include <time.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+#include <set>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <fstream>
+#include <future>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <unistd.h>
+
+#include <spdlog/spdlog.h>
+
+#include "dubravka/asr/jsgf.hpp"
+#include "dubravka/asr/pronunciation.hpp"
+#include "dubravka/core/diagnostic.hpp"
+
+namespace dubravka::asr {
+namespace {
+
+// sphinxbase reports problems through one process-wide callback; each thread collects its own.
+thread_local std::string sphinx_errors;
+
+void sphinx_log(void*, err_lvl_t level, const char* fmt, ...) {
+  if (level < ERR_WARN) return;
+  char buf[1024];
+  va_list ap;
+  va_start(ap, fmt);
+  std::vsnprintf(buf, sizeof buf, fmt, ap);
+  va_end(ap);
+  std::string msg(buf);
+  while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' ')) msg.pop_back();
+  if (msg.empty()) return;
+  if (sphinx_errors.size() < 8192) sphinx_errors += (sphinx_errors.empty() ? "" : "; ") + msg;
+}
+
+void install_logging() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    err_set_callback(sphinx_log, nullptr);
+    err_set_logfp(nullptr);  // no configuration dump on the console
+  });
+}
+
+std::string take_errors() {
+  std::string s;
+  s.swap(sphinx_errors);
+  return s;
+}
+
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + ts.tv_nsec * 1e-9;
+}
+
+bool is_filler(const std::string& w) {
+  return w.empty() || w[0] == '<' || w[0] == '[' || w[0] == '(' || w == "SIL" || w == "+SPN+" || w == "+NSN+";
+}
+
+std::string base_word(std::string w) {
+  if (auto p = w.find('('); p != std::string::npos && !w.empty() && w.back() == ')') w.resize(p);
+  return w;
+}
+
+struct Segment {
+  std::string word;
+  int start = 0, end = 0;  // frames, inclusive
+  double ascr = 0;
+};
+
+struct Pass {
+  std::string search;  // pocketsphinx search name
+  double factor = 1.0;
+  const char* label = "closed";
+};
+
+double logistic(double x) { return 1.0 / (1.0 + std::exp(-x)); }
+
+}  // namespace
+
+struct Recognizer::Impl {
+  RecognizerOptions options;
+  ps_decoder_t* ps = nullptr;        // grammars and keywords
+  ps_decoder_t* phone_ps = nullptr;  // the phone loop, decoded at the same time on another thread
+  std::filesystem::path model;
+  std::string grammar_name;
+  bool has_grammar = false;
+  std::vector<Pass> passes;
+  std::string kws_search;
+  bool has_lm = false;
+  int generation = 0;
+  std::vector<std::pair<std::string, std::string>> added;
+  std::multimap<std::string, std::string> extra;
+
+  ~Impl() {
+    if (ps) ps_free(ps);
+    if (phone_ps) ps_free(phone_ps);
+  }
+
+  std::vector<Segment> run(const std::string& search, std::span<const std::int16_t> samples, std::string* hyp_out) {
+    return run_on(ps, search, samples, hyp_out);
+  }
+
+  static std::vector<Segment> run_on(ps_decoder_t* ps, const std::string& search, std::span<const std::int16_t> samples, std::string* hyp_out) {
+    std::vector<Segment> segs;
+    if (ps_set_search(ps, search.c_str()) < 0) throw std::runtime_error("pocketsphinx: no search '" + search + "': " + take_errors());
+    // A fresh stream (frame numbers from 0) and the whole utterance at once, so that cepstral mean
+    // normalisation uses this utterance alone: every decode is independent of the ones before.
+    ps_start_stream(ps);
+    ps_start_utt(ps);
+    ps_process_raw(ps, samples.data(), samples.size(), FALSE, TRUE);
+    ps_end_utt(ps);
+    int32 score = 0;
+    const char* hyp = ps_get_hyp(ps, &score);
+    if (hyp_out) *hyp_out = hyp ? hyp : "";
+    if (!hyp) return segs;
+    for (ps_seg_t* s = ps_seg_iter(ps); s; s = ps_seg_next(s)) {
+      Segment g;
+      g.word = ps_seg_word(s);
+      ps_seg_frames(s, &g.start, &g.end);
+      int32 ascr = 0, lscr = 0, lback = 0;
+      ps_seg_prob(s, &ascr, &lscr, &lback);
+      g.ascr = ascr;
+      if (g.end >= g.start) segs.push_back(std::move(g));
+    }
+    if (std::getenv("DUBRAVKA_ASR_DEBUG")) {
+      std::fprintf(stderr, "%s: %s\n  ", search.c_str(), hyp);
+      for (auto& g : segs) std::fprintf(stderr, "[%s %d-%d %.0f] ", g.word.c_str(), g.start, g.end, g.ascr);
+      std::fprintf(stderr, "\n");
+    }
+    return segs;
+  }
+
+  void add_word(const std::string& word) {
+    if (ps_lookup_word(ps, word.c_str())) {
+      char* p = ps_lookup_word(ps, word.c_str());
+      ckd_free(p);
+      return;
+    }
+    auto range = extra.equal_range(word);
+    std::vector<std::string> prons;
+    for (auto it = range.first; it != range.second; ++it) prons.push_back(it->second);
+    if (prons.empty()) {
+      std::string guess = guess_pronunciation(word);
+      if (!guess.empty()) prons.push_back(guess);
+    }
+    if (prons.empty()) throw InputError(Diagnostic{"grammar", 0, 0, "no pronunciation for the word '" + word + "'"});
+    for (std::size_t i = 0; i < prons.size(); ++i) {
+      const std::string name = i == 0 ? word : word + "(" + std::to_string(i + 1) + ")";
+      if (ps_add_word(ps, name.c_str(), prons[i].c_str(), FALSE) < 0)
+        throw InputError(Diagnostic{"grammar", 0, 0, "cannot add '" + word + "' (" + prons[i] + ") to the dictionary: " + take_errors()});
+      added.emplace_back(word, prons[i]);
+    }
+  }
+};
+
+Recognizer::Recognizer(RecognizerOptions options) : impl_(std::make_unique<Impl>()) {
+  install_logging();
+  impl_->options = options;
+  const std::filesystem::path dir = options.model_dir.empty() ? std::filesystem::path(DUBRAVKA_POCKETSPHINX_MODEL_DIR) : options.model_dir;
+  const auto hmm = dir / "en-us";
+  const auto dict = dir / "cmudict-en-us.dict";
+  const auto phone_lm = dir / "en-us-phone.lm.bin";
+  for (const auto& p : {hmm / "mdef", hmm / "means", hmm / "feat.params", dict, phone_lm}) {
+    std::error_code ec;
+    if (!std::filesystem::exists(p, ec))
+      throw ModelError("pocketsphinx model incomplete: " + p.string() + " is missing (install pocketsphinx-en-us)");
+  }
+  impl_->model = dir;
+  const auto extra = options.extra_dictionary.empty() ? project_dictionary() : options.extra_dictionary;
+  std::error_code ec;
+  if (std::filesystem::exists(extra, ec)) {
+    try {
+      impl_->extra = load_dictionary(extra);
+    } catch (const InputError& e) {
+      throw ModelError(std::string("bad pronunciation dictionary: ") + e.diagnostics().front().to_string());
+    }
+  }
+  const std::string hmm_s = hmm.string(), dict_s = dict.string();
+  // Whole utterances: cepstral mean from the utterance itself (-cmn current); -wip 1e-3 keeps word
+  // loops from inserting short words; the phone loop uses context-independent phones (fast).
+  std::vector<std::string> args = {"-hmm", hmm_s, "-dict", dict_s, "-samprate", "16000", "-allphone_ci", "yes",
+                                    "-wip", "1e-3", "-remove_noise", "yes", "-remove_silence", "no", "-cmn", "current"};
+  if (const char* env = std::getenv("DUBRAVKA_PS_ARGS")) {
+    std::istringstream in(env);
+    std::string a;
+    while (in >> a) args.push_back(a);
+  }
+  args.insert(args.end(), options.decoder_args.begin(), options.decoder_args.end());
+  std::vector<char*> argv{const_cast<char*>("dubravka")};
+  for (auto& a : args) argv.push_back(a.data());
+  cmd_ln_t* config = cmd_ln_parse_r(nullptr, ps_args(), static_cast<int32>(argv.size()), argv.data(), FALSE);
+  if (!config) throw ModelError("pocketsphinx configuration refused: " + take_errors());
+  impl_->ps = ps_init(config);
+  impl_->phone_ps = impl_->ps ? ps_init(config) : nullptr;
+  cmd_ln_free_r(config);
+  if (!impl_->ps || !impl_->phone_ps) throw ModelError("pocketsphinx could not load " + dir.string() + ": " + take_errors());
+  if (ps_set_allphone_file(impl_->phone_ps, "_phone", phone_lm.string().c_str()) < 0)
+    throw ModelError("pocketsphinx could not load the phone loop " + phone_lm.string() + ": " + take_errors());
+  take_errors();
+}
+
+Recognizer::~Recognizer() = default;
+
+bool Recognizer::has_grammar() const { return impl_->has_grammar; }
+const std::string& Recognizer::grammar_name() const { return impl_->grammar_name; }
+std::vector<std::pair<std::string, std::string>> Recognizer::added_words() const { return impl_->added; }
+
+void Recognizer::set_grammar(const RecognitionGrammar& grammar) {
+  auto& d = *impl_;
+  if (grammar.jsgf.empty() && grammar.keywords.empty())
+    throw InputError(Diagnostic{grammar.name.empty() ? "grammar" : grammar.name, 0, 0, "neither a JSGF grammar nor keywords: nothing to listen for"});
+  const std::filesystem::path source = grammar.name.empty() ? "grammar" : grammar.name;
+  std::optional<JsgfGrammar> full, closed;
+  std::set<std::string> words;
+  if (!grammar.jsgf.empty()) {
+    full = parse_jsgf(grammar.jsgf, source);
+    words = full->words();
+    if (full->has_repetition()) closed = full->closed();
+  }
+  std::vector<Keyword> keywords;
+  for (auto& k : grammar.keywords) {
+    auto parsed = parse_keywords(k, source);
+    keywords.insert(keywords.end(), parsed.begin(), parsed.end());
+  }
+  for (auto& k : keywords) {
+    std::istringstream in(k.phrase);
+    std::string w;
+    while (in >> w) words.insert(w);
+  }
+  take_errors();
+  for (auto& w : words) {
+    try {
+      d.add_word(w);
+    } catch (const InputError& e) {
+      Diagnostic diag = e.diagnostics().front();
+      diag.file = source;
+      throw InputError(diag);
+    }
+  }
+  // New searches under fresh names; the old ones are dropped only once everything is in place.
+  const std::string gen = std::to_string(++d.generation);
+  std::vector<Pass> passes;
+  auto add_jsgf = [&](const std::string& name, const std::string& text) {
+    if (ps_set_jsgf_string(d.ps, name.c_str(), text.c_str()) < 0) {
+      std::string why = take_errors();
+      throw InputError(Diagnostic{source, 0, 0, "pocketsphinx refused the grammar" + (why.empty() ? std::string() : ": " + why)});
+    }
+  };
+  std::vector<std::string> created;
+  try {
+    if (full) {
+      auto add_pass = [&](const std::string& label, const JsgfGrammar& g, double factor) {
+        const std::string search = label + gen;
+        add_jsgf(search, g.to_text());
+        created.push_back(search);
+        passes.push_back({search, factor, label == "closed" ? "closed" : (label == "bounded" ? "bounded" : "open")});
+      };
+      if (!full->has_repetition()) {
+        add_pass("closed", *full, 1.0);
+      } else {
+        if (closed) add_pass("closed", *closed, 1.0);
+        add_pass("bounded", full->bounded(), d.options.open_factor);
+        if (d.options.unbounded_pass) add_pass("open", *full, d.options.open_factor);
+      }
+    }
+    std::string kws;
+    if (!keywords.empty()) {
+      char tmpl[] = "/tmp/dubravka_kws_XXXXXX";
+      const int fd = mkstemp(tmpl);
+      if (fd < 0) throw std::runtime_error("cannot create a temporary keyword file");
+      close(fd);
+      {
+        std::ofstream out(tmpl);
+        for (auto& k : keywords) {
+          int phones = 0;
+          std::istringstream in(k.phrase);
+          std::string w;
+          while (in >> w) {
+            char* p = ps_lookup_word(d.ps, w.c_str());
+            if (p) {
+              phones += static_cast<int>(std::count(p, p + std::strlen(p), ' ')) + 1;
+              ckd_free(p);
+            }
+          }
+          double thr = k.threshold > 0 ? k.threshold : std::pow(10.0, -std::clamp(3.0 * phones, 5.0, 40.0));
+          char buf[64];
+          std::snprintf(buf, sizeof buf, "%.3g", thr);
+          out << k.phrase << " /" << buf << "/\n";
+        }
+      }
+      kws = "kws" + gen;
+      const int rc = ps_set_kws(d.ps, kws.c_str(), tmpl);
+      std::filesystem::remove(tmpl);
+      if (rc < 0) throw InputError(Diagnostic{source, 0, 0, "pocketsphinx refused the keyword list: " + take_errors()});
+      created.push_back(kws);
+    }
+    // Drop the previous generation.
+    for (auto& p : d.passes) ps_unset_search(d.ps, p.search.c_str());
+    if (!d.kws_search.empty()) ps_unset_search(d.ps, d.kws_search.c_str());
+    d.passes = std::move(passes);
+    d.kws_search = kws;
+  } catch (...) {
+    for (auto& n : created) ps_unset_search(d.ps, n.c_str());
+    throw;
+  }
+  d.grammar_name = grammar.name;
+  d.has_grammar = true;
+  take_errors();
+}
+
+Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
+  auto& d = *impl_;
+  Decoded out;
+  out.grammar = d.grammar_name;
+  out.audio_seconds = static_cast<double>(samples.size()) / 16000.0;
+  const double cpu0 = thread_cpu_seconds();
+  // Nothing to decode: no grammar, under 0.1 s, or no frame that could be speech.
+  double loudest = -120;
+  for (std::size_t i = 0; i + 160 <= samples.size(); i += 160) {
+    double sum = 0;
+    for (std::size_t k = i; k < i + 160; ++k) sum += (samples[k] / 32768.0) * (samples[k] / 32768.0);
+    loudest = std::max(loudest, sum > 0 ? 10 * std::log10(sum / 160) : -120.0);
+  }
+  if (!d.has_grammar || samples.size() < 1600 || loudest < -65) {
+    out.cpu_seconds = thread_cpu_seconds() - cpu0;
+    return out;
+  }
+  // The phone loop runs on its own decoder, on another thread, while the grammars are tried here.
+  double phone_cpu = 0;
+  std::future<std::vector<Segment>> phone_future = std::async(std::launch::async, [&d, samples, &phone_cpu] {
+    const double t0 = thread_cpu_seconds();
+    auto segs = Impl::run_on(d.phone_ps, "_phone", samples, nullptr);
+    phone_cpu = thread_cpu_seconds() - t0;
+    return segs;
+  });
+  std::vector<double> phone_frame;  // per-frame acoustic score of the phone loop
+  auto phone_scores = [&]() -> const std::vector<double>& {
+    if (!phone_frame.empty()) return phone_frame;
+    auto segs = phone_future.get();
+    int n = 0;
+    for (auto& s : segs) n = std::max(n, s.end + 1);
+    phone_frame.assign(static_cast<std::size_t>(std::max(n, 1)), 0.0);
+    for (auto& s : segs) {
+      const double per = s.ascr / (s.end - s.start + 1);
+      for (int f = s.start; f <= s.end; ++f) phone_frame[static_cast<std::size_t>(f)] = per;
+    }
+    return phone_frame;
+  };
+  struct Join {  // never leave the phone loop running on `samples` after returning
+    std::future<std::vector<Segment>>& f;
+    ~Join() {
+      if (f.valid()) f.wait();
+    }
+  } join{phone_future};
+  std::string best_rejected;
+  for (auto& pass : d.passes) {
+    std::string hyp;
+    auto segs = d.run(pass.search, samples, &hyp);
+    std::vector<const Segment*> words;
+    for (auto& s : segs)
+      if (!is_filler(s.word)) words.push_back(&s);
+    if (words.empty()) continue;
+    const auto& ph = phone_scores();
+    auto phone_sum = [&](int a, int b) {
+      double t = 0;
+      for (int f = a; f <= b; ++f)
+        if (f >= 0 && static_cast<std::size_t>(f) < ph.size()) t += ph[static_cast<std::size_t>(f)];
+      return t;
+    };
+    const int span_a = words.front()->start, span_b = words.back()->end;
+    double gram = 0;
+    double worst = 0;
+    std::vector<double> word_llr;
+    for (auto& s : segs) {
+      const int len = s.end - s.start + 1;
+      const double llr = (phone_sum(s.start, s.end) - s.ascr) / len;
+      if (s.end >= span_a && s.start <= span_b) gram += s.ascr;
+      if (!is_filler(s.word)) {
+        word_llr.push_back(llr);
+        worst = std::max(worst, llr);
+      } else if (len >= 15) {
+        worst = std::max(worst, llr);  // silence or noise laid over speech
+      }
+    }
+    // Frames of the span: fillers inside it count too (from their first to the last word's end).
+    int first = span_b, last = span_a;
+    for (auto& s : segs)
+      if (s.end >= span_a && s.start <= span_b) {
+        first = std::min(first, s.start);
+        last = std::max(last, s.end);
+      }
+    const double utt_llr = (phone_sum(first, last) - gram) / std::max(1, last - first + 1);
+    const double max_utt = d.options.max_utterance_llr * pass.factor;
+    const double max_word = d.options.max_word_llr * pass.factor;
+    std::string text;
+    for (auto* w : words) text += (text.empty() ? "" : " ") + base_word(w->word);
+    const bool accept = utt_llr <= max_utt && worst <= max_word;
+    if (best_rejected.empty() || accept) {
+      out.utterance_llr = utt_llr;
+      out.worst_word_llr = worst;
+    }
+    if (!accept) {
+      if (best_rejected.empty()) best_rejected = text;
+      continue;
+    }
+    out.recognized = true;
+    out.pass = pass.label;
+    out.text = text;
+    std::size_t wi = 0;
+    double conf_min = 1.0;
+    for (auto* w : words) {
+      RecognizedWord rw;
+      rw.word = base_word(w->word);
+      rw.start = w->start * 0.01;
+      rw.end = (w->end + 1) * 0.01;
+      rw.confidence = logistic((max_word - word_llr[wi++]) / (0.15 * max_word));
+      conf_min = std::min(conf_min, rw.confidence);
+      out.words.push_back(rw);
+    }
+    out.confidence = std::min(logistic((max_utt - utt_llr) / (0.15 * max_utt)), std::max(conf_min, 0.5));
+    break;
+  }
+  if (!out.recognized && !d.kws_search.empty()) {
+    std::string hyp;
+    auto segs = d.run(d.kws_search, samples, &hyp);
+    for (auto& s : segs) {
+      if (is_filler(s.word)) continue;
+      RecognizedWord rw;
+      rw.word = s.word;
+      rw.start = s.start * 0.01;
+      rw.end = (s.end + 1) * 0.01;
+      rw.confidence = 0.6;
+      out.words.push_back(rw);
+      out.text += (out.text.empty() ? "" : " ") + s.word;
+    }
+    if (!out.words.empty()) {
+      std::sort(out.words.begin(), out.words.end(), [](auto& a, auto& b) { return a.start < b.start; });
+      out.text.clear();
+      for (auto& w : out.words) out.text += (out.text.empty() ? "" : " ") + w.word;
+      out.recognized = true;
+      out.pass = "keywords";
+      out.confidence = 0.6;
+    }
+  }
+  if (!out.recognized) {
+    out.hypothesis = best_rejected;
+    if (d.options.open_decode) {
+      if (!d.has_lm) {
+        const auto lm = d.model / "en-us.lm.bin";
+        d.has_lm = ps_set_lm_file(d.ps, "_lm", lm.string().c_str()) >= 0;
+        take_errors();
+      }
+      if (d.has_lm) {
+        std::string hyp;
+        d.run("_lm", samples, &hyp);
+        std::string clean;
+        std::istringstream in(hyp);
+        std::string w;
+        while (in >> w)
+          if (!is_filler(w)) clean += (clean.empty() ? "" : " ") + base_word(w);
+        out.hypothesis = clean;
+      }
+    }
+    out.words.clear();
+    out.text.clear();
+  }
+  take_errors();
+  if (phone_future.valid()) phone_future.wait();
+  out.cpu_seconds = thread_cpu_seconds() - cpu0 + phone_cpu;
+  return out;
+}
+
+}  // namespace dubravka::asr

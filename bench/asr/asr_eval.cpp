@@ -1,0 +1,214 @@
+// The ASR's figures (asr/README.md): in-grammar sentence accuracy, yes/no from real speakers,
+// out-of-grammar rejection, with confusion tables. Every utterance goes through the endpointer and
+// the recognizer as in the kiosk. Usage: asr_eval [--quick] [--verbose] [--threads N]
+#include <atomic>
+#include <cstring>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "../../tests/asr/speech_corpus.hpp"
+#include "dubravka/asr/endpointer.hpp"
+#include "dubravka/asr/recognizer.hpp"
+
+using namespace dubravka;
+using namespace dubravka::asr;
+using namespace dubravka::asr::testing;
+
+namespace {
+
+struct Item {
+  std::string set;        // which figure it counts for
+  std::string label;      // voice / file
+  std::string reference;  // expected text; "" = out of grammar
+  std::string grammar;    // key into the grammar table
+  Samples samples;
+};
+
+struct Outcome {
+  bool recognized = false;
+  std::string text;
+  double llr = 0, worst = 0;
+  std::string pass;
+  int utterances = 0;
+};
+
+Outcome run(Recognizer& rec, const Samples& audio) {
+  Endpointer ep;
+  const int c = ep.add_channel("m", "left");
+  std::vector<Utterance> utts;
+  auto take = [&](std::vector<EndpointEvent> ev) {
+    for (auto& e : ev)
+      if (e.utterance) utts.push_back(std::move(*e.utterance));
+  };
+  const Samples padded = pad(audio, 0.6, 0.8);
+  for (std::size_t i = 0; i < padded.size(); i += 320) {
+    const std::size_t n = std::min<std::size_t>(320, padded.size() - i);
+    take(ep.push(c, TimePoint{} + Duration(static_cast<std::int64_t>(i) * 62500), std::span<const std::int16_t>(padded.data() + i, n)));
+  }
+  take(ep.flush());
+  Outcome o;
+  o.utterances = static_cast<int>(utts.size());
+  for (auto& u : utts) {
+    Decoded d = rec.decode(u.samples);
+    o.llr = d.utterance_llr;
+    o.worst = d.worst_word_llr;
+    if (d.recognized) {
+      o.recognized = true;
+      o.text += (o.text.empty() ? "" : " ") + d.text;
+      o.pass = d.pass;
+    }
+  }
+  return o;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool quick = false, verbose = false;
+  RecognizerOptions ropts;
+  int threads = 2;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--quick")) quick = true;
+    else if (!std::strcmp(argv[i], "--verbose")) verbose = true;
+    else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) threads = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--max-llr") && i + 2 < argc) {
+      ropts.max_utterance_llr = std::atof(argv[++i]);
+      ropts.max_word_llr = std::atof(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--open-factor") && i + 1 < argc) ropts.open_factor = std::atof(argv[++i]);
+  }
+  std::map<std::string, std::string> grammars;
+  grammars["tour"] = tour_grammar();
+  grammars["firsttime"] = firsttime_grammar();
+  std::vector<Item> items;
+  auto voices = tour_voices();
+  if (quick) voices.resize(2);
+  // In-grammar: every fixed question of the tour grammar, each voice, half of them with noise.
+  unsigned seed = 1;
+  for (auto& s : closed_sentences(grammars["tour"])) {
+    for (std::size_t v = 0; v < voices.size(); ++v) {
+      Samples a = speak(s, voices[v]);
+      if ((v + seed) % 2 == 0) a = add_noise(a, 20, seed);
+      items.push_back({"in-grammar (espeak-ng)", describe(voices[v]) + ((v + seed) % 2 == 0 ? " +noise20" : ""), s, "tour", std::move(a)});
+    }
+    ++seed;
+  }
+  // The first-time question's answers.
+  for (auto& s : std::vector<std::string>{"yes", "no", "not really", "it is", "i have been here before", "yeah"}) {
+    for (std::size_t v = 0; v < voices.size(); ++v) {
+      Samples a = speak(s, voices[v]);
+      if (v % 2 == 1) a = add_noise(a, 15, seed++);
+      items.push_back({"answers (espeak-ng)", describe(voices[v]), s, "firsttime", std::move(a)});
+    }
+  }
+  // Real yes/no, varied: level, noise, speed.
+  for (auto& r : speech_command_words()) {
+    const bool yesno = r.text == "yes" || r.text == "no";
+    const std::string ref = yesno ? r.text : (r.text == "go" ? "go" : "");
+    int variant = 0;
+    for (double sp : {0.9, 1.0, 1.1})
+      for (double gain : {0.0, -12.0})
+        for (double snr : {99.0, 20.0, 10.0}) {
+          Samples a = scale(speed(r.samples, sp), gain);
+          if (snr < 90) a = add_noise(a, snr, seed++);
+          std::ostringstream l;
+          l << r.name << " x" << sp << " " << gain << "dB" << (snr < 90 ? " snr" + std::to_string(static_cast<int>(snr)) : "");
+          items.push_back({yesno ? "yes/no (real speakers)" : "other words (real)", l.str(), ref, "firsttime", std::move(a)});
+          ++variant;
+          if (quick && variant > 3) break;
+        }
+  }
+  // Out of grammar, synthetic and real.
+  for (auto& s : out_of_grammar_sentences())
+    for (std::size_t v = 0; v < voices.size(); v += (quick ? 2 : 1)) {
+      Samples a = speak(s, voices[v]);
+      if (v % 2 == 1) a = add_noise(a, 20, seed++);
+      items.push_back({"out-of-grammar (espeak-ng)", describe(voices[v]) + ": " + s, "", "tour", std::move(a)});
+    }
+  for (auto set : {librispeech_clips(), rhasspy_clips(), pocketsphinx_librivox_clips()})
+    for (auto& r : set) items.push_back({"out-of-grammar (real)", r.name + ": " + r.text, "", "tour", r.samples});
+  // Real in-grammar: each recording set against a grammar of its own sentences.
+  auto own = [&](const std::vector<Recording>& set, const std::string& key) {
+    std::vector<std::string> sentences;
+    for (auto& r : set) {
+      std::string t;
+      for (char c : r.text)
+        if (c != '\'') t += c;
+      sentences.push_back(r.text);
+    }
+    grammars[key] = sentence_grammar(sentences, key);
+    for (auto& r : set) items.push_back({"in-grammar (real)", r.name, r.text, key, r.samples});
+  };
+  own(librispeech_clips(), "librispeech");
+  own(pocketsphinx_librivox_clips(), "librivox");
+  {
+    auto cards = pocketsphinx_cards_clips();
+    grammars["cards"] = read_text(pocketsphinx_testdata_dir() / "cards" / "cards.gram");
+    for (auto& r : cards) items.push_back({"in-grammar (real)", r.name, r.text, "cards", r.samples});
+  }
+
+  std::vector<Outcome> outcomes(items.size());
+  std::atomic<std::size_t> next{0};
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t)
+    pool.emplace_back([&] {
+      Recognizer rec(ropts);
+      std::string current;
+      while (true) {
+        const std::size_t i = next++;
+        if (i >= items.size()) break;
+        if (items[i].grammar != current) {
+          RecognitionGrammar g;
+          g.name = items[i].grammar;
+          g.jsgf = grammars[items[i].grammar];
+          rec.set_grammar(g);
+          current = items[i].grammar;
+        }
+        outcomes[i] = run(rec, items[i].samples);
+      }
+    });
+  for (auto& t : pool) t.join();
+
+  // Figures per set.
+  std::map<std::string, std::array<int, 4>> table;  // correct, wrong text, unrecognized, total
+  std::map<std::string, std::map<std::string, std::map<std::string, int>>> yesno;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const auto& it = items[i];
+    const auto& o = outcomes[i];
+    auto& row = table[it.set];
+    ++row[3];
+    // In the first-time state "yeah" is a yes for the dialogue (<srai>YES</srai>).
+    const std::string text = it.grammar == "firsttime" && o.text == "yeah" ? "yes" : o.text;
+    const bool correct = it.reference.empty() ? !o.recognized : (o.recognized && text == it.reference);
+    if (!o.recognized) ++row[2];
+    else if (correct) ++row[0];
+    else ++row[1];
+    if (it.grammar == "firsttime" && it.set != "answers (espeak-ng)") {
+      const std::string truth = it.reference.empty() ? "other (oog)" : it.reference;
+      const std::string said = !o.recognized ? "unrecognized" : (text == "yes" || text == "no" || text == "go" ? text : "other text");
+      ++yesno[it.set][truth][said];
+    }
+    if (verbose || (!correct && !quick))
+      std::cout << (correct ? "  ok  " : "  XX  ") << std::left << std::setw(26) << it.set << " " << std::setw(60) << it.label.substr(0, 60)
+                << " ref=[" << it.reference << "] hyp=[" << (o.recognized ? o.text : "-") << "] " << o.pass << " llr=" << std::fixed
+                << std::setprecision(1) << o.llr << " worst=" << o.worst << " utts=" << o.utterances << "\n";
+  }
+  std::cout << "\n| set | utterances | correct | wrong sentence | unrecognized | score |\n|---|---|---|---|---|---|\n";
+  for (auto& [set, r] : table) {
+    const bool oog = set.find("out-of-grammar") != std::string::npos;
+    const int good = oog ? r[2] : r[0];
+    std::cout << "| " << set << " | " << r[3] << " | " << (oog ? 0 : r[0]) << " | " << r[1] << " | " << r[2] << " | " << std::fixed
+              << std::setprecision(1) << 100.0 * good / std::max(1, r[3]) << " % " << (oog ? "rejected" : "correct") << " |\n";
+  }
+  for (auto& [set, rows] : yesno) {
+    std::cout << "\nConfusion, " << set << " (rows: said; columns: recognized as)\n| said | yes | no | go | other text | unrecognized |\n|---|---|---|---|---|---|\n";
+    for (auto& [truth, cols] : rows) {
+      std::cout << "| " << truth;
+      for (auto c : {"yes", "no", "go", "other text", "unrecognized"}) std::cout << " | " << (cols.count(c) ? cols.at(c) : 0);
+      std::cout << " |\n";
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,95 @@
+// ASR benchmarks. The figure of the issue: real-time factor of whole-utterance decoding with both
+// channels decoding at once (one decoder each, as AsrPipeline runs them), target < 0.1 each.
+// Also: the endpointer's cost per second of two-channel audio.
+#include <benchmark/benchmark.h>
+
+#include <thread>
+
+#include "../../tests/asr/speech_corpus.hpp"
+#include "dubravka/asr/endpointer.hpp"
+#include "dubravka/asr/recognizer.hpp"
+
+using namespace dubravka;
+using namespace dubravka::asr;
+using namespace dubravka::asr::testing;
+
+namespace {
+
+RecognitionGrammar tour() {
+  RecognitionGrammar g;
+  g.name = "Tour";
+  g.jsgf = tour_grammar();
+  return g;
+}
+
+// An utterance as the endpointer hands it on: lead-in, speech, tail.
+Samples utterance(const std::string& text, const Voice& v) { return add_noise(pad(trim(speak(text, v)), 0.25, 0.15), 30, 1); }
+
+void decode_both(benchmark::State& state, const std::vector<std::string>& left_texts, const std::vector<std::string>& right_texts) {
+  Recognizer left, right;
+  left.set_grammar(tour());
+  right.set_grammar(tour());
+  std::vector<Samples> l, r;
+  double audio = 0;
+  for (auto& t : left_texts) {
+    l.push_back(utterance(t, {"en-us", 150, 50}));
+    audio += l.back().size() / 16000.0;
+  }
+  for (auto& t : right_texts) r.push_back(utterance(t, {"en-us+f3", 170, 60}));
+  double cpu_l = 0, cpu_r = 0, audio_l = 0, audio_r = 0;
+  for (auto _ : state) {
+    std::thread tr([&] {
+      for (auto& s : r) {
+        auto d = right.decode(s);
+        cpu_r += d.cpu_seconds;
+        audio_r += d.audio_seconds;
+      }
+    });
+    for (auto& s : l) {
+      auto d = left.decode(s);
+      cpu_l += d.cpu_seconds;
+      audio_l += d.audio_seconds;
+    }
+    tr.join();
+  }
+  // rtf_wall: wall time over audio while both channels decode; rtf_cpu_*: CPU per channel (its
+  // grammar decoder and its phone-loop decoder) over that channel's audio.
+  state.counters["rtf_wall"] = benchmark::Counter(audio * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["rtf_cpu_left"] = cpu_l / std::max(audio_l, 1e-9);
+  state.counters["rtf_cpu_right"] = cpu_r / std::max(audio_r, 1e-9);
+}
+
+void BM_DecodeBothChannelsInGrammar(benchmark::State& state) {
+  decode_both(state, {"how high are the walls", "where is the rectors palace", "what happened in 1667", "can you repeat that"},
+              {"who is saint blaise", "how long is stradun", "when was the sponza palace built", "thank you"});
+}
+BENCHMARK(BM_DecodeBothChannelsInGrammar)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+
+void BM_DecodeBothChannelsOutOfGrammar(benchmark::State& state) {
+  // Rejected speech costs more: the closed part, then the bounded word loop, are both tried.
+  decode_both(state, {"i would like a pizza with mushrooms", "please turn off the television"},
+              {"my brother plays the guitar very badly", "is there a bus to the airport"});
+}
+BENCHMARK(BM_DecodeBothChannelsOutOfGrammar)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+
+void BM_EndpointerTwoChannels(benchmark::State& state) {
+  Samples a = add_noise(pad(trim(speak("how high are the walls", {"en-us", 150, 50})), 1.0, 1.0), 30, 1);
+  Samples b = add_noise(mix(Samples(a.size(), 0), a, -12, 0.002), 30, 2);
+  for (auto _ : state) {
+    Endpointer ep;
+    ep.add_channel("left", "left");
+    ep.add_channel("right", "right");
+    for (std::size_t i = 0; i + 320 <= a.size(); i += 320) {
+      const TimePoint t = TimePoint{} + Duration(static_cast<std::int64_t>(i) * 62500);
+      benchmark::DoNotOptimize(ep.push(0, t, std::span<const std::int16_t>(a.data() + i, 320)));
+      benchmark::DoNotOptimize(ep.push(1, t, std::span<const std::int16_t>(b.data() + i, 320)));
+    }
+    benchmark::DoNotOptimize(ep.flush());
+  }
+  state.counters["audio_s_per_s"] = benchmark::Counter(a.size() / 16000.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_EndpointerTwoChannels)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,138 @@
+#pragma once
+// Speech in the realizer: the SpeechTiming providers the planner asks for word times, and the
+// SpeechPlayer that speaks when a speech behaviour starts (TTS or a recording), keeps the audio
+// (WAV timeline, PortAudio, output.audio.block on the bus) and answers the motion side's question
+// "what is the mouth doing at time t" (viseme channel weights and jaw opening).
+//
+// Timing modes:
+//   exact               synthesize first (espeak-ng events), plan with the real word starts
+//   predicted           the word-timing network only: plan at once, no TTS needed in advance
+//   predicted+corrected plan from the network; when the speech starts and the TTS gives its events,
+//                       Realizer::retime_speech() moves every sync point not yet reported
+//   estimated           the realizer core's syllable estimate (no speech module involved)
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dubravka/core/bus.hpp"
+#include "dubravka/realizer/realizer.hpp"
+#include "dubravka/realizer/speech/audio.hpp"
+#include "dubravka/realizer/speech/lipsync.hpp"
+#include "dubravka/realizer/speech/recorded.hpp"
+#include "dubravka/realizer/speech/tts.hpp"
+#include "dubravka/realizer/speech/word_timing.hpp"
+#include "dubravka/realizer/speech_timing.hpp"
+
+namespace dubravka::realizer::speech {
+
+enum class TimingMode { Estimated, Exact, Predicted, PredictedCorrected };
+std::optional<TimingMode> parse_timing_mode(std::string_view text);  // "exact", "predicted", "predicted+corrected", "estimated"
+std::string_view timing_mode_name(TimingMode mode);
+
+// Syntheses and recordings by text (and voice), shared by the timing providers and the player so a
+// speech is synthesized once. Thread-safe; keeps the most recent `capacity` entries.
+class SpeechCache {
+ public:
+  explicit SpeechCache(std::size_t capacity = 64) : capacity_(capacity) {}
+  std::shared_ptr<const Synthesis> synthesis(const std::vector<std::string>& words, const Voice& voice);
+  std::shared_ptr<const RecordedSpeech> recording(const std::string& file, const std::vector<std::string>& words);
+
+ private:
+  std::size_t capacity_;
+  std::mutex mutex_;
+  std::deque<std::pair<std::string, std::shared_ptr<const Synthesis>>> syntheses_;
+  std::deque<std::pair<std::string, std::shared_ptr<const RecordedSpeech>>> recordings_;
+};
+
+// Times of a recording: its alignment (or the <sync time> marks, which the planner prefers).
+SpeechTimes recorded_times(const RecordedSpeech& r);
+SpeechTimes synthesis_times(const Synthesis& s);
+
+class ExactSpeechTiming final : public SpeechTiming {
+ public:
+  ExactSpeechTiming(Voice voice, std::shared_ptr<SpeechCache> cache) : voice_(std::move(voice)), cache_(std::move(cache)) {}
+  SpeechTimes time(const std::vector<std::string>& words, const std::string& audio_file) const override;
+
+ private:
+  Voice voice_;
+  std::shared_ptr<SpeechCache> cache_;
+};
+
+class PredictedSpeechTiming final : public SpeechTiming {
+ public:
+  // `model` may be null (no weights): then the realizer core's syllable estimate is used.
+  PredictedSpeechTiming(Voice voice, std::shared_ptr<const DurationModel> model, std::shared_ptr<SpeechCache> cache)
+      : voice_(std::move(voice)), model_(std::move(model)), cache_(std::move(cache)) {}
+  SpeechTimes time(const std::vector<std::string>& words, const std::string& audio_file) const override;
+
+ private:
+  Voice voice_;
+  std::shared_ptr<const DurationModel> model_;
+  std::shared_ptr<SpeechCache> cache_;
+  EstimatedSpeechTiming fallback_;
+};
+
+// Our network for a voice from assets/timing (null, with `warning`, when there are no weights).
+std::shared_ptr<const TimingNetwork> load_timing_network(const std::string& voice, std::string* warning = nullptr);
+
+// The timing provider for a mode (Estimated: the core's EstimatedSpeechTiming).
+std::unique_ptr<SpeechTiming> make_speech_timing(TimingMode mode, const Voice& voice, std::shared_ptr<SpeechCache> cache,
+                                                 std::vector<std::string>* warnings = nullptr);
+
+// One utterance as it is spoken.
+struct SpokenSpeech {
+  std::string block, behaviour;
+  double start = 0;                           // realizer global seconds
+  std::shared_ptr<const Synthesis> synthesis; // TTS (null for a recording)
+  std::shared_ptr<const RecordedSpeech> recording;
+  LipSync lips;
+  SpeechTimes times;                          // the real word starts
+  double duration() const { return lips.duration(); }
+  const std::vector<std::int16_t>& samples() const;
+  int sample_rate() const;
+};
+
+class SpeechPlayer {
+ public:
+  struct Options {
+    Voice voice;
+    TimingMode mode = TimingMode::Exact;
+    bool keep_timeline = false;  // mix every utterance into one buffer on the realizer's time base (for WAV output)
+  };
+  // Watches `realizer` for speech starts. `cache` should be the one the realizer's timing provider uses.
+  SpeechPlayer(Realizer& realizer, Options options, std::shared_ptr<SpeechCache> cache);
+  ~SpeechPlayer();
+  SpeechPlayer(const SpeechPlayer&) = delete;
+  SpeechPlayer& operator=(const SpeechPlayer&) = delete;
+
+  void set_output(AudioOutput* output) { output_ = output; }  // live playback (may be null)
+  void attach(Bus& bus, Clock& clock);                         // publishes output.audio.block
+
+  // For the motion side: the mouth at realizer global time t (silence when nobody speaks).
+  MouthFrame mouth(double global_time) const;
+  std::vector<SpokenSpeech> spoken() const;
+  std::vector<std::string> warnings() const;
+  // The timeline buffer (keep_timeline), from global time 0.
+  AudioBuffer timeline() const;
+
+ private:
+  void on_feedback(const Feedback& f);
+  void start_speech(const std::string& block, const std::string& behaviour, double global);
+  Realizer& realizer_;
+  Options options_;
+  std::shared_ptr<SpeechCache> cache_;
+  int observer_ = -1;
+  AudioOutput* output_ = nullptr;
+  Bus* bus_ = nullptr;
+  Clock* clock_ = nullptr;
+  mutable std::mutex mutex_;
+  std::vector<SpokenSpeech> spoken_;
+  std::vector<std::string> warnings_;
+  AudioBuffer timeline_;
+};
+
+}  // namespace dubravka::realizer::speech

@@ -1,0 +1,150 @@
+#pragma once
+// The word-timing networks (issue 5, after thesis 3.3): predict each word's duration (its start to the
+// next word's start, pauses included) from its letters, length, following punctuation and position,
+// so that a gesture can be planned before the TTS says anything.
+//
+// TimingNetwork (ours): one small network for every word. Inputs: hashed letter 1-, 2- and 3-grams of
+// the word with its boundaries and the whole word (a sparse bag, an embedding sum), plus dense features:
+// length, vowel groups, digits, capitals, the punctuation after it (6 classes), position in the
+// sentence and in the clause, the neighbours' lengths. Two hidden layers (ReLU), one output (seconds at
+// the reference rate); other rates scale by a table measured at training time.
+//
+// ThesisNetworks (baseline): the thesis's layout, a pair of two-layer sigmoid networks per word length
+// 1..16 (plain words, words before punctuation), letter codes as inputs, 15 hidden units per letter.
+//
+// Both are trained on word durations measured from espeak-ng itself (measure()).
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "dubravka/realizer/speech/tts.hpp"
+
+namespace dubravka::realizer::speech {
+
+// One measured utterance: tokens and their espeak start times.
+struct Utterance {
+  std::vector<std::string> words;
+  std::vector<double> starts;  // seconds
+  double end = 0;              // end of the audio
+  double duration(std::size_t i) const { return (i + 1 < starts.size() ? starts[i + 1] : end) - starts[i]; }
+};
+
+Utterance measure(const std::string& sentence, const Voice& voice);
+
+using Progress = std::function<void(std::size_t done, std::size_t total, const std::string& what)>;
+
+std::vector<Utterance> measure_all(const std::vector<std::string>& sentences, const Voice& voice, const Progress& progress = {});
+
+// Shared interface of the two predictors.
+class DurationModel {
+ public:
+  virtual ~DurationModel() = default;
+  // Durations (seconds) of every token at `rate` words per minute.
+  virtual std::vector<double> durations(const std::vector<std::string>& words, int rate) const = 0;
+  // Start of every token and the end of the utterance (what the planner needs).
+  std::vector<double> starts(const std::vector<std::string>& words, int rate, double* end = nullptr) const;
+};
+
+struct TrainOptions {
+  int epochs = 16;
+  double learning_rate = 0.002;
+  std::uint32_t seed = 1;
+  int hidden1 = 64, hidden2 = 32;
+};
+
+// Duration ratio against the reference rate (175 wpm), measured at a few rates and interpolated.
+struct RateTable {
+  std::vector<std::pair<int, double>> points;  // (rate, factor), rising rates; empty: 1 everywhere
+  double factor(int rate) const;
+};
+
+class TimingNetwork final : public DurationModel {
+ public:
+  static constexpr int kBuckets = 8192;   // hashed sparse features
+  static constexpr int kDense = 28;       // dense features
+  static constexpr int kReferenceRate = 175;
+
+  TimingNetwork() = default;
+
+  std::vector<double> durations(const std::vector<std::string>& words, int rate) const override;
+  double duration(const std::vector<std::string>& words, std::size_t i) const;  // at the reference rate
+
+  void train(const std::vector<Utterance>& data, const TrainOptions& options = {}, const Progress& progress = {});
+  // Mean absolute duration error (seconds) on `data`.
+  double mean_error(const std::vector<Utterance>& data) const;
+
+  bool save(const std::filesystem::path& file, std::string* error = nullptr) const;
+  bool load(const std::filesystem::path& file, std::string* error = nullptr);
+  bool trained() const { return h1_ > 0; }
+
+  std::string voice;  // the voice it was trained for
+  RateTable rates;
+
+  struct Features {
+    std::array<std::uint16_t, 48> sparse{};
+    int n_sparse = 0;
+    std::array<float, kDense> dense{};
+  };
+  static Features features(const std::vector<std::string>& words, std::size_t i);
+
+ private:
+  float forward(const Features& f, std::vector<float>* a1, std::vector<float>* a2) const;
+  int h1_ = 0, h2_ = 0;
+  std::vector<float> embed_;  // kBuckets x h1
+  std::vector<float> dense_;  // kDense x h1
+  std::vector<float> b1_;     // h1
+  std::vector<float> w2_;     // h1 x h2
+  std::vector<float> b2_;     // h2
+  std::vector<float> w3_;     // h2
+  float b3_ = 0;
+};
+
+class ThesisNetworks final : public DurationModel {
+ public:
+  static constexpr int kMaxLength = 16;
+  static constexpr double kMaxDuration = 1.5;  // seconds: the output 0..1 scales to this
+
+  std::vector<double> durations(const std::vector<std::string>& words, int rate) const override;
+  double duration(const std::string& word) const;
+
+  void train(const std::vector<Utterance>& data, int epochs = 60, std::uint32_t seed = 1, const Progress& progress = {});
+  bool save(const std::filesystem::path& file, std::string* error = nullptr) const;
+  bool load(const std::filesystem::path& file, std::string* error = nullptr);
+  bool trained() const { return !nets_.empty(); }
+
+  std::string voice;
+  RateTable rates;
+
+ private:
+  struct Net {
+    int inputs = 0, hidden = 0;
+    std::vector<float> w1, b1, w2;  // hidden x inputs, hidden, hidden
+    float b2 = 0;
+    float run(const std::vector<float>& x, std::vector<float>* h = nullptr) const;
+  };
+  std::vector<Net> nets_;  // [2 * (length - 1) + punct]
+};
+
+// Letters of a token, lower-cased, without surrounding punctuation (UTF-8 kept).
+std::string core_word(const std::string& token);
+// 0 none, 1 , ; :  2 .  3 ?  4 !  5 other (dash, quote, ...): what follows the word's letters.
+int punctuation_class(const std::string& token);
+
+RateTable measure_rates(const std::vector<std::string>& sentences, const Voice& voice, const Progress& progress = {});
+
+// Thesis Table 1: sync words about `interval` seconds after the utterance start.
+struct TimingEval {
+  double interval = 0.5;
+  std::size_t handled = 0;
+  double within80 = 0, within40 = 0, within10 = 0;  // shares 0..1
+  double largest = 0, smallest = 0, mean = 0;       // seconds
+};
+TimingEval evaluate(const DurationModel& model, const std::vector<Utterance>& data, double interval, int rate);
+
+// The weights for a voice: assets/timing/<voice>.net (ours) and <voice>.thesis.net.
+std::filesystem::path timing_weights_path(const std::string& voice, bool thesis = false);
+
+}  // namespace dubravka::realizer::speech

@@ -1,0 +1,244 @@
+#include "dubravka/realizer/speech/speech_engine.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+
+#include "dubravka/core/message.hpp"
+#include "dubravka/core/speech_messages.hpp"
+
+namespace dubravka::realizer::speech {
+
+std::optional<TimingMode> parse_timing_mode(std::string_view t) {
+  if (t == "exact") return TimingMode::Exact;
+  if (t == "predicted") return TimingMode::Predicted;
+  if (t == "predicted+corrected") return TimingMode::PredictedCorrected;
+  if (t == "estimated") return TimingMode::Estimated;
+  return std::nullopt;
+}
+
+std::string_view timing_mode_name(TimingMode m) {
+  switch (m) {
+    case TimingMode::Exact: return "exact";
+    case TimingMode::Predicted: return "predicted";
+    case TimingMode::PredictedCorrected: return "predicted+corrected";
+    case TimingMode::Estimated: return "estimated";
+  }
+  return "estimated";
+}
+
+namespace {
+std::string key_of(const std::vector<std::string>& words, const std::string& extra) {
+  std::string k = extra + "\x1f";
+  for (const std::string& w : words) k += w + "\x1e";
+  return k;
+}
+std::string voice_key(const Voice& v) {
+  return v.name + "/" + std::to_string(v.rate) + "/" + std::to_string(v.pitch) + "/" + std::to_string(v.volume) + "/" + std::to_string(v.range);
+}
+}  // namespace
+
+std::shared_ptr<const Synthesis> SpeechCache::synthesis(const std::vector<std::string>& words, const Voice& voice) {
+  std::string key = key_of(words, voice_key(voice));
+  {
+    std::lock_guard lock(mutex_);
+    for (auto& [k, s] : syntheses_)
+      if (k == key) return s;
+  }
+  auto s = std::make_shared<const Synthesis>(Tts::instance().say_words(words, {}, voice));
+  for (const std::string& w : s->warnings) spdlog::warn("speech: {}", w);
+  std::lock_guard lock(mutex_);
+  syntheses_.emplace_back(key, s);
+  while (syntheses_.size() > capacity_) syntheses_.pop_front();
+  return s;
+}
+
+std::shared_ptr<const RecordedSpeech> SpeechCache::recording(const std::string& file, const std::vector<std::string>& words) {
+  std::string key = key_of(words, file);
+  {
+    std::lock_guard lock(mutex_);
+    for (auto& [k, r] : recordings_)
+      if (k == key) return r;
+  }
+  auto r = std::make_shared<const RecordedSpeech>(load_recorded_speech(file, words));
+  for (const std::string& w : r->warnings) spdlog::warn("speech {}: {}", file, w);
+  std::lock_guard lock(mutex_);
+  recordings_.emplace_back(key, r);
+  while (recordings_.size() > capacity_) recordings_.pop_front();
+  return r;
+}
+
+SpeechTimes synthesis_times(const Synthesis& s) {
+  SpeechTimes t;
+  t.word_starts = s.word_starts();
+  t.duration = s.duration();
+  for (std::size_t i = 1; i < t.word_starts.size(); ++i) t.word_starts[i] = std::max(t.word_starts[i], t.word_starts[i - 1]);
+  if (!t.word_starts.empty()) t.duration = std::max(t.duration, t.word_starts.back());
+  return t;
+}
+
+SpeechTimes recorded_times(const RecordedSpeech& r) {
+  SpeechTimes t;
+  for (const AlignedWord& w : r.alignment.words) t.word_starts.push_back(t.word_starts.empty() ? w.start : std::max(w.start, t.word_starts.back()));
+  t.duration = r.audio.duration();
+  if (!t.word_starts.empty()) t.duration = std::max(t.duration, t.word_starts.back());
+  return t;
+}
+
+SpeechTimes ExactSpeechTiming::time(const std::vector<std::string>& words, const std::string& audio_file) const {
+  if (!audio_file.empty()) {
+    auto r = cache_->recording(audio_file, words);
+    if (r->ok) return recorded_times(*r);
+    return EstimatedSpeechTiming().time(words, {});
+  }
+  return synthesis_times(*cache_->synthesis(words, voice_));
+}
+
+SpeechTimes PredictedSpeechTiming::time(const std::vector<std::string>& words, const std::string& audio_file) const {
+  if (!audio_file.empty()) {
+    auto r = cache_->recording(audio_file, words);
+    if (r->ok) return recorded_times(*r);
+  }
+  if (!model_) return fallback_.time(words, audio_file);
+  SpeechTimes t;
+  t.word_starts = model_->starts(words, voice_.rate, &t.duration);
+  return t;
+}
+
+std::shared_ptr<const TimingNetwork> load_timing_network(const std::string& voice, std::string* warning) {
+  auto net = std::make_shared<TimingNetwork>();
+  std::string error;
+  std::string base = voice.substr(0, voice.find('+'));
+  // The voice's own weights, else those of its language (variants only change pitch and formants).
+  for (const std::string& name : {voice, base + "+f3", base}) {
+    if (net->load(timing_weights_path(name), &error)) return net;
+  }
+  if (warning) *warning = "no word-timing weights for voice '" + voice + "' (" + error + "): using the syllable estimate";
+  return nullptr;
+}
+
+std::unique_ptr<SpeechTiming> make_speech_timing(TimingMode mode, const Voice& voice, std::shared_ptr<SpeechCache> cache,
+                                                 std::vector<std::string>* warnings) {
+  switch (mode) {
+    case TimingMode::Exact: return std::make_unique<ExactSpeechTiming>(voice, std::move(cache));
+    case TimingMode::Predicted:
+    case TimingMode::PredictedCorrected: {
+      std::string warning;
+      auto net = load_timing_network(voice.name, &warning);
+      if (!net && warnings) warnings->push_back(warning);
+      return std::make_unique<PredictedSpeechTiming>(voice, std::move(net), std::move(cache));
+    }
+    case TimingMode::Estimated: break;
+  }
+  return std::make_unique<EstimatedSpeechTiming>();
+}
+
+const std::vector<std::int16_t>& SpokenSpeech::samples() const {
+  static const std::vector<std::int16_t> none;
+  if (synthesis) return synthesis->samples;
+  if (recording) return recording->audio.samples;
+  return none;
+}
+
+int SpokenSpeech::sample_rate() const {
+  if (synthesis) return synthesis->sample_rate;
+  if (recording) return recording->audio.sample_rate;
+  return 22050;
+}
+
+SpeechPlayer::SpeechPlayer(Realizer& realizer, Options options, std::shared_ptr<SpeechCache> cache)
+    : realizer_(realizer), options_(std::move(options)), cache_(cache ? std::move(cache) : std::make_shared<SpeechCache>()) {
+  timeline_.sample_rate = Tts::instance().available() ? Tts::instance().sample_rate() : 22050;
+  observer_ = realizer_.add_observer([this](const Feedback& f) { on_feedback(f); });
+}
+
+SpeechPlayer::~SpeechPlayer() { realizer_.remove_observer(observer_); }
+
+void SpeechPlayer::attach(Bus& bus, Clock& clock) {
+  bus_ = &bus;
+  clock_ = &clock;
+}
+
+void SpeechPlayer::on_feedback(const Feedback& f) {
+  if (f.kind != "syncPointProgress") return;
+  const std::string suffix = ":start";
+  if (f.id.size() <= f.block.size() + 1 + suffix.size() || f.id.compare(f.id.size() - suffix.size(), suffix.size(), suffix) != 0) return;
+  std::string behaviour = f.id.substr(f.block.size() + 1, f.id.size() - f.block.size() - 1 - suffix.size());
+  start_speech(f.block, behaviour, f.global_time);
+}
+
+void SpeechPlayer::start_speech(const std::string& block, const std::string& behaviour, double global) {
+  std::optional<BehaviourSpec> spec = realizer_.behaviour_spec(block, behaviour);
+  if (!spec || spec->type != BehaviourType::Speech) return;
+  SpokenSpeech s;
+  s.block = block;
+  s.behaviour = behaviour;
+  s.start = global;
+  std::vector<std::string> warnings;
+  if (!spec->audio_file.empty()) {
+    s.recording = cache_->recording(spec->audio_file, spec->words);
+    for (const std::string& w : s.recording->warnings) warnings.push_back(block + ":" + behaviour + ": " + w);
+    if (!s.recording->ok) {
+      std::lock_guard lock(mutex_);
+      warnings_.insert(warnings_.end(), warnings.begin(), warnings.end());
+      return;
+    }
+    s.lips = s.recording->lips;
+    s.times = recorded_times(*s.recording);
+  } else {
+    Voice voice = options_.voice;
+    if (auto v = spec->attributes.find("voice"); v != spec->attributes.end() && !v->second.empty()) voice.name = v->second;
+    s.synthesis = cache_->synthesis(spec->words, voice);
+    for (const std::string& w : s.synthesis->warnings) warnings.push_back(block + ":" + behaviour + ": " + w);
+    s.lips = LipSync::from_synthesis(*s.synthesis);
+    s.times = synthesis_times(*s.synthesis);
+  }
+  if (options_.mode == TimingMode::PredictedCorrected) realizer_.retime_speech(block, behaviour, s.times);
+  const std::vector<std::int16_t>& samples = s.samples();
+  if (output_) output_->play(samples.data(), samples.size());
+  if (bus_ && clock_ && !samples.empty()) {
+    AgentAudio audio;
+    audio.sample_rate = s.sample_rate();
+    audio.samples = samples;
+    bus_->publish(make_message(std::move(audio), "speech", clock_->now(), *clock_));
+  }
+  std::lock_guard lock(mutex_);
+  warnings_.insert(warnings_.end(), warnings.begin(), warnings.end());
+  if (options_.keep_timeline && !samples.empty()) {
+    AudioBuffer piece{s.sample_rate(), samples};
+    if (piece.sample_rate != timeline_.sample_rate) piece = resample(piece, timeline_.sample_rate);
+    auto at = static_cast<std::size_t>(std::max(0.0, global) * timeline_.sample_rate + 0.5);
+    if (timeline_.samples.size() < at + piece.samples.size()) timeline_.samples.resize(at + piece.samples.size(), 0);
+    for (std::size_t i = 0; i < piece.samples.size(); ++i) {
+      int v = timeline_.samples[at + i] + piece.samples[i];
+      timeline_.samples[at + i] = static_cast<std::int16_t>(std::clamp(v, -32768, 32767));
+    }
+  }
+  spoken_.push_back(std::move(s));
+}
+
+MouthFrame SpeechPlayer::mouth(double t) const {
+  std::lock_guard lock(mutex_);
+  for (auto it = spoken_.rbegin(); it != spoken_.rend(); ++it)
+    if (t >= it->start && t <= it->start + it->duration() + LipSync::kBlend) return it->lips.at(t - it->start);
+  MouthFrame silent;
+  silent.visemes[kSil] = 1;
+  return silent;
+}
+
+std::vector<SpokenSpeech> SpeechPlayer::spoken() const {
+  std::lock_guard lock(mutex_);
+  return spoken_;
+}
+
+std::vector<std::string> SpeechPlayer::warnings() const {
+  std::lock_guard lock(mutex_);
+  return warnings_;
+}
+
+AudioBuffer SpeechPlayer::timeline() const {
+  std::lock_guard lock(mutex_);
+  return timeline_;
+}
+
+}  // namespace dubravka::realizer::speech

@@ -1,0 +1,89 @@
+#pragma once
+// The two back ends. Both give an OpenGL 3.3 core context in which a Renderer draws with the same code:
+// - OffscreenContext: EGL on Mesa's surfaceless platform, no X server or GPU needed (llvmpipe), drawing into
+//   an OffscreenTarget (a framebuffer object) that is read back as a BGR image;
+// - Window: a GLFW window (windowed or fullscreen, vsync), drawing into framebuffer 0.
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+namespace dubravka::render {
+
+class ContextError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class OffscreenContext {
+ public:
+  OffscreenContext();  // throws ContextError
+  ~OffscreenContext();
+  OffscreenContext(const OffscreenContext&) = delete;
+  OffscreenContext& operator=(const OffscreenContext&) = delete;
+
+  void make_current();
+  void release_current();
+  std::string renderer_name() const;  // GL_RENDERER, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// A colour + depth framebuffer object of a given size (in the current context).
+class OffscreenTarget {
+ public:
+  OffscreenTarget(int width, int height);
+  ~OffscreenTarget();
+  OffscreenTarget(const OffscreenTarget&) = delete;
+  OffscreenTarget& operator=(const OffscreenTarget&) = delete;
+
+  void resize(int width, int height);
+  unsigned framebuffer() const { return fbo_; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+  cv::Mat read() const;  // BGR, waits for the frame to finish
+
+ private:
+  void allocate();
+  void free();
+  unsigned fbo_ = 0, color_ = 0, depth_ = 0;
+  int width_ = 0, height_ = 0;
+};
+
+struct WindowOptions {
+  std::string title = "Dubravka";
+  int width = 1280;
+  int height = 720;
+  bool fullscreen = false;  // on the primary monitor at its current mode
+  bool vsync = true;
+  bool visible = true;
+};
+
+class Window {
+ public:
+  explicit Window(const WindowOptions& options = {});  // throws ContextError (e.g. no display)
+  ~Window();
+  Window(const Window&) = delete;
+  Window& operator=(const Window&) = delete;
+
+  void make_current();
+  bool should_close() const;
+  void request_close();
+  void poll_events();
+  void swap_buffers();
+  int framebuffer_width() const;
+  int framebuffer_height() const;
+  cv::Mat read() const;  // the back buffer as BGR (before swap_buffers)
+  // key: a GLFW key code; action: GLFW_PRESS / GLFW_RELEASE / GLFW_REPEAT.
+  void on_key(std::function<void(int key, int action)> handler);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace dubravka::render

@@ -1,0 +1,31 @@
+#pragma once
+// Offscreen rendering in one object: an EGL context, a Renderer and a target of a fixed size.
+#include <memory>
+
+#include <opencv2/core.hpp>
+
+#include "dubravka/render/context.hpp"
+#include "dubravka/render/renderer.hpp"
+
+namespace dubravka::render {
+
+class OffscreenRenderer {
+ public:
+  explicit OffscreenRenderer(cv::Size size, const RendererOptions& options = {});
+  ~OffscreenRenderer();
+  Renderer& renderer() { return *renderer_; }
+  OffscreenContext& context() { return *context_; }
+  cv::Size size() const { return {target_->width(), target_->height()}; }
+  void resize(cv::Size size);
+  // Draws a frame and reads it back (BGR).
+  cv::Mat render();
+  // Draws a frame without reading it back (glFinish waits for it): for benchmarks.
+  void render_and_wait();
+
+ private:
+  std::unique_ptr<OffscreenContext> context_;
+  std::unique_ptr<OffscreenTarget> target_;
+  std::unique_ptr<Renderer> renderer_;
+};
+
+}  // namespace dubravka::render

@@ -1,0 +1,96 @@
+#pragma once
+// The OpenGL 3.3 core renderer: characters (GPU skinning, sparse morph targets applied on the CPU for the
+// non-zero weights only, base colour and normal maps) in a kiosk scene (a paved terrace and a Dubrovnik
+// backdrop or a procedural sky), lit by a key light with a soft shadow map, fill, rim and sky light, with
+// multisample anti-aliasing. It draws into whatever framebuffer it is given, so the window and the offscreen
+// back end share this one drawing path. Needs a current OpenGL 3.3 core context (context.hpp).
+#include <chrono>
+#include <memory>
+#include <vector>
+
+#include <glm/glm.hpp>
+#include <opencv2/core.hpp>
+
+#include "dubravka/core/pose.hpp"
+#include "dubravka/render/camera.hpp"
+#include "dubravka/render/model.hpp"
+
+namespace dubravka::render {
+
+struct Lighting {
+  float level = 1.0f;                            // scales every light (0 = dark room, 1 = normal, 2 = bright)
+  glm::vec3 key_direction{-0.45f, 0.85f, 0.75f}; // towards the key light, world space
+  glm::vec3 key_color{1.0f, 0.94f, 0.86f};
+  float key = 3.0f;
+  float fill = 0.55f;   // from the camera's right
+  float rim = 1.6f;     // from behind
+  float ambient = 0.55f;
+  bool shadows = true;
+  float exposure = 1.0f;
+};
+
+enum class BackdropMode {
+  Panorama,  // the image covers directions (the camera sees the part it looks at); horizon at `horizon`
+  Screen,    // the image fills the frame whatever the camera (a background plate, e.g. a room photo)
+};
+
+struct Backdrop {
+  cv::Mat image;  // BGR or BGRA, 8 bit; empty: the procedural sky and sea
+  BackdropMode mode = BackdropMode::Panorama;
+  float horizontal_fov_deg = 110.0f;  // Panorama: the angle the image's width spans
+  float horizon = 0.62f;              // Panorama: where elevation 0 lies, from the top (0..1)
+  // Panorama: extra blur when the camera's field is narrow (a shallow depth of field); 0 turns it off.
+  float depth_of_field = 1.0f;
+};
+
+struct SceneOptions {
+  bool ground = true;              // the paved terrace under the characters
+  float ground_radius = 5.0f;      // metres; fades out into the backdrop
+};
+
+struct RendererOptions {
+  int msaa_samples = 4;      // 0 or 1: no multisampling
+  int shadow_map_size = 2048;
+};
+
+struct FrameStats {
+  double cpu_ms = 0;      // CPU time in render() outside the driver's own work (pose evaluation, morphs, uniforms)
+  double submit_ms = 0;   // time spent issuing GL calls (includes driver time)
+  std::size_t morph_vertices = 0;  // sparse morph deltas applied this frame
+  std::size_t triangles = 0;
+};
+
+class Renderer {
+ public:
+  explicit Renderer(const RendererOptions& options = {});
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // Adds a character (drawn in its rest pose until set_pose); returns its id.
+  int add_character(std::shared_ptr<const Model> model);
+  void set_pose(int id, const CharacterPose& pose);
+  void set_visible(int id, bool visible);
+  const Model& model(int id) const;
+  const CharacterPose& pose(int id) const;
+
+  void set_camera(const Camera& camera);
+  const Camera& camera() const;
+  void set_lighting(const Lighting& lighting);
+  const Lighting& lighting() const;
+  void set_backdrop(const Backdrop& backdrop);
+  void set_scene(const SceneOptions& scene);
+
+  // Draws one frame into `framebuffer` (0 = the window's) of the given size.
+  void render(unsigned framebuffer, int width, int height);
+  const FrameStats& last_stats() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Reads a framebuffer's colour into a BGR image (top row first).
+cv::Mat read_framebuffer(unsigned framebuffer, int width, int height);
+
+}  // namespace dubravka::render

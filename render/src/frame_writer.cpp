@@ -1,0 +1,104 @@
+#include "dubravka/render/frame_writer.hpp"
+
+#include <cctype>
+#include <cstdio>
+#include <stdexcept>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+namespace dubravka::render {
+
+struct FrameWriter::Impl {
+  std::filesystem::path path;
+  enum Kind { Video, Single, Pattern, Folder } kind = Folder;
+  cv::VideoWriter video;
+  std::string codec;
+  cv::Size size;
+};
+
+FrameWriter::FrameWriter(const std::filesystem::path& path, double fps, cv::Size size) : impl_(std::make_unique<Impl>()) {
+  impl_->path = path;
+  impl_->size = size;
+  std::string ext = path.extension().string();
+  for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  std::string name = path.string();
+  if (ext == ".mp4" || ext == ".avi" || ext == ".mkv" || ext == ".mov") {
+    impl_->kind = Impl::Video;
+    if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+    for (const char* codec : {"avc1", "mp4v", "MJPG"}) {
+      if (ext == ".avi" && std::string(codec) == "avc1") continue;
+      impl_->video.open(name, cv::VideoWriter::fourcc(codec[0], codec[1], codec[2], codec[3]), fps, size, true);
+      if (impl_->video.isOpened()) {
+        impl_->codec = codec;
+        break;
+      }
+    }
+    if (!impl_->video.isOpened()) throw std::runtime_error("cannot open video " + name + " for writing (no usable codec)");
+  } else if (name.find('%') != std::string::npos) {
+    impl_->kind = Impl::Pattern;
+    if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+  } else if (ext == ".png" || ext == ".jpg") {
+    impl_->kind = Impl::Single;
+    if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+  } else {
+    impl_->kind = Impl::Folder;
+    std::filesystem::create_directories(path);
+  }
+}
+
+FrameWriter::~FrameWriter() { close(); }
+
+bool FrameWriter::is_video() const { return impl_->kind == Impl::Video; }
+
+std::string FrameWriter::describe() const {
+  switch (impl_->kind) {
+    case Impl::Video: return "video " + impl_->path.string() + " (" + impl_->codec + ")";
+    case Impl::Single: return "image " + impl_->path.string();
+    case Impl::Pattern: return "PNG frames " + impl_->path.string();
+    case Impl::Folder: return "PNG frames in " + impl_->path.string() + "/";
+  }
+  return {};
+}
+
+void FrameWriter::write(const cv::Mat& bgr) {
+  if (bgr.size() != impl_->size) throw std::runtime_error("frame size differs from the writer's");
+  std::string file;
+  switch (impl_->kind) {
+    case Impl::Video:
+      impl_->video.write(bgr);
+      ++frames_;
+      return;
+    case Impl::Single:
+      if (frames_ > 0) throw std::runtime_error("more than one frame for the single image " + impl_->path.string());
+      file = impl_->path.string();
+      break;
+    case Impl::Pattern: {
+      // Only "%d" with an optional zero-padded width ("%05d") is expanded; other text is kept.
+      std::string pattern = impl_->path.string();
+      std::size_t at = pattern.find('%');
+      std::size_t end = at + 1;
+      while (end < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[end]))) ++end;
+      if (end >= pattern.size() || pattern[end] != 'd') throw std::runtime_error("frame pattern " + pattern + " needs %d or %05d");
+      int width = end > at + 1 ? std::stoi(pattern.substr(at + 1, end - at - 1)) : 0;
+      std::string number = std::to_string(frames_);
+      if (int(number.size()) < width) number.insert(0, std::size_t(width) - number.size(), '0');
+      file = pattern.substr(0, at) + number + pattern.substr(end + 1);
+      break;
+    }
+    case Impl::Folder: {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "frame_%05d.png", frames_);
+      file = (impl_->path / buf).string();
+      break;
+    }
+  }
+  if (!cv::imwrite(file, bgr)) throw std::runtime_error("cannot write " + file);
+  ++frames_;
+}
+
+void FrameWriter::close() {
+  if (impl_ && impl_->video.isOpened()) impl_->video.release();
+}
+
+}  // namespace dubravka::render

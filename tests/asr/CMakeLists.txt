@@ -1,0 +1,12 @@
+# ASR (issue 8): endpointing, attribution and collisions on synthetic mixes; recognition accuracy and
+# out-of-grammar rejection on espeak-ng voices and real recordings; bad input; capture failures; CLI.
+dubravka_test(asr_tests
+  SOURCES
+    speech_corpus.cpp
+    jsgf_test.cpp
+    endpointer_test.cpp
+    recognizer_test.cpp
+    pipeline_test.cpp
+    cli_test.cpp
+  DEPS dubravka_asr)
+add_dependencies(asr_tests dubravka)

@@ -1,0 +1,160 @@
+// Recognition against the dialogue's grammars: pronunciations for the tour's words, bad grammars,
+// accuracy on espeak-ng voices and real speakers, out-of-grammar rejection. The full figures (all
+// voices, noise, confusion tables) come from bench/asr/asr_eval and are in asr/README.md; these
+// tests run a subset and guard against regressions.
+#include <gtest/gtest.h>
+
+#include <iostream>
+
+#include "asr_test_support.hpp"
+#include "dubravka/asr/recognizer.hpp"
+#include "dubravka/core/diagnostic.hpp"
+
+using namespace dubravka;
+using namespace dubravka::asr;
+using namespace dubravka::asr::testing;
+
+namespace {
+
+RecognitionGrammar grammar(const std::string& name, const std::string& jsgf) {
+  RecognitionGrammar g;
+  g.name = name;
+  g.jsgf = jsgf;
+  return g;
+}
+
+// Endpointed and decoded as in the kiosk; the texts of the recognized utterances, "" if none.
+std::optional<std::string> recognize(Recognizer& rec, const Samples& audio) {
+  Endpointer ep;
+  ep.add_channel("m", "left");
+  auto ev = feed(ep, {pad(audio, 0.6, 0.8)});
+  std::optional<std::string> text;
+  for (auto& e : ev) {
+    if (!e.utterance) continue;
+    Decoded d = rec.decode(e.utterance->samples);
+    if (d.recognized) text = (text ? *text + " " : std::string()) + d.text;
+  }
+  return text;
+}
+
+Recognizer& shared_recognizer() {
+  static Recognizer rec;
+  return rec;
+}
+
+}  // namespace
+
+TEST(Recognizer, PronunciationsForTheToursWords) {
+  Recognizer rec;
+  rec.set_grammar(grammar("tour", tour_grammar()));
+  EXPECT_TRUE(rec.has_grammar());
+  EXPECT_EQ(rec.grammar_name(), "tour");
+  std::set<std::string> added;
+  for (auto& [w, p] : rec.added_words()) added.insert(w);
+  for (auto w : {"1667", "lovrijenac", "rectors", "sponza", "stradun"}) EXPECT_TRUE(added.count(w)) << w;
+  // A word nobody listed gets espeak-ng's pronunciation.
+  rec.set_grammar(grammar("g", "#JSGF V1.0;\ngrammar g;\npublic <s> = where is zlatarska ulica;\n"));
+  added.clear();
+  for (auto& [w, p] : rec.added_words()) added.insert(w);
+  EXPECT_TRUE(added.count("zlatarska"));
+}
+
+TEST(Recognizer, ABadGrammarIsRefusedAndTheOldOneStays) {
+  Recognizer rec;
+  rec.set_grammar(grammar("yesno", "#JSGF V1.0;\ngrammar yn;\npublic <s> = yes | no;\n"));
+  EXPECT_THROW(rec.set_grammar(grammar("bad", "#JSGF V1.0;\ngrammar b;\npublic <s> = yes <nope>;\n")), InputError);
+  EXPECT_THROW(rec.set_grammar(grammar("empty", "")), InputError);
+  try {
+    rec.set_grammar(grammar("punct", "#JSGF V1.0;\ngrammar p;\npublic <s> = yes | \"...\";\n"));
+    FAIL() << "a word without letters has no pronunciation";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.diagnostics().front().reason.find("no pronunciation"), std::string::npos) << e.diagnostics().front().reason;
+  }
+  EXPECT_EQ(rec.grammar_name(), "yesno");
+  auto yes = speak("yes", {"en-us", 150, 50});
+  auto text = recognize(rec, yes);
+  ASSERT_TRUE(text);
+  EXPECT_EQ(*text, "yes");
+}
+
+TEST(Recognizer, SilenceShortAndOddAudioAreUnrecognizedWithoutCrashing) {
+  Recognizer rec;
+  rec.set_grammar(grammar("yesno", "#JSGF V1.0;\ngrammar yn;\npublic <s> = yes | no;\n"));
+  EXPECT_FALSE(rec.decode(Samples{}).recognized);
+  EXPECT_FALSE(rec.decode(Samples(100, 1000)).recognized);
+  EXPECT_FALSE(rec.decode(Samples(16000, 0)).recognized);
+  Samples square(16000 * 2);
+  for (std::size_t i = 0; i < square.size(); ++i) square[i] = (i / 40) % 2 ? 30000 : -30000;
+  EXPECT_FALSE(rec.decode(square).recognized);
+  Recognizer none;
+  EXPECT_FALSE(none.decode(square).recognized);  // no grammar yet
+}
+
+TEST(Recognizer, RealSpeakersCardsGrammar) {
+  // Debian's pocketsphinx-testdata: five real recordings with their own JSGF grammar.
+  auto clips = pocketsphinx_cards_clips();
+  ASSERT_EQ(clips.size(), 5u) << "pocketsphinx-testdata is needed";
+  Recognizer& rec = shared_recognizer();
+  rec.set_grammar(grammar("cards", read_text(pocketsphinx_testdata_dir() / "cards" / "cards.gram")));
+  int correct = 0;
+  for (auto& c : clips) {
+    auto t = recognize(rec, c.samples);
+    std::cout << "  " << c.name << ": [" << c.text << "] -> [" << (t ? *t : "-") << "]\n";
+    if (t && *t == c.text) ++correct;
+  }
+  EXPECT_GE(correct, 4);
+}
+
+TEST(Recognizer, RealYesAndNoInTheFirstTimeState) {
+  Recognizer& rec = shared_recognizer();
+  rec.set_grammar(grammar("FirstTime", firsttime_grammar()));
+  int correct = 0, total = 0;
+  for (auto& w : speech_command_words()) {
+    if (w.text != "yes" && w.text != "no") continue;
+    for (double snr : {99.0, 20.0}) {
+      Samples a = snr < 90 ? add_noise(w.samples, snr, 3) : w.samples;
+      auto t = recognize(rec, a);
+      ++total;
+      // "yeah" is a yes for the dialogue (<srai>YES</srai>), and counted so in asr/README.md.
+      if (t && (*t == w.text || (w.text == "yes" && *t == "yeah"))) ++correct;
+      std::cout << "  " << w.name << (snr < 90 ? " +noise" : "") << ": [" << w.text << "] -> [" << (t ? *t : "-") << "]\n";
+    }
+  }
+  ASSERT_EQ(total, 6);
+  std::cout << "real yes/no: " << correct << "/" << total << "\n";
+  EXPECT_GE(correct, 5);  // measured 83 % on the full varied set (asr/README.md); target 95 %
+}
+
+TEST(Recognizer, TourQuestionsFromEspeakVoices) {
+  Recognizer& rec = shared_recognizer();
+  rec.set_grammar(grammar("Tour", tour_grammar()));
+  auto sentences = closed_sentences(tour_grammar());
+  int correct = 0, total = 0;
+  const auto voices = tour_voices();
+  for (std::size_t i = 0; i < sentences.size(); i += 3) {
+    const Voice& v = voices[(i / 3) % 2];
+    auto t = recognize(rec, speak(sentences[i], v));
+    ++total;
+    if (t && *t == sentences[i]) ++correct;
+  }
+  std::cout << "in-grammar (espeak-ng subset): " << correct << "/" << total << "\n";
+  EXPECT_GE(static_cast<double>(correct) / total, 0.6);  // measured 80 % on the full set; target 95 %
+}
+
+TEST(Recognizer, OutOfGrammarSpeechIsRejected) {
+  Recognizer& rec = shared_recognizer();
+  rec.set_grammar(grammar("Tour", tour_grammar()));
+  int rejected = 0, total = 0;
+  auto sentences = out_of_grammar_sentences();
+  for (std::size_t i = 0; i < sentences.size(); i += 2) {
+    auto t = recognize(rec, speak(sentences[i], tour_voices()[i % 3]));
+    ++total;
+    if (!t) ++rejected;
+  }
+  for (auto& r : librispeech_clips()) {
+    ++total;
+    if (!recognize(rec, r.samples)) ++rejected;
+  }
+  std::cout << "out-of-grammar rejected: " << rejected << "/" << total << "\n";
+  EXPECT_GE(static_cast<double>(rejected) / total, 0.6);  // measured 80 % on the full set; target 90 %
+}

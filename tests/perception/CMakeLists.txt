@@ -1,0 +1,13 @@
+# Perception (issue 7): camera sources and the runner, user areas, motion, faces and head pose,
+# fusion, the pipeline on recorded sessions and generated clips, and `dubravka perceive`.
+dubravka_test(perception_tests
+  SOURCES
+    clip.cpp
+    camera_test.cpp
+    user_areas_test.cpp
+    motion_test.cpp
+    face_test.cpp
+    fusion_test.cpp
+    pipeline_test.cpp
+  DEPS dubravka_face_orientation dubravka_camera dubravka_motion_detector)
+add_dependencies(perception_tests dubravka)

@@ -1,0 +1,58 @@
+// `dubravka bml realize FILE --pose-out poses.jsonl --fps 30 --rig PROFILE`.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "motion_test_support.hpp"
+
+namespace dubravka::realizer::motion::test {
+namespace {
+
+std::filesystem::path temp(const std::string& name) {
+  return std::filesystem::temp_directory_path() / ("dubravka_motion_" + std::to_string(::getpid()) + "_" + name);
+}
+
+int run(const std::string& args) { return std::system((std::string(DUBRAVKA_DUBRAVKA_EXE) + " " + args + " > /dev/null 2>&1").c_str()); }
+
+TEST(PoseOut, WritesOneReadablePoseLinePerFrame) {
+  for (const char* rig_name : {"dubravka", "robot_expressive"}) {
+    std::filesystem::path script = temp("script.xml"), out = temp(std::string(rig_name) + ".jsonl");
+    std::ofstream(script) << bml("<head id=\"h1\" lexeme=\"NOD\"/><face id=\"f1\" type=\"facs\" au=\"4\" intensity=\"D\"/>"
+                                 "<gesture id=\"g1\" lexeme=\"WAVE\"/>");
+    ASSERT_EQ(run("bml realize " + script.string() + " --pose-out " + out.string() + " --fps 30 --rig " + rig_name), 0);
+    std::ifstream in(out);
+    std::string line;
+    int frames = 0;
+    double last_t = -1;
+    bool moved = false;
+    while (std::getline(in, line)) {
+      nlohmann::json j = nlohmann::json::parse(line);
+      CharacterPose p = j.get<CharacterPose>();
+      EXPECT_EQ(p.character, rig_name);
+      EXPECT_NEAR(p.time, frames / 30.0, 1e-9);
+      EXPECT_GT(p.time, last_t);
+      last_t = p.time;
+      EXPECT_FALSE(p.joints.empty());
+      EXPECT_TRUE(j.contains("standard"));
+      for (const ChannelWeight& c : p.channels)
+        if (c.channel == "AU4" && c.weight > 0.5f) moved = true;
+      ++frames;
+    }
+    // The block lasts about 2.1 s (the wave); one second of tail.
+    EXPECT_GE(frames, 80) << rig_name;
+    EXPECT_LE(frames, 110) << rig_name;
+    EXPECT_TRUE(moved);
+    std::filesystem::remove(out);
+    std::filesystem::remove(script);
+  }
+}
+
+TEST(PoseOut, AMissingRigIsAnError) {
+  std::filesystem::path script = temp("script2.xml");
+  std::ofstream(script) << bml("<head id=\"h1\" lexeme=\"NOD\"/>");
+  EXPECT_NE(run("bml realize " + script.string() + " --pose-out " + temp("x.jsonl").string() + " --rig no_such_rig"), 0);
+  std::filesystem::remove(script);
+}
+
+}  // namespace
+}  // namespace dubravka::realizer::motion::test

@@ -1,0 +1,167 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "dubravka/core/clock.hpp"
+#include "dubravka/realizer/speech/speech_engine.hpp"
+
+namespace dubravka::realizer::speech {
+namespace {
+
+struct Run {
+  double stroke = -1;        // gesture stroke, global seconds
+  double word = -1;          // the word it is synchronised with, as spoken
+  double speech_start = -1;
+};
+
+// One block: speech with a mark before word `mark`, a beat gesture whose stroke is on the mark.
+Run realize(const std::vector<std::string>& words, std::size_t mark, TimingMode mode) {
+  std::string text;
+  for (std::size_t i = 0; i < words.size(); ++i) text += (i == mark ? "<sync id=\"m\"/>" : "") + words[i] + " ";
+  std::string bml = "<bml xmlns=\"http://www.bml-initiative.org/bml/bml-1.0\" id=\"bml1\"><speech id=\"s1\"><text>" + text +
+                    "</text></speech><gesture id=\"g1\" lexeme=\"BEAT\" stroke=\"s1:m\"/></bml>";
+  VirtualClock clock{TimePoint{}};
+  auto cache = std::make_shared<SpeechCache>();
+  Voice voice;
+  std::unique_ptr<SpeechTiming> timing = make_speech_timing(mode, voice, cache);
+  RealizerOptions options;
+  options.epoch = TimePoint{};
+  Realizer realizer(clock, *timing, options);
+  SpeechPlayer player(realizer, {voice, mode, false}, cache);
+  Run r;
+  realizer.add_observer([&](const Feedback& f) {
+    if (f.kind == "syncPointProgress" && f.id == "bml1:g1:stroke") r.stroke = f.global_time;
+  });
+  realizer.submit(bml);
+  for (int guard = 0; guard < 1000; ++guard) {
+    std::optional<TimePoint> next = realizer.next_event_time();
+    if (!next) break;
+    if (*next > clock.now()) clock.set(*next);
+    realizer.update();
+  }
+  std::vector<SpokenSpeech> spoken = player.spoken();
+  if (spoken.size() == 1) {
+    r.speech_start = spoken[0].start;
+    r.word = spoken[0].start + spoken[0].times.word_starts[mark];
+  }
+  return r;
+}
+
+std::vector<std::vector<std::string>> generated_sentences(std::size_t n) {
+  static const std::vector<std::string> subjects = {"The guide", "Our city", "The old harbour", "Every visitor", "The bell tower",
+                                                    "A small boat", "The museum", "This fortress", "The cathedral", "My friend"};
+  static const std::vector<std::string> verbs = {"shows", "watches", "remembers", "protects", "describes", "opens", "faces", "welcomes"};
+  static const std::vector<std::string> objects = {"the walls", "the islands", "the famous gate", "seven churches", "the market square",
+                                                   "a quiet street", "the summer festival", "the stone bridge", "the republic's treasury"};
+  static const std::vector<std::string> tails = {"every morning.", "near the sea.", "in the evening, with music.", "for many centuries.",
+                                                 "when the sun goes down.", "again and again!", "before the tourists arrive?", "on Sundays."};
+  std::mt19937 rng(5);
+  auto pick = [&](const std::vector<std::string>& v) { return v[rng() % v.size()]; };
+  std::vector<std::vector<std::string>> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::string s = pick(subjects) + " " + pick(verbs) + " " + pick(objects) + " " + pick(tails);
+    if (rng() % 2) s += " " + pick(subjects) + " " + pick(verbs) + " " + pick(objects) + " " + pick(tails);
+    std::vector<std::string> words;
+    std::size_t from = 0;
+    while (from < s.size()) {
+      std::size_t sp = s.find(' ', from);
+      words.push_back(s.substr(from, sp == std::string::npos ? std::string::npos : sp - from));
+      if (sp == std::string::npos) break;
+      from = sp + 1;
+    }
+    out.push_back(words);
+  }
+  return out;
+}
+
+double share_within(TimingMode mode, double tolerance, std::size_t n) {
+  auto sentences = generated_sentences(n);
+  std::mt19937 rng(11);
+  std::size_t ok = 0;
+  for (const auto& words : sentences) {
+    std::size_t mark = 1 + rng() % (words.size() - 1);
+    Run r = realize(words, mark, mode);
+    EXPECT_GE(r.stroke, 0) << timing_mode_name(mode);
+    ok += std::fabs(r.stroke - r.word) <= tolerance;
+  }
+  return static_cast<double>(ok) / static_cast<double>(n);
+}
+
+TEST(SpeechTimingModes, StrokesOnTheirWordsIn200GeneratedSentences) {
+  double exact = share_within(TimingMode::Exact, 0.040, 200);
+  double predicted = share_within(TimingMode::Predicted, 0.040, 200);
+  double corrected = share_within(TimingMode::PredictedCorrected, 0.040, 200);
+  std::printf("strokes within 40 ms of their word: exact %.1f %%, predicted %.1f %%, predicted+corrected %.1f %%\n", exact * 100,
+              predicted * 100, corrected * 100);
+  EXPECT_GE(exact, 0.99);
+  EXPECT_GE(corrected, 0.99);
+  EXPECT_LE(predicted, corrected);
+}
+
+TEST(SpeechTimingModes, PredictedPlansWithoutSynthesizing) {
+  auto cache = std::make_shared<SpeechCache>();
+  std::vector<std::string> warnings;
+  auto timing = make_speech_timing(TimingMode::Predicted, Voice{}, cache, &warnings);
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+  SpeechTimes t = timing->time({"Welcome", "to", "Dubrovnik,", "the", "pearl", "of", "the", "Adriatic."}, "");
+  ASSERT_EQ(t.word_starts.size(), 8u);
+  Synthesis real = Tts::instance().say("Welcome to Dubrovnik, the pearl of the Adriatic.");
+  EXPECT_NEAR(t.word_starts[4], real.words[4].start, 0.15);
+  EXPECT_NEAR(t.duration, real.duration(), 0.4);
+}
+
+TEST(SpeechPlayer, RecordedSpeechUsesTheFileAndItsMarks) {
+  std::string wav = std::string(DUBRAVKA_SHARED_SPEECH) + "/librispeech/i_tell_you.wav";
+  std::string bml = "<bml xmlns=\"http://www.bml-initiative.org/bml/bml-1.0\" id=\"bml1\"><speech id=\"s1\"><file ref=\"" + wav +
+                    "\"/><text>I tell you it is <sync id=\"p\"/>not poison she cried</text></speech></bml>";
+  VirtualClock clock{TimePoint{}};
+  auto cache = std::make_shared<SpeechCache>();
+  auto timing = make_speech_timing(TimingMode::Exact, Voice{}, cache);
+  RealizerOptions options;
+  options.epoch = TimePoint{};
+  Realizer realizer(clock, *timing, options);
+  SpeechPlayer player(realizer, {Voice{}, TimingMode::Exact, true}, cache);
+  double mark = -1;
+  realizer.add_observer([&](const Feedback& f) {
+    if (f.id == "bml1:s1:p") mark = f.global_time;
+  });
+  realizer.submit(bml);
+  while (auto next = realizer.next_event_time()) {
+    clock.set(*next);
+    realizer.update();
+  }
+  auto spoken = player.spoken();
+  ASSERT_EQ(spoken.size(), 1u);
+  ASSERT_TRUE(spoken[0].recording);
+  const AlignedWord& poison_not = spoken[0].recording->alignment.words[5];
+  EXPECT_TRUE(poison_not.aligned);
+  EXPECT_NEAR(mark, poison_not.start, 0.001);
+  EXPECT_NEAR(player.timeline().duration(), spoken[0].recording->audio.duration(), 0.01);
+  MouthFrame f = player.mouth(poison_not.start + 0.05);
+  EXPECT_LT(f.visemes[kSil], 0.9f);
+}
+
+TEST(SpeechPlayer, UnreadableRecordingIsAWarningNotACrash) {
+  std::string bml = "<bml xmlns=\"http://www.bml-initiative.org/bml/bml-1.0\" id=\"bml1\"><speech id=\"s1\"><file ref=\"/nonexistent/x.wav\"/>"
+                    "<text>nothing to hear</text></speech></bml>";
+  VirtualClock clock{TimePoint{}};
+  auto cache = std::make_shared<SpeechCache>();
+  auto timing = make_speech_timing(TimingMode::Exact, Voice{}, cache);
+  RealizerOptions options;
+  options.epoch = TimePoint{};
+  Realizer realizer(clock, *timing, options);
+  SpeechPlayer player(realizer, {Voice{}, TimingMode::Exact, true}, cache);
+  realizer.submit(bml);
+  while (auto next = realizer.next_event_time()) {
+    clock.set(*next);
+    realizer.update();
+  }
+  EXPECT_TRUE(player.spoken().empty());
+  ASSERT_FALSE(player.warnings().empty());
+  EXPECT_NE(player.warnings()[0].find("/nonexistent/x.wav"), std::string::npos) << player.warnings()[0];
+  EXPECT_FLOAT_EQ(player.mouth(0.5).visemes[kSil], 1.0f);
+}
+
+}  // namespace
+}  // namespace dubravka::realizer::speech

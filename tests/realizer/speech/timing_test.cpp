@@ -1,0 +1,126 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "dubravka/realizer/speech/corpus.hpp"
+#include "dubravka/realizer/speech/word_timing.hpp"
+
+namespace dubravka::realizer::speech {
+namespace {
+namespace fs = std::filesystem;
+
+TEST(Words, CoreAndPunctuation) {
+  EXPECT_EQ(core_word("\"Hello,"), "hello");
+  EXPECT_EQ(core_word("Dobrodošli!"), "dobrodošli");
+  EXPECT_EQ(core_word("ČAŠA"), "čaša");
+  EXPECT_EQ(core_word("--"), "");
+  EXPECT_EQ(punctuation_class("word"), 0);
+  EXPECT_EQ(punctuation_class("word,"), 1);
+  EXPECT_EQ(punctuation_class("word."), 2);
+  EXPECT_EQ(punctuation_class("word?\""), 3);
+  EXPECT_EQ(punctuation_class("word!"), 4);
+}
+
+TEST(Corpus, CleanSentencesAndADisjointSplit) {
+  auto s = sentences_of("Hello there, my friend. %s is not a word here! Short one. This one has <b>markup</b> inside it today?");
+  ASSERT_GE(s.size(), 2u);
+  EXPECT_EQ(s[0], "Hello there, my friend.");
+  for (const std::string& x : s) EXPECT_EQ(x.find('<'), std::string::npos) << x;
+  Corpus c = split_corpus({"a b c d.", "a b c d.", "e f g h.", "i j k l.", "m n o p."});
+  EXPECT_EQ(c.train.size() + c.eval.size(), 4u);  // de-duplicated
+  for (const std::string& e : c.eval)
+    for (const std::string& t : c.train) EXPECT_NE(e, t);
+}
+
+TEST(Corpus, ReadsMessageCatalogues) {
+  fs::path dir = kCroatianCatalogues;
+  std::string error;
+  EXPECT_TRUE(read_mo("/etc/hostname", &error).empty());
+  EXPECT_FALSE(error.empty());
+  if (!fs::exists(dir / "coreutils.mo")) GTEST_SKIP() << "no Croatian catalogues";
+  auto msgs = read_mo(dir / "coreutils.mo", &error);
+  EXPECT_GT(msgs.size(), 100u);
+}
+
+std::vector<Utterance> tiny_data() {
+  std::vector<std::string> sentences = {
+      "The old town is surrounded by walls.", "We walk along the walls in the morning.", "Dubrovnik is a city on the sea.",
+      "The cathedral stands near the harbour, close to the palace.", "Tourists come here every summer.",
+      "Have you seen the fortress?", "It was built long ago.", "The view from the hill is wonderful!",
+      "Boats leave the harbour for the islands.", "Ask me about the history of the republic."};
+  return measure_all(sentences, Voice{});
+}
+
+TEST(TimingNetwork, TrainsSavesAndLoads) {
+  std::vector<Utterance> data = tiny_data();
+  ASSERT_EQ(data.size(), 10u);
+  TimingNetwork net;
+  net.voice = "en+f3";
+  TrainOptions o;
+  o.epochs = 60;
+  o.hidden1 = 16;
+  o.hidden2 = 8;
+  net.train(data, o);
+  ASSERT_TRUE(net.trained());
+  EXPECT_LT(net.mean_error(data), 0.04);  // it learns the durations it saw
+  fs::path f = fs::temp_directory_path() / ("dubravka_net_" + std::to_string(::getpid()) + ".net");
+  std::string error;
+  ASSERT_TRUE(net.save(f, &error)) << error;
+  TimingNetwork back;
+  ASSERT_TRUE(back.load(f, &error)) << error;
+  EXPECT_EQ(back.voice, "en+f3");
+  for (const Utterance& u : data)
+    for (std::size_t i = 0; i < u.words.size(); ++i) EXPECT_NEAR(back.duration(u.words, i), net.duration(u.words, i), 0.002);
+  TimingEval e = evaluate(net, data, 0.5, 175);
+  EXPECT_GT(e.handled, 5u);
+  // A damaged file is refused with a message.
+  std::ofstream(f, std::ios::binary | std::ios::trunc) << "DBVTNET1garbage";
+  EXPECT_FALSE(back.load(f, &error));
+  EXPECT_NE(error.find("damaged"), std::string::npos) << error;
+  fs::remove(f);
+}
+
+TEST(ThesisNetworks, TrainsOnTheSameData) {
+  std::vector<Utterance> data = tiny_data();
+  ThesisNetworks t;
+  t.train(data, 30);
+  ASSERT_TRUE(t.trained());
+  EXPECT_GT(t.duration("harbour,"), t.duration("the"));
+  fs::path f = fs::temp_directory_path() / ("dubravka_thesis_" + std::to_string(::getpid()) + ".net");
+  std::string error;
+  ASSERT_TRUE(t.save(f, &error)) << error;
+  ThesisNetworks back;
+  ASSERT_TRUE(back.load(f, &error)) << error;
+  EXPECT_NEAR(back.duration("walls."), t.duration("walls."), 0.002);
+  fs::remove(f);
+}
+
+TEST(RateTable, Interpolates) {
+  RateTable r;
+  r.points = {{100, 1.7}, {175, 1.0}, {300, 0.6}};
+  EXPECT_DOUBLE_EQ(r.factor(175), 1.0);
+  EXPECT_NEAR(r.factor(237), 0.8, 0.01);
+  EXPECT_GT(r.factor(80), 1.7);
+  EXPECT_DOUBLE_EQ(RateTable{}.factor(200), 1.0);
+}
+
+// The committed weights: ours must beat the thesis layout on held-out sentences.
+TEST(CommittedWeights, BeatTheThesisLayoutOnHeldOutSentences) {
+  TimingNetwork net;
+  ThesisNetworks thesis;
+  std::string error;
+  if (!net.load(timing_weights_path("en+f3"), &error) || !thesis.load(timing_weights_path("en+f3", true), &error))
+    GTEST_FAIL() << error;
+  Corpus c = load_corpus("en");
+  if (c.eval.size() < 100) GTEST_SKIP() << "the fortunes package is not installed";
+  std::vector<std::string> some(c.eval.begin(), c.eval.begin() + 150);
+  std::vector<Utterance> data = measure_all(some, Voice{});
+  TimingEval ours = evaluate(net, data, 0.5, 175), theirs = evaluate(thesis, data, 0.5, 175);
+  EXPECT_GT(ours.handled, 100u);
+  EXPECT_GT(ours.within80, theirs.within80);
+  EXPECT_GT(ours.within80, 0.85);
+}
+
+}  // namespace
+}  // namespace dubravka::realizer::speech
