@@ -12,6 +12,7 @@
 #include "dubravka/realizer/motion/engine.hpp"
 #include "dubravka/realizer/planner.hpp"
 #include "dubravka/realizer/realizer.hpp"
+#include "dubravka/realizer/speech/mouth_channels.hpp"
 #include "dubravka/realizer/speech/speech_engine.hpp"
 #include "dubravka/realizer/sync_ref.hpp"
 
@@ -85,7 +86,9 @@ int run_realize(const std::vector<std::string>& args, const PoseOutOptions& pose
 
   VirtualClock clock{TimePoint{}};
   const SpeechOutOptions& speech_options = speech_out();
-  std::string mode_name = !speech_options.timing.empty() ? speech_options.timing : speech_options.audio_out.empty() ? "estimated" : "exact";
+  // Sound or lips need the real synthesis: exact timing unless asked otherwise.
+  const bool speaks = !speech_options.audio_out.empty() || !pose_out.path.empty();
+  std::string mode_name = !speech_options.timing.empty() ? speech_options.timing : speaks ? "exact" : "estimated";
   std::optional<speech::TimingMode> mode = speech::parse_timing_mode(mode_name);
   if (!mode) {
     std::cerr << "dubravka bml realize: unknown --timing '" << mode_name << "' (exact, predicted, predicted+corrected, estimated)\n";
@@ -103,13 +106,14 @@ int run_realize(const std::vector<std::string>& args, const PoseOutOptions& pose
   Realizer realizer(clock, speech, options);
   realizer.add_observer([](const Feedback& f) { std::cout << f.xml << "\n"; });
   std::unique_ptr<speech::SpeechPlayer> speaker;
-  if (*mode != speech::TimingMode::Estimated || !speech_options.audio_out.empty())
+  if (*mode != speech::TimingMode::Estimated || speaks)
     speaker = std::make_unique<speech::SpeechPlayer>(realizer, speech::SpeechPlayer::Options{voice, *mode, !speech_options.audio_out.empty()}, speech_cache);
 
   std::unique_ptr<motion::PoseRecorder> poses;
   if (!pose_out.path.empty()) {
     try {
       poses = std::make_unique<motion::PoseRecorder>(pose_out.rig, pose_out.path, pose_out.fps);
+      if (speaker) poses->set_channel_source(speech::mouth_channels(*speaker));
     } catch (const std::exception& e) {
       std::cerr << "dubravka bml realize: " << e.what() << "\n";
       return 1;

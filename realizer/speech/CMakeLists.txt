@@ -21,6 +21,7 @@ target_sources(dubravka_realizer PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/lipsync.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/audio.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/recorded.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/speech_engine.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/speech_engine.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/mouth_channels.cpp)
 target_include_directories(dubravka_realizer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(dubravka_realizer PRIVATE PkgConfig::ESPEAK_NG PkgConfig::PORTAUDIO dubravka_speech_pocketsphinx PkgConfig::SNDFILE spdlog::spdlog pugixml::pugixml)

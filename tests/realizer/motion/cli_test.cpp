@@ -1,4 +1,5 @@
 // `dubravka bml realize FILE --pose-out poses.jsonl --fps 30 --rig PROFILE`.
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -45,6 +46,38 @@ TEST(PoseOut, WritesOneReadablePoseLinePerFrame) {
     std::filesystem::remove(out);
     std::filesystem::remove(script);
   }
+}
+
+// Speech moves the lips in the pose stream: visemes open and close with the words (a bilabial closes
+// the mouth), and the mouth is at rest once the sentence is over.
+TEST(PoseOut, SpeechDrivesTheVisemesAndTheJaw) {
+  std::filesystem::path script = temp("speech.xml"), out = temp("speech.jsonl");
+  std::ofstream(script) << bml("<speech id=\"s1\"><text>Welcome to Dubrovnik, my beautiful city by the sea.</text></speech>");
+  ASSERT_EQ(run("bml realize " + script.string() + " --pose-out " + out.string() + " --fps 30 --rig dubravka"), 0);
+  std::ifstream in(out);
+  std::string line;
+  int frames = 0, open_frames = 0, closed_lips = 0;
+  double last_open = 0;
+  while (std::getline(in, line)) {
+    CharacterPose p = nlohmann::json::parse(line).get<CharacterPose>();
+    float open = 0, pp = 0;
+    for (const ChannelWeight& c : p.channels) {
+      if (c.channel == "viseme_aa" || c.channel == "viseme_O" || c.channel == "viseme_E" || c.channel == "viseme_I") open = std::max(open, c.weight);
+      if (c.channel == "viseme_PP") pp = c.weight;
+    }
+    if (open > 0.3f) {
+      ++open_frames;
+      last_open = p.time;
+    }
+    if (pp > 0.3f) ++closed_lips;
+    ++frames;
+  }
+  EXPECT_GT(frames, 60);
+  EXPECT_GT(open_frames, 10);  // vowels over about three seconds of speech
+  EXPECT_GT(closed_lips, 0);   // "my", "beautiful", "by"
+  EXPECT_LT(last_open, frames / 30.0 - 0.5);  // the tail after the sentence is silent
+  std::filesystem::remove(out);
+  std::filesystem::remove(script);
 }
 
 TEST(PoseOut, AMissingRigIsAnError) {

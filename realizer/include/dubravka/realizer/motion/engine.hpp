@@ -82,6 +82,8 @@ class PoseRecorder {
   void record(const std::vector<ActiveBehaviour>& active);  // writes the next frame and advances
   GazeTargets& targets() { return targets_; }
   long frames() const { return frame_; }
+  // External face channels (lip sync) merged into every frame.
+  void set_channel_source(ChannelSource source) { engine_->set_channel_source(std::move(source)); }
 
  private:
   Rig rig_;
