@@ -8,9 +8,12 @@ dubravka_module(dubravka_app
     src/command_perceive.cpp
     src/command_render.cpp
     src/command_replay.cpp
+    src/command_run.cpp
     src/command_session.cpp
     src/command_speech.cpp
     src/kiosk.cpp
+    src/kiosk_inputs.cpp
+    src/session_check.cpp
     src/synthetic_session.cpp
   PUBLIC_DEPS dubravka_core CLI11::CLI11
   PRIVATE_DEPS dubravka_camera dubravka_motion_detector dubravka_face_orientation dubravka_asr dubravka_info_state

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # The README's first command: install what is missing, build, and run the main job.
-# Until the live kiosk (`dubravka run`) exists, the main job replays the bundled recorded session
-# through the bus on a virtual clock and writes its event log.
+# The main job is the kiosk, `dubravka run`: live when a camera is present, otherwise it replays the
+# bundled recorded session in real time through the whole pipeline (perception, ASR, dialogue,
+# realizer with espeak-ng speech), prints what the agent says, checks the session's expectations,
+# and writes the bus traffic and the agent's voice under build/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/install-deps.sh
 cmake --preset default -DDUBRAVKA_BUILD_TESTS=OFF -DDUBRAVKA_BUILD_BENCH=OFF >/dev/null
 cmake --build --preset default -j"$(nproc)" --target dubravka
-session=${1:-tests/recorded_sessions/synthetic_two_visitors}
-build/default/app/dubravka replay "$session" --log build/replay-events.jsonl "${@:2}"
+build/default/app/dubravka run --log build/kiosk-events.jsonl --audio-out build/kiosk-voice.wav "$@"

@@ -5,29 +5,26 @@
 #include <spdlog/spdlog.h>
 
 #include "dubravka/app/commands.hpp"
+#include "replay.hpp"
 #include "dubravka/app/kiosk.hpp"
+#include "dubravka/app/kiosk_inputs.hpp"
+#include "dubravka/app/session_check.hpp"
 #include "dubravka/core/paths.hpp"
 #include "dubravka/core/event_log.hpp"
 #include "dubravka/core/local_bus.hpp"
 #include "dubravka/core/session_reader.hpp"
+#include "dubravka/realizer/speech/audio.hpp"
 
 namespace dubravka::app {
 namespace {
 
-struct ReplayArgs {
-  std::string session;
-  std::string log;
-  double speed = 0;
-  int block_ms = 20;
-  bool quick = false;
-  std::string script;
-  bool no_dialogue = false;
-  bool transcript = false;
-};
+
 
 void print_problems(const std::vector<Diagnostic>& problems) {
   for (const auto& d : problems) std::cerr << d.to_string() << "\n";
 }
+
+}  // namespace
 
 int run_replay(const ReplayArgs& args) {
   SessionLoadOptions load;
@@ -50,18 +47,48 @@ int run_replay(const ReplayArgs& args) {
     log = std::make_unique<EventLogWriter>(args.log == "-" ? "/dev/stdout" : args.log);
     log->attach(bus);
   }
+  // The input stages first: the ASR must hear the grammar the dialogue publishes when it starts, and
+  // each frame is perceived before the kiosk ticks on it.
+  std::unique_ptr<KioskInputs> inputs;
+  if (!args.no_perception || !args.no_asr) {
+    KioskInputOptions input_options;
+    input_options.perception = !args.no_perception;
+    input_options.faces = !args.no_faces;
+    input_options.asr = !args.no_asr;
+    try {
+      inputs = std::make_unique<KioskInputs>(bus, clock, session.cameras, session.microphones, input_options);
+    } catch (const std::exception& e) {
+      std::cerr << "dubravka replay: cannot start the input stages: " << e.what() << "\n";
+      return 2;
+    }
+  }
+  std::unique_ptr<SessionCheck> check;
+  if (args.check) {
+    if (!session.expected) {
+      std::cerr << "dubravka replay: --check: session " << session.name << " has no expected.json\n";
+      return 2;
+    }
+    check = std::make_unique<SessionCheck>(bus, session.start);
+  }
   // The stages after the inputs: dialogue and realizer, ticking on the session's camera frames.
   std::unique_ptr<Kiosk> kiosk;
   if (!args.no_dialogue) {
     KioskOptions kiosk_options;
     kiosk_options.script = args.script.empty() ? project_dir() / "scripts/dubrovnik.aiml" : std::filesystem::path(args.script);
+    kiosk_options.voice = args.voice;
+    kiosk_options.timing = args.timing;
+    kiosk_options.keep_audio = !args.audio_out.empty();
     try {
       kiosk = std::make_unique<Kiosk>(bus, clock, kiosk_options);
     } catch (const InputError& e) {
       std::cerr << "dubravka replay: the dialogue script cannot be used:\n";
       print_problems(e.diagnostics());
       return 2;
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "dubravka replay: " << e.what() << "\n";
+      return 2;
     }
+    for (const std::string& w : kiosk->warnings()) std::cerr << "dubravka replay: " << w << "\n";
     kiosk->tick_on_frames();
   }
   // What a pipeline receives from the recording (perception and ASR subscribe to the same messages).
@@ -76,6 +103,8 @@ int run_replay(const ReplayArgs& args) {
   options.speed = args.speed;
   options.wall = &wall;
   ReplayStats stats = replay_session(session, bus, clock, options);
+  if (inputs) inputs->finish();
+  if (kiosk) kiosk->tick();  // what the last recognition caused
   bus.shutdown();
   if (log) log->close();
   const BusStats bus_stats = bus.stats();
@@ -90,6 +119,11 @@ int run_replay(const ReplayArgs& args) {
   if (session.expected)
     out << "expected: " << session.expected->situations.size() << " situations, " << session.expected->actions.size()
         << " agent actions (" << session.expected->file.filename().string() << ")\n";
+  if (inputs) {
+    const KioskInputStats in = inputs->stats();
+    out << "inputs: " << in.frames << " frames perceived, " << in.utterances << " utterance(s) (" << in.recognized
+        << " recognized, " << in.unrecognized << " unrecognized), " << in.collisions << " collision(s)\n";
+  }
   if (kiosk) {
     const auto lines = kiosk->spoken();
     out << "agent: " << lines.size() << " utterance(s), dialogue state " << kiosk->dialogue_state() << "\n";
@@ -99,11 +133,27 @@ int run_replay(const ReplayArgs& args) {
             << line.utterance.text << "\n";
   }
   if (log) out << "event log: " << log->written() << " messages in " << args.log << "\n";
+  int status = 0;
+  if (kiosk && !args.audio_out.empty()) {
+    realizer::speech::AudioBuffer audio;
+    audio.samples = kiosk->agent_audio(&audio.sample_rate);
+    std::string error;
+    if (!realizer::speech::write_wav(args.audio_out, audio, &error)) {
+      std::cerr << "dubravka replay: " << error << "\n";
+      status = 1;
+    } else {
+      out << "agent audio: " << audio.duration() << " s in " << args.audio_out << "\n";
+    }
+  }
+  int unmet = 0;
+  if (check) {
+    out << "check against " << session.expected->file.filename().string() << ":\n";
+    unmet = print_check(check->check(*session.expected), out);
+    out << (unmet == 0 ? "all expectations met\n" : std::to_string(unmet) + " expectation(s) not met\n");
+  }
   print_problems(stats.problems);
-  return stats.problems.empty() && bus_stats.total_dropped() == 0 ? 0 : 1;
+  return stats.problems.empty() && bus_stats.total_dropped() == 0 && unmet == 0 && status == 0 ? 0 : 1;
 }
-
-}  // namespace
 
 void add_replay_command(CLI::App& root, int& exit_code) {
   auto args = std::make_shared<ReplayArgs>();
@@ -120,6 +170,13 @@ void add_replay_command(CLI::App& root, int& exit_code) {
   cmd->add_option("--script", args->script, "Dialogue script (default: scripts/dubrovnik.aiml of the project)");
   cmd->add_flag("--no-dialogue", args->no_dialogue, "Only replay the inputs: no dialogue, no realizer");
   cmd->add_flag("--transcript", args->transcript, "Print what the agent said, with session times");
+  cmd->add_flag("--no-perception", args->no_perception, "Do not analyse the camera frames");
+  cmd->add_flag("--no-faces", args->no_faces, "Perceive motion only (no face detection or head pose)");
+  cmd->add_flag("--no-asr", args->no_asr, "Do not recognize the microphones' speech");
+  cmd->add_option("--audio-out", args->audio_out, "Write the agent's voice to FILE.wav (realizer time base, from the session start)");
+  cmd->add_option("--voice", args->voice, "espeak-ng voice of the agent")->capture_default_str();
+  cmd->add_option("--timing", args->timing, "Speech timing: exact, predicted, predicted+corrected, estimated")->capture_default_str();
+  cmd->add_flag("--check", args->check, "Compare what happened with the session's expected.json (exit 1 when not met)");
   cmd->callback([args, &exit_code] { exit_code = run_replay(*args); });
 }
 

@@ -1,12 +1,14 @@
 #include "dubravka/app/kiosk.hpp"
 
 #include <mutex>
+#include <stdexcept>
 
 #include "dubravka/core/message_types.hpp"
 #include "dubravka/dialogue/bus_adapter.hpp"
 #include "dubravka/dialogue/engine.hpp"
 #include "dubravka/dialogue/script.hpp"
 #include "dubravka/realizer/realizer.hpp"
+#include "dubravka/realizer/speech/speech_engine.hpp"
 #include "dubravka/realizer/speech_timing.hpp"
 
 namespace dubravka::app {
@@ -16,9 +18,26 @@ struct Kiosk::Stages {
       : bus(bus),
         clock(clock),
         engine(dialogue::require_usable_script(options.script), clock, engine_options(bus, options)),
-        realizer(clock, speech, realizer_options(options)) {
+        speech(speech_timing(options, speech_cache, warnings)),
+        realizer(clock, *speech, realizer_options(options)) {
     // The realizer listens first, so BML that the dialogue sends on arrival is realized at once.
     realizer.attach(bus);
+    if (options.timing != "estimated" || options.keep_audio || options.play_audio) {
+      realizer::speech::Voice voice;
+      voice.name = options.voice;
+      player = std::make_unique<realizer::speech::SpeechPlayer>(
+          realizer, realizer::speech::SpeechPlayer::Options{voice, mode_of(options.timing), options.keep_audio}, speech_cache);
+      // The agent's voice on the bus: the ASR uses it to tell the loudspeaker from a visitor.
+      player->attach(bus, clock);
+      if (options.play_audio) {
+        realizer::speech::AudioOutput::Options out;
+        out.device = options.audio_device;
+        output = std::make_unique<realizer::speech::AudioOutput>(out);
+        std::string warning;
+        if (!output->open(&warning)) warnings.push_back(warning + " (the agent goes on silently)");
+        player->set_output(output.get());
+      }
+    }
     SubscribeOptions now;
     now.name = "kiosk transcript";
     now.delivery = Delivery::Inline;
@@ -43,6 +62,19 @@ struct Kiosk::Stages {
     o.bus = &bus;
     return o;
   }
+  static realizer::speech::TimingMode mode_of(const std::string& timing) {
+    auto mode = realizer::speech::parse_timing_mode(timing);
+    if (!mode) throw std::invalid_argument("unknown speech timing '" + timing + "' (exact, predicted, predicted+corrected, estimated)");
+    return *mode;
+  }
+  static std::unique_ptr<realizer::SpeechTiming> speech_timing(const KioskOptions& options,
+                                                               std::shared_ptr<realizer::speech::SpeechCache>& cache,
+                                                               std::vector<std::string>& warnings) {
+    cache = std::make_shared<realizer::speech::SpeechCache>();
+    realizer::speech::Voice voice;
+    voice.name = options.voice;
+    return realizer::speech::make_speech_timing(mode_of(options.timing), voice, cache, &warnings);
+  }
   static realizer::RealizerOptions realizer_options(const KioskOptions& options) {
     realizer::RealizerOptions o;
     o.character = options.character;
@@ -51,9 +83,13 @@ struct Kiosk::Stages {
 
   Bus& bus;
   Clock& clock;
-  realizer::EstimatedSpeechTiming speech;  // issue 5 replaces it with espeak-ng's own timing
+  std::vector<std::string> warnings;
+  std::shared_ptr<realizer::speech::SpeechCache> speech_cache;
   dialogue::Engine engine;
+  std::unique_ptr<realizer::SpeechTiming> speech;
   realizer::Realizer realizer;
+  std::unique_ptr<realizer::speech::SpeechPlayer> player;
+  std::unique_ptr<realizer::speech::AudioOutput> output;
   std::unique_ptr<dialogue::BusAdapter> adapter;
   std::vector<Subscription> subscriptions;
   mutable std::mutex mutex;
@@ -81,6 +117,20 @@ void Kiosk::tick_on_frames() {
 std::vector<SpokenLine> Kiosk::spoken() const {
   std::lock_guard lock(stages_->mutex);
   return stages_->spoken;
+}
+
+std::vector<std::int16_t> Kiosk::agent_audio(int* sample_rate) const {
+  if (!stages_->player) return {};
+  realizer::speech::AudioBuffer audio = stages_->player->timeline();
+  if (sample_rate) *sample_rate = audio.sample_rate;
+  return std::move(audio.samples);
+}
+
+std::vector<std::string> Kiosk::warnings() const {
+  std::vector<std::string> all = stages_->warnings;
+  if (stages_->player)
+    for (auto& w : stages_->player->warnings()) all.push_back(w);
+  return all;
 }
 
 std::string Kiosk::dialogue_state() const { return stages_->engine.state(); }

@@ -48,6 +48,10 @@ struct AsrPipeline::Impl {
     bool busy = false;
     bool stop = false;
     std::string microphone, area;
+    // decode_inline: the recognizer lives here and is used on the delivering thread.
+    std::unique_ptr<Recognizer> inline_recognizer;
+    bool inline_loaded = false;
+    int inline_applied = 0;
   };
   std::mutex workers_mutex;
   std::vector<std::unique_ptr<Worker>> workers;
@@ -84,7 +88,7 @@ struct AsrPipeline::Impl {
     w->area = area;
     Worker* raw = w.get();
     workers.push_back(std::move(w));
-    raw->thread = std::thread([this, raw] { run_worker(*raw); });
+    if (!options.decode_inline) raw->thread = std::thread([this, raw] { run_worker(*raw); });
     return c;
   }
 
@@ -119,6 +123,14 @@ struct AsrPipeline::Impl {
             if (e.channel >= 0 && static_cast<std::size_t>(e.channel) < workers.size()) w = workers[static_cast<std::size_t>(e.channel)].get();
           }
           if (!w) break;
+          if (options.decode_inline) {
+            if (!w->inline_loaded) {
+              w->inline_loaded = true;
+              w->inline_recognizer = load_recognizer(*w);
+            }
+            decode(*w, w->inline_recognizer.get(), w->inline_applied, {std::move(*e.utterance), Steady::now()});
+            break;
+          }
           {
             std::lock_guard lock(w->mutex);
             w->jobs.push_back({std::move(*e.utterance), Steady::now()});
@@ -136,15 +148,17 @@ struct AsrPipeline::Impl {
     return {workers[static_cast<std::size_t>(c)]->microphone, workers[static_cast<std::size_t>(c)]->area};
   }
 
-  void run_worker(Worker& w) {
-    std::unique_ptr<Recognizer> rec;
-    std::string load_error;
+  std::unique_ptr<Recognizer> load_recognizer(const Worker& w) {
     try {
-      rec = std::make_unique<Recognizer>(options.recognizer);
+      return std::make_unique<Recognizer>(options.recognizer);
     } catch (const std::exception& e) {
-      load_error = e.what();
-      spdlog::error("asr: mic.{}: cannot load the recognizer: {}", w.microphone, load_error);
+      spdlog::error("asr: mic.{}: cannot load the recognizer: {}", w.microphone, e.what());
+      return nullptr;
     }
+  }
+
+  void run_worker(Worker& w) {
+    std::unique_ptr<Recognizer> rec = load_recognizer(w);
     int applied = 0;
     while (true) {
       Job job;

@@ -27,6 +27,9 @@ class KioskTest : public ::testing::Test {
   KioskTest() : clock_(TimePoint{}) {
     KioskOptions options;
     options.script = kTests / "../scripts/dubrovnik.aiml";
+    // The realizer core's syllable estimate: utterance lengths (and so where a stop is interrupted)
+    // do not depend on the espeak-ng voice. The replay tests run the kiosk with real speech.
+    options.timing = "estimated";
     kiosk_ = std::make_unique<Kiosk>(bus_, clock_, options);
   }
   ~KioskTest() override { kiosk_.reset(); }

@@ -17,6 +17,13 @@ struct KioskOptions {
   std::filesystem::path script;         // the dialogue script, e.g. scripts/dubrovnik.aiml
   std::string character = "dubravka";
   std::uint32_t seed = 1;               // for the script's <random>
+  // Speech: espeak-ng voice and word timing ("exact", "predicted", "predicted+corrected", "estimated").
+  std::string voice = "en+f3";
+  std::string timing = "exact";
+  // Live playback device (name or index; "" the default); `play_audio` false stays silent (replays).
+  bool play_audio = false;
+  std::string audio_device;
+  bool keep_audio = false;              // mix everything said into one buffer (agent_audio())
 };
 
 // What the agent said, for transcripts and session checks.
@@ -39,6 +46,9 @@ class Kiosk {
   void tick_on_frames();
 
   std::vector<SpokenLine> spoken() const;
+  // What the agent said as one buffer on the realizer's time base (keep_audio); empty otherwise.
+  std::vector<std::int16_t> agent_audio(int* sample_rate) const;
+  std::vector<std::string> warnings() const;
   std::string dialogue_state() const;
   bool realizer_idle() const;
 

@@ -27,6 +27,9 @@ struct AsrOptions {
   RecognizerOptions recognizer;
   std::string source = "asr";        // messages are published as from this source
   bool decode_collisions = false;    // also decode utterances that collided (normally only reported)
+  // Decode on the thread that delivers the audio, at the endpoint, instead of on a worker per channel:
+  // a replay then gets each result at the same session time on every run.
+  bool decode_inline = false;
 };
 
 struct AsrStats {

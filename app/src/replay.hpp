@@ -1,0 +1,29 @@
+#pragma once
+// Replaying a recorded session through the kiosk's whole pipeline: shared by `dubravka replay` and
+// `dubravka run` (which replays the bundled session when no camera is present).
+#include <string>
+
+namespace dubravka::app {
+
+struct ReplayArgs {
+  std::string session;
+  std::string log;
+  double speed = 0;
+  int block_ms = 20;
+  bool quick = false;
+  std::string script;
+  bool no_dialogue = false;
+  bool transcript = false;
+  bool no_perception = false;
+  bool no_faces = false;
+  bool no_asr = false;
+  bool check = false;
+  std::string audio_out;   // the agent's voice as a WAV on the session's time base
+  std::string voice = "en+f3";
+  std::string timing = "exact";
+};
+
+// Prints what happened; 0 when the replay was clean (and --check met), 1 otherwise, 2 for bad input.
+int run_replay(const ReplayArgs& args);
+
+}  // namespace dubravka::app

@@ -1,0 +1,78 @@
+// `dubravka replay SESSION --check` and `dubravka run`: the bundled session through the whole pipeline (perception, ASR,
+// dialogue, realizer), compared with its expected.json.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+struct CommandResult {
+  int status = -1;
+  std::string output;
+};
+
+CommandResult run(const std::string& args) {
+  CommandResult r;
+  const std::string command = std::string(DUBRAVKA_DUBRAVKA_EXE) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf;
+  while (std::size_t n = fread(buf.data(), 1, buf.size(), pipe)) r.output.append(buf.data(), n);
+  const int raw = pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return r;
+}
+
+const std::filesystem::path kSession = std::filesystem::path(DUBRAVKA_TEST_DATA) / "recorded_sessions" / "synthetic_two_visitors";
+
+// The lines after "check against" (the verdicts), and the transcript lines.
+std::string section(const std::string& output, const std::string& from) {
+  auto at = output.find(from);
+  return at == std::string::npos ? std::string() : output.substr(at);
+}
+
+// `dubravka run` on a machine without a camera (this one) replays the bundled session, checked.
+TEST(ReplayCheck, TheBundledSessionMeetsItsExpectationsTheSameEveryRun) {
+  if (std::filesystem::exists("/dev/video0")) GTEST_SKIP() << "a camera is present: dubravka run would go live";
+  const CommandResult first = run("run --speed 0");
+  EXPECT_EQ(first.status, 0) << first.output;
+  EXPECT_NE(first.output.find("no camera found: replaying the bundled session"), std::string::npos) << first.output;
+  EXPECT_NE(first.output.find("240 frames perceived"), std::string::npos) << first.output;
+  EXPECT_NE(first.output.find("all expectations met"), std::string::npos) << first.output;
+  EXPECT_NE(first.output.find("Hello and welcome to Dubrovnik"), std::string::npos) << first.output;
+  // A replay runs on the session's clock: the same messages at the same times, so the same transcript
+  // and the same verdicts, whichever command runs it.
+  const CommandResult second = run("replay " + kSession.string() + " --check --transcript");
+  EXPECT_EQ(section(second.output, "inputs:"), section(first.output, "inputs:"));
+}
+
+TEST(ReplayCheck, AMissedExpectationIsNamedAndFails) {
+  const auto dir = std::filesystem::temp_directory_path() / ("dubravka_replay_check_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::copy(kSession, dir);
+  nlohmann::json expected = nlohmann::json::parse(std::ifstream(dir / "expected.json"));
+  for (auto& s : expected["situations"])
+    if (s["what"] == "arrival" && s["area"] == "left") s["from_s"] = 10.0, s["to_s"] = 11.0;  // too late
+  std::ofstream(dir / "expected.json") << expected.dump(2);
+  const CommandResult r = run("replay " + dir.string() + " --check --no-faces");
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("arrival left 10-11 s: NOT MET (arrivals on left at 2."), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("1 expectation(s) not met"), std::string::npos) << r.output;
+  // Without expected.json, --check is refused.
+  std::filesystem::remove(dir / "expected.json");
+  nlohmann::json session = nlohmann::json::parse(std::ifstream(dir / "session.json"));
+  session.erase("expected");
+  std::ofstream(dir / "session.json") << session.dump(2);
+  EXPECT_EQ(run("replay " + dir.string() + " --check --no-asr").status, 2);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
