@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "dubravka/app/commands.hpp"
@@ -103,6 +104,14 @@ int run_realize(const std::vector<std::string>& args, const PoseOutOptions& pose
   const SpeechTiming& speech = *speech_timing;
   RealizerOptions options;
   options.epoch = TimePoint{};
+  // Gesture durations from the same lexicon the motion engine plays.
+  std::optional<motion::GestureLexicon> lexicon;
+  try {
+    lexicon = motion::GestureLexicon::load(motion::GestureLexicon::default_path());
+    options.planner.defaults.gesture_phases = motion::lexicon_phases(*lexicon);
+  } catch (const std::exception& e) {
+    std::cerr << "dubravka bml realize: " << e.what() << " (gesture durations from the built-in table)\n";
+  }
   Realizer realizer(clock, speech, options);
   realizer.add_observer([](const Feedback& f) { std::cout << f.xml << "\n"; });
   std::unique_ptr<speech::SpeechPlayer> speaker;

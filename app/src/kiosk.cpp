@@ -7,6 +7,7 @@
 #include "dubravka/dialogue/bus_adapter.hpp"
 #include "dubravka/dialogue/engine.hpp"
 #include "dubravka/dialogue/script.hpp"
+#include "dubravka/realizer/motion/gesture.hpp"
 #include "dubravka/realizer/realizer.hpp"
 #include "dubravka/realizer/speech/speech_engine.hpp"
 #include "dubravka/realizer/speech_timing.hpp"
@@ -75,9 +76,17 @@ struct Kiosk::Stages {
     voice.name = options.voice;
     return realizer::speech::make_speech_timing(mode_of(options.timing), voice, cache, &warnings);
   }
-  static realizer::RealizerOptions realizer_options(const KioskOptions& options) {
+  realizer::RealizerOptions realizer_options(const KioskOptions& options) {
     realizer::RealizerOptions o;
     o.character = options.character;
+    // Gesture durations from the lexicon the motion engine plays (the built-in table without it).
+    try {
+      lexicon = std::make_unique<realizer::motion::GestureLexicon>(
+          realizer::motion::GestureLexicon::load(realizer::motion::GestureLexicon::default_path()));
+      o.planner.defaults.gesture_phases = realizer::motion::lexicon_phases(*lexicon);
+    } catch (const std::exception& e) {
+      warnings.push_back(std::string(e.what()) + " (gesture durations from the built-in table)");
+    }
     return o;
   }
 
@@ -85,6 +94,7 @@ struct Kiosk::Stages {
   Clock& clock;
   std::vector<std::string> warnings;
   std::shared_ptr<realizer::speech::SpeechCache> speech_cache;
+  std::unique_ptr<realizer::motion::GestureLexicon> lexicon;
   dialogue::Engine engine;
   std::unique_ptr<realizer::SpeechTiming> speech;
   realizer::Realizer realizer;

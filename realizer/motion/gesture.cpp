@@ -212,6 +212,15 @@ const GestureType* GestureLexicon::find(std::string_view lexeme) const {
   return it == by_name_.end() ? nullptr : &types_[it->second];
 }
 
+GesturePhaseLookup lexicon_phases(const GestureLexicon& lexicon) {
+  return [&lexicon](const BehaviourSpec& spec) -> std::optional<std::array<double, 6>> {
+    const bool pointing = spec.type == BehaviourType::Pointing;
+    const GestureType* type = lexicon.find(pointing ? std::string("POINT") : spec.attribute("lexeme"));
+    if (!type) return std::nullopt;
+    return type->phases;
+  };
+}
+
 GestureChoice choose_gesture(const GestureLexicon& lexicon, const Behaviour& b) {
   GestureChoice c;
   bool pointing = b.type == BehaviourType::Pointing;

@@ -55,9 +55,11 @@ void add_stroke_indices(BehaviourModel& m, double first_stroke, double period, i
     m.points.push_back({"stroke:" + std::to_string(i), first_stroke + (i - 1) * period, false});
 }
 
-void gesture_model(BehaviourModel& m, const BehaviourSpec& spec) {
+void gesture_model(BehaviourModel& m, const BehaviourSpec& spec, const ModelDefaults& d) {
   bool pointing = spec.type == BehaviourType::Pointing;
   GesturePhases p = gesture_phases(spec.attribute("lexeme"), pointing);
+  if (d.gesture_phases)
+    if (auto lexicon = d.gesture_phases(spec)) p = {(*lexicon)[0], (*lexicon)[1], (*lexicon)[2], (*lexicon)[3], (*lexicon)[4], (*lexicon)[5]};
   int r = repetitions(spec);
   double period = p.stroke_end - p.stroke_start;
   double extra = period * (r - 1);
@@ -184,7 +186,7 @@ BehaviourModel build_model(const BehaviourSpec& spec, const SpeechTiming& speech
   switch (spec.type) {
     case BehaviourType::Speech: speech_model(m, spec, speech); break;
     case BehaviourType::Gesture:
-    case BehaviourType::Pointing: gesture_model(m, spec); break;
+    case BehaviourType::Pointing: gesture_model(m, spec, d); break;
     case BehaviourType::Head: head_model(m, spec, d); break;
     case BehaviourType::HeadDirectionShift:
       add_points(m, {{"start", 0}, {"end", d.head_direction_shift}});

@@ -1,6 +1,8 @@
 // Gestures on both rigs: beat stroke timing, pointing, and every lexicon gesture within joint limits and
 // outside the body.
 #include "motion_test_support.hpp"
+#include "dubravka/realizer/bml_parser.hpp"
+#include "dubravka/realizer/planner.hpp"
 
 namespace dubravka::realizer::motion::test {
 namespace {
@@ -156,6 +158,32 @@ TEST(Gesture, InterruptedGestureBlendsAwayWithoutAPop) {
   }
   EXPECT_LT(biggest, 0.05f);  // under 3 m/s at 60 Hz
   EXPECT_LT(glm::distance(after.back().p(Joint::RightHand), frames.front().p(Joint::RightHand)), 0.01f);
+}
+
+}  // namespace
+}  // namespace dubravka::realizer::motion::test
+
+namespace dubravka::realizer::motion::test {
+namespace {
+
+// The planner takes a gesture's natural durations from the lexicon the motion engine plays: a bow
+// (stroke at 1.0 s, end at 2.4 s in assets/gestures) is planned so, where the built-in table would
+// give an average gesture (stroke 0.6 s, end 1.5 s).
+TEST(LexiconPhases, ThePlannerUsesTheLexiconsDurations) {
+  const GestureLexicon lexicon = GestureLexicon::load(GestureLexicon::default_path());
+  const GestureType* bow = lexicon.find("bow");
+  ASSERT_NE(bow, nullptr);
+  EstimatedSpeechTiming speech;
+  const std::string xml = bml("<gesture id=\"g\" lexeme=\"BOW\"/><gesture id=\"u\" lexeme=\"NO_SUCH_GESTURE\"/>");
+  PlannerOptions with;
+  with.defaults.gesture_phases = lexicon_phases(lexicon);
+  PlannedBlock a = plan_block(std::move(parse_bml(xml).blocks.at(0)), speech, with);
+  PlannedBlock b = plan_block(std::move(parse_bml(xml).blocks.at(0)), speech);
+  EXPECT_NEAR(a.find("g")->find("stroke")->time - a.find("g")->start(), bow->phases[2], 1e-6);
+  EXPECT_NEAR(a.find("g")->end() - a.find("g")->start(), bow->phases[5], 1e-6);
+  EXPECT_NEAR(b.find("g")->find("stroke")->time - b.find("g")->start(), 0.6, 1e-6);
+  // An unknown lexeme keeps the built-in average in both.
+  EXPECT_NEAR(a.find("u")->end() - a.find("u")->start(), b.find("u")->end() - b.find("u")->start(), 1e-6);
 }
 
 }  // namespace

@@ -1,6 +1,9 @@
 #pragma once
 // Duration models: for each behaviour, its sync points with default times from its start, and the
 // body parts it occupies. The planner stretches these between the points that references fix.
+#include <array>
+#include <functional>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -29,6 +32,12 @@ struct BehaviourModel {
 std::span<const std::string_view> default_sync_points(BehaviourType type);
 bool is_sync_point_name(BehaviourType type, std::string_view name);
 
+// Natural phase times of a gesture (ready, strokeStart, stroke, strokeEnd, relax, end; seconds from its
+// start) from a gesture lexicon, for one execution; nullopt when the lexicon does not know it. The motion
+// module provides one from assets/gestures (motion::lexicon_phases); without it a small built-in table
+// is used.
+using GesturePhaseLookup = std::function<std::optional<std::array<double, 6>>(const BehaviourSpec& spec)>;
+
 // Tunable defaults (seconds). RealActor's: face attack/sustain/decay 0.4/1.2/0.35, a head nod's
 // time grows by 75% for every extra repetition.
 struct ModelDefaults {
@@ -41,6 +50,7 @@ struct ModelDefaults {
   double locomotion_default_distance = 2.0;  // metres, when the target is not a position
   double posture_transition = 1.0, posture_hold = 2.0;
   double head_direction_shift = 0.5;
+  GesturePhaseLookup gesture_phases;  // empty: the built-in table
 };
 
 BehaviourModel build_model(const BehaviourSpec& spec, const SpeechTiming& speech, const ModelDefaults& defaults = {});

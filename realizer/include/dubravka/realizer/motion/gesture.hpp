@@ -99,6 +99,10 @@ class GestureController {
   std::array<bool, 2> has_target_{};
 };
 
+// The planner's gesture durations from this lexicon (by lexeme or alias; pointing uses "point"). The
+// lexicon must outlive the lookup.
+GesturePhaseLookup lexicon_phases(const GestureLexicon& lexicon);
+
 // Resolves the entry, variation and hands a gesture behaviour will use (exposed for tests and tools).
 struct GestureChoice {
   const GestureType* type = nullptr;
