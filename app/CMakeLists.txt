@@ -6,6 +6,12 @@ dubravka_module(dubravka_app
     src/command_chat.cpp
     src/command_check.cpp
     src/command_perceive.cpp
+    src/command_play.cpp
+    src/play_frame_setup.cpp
+    src/play_headless.cpp
+    src/play_realization.cpp
+    src/play_timeline.cpp
+    src/play_window.cpp
     src/command_render.cpp
     src/command_replay.cpp
     src/command_session.cpp

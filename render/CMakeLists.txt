@@ -24,6 +24,8 @@ dubravka_module(dubravka_render
     src/image_compare.cpp
     src/visitor.cpp
     src/scene.cpp
+    src/overlay.cpp
+    src/timeline_strip.cpp
   PUBLIC_DEPS dubravka_core dubravka_opencv glm::glm
   PRIVATE_DEPS PkgConfig::EPOXY glfw nlohmann_json::nlohmann_json)
 target_include_directories(dubravka_render SYSTEM PRIVATE ${TINYGLTF_INCLUDE_DIR} ${STB_INCLUDE_DIR})

@@ -3,6 +3,7 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
+#include <algorithm>
 #include <mutex>
 
 #include "dubravka/render/context.hpp"
@@ -36,6 +37,7 @@ void glfw_release() {
 struct Window::Impl {
   GLFWwindow* window = nullptr;
   std::function<void(int, int)> key_handler;
+  std::function<void(int, int, double, double)> mouse_handler;
 };
 
 Window::Window(const WindowOptions& options) : impl_(std::make_unique<Impl>()) {
@@ -68,6 +70,17 @@ Window::Window(const WindowOptions& options) : impl_(std::make_unique<Impl>()) {
     auto* impl = static_cast<Impl*>(glfwGetWindowUserPointer(w));
     if (impl && impl->key_handler) impl->key_handler(key, action);
   });
+  glfwSetMouseButtonCallback(impl_->window, [](GLFWwindow* w, int button, int action, int) {
+    auto* impl = static_cast<Impl*>(glfwGetWindowUserPointer(w));
+    if (!impl || !impl->mouse_handler) return;
+    // The cursor comes in screen coordinates; the overlay lays out in framebuffer pixels (HiDPI differs).
+    double x = 0, y = 0;
+    int ww = 1, wh = 1, fw = 1, fh = 1;
+    glfwGetCursorPos(w, &x, &y);
+    glfwGetWindowSize(w, &ww, &wh);
+    glfwGetFramebufferSize(w, &fw, &fh);
+    impl->mouse_handler(button, action, x * fw / std::max(1, ww), y * fh / std::max(1, wh));
+  });
   make_current();
   glfwSwapInterval(options.vsync ? 1 : 0);
 }
@@ -97,5 +110,8 @@ cv::Mat Window::read() const {
   return read_framebuffer(0, framebuffer_width(), framebuffer_height());
 }
 void Window::on_key(std::function<void(int, int)> handler) { impl_->key_handler = std::move(handler); }
+void Window::on_mouse_button(std::function<void(int, int, double, double)> handler) {
+  impl_->mouse_handler = std::move(handler);
+}
 
 }  // namespace dubravka::render

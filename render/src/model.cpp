@@ -403,7 +403,8 @@ std::size_t Model::triangle_count() const {
 
 namespace {
 
-Model convert(const tinygltf::Model& g, const std::string& source, std::vector<std::string> warnings,
+// `g` is taken apart: its decoded images move into the Model instead of being copied (4 MB each).
+Model convert(tinygltf::Model& g, const std::string& source, std::vector<std::string> warnings,
               const LoadOptions& options) {
   Model model;
   model.source = source;
@@ -413,13 +414,13 @@ Model convert(const tinygltf::Model& g, const std::string& source, std::vector<s
   // Images and textures.
   model.images.resize(g.images.size());
   for (std::size_t i = 0; i < g.images.size(); ++i) {
-    const auto& gi = g.images[i];
+    auto& gi = g.images[i];
     auto& im = model.images[i];
     im.name = gi.name.empty() ? gi.uri : gi.name;
     if (gi.width > 0 && gi.height > 0 && gi.image.size() == std::size_t(gi.width) * gi.height * 4) {
       im.width = gi.width;
       im.height = gi.height;
-      im.rgba = gi.image;
+      im.rgba = std::move(gi.image);
     }
   }
   auto image_label = [&](int i) {

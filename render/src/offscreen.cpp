@@ -28,6 +28,13 @@ cv::Mat OffscreenRenderer::render() {
   return target_->read();
 }
 
+cv::Mat OffscreenRenderer::render(const std::function<void(unsigned, int, int)>& overlay) {
+  context_->make_current();
+  renderer_->render(target_->framebuffer(), target_->width(), target_->height());
+  if (overlay) overlay(target_->framebuffer(), target_->width(), target_->height());
+  return target_->read();
+}
+
 void OffscreenRenderer::render_and_wait() {
   context_->make_current();
   renderer_->render(target_->framebuffer(), target_->width(), target_->height());

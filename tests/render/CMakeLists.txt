@@ -10,7 +10,8 @@ dubravka_test(render_tests
     frame_writer_test.cpp
     visitor_test.cpp
     cli_test.cpp
-  DEPS dubravka_render)
+    play_test.cpp
+  DEPS dubravka_render dubravka_realizer)
 add_dependencies(render_tests dubravka)
 target_compile_definitions(render_tests PRIVATE
   DUBRAVKA_SHARED_ASSETS="${DUBRAVKA_SHARED_DIR}/assets"

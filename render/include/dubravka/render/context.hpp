@@ -80,6 +80,8 @@ class Window {
   cv::Mat read() const;  // the back buffer as BGR (before swap_buffers)
   // key: a GLFW key code; action: GLFW_PRESS / GLFW_RELEASE / GLFW_REPEAT.
   void on_key(std::function<void(int key, int action)> handler);
+  // button: GLFW_MOUSE_BUTTON_LEFT...; x, y: the cursor in framebuffer pixels, origin top left.
+  void on_mouse_button(std::function<void(int button, int action, double x, double y)> handler);
 
  private:
   struct Impl;

@@ -1,5 +1,6 @@
 #pragma once
 // Offscreen rendering in one object: an EGL context, a Renderer and a target of a fixed size.
+#include <functional>
 #include <memory>
 
 #include <opencv2/core.hpp>
@@ -19,6 +20,8 @@ class OffscreenRenderer {
   void resize(cv::Size size);
   // Draws a frame and reads it back (BGR).
   cv::Mat render();
+  // The same with `overlay` drawing into the frame's framebuffer (e.g. an Overlay) before the read back.
+  cv::Mat render(const std::function<void(unsigned framebuffer, int width, int height)>& overlay);
   // Draws a frame without reading it back (glFinish waits for it): for benchmarks.
   void render_and_wait();
 
