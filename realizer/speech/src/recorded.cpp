@@ -1,6 +1,7 @@
 #include "dubravka/realizer/speech/recorded.hpp"
 
 #include <pocketsphinx.h>
+#include <sphinxbase/ckd_alloc.h>
 
 #include <algorithm>
 #include <cctype>
@@ -51,6 +52,14 @@ std::string dict_word(const std::string& token) {
   return out;
 }
 
+// A dictionary word made of silence only, required between sentences.
+constexpr const char* kPauseWord = "dubravka_pause";
+
+bool ends_sentence(const std::string& token) {
+  std::size_t b = token.find_last_not_of("\"')]");
+  return b != std::string::npos && std::string_view(".?!").find(token[b]) != std::string_view::npos;
+}
+
 bool is_vowel_phone(const std::string& p) {
   return !p.empty() && std::string_view("AEIOU").find(p[0]) != std::string_view::npos;
 }
@@ -70,6 +79,8 @@ Alignment align_audio(const AudioBuffer& audio, const std::vector<std::string>& 
   std::vector<std::size_t> in_grammar;
   std::string rule;
   std::map<std::size_t, std::vector<std::string>> pron;
+  if (char* known = ps_lookup_word(d.ps, kPauseWord)) ckd_free(known);
+  else ps_add_word(d.ps, kPauseWord, "SIL", FALSE);
   for (std::size_t i = 0; i < words.size(); ++i) {
     std::string w = dict_word(words[i]);
     if (w.empty()) continue;
@@ -79,9 +90,13 @@ Alignment align_audio(const AudioBuffer& audio, const std::vector<std::string>& 
       continue;
     }
     std::istringstream phones(p);
+    ckd_free(p);
     for (std::string ph; phones >> ph;) pron[i].push_back(ph);
     in_grammar.push_back(i);
     rule += " " + w;
+    // A sentence end is a pause: without it in the grammar the decoder may pull the next sentence's
+    // first word back before the silence (a short "the" at the end of the previous word, 330 ms early).
+    if (ends_sentence(words[i]) && i + 1 < words.size()) rule += std::string(" ") + kPauseWord;
   }
   AudioBuffer pcm = resample(audio, 16000);
   if (!in_grammar.empty()) {
@@ -97,7 +112,7 @@ Alignment align_audio(const AudioBuffer& audio, const std::vector<std::string>& 
       if (frame_rate <= 0) frame_rate = 100;
       for (ps_seg_t* seg = ps_seg_iter(d.ps); seg; seg = ps_seg_next(seg)) {
         std::string w = ps_seg_word(seg);
-        if (w.empty() || w[0] == '<' || w[0] == '[' || w == "(NULL)") continue;
+        if (w.empty() || w[0] == '<' || w[0] == '[' || w == "(NULL)" || w == kPauseWord) continue;
         w = w.substr(0, w.find('('));
         int sf = 0, ef = 0;
         ps_seg_frames(seg, &sf, &ef);

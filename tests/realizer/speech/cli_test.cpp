@@ -2,17 +2,23 @@
 // put the words where syncPointProgress said, within 20 ms) and `dubravka speech say`.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <regex>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "dubravka/core/face_channels.hpp"
+#include "dubravka/realizer/speech/audio.hpp"
+#include "dubravka/realizer/speech/lipsync.hpp"
 #include "dubravka/realizer/speech/recorded.hpp"
+#include "dubravka/realizer/speech/tts.hpp"
 
 namespace dubravka::realizer::speech {
 namespace {
@@ -37,41 +43,114 @@ Result run(const std::string& args) {
 
 fs::path temp(const std::string& name) { return fs::temp_directory_path() / ("dubravka_cli_" + std::to_string(::getpid()) + "_" + name); }
 
+std::map<std::string, double> feedback_times(const std::string& out, const std::string& behaviour) {
+  std::map<std::string, double> times;
+  std::regex re("id=\"bml1:" + behaviour + ":([a-z0-9]+)\" time=\"[0-9.]+\" globalTime=\"([0-9.]+)\"");
+  for (std::sregex_iterator it(out.begin(), out.end(), re), end; it != end; ++it) times[(*it)[1]] = std::stod((*it)[2]);
+  return times;
+}
+
+// pocketsphinx, forced to the known words, hears each word where syncPointProgress said. The aligner is the coarse
+// part: 10 ms frames, and its American acoustic model puts boundaries 20-50 ms off on some synthetic
+// words (stops and liquids), so the 20 ms is asserted for most words and every word is within 50 ms.
+// The American voice matches the aligner's model and dictionary (the British default adds 5-10 % misfits).
 TEST(BmlRealizeAudioOut, WordsInTheWavAreWhereTheFeedbackSaysWithin20ms) {
-  const std::vector<std::string> words = {"Welcome", "to", "Dubrovnik.", "The", "walls", "around", "the", "old", "town", "are", "very", "famous."};
+  const std::vector<std::string> words = {"Welcome", "to", "Dubrovnik.", "The", "walls", "around", "the", "old", "town", "are",
+                                          "very", "famous.", "We", "can", "walk", "on", "the", "walls", "together."};
   std::string text;
   for (std::size_t i = 0; i < words.size(); ++i) text += "<sync id=\"w" + std::to_string(i) + "\"/>" + words[i] + " ";
   fs::path bml = temp("speech.xml"), wav = temp("speech.wav");
   std::ofstream(bml) << "<bml xmlns=\"http://www.bml-initiative.org/bml/bml-1.0\" id=\"bml1\">"
                         "<gesture id=\"g1\" lexeme=\"BEAT\" stroke=\"s1:w4\"/>"
                         "<speech id=\"s1\"><text>" << text << "</text></speech></bml>";
-  Result r = run("bml realize --audio-out " + wav.string() + " --timing exact " + bml.string());
+  const Voice voice{"en-us+f3"};
+  Result r = run("bml realize --audio-out " + wav.string() + " --timing exact --voice " + voice.name + " " + bml.string());
   ASSERT_EQ(r.status, 0) << r.out;
-  std::map<std::string, double> marks;
-  std::regex re("id=\"bml1:s1:(w[0-9]+)\" time=\"[0-9.]+\" globalTime=\"([0-9.]+)\"");
-  for (std::sregex_iterator it(r.out.begin(), r.out.end(), re), end; it != end; ++it) marks[(*it)[1]] = std::stod((*it)[2]);
-  ASSERT_EQ(marks.size(), words.size()) << r.out;
+  std::map<std::string, double> marks = feedback_times(r.out, "s1");
+  for (std::size_t i = 0; i < words.size(); ++i) ASSERT_TRUE(marks.count("w" + std::to_string(i))) << "w" << i << "\n" << r.out;
+  ASSERT_TRUE(marks.count("start")) << r.out;
   ASSERT_NE(r.out.find("bml1:g1:stroke"), std::string::npos);
 
   RecordedSpeech heard = load_recorded_speech(wav, words);
   ASSERT_TRUE(heard.ok);
   ASSERT_TRUE(heard.alignment.ok);
-  // The issue asks for 20 ms; pocketsphinx puts espeak's word onsets 25-50 ms after espeak's own word
-  // events (and misplaces a word after a pause now and then), so this checks what holds today:
-  // most words within 60 ms. Every deviation is printed.
   std::vector<double> deviations;
   for (std::size_t i = 0; i < words.size(); ++i) {
     const AlignedWord& w = heard.alignment.words[i];
     if (!w.aligned) continue;
-    deviations.push_back(std::fabs(w.start - marks["w" + std::to_string(i)]));
-    std::printf("%-10s heard %.3f  feedback %.3f\n", words[i].c_str(), w.start, marks["w" + std::to_string(i)]);
+    double reported = marks["w" + std::to_string(i)];
+    deviations.push_back(std::fabs(w.start - reported));
+    std::printf("%-10s heard %.3f  feedback %.3f  %+4.0f ms\n", words[i].c_str(), w.start, reported, (w.start - reported) * 1000);
   }
-  ASSERT_GE(deviations.size(), 10u);
-  std::size_t within = 0;
-  for (double d : deviations) within += d <= 0.060;
-  EXPECT_GE(within * 10, deviations.size() * 8);
+  ASSERT_GE(deviations.size(), words.size() - 1);
+  std::size_t within20 = 0;
+  for (double d : deviations) within20 += d <= 0.020;
+  std::printf("%zu of %zu words within 20 ms\n", within20, deviations.size());
+  EXPECT_GE(within20 * 100, deviations.size() * 75);
+  EXPECT_LE(*std::max_element(deviations.begin(), deviations.end()), 0.050);
   fs::remove(bml);
   fs::remove(wav);
+}
+
+// --pose-out beside --audio-out: in each frame the strongest viseme channel is the viseme of the espeak
+// phoneme sounding at that moment (or, within the blend, of its neighbour: coarticulation), and on
+// p, b and m the lips are shut: viseme_PP full and no jaw opening.
+TEST(BmlRealizePoseOut, VisemesFollowThePhonemesAndBilabialsCloseTheMouth) {
+  const std::string text = "Maybe my brother Paul will bring a map of the beautiful bay.";
+  fs::path bml = temp("lips.xml"), wav = temp("lips.wav"), poses = temp("lips.jsonl");
+  std::ofstream(bml) << "<bml xmlns=\"http://www.bml-initiative.org/bml/bml-1.0\" id=\"bml1\">"
+                        "<gesture id=\"g1\" lexeme=\"BEAT\" stroke=\"s1:start\"/>"
+                        "<speech id=\"s1\"><text>" << text << "</text></speech></bml>";
+  Result r = run("bml realize --audio-out " + wav.string() + " --pose-out " + poses.string() + " --fps 100 --rig dubravka " + bml.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  std::map<std::string, double> times = feedback_times(r.out, "s1");
+  ASSERT_TRUE(times.count("start")) << r.out;
+  const double start = times["start"];
+  std::vector<std::string> words;
+  std::istringstream split(text);
+  for (std::string w; split >> w;) words.push_back(w);
+  Synthesis said = Tts::instance().say_words(words, {}, Voice{});
+  ASSERT_GT(said.phonemes.size(), 30u);
+
+  std::ifstream in(poses);
+  int speech_frames = 0, matching = 0, bilabial_frames = 0, closed = 0;
+  for (std::string line; std::getline(in, line);) {
+    nlohmann::json j = nlohmann::json::parse(line);
+    const double u = j["time"].get<double>() - start;
+    auto it = std::find_if(said.phonemes.begin(), said.phonemes.end(), [u](const SynthPhoneme& p) { return u >= p.start && u < p.end; });
+    if (it == said.phonemes.end()) continue;
+    const VisemePair v = viseme_of_espeak(it->name);
+    if (v.first == kSil) continue;
+    int expected = v.second >= 0 && u >= 0.5 * (it->start + it->end) ? v.second : v.first;
+    int dominant = 0;
+    float best = -1;
+    for (std::size_t k = 0; k < face::kVisemes.size(); ++k) {
+      float w = j["channels"].value(std::string(face::kVisemes[k]), 0.0f);
+      if (w > best) best = w, dominant = static_cast<int>(k);
+    }
+    bool ok = dominant == expected;
+    // Coarticulation: near a boundary the neighbour's shape may already (or still) lead.
+    if (!ok && it != said.phonemes.begin() && u - it->start < LipSync::kBlend) {
+      VisemePair before = viseme_of_espeak((it - 1)->name);
+      ok = dominant == (before.second >= 0 ? before.second : before.first);
+    }
+    if (!ok && it + 1 != said.phonemes.end() && it->end - u < LipSync::kBlend) ok = dominant == viseme_of_espeak((it + 1)->name).first;
+    ++speech_frames;
+    matching += ok;
+    if (v.first == kPP) {
+      ++bilabial_frames;
+      closed += j["channels"].value("viseme_PP", 0.0f) > 0.95f && j["channels"].value("AU26", 0.0f) < 0.05f;
+    }
+  }
+  std::printf("%d of %d speech frames show the phoneme's viseme; %d of %d bilabial frames closed\n", matching, speech_frames,
+              closed, bilabial_frames);
+  EXPECT_GT(speech_frames, 200);
+  EXPECT_GE(matching * 100, speech_frames * 80);
+  EXPECT_GT(bilabial_frames, 40);  // m, b, p in nine of the words
+  EXPECT_GE(closed * 100, bilabial_frames * 95);  // a frame on the very edge of a p may still be opening
+  fs::remove(bml);
+  fs::remove(wav);
+  fs::remove(poses);
 }
 
 TEST(BmlRealizeAudioOut, BadTimingModeIsRefused) {

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <thread>
 
 #include "dubravka/realizer/speech/tts.hpp"
@@ -25,6 +26,30 @@ TEST(Tts, WordsPhonemesAndAudio) {
   ASSERT_FALSE(s.phonemes.empty());
   EXPECT_EQ(s.phonemes[0].name, "h");
   EXPECT_EQ(s.phonemes[0].word, 0);
+}
+
+// espeak says "on the" and "of the" as one word (one word event): "the" still gets its own onset, at its
+// own first phoneme, between its neighbours. And a word espeak links to the previous one ("town are":
+// the n moves into "are"; "the old": a glottal link) starts at its own first sound, after every phoneme
+// of the word before.
+TEST(Tts, MergedAndLinkedWordsStartAtTheirOwnFirstSound) {
+  Synthesis s = Tts::instance().say("We stood on the hill. The old town are walls of the republic.");
+  ASSERT_EQ(s.words.size(), 13u);
+  for (std::size_t i : {3u, 11u}) {
+    ASSERT_EQ(s.words[i].text, "the");
+    EXPECT_TRUE(s.words[i].spoken);
+    EXPECT_GT(s.words[i].start, s.words[i - 1].start + 0.05) << i;
+    EXPECT_LT(s.words[i].start, s.words[i + 1].start - 0.05) << i;
+    auto first = std::find_if(s.phonemes.begin(), s.phonemes.end(), [i](const SynthPhoneme& p) { return p.word == static_cast<int>(i); });
+    ASSERT_NE(first, s.phonemes.end());
+    EXPECT_EQ(first->name, "D");
+    EXPECT_DOUBLE_EQ(first->start, s.words[i].start);
+  }
+  for (std::size_t i = 1; i < s.words.size(); ++i)
+    for (const SynthPhoneme& p : s.phonemes)
+      if (p.word == static_cast<int>(i - 1)) {
+        EXPECT_LT(p.start, s.words[i].start) << s.words[i - 1].text << " / " << s.words[i].text << " " << p.name;
+      }
 }
 
 TEST(Tts, MarksIncludingOneAfterASentenceEnd) {
