@@ -95,6 +95,27 @@ class DlibDetector final : public FaceDetector {
   int upsample_;
 };
 
+// dlib's HOG (precise, faces from 40 px when upsampled, turned faces too) and the cascade (small
+// faces) together: the cascade's boxes only where dlib found nothing.
+class UnionDetector final : public FaceDetector {
+ public:
+  UnionDetector(std::unique_ptr<FaceDetector> first, std::unique_ptr<FaceDetector> second)
+      : first_(std::move(first)), second_(std::move(second)) {}
+  std::vector<FaceBox> detect(const cv::Mat& grey, int min_size, int max_size) override {
+    std::vector<FaceBox> out = first_->detect(grey, min_size, max_size);
+    for (const auto& b : second_->detect(grey, min_size, max_size)) {
+      const cv::Point c(b.box.x + b.box.width / 2, b.box.y + b.box.height / 2);
+      if (std::none_of(out.begin(), out.end(), [&](const FaceBox& o) { return o.box.contains(c); })) out.push_back(b);
+    }
+    return out;
+  }
+  std::string name() const override { return first_->name() + "+" + second_->name(); }
+  int window() const override { return second_->window(); }
+
+ private:
+  std::unique_ptr<FaceDetector> first_, second_;
+};
+
 dlib::rectangle to_dlib(const cv::Rect& r) { return dlib::rectangle(r.x, r.y, r.x + r.width - 1, r.y + r.height - 1); }
 
 // How a cascade frames a face compared with dlib: dlib's box = cascade box scaled by `scale` about its
@@ -126,8 +147,11 @@ std::unique_ptr<FaceDetector> make_detector(const std::string& name) {
     return make_cascade_detector(opencv_cascade_dir().parent_path() / "lbpcascades" / "lbpcascade_frontalface_improved.xml");
   if (name == "dlib") return make_dlib_detector(0);
   if (name == "dlib-up") return make_dlib_detector(1);
+  if (name == "dlib-up+cascade")
+    return std::make_unique<UnionDetector>(make_dlib_detector(1),
+                                           make_cascade_detector(opencv_cascade_dir() / "haarcascade_frontalface_alt2.xml"));
   if (std::filesystem::exists(name)) return make_cascade_detector(name);
-  throw std::invalid_argument("unknown face detector '" + name + "' (cascade, haar-default, lbp, dlib, dlib-up, or a cascade file)");
+  throw std::invalid_argument("unknown face detector '" + name + "' (cascade, haar-default, lbp, dlib, dlib-up, dlib-up+cascade, or a cascade file)");
 }
 
 struct LandmarkModel::Impl {

@@ -50,33 +50,58 @@ std::optional<bool> truth_at_agent(double yaw, double pitch) {
 
 PoseEvaluation evaluate_pose(FaceAnalyzer& analyzer, const std::vector<LabelledImage>& images, double bin_width,
                              double range) {
+  std::vector<ImageResult> results;
+  const FaceConfig& c = analyzer.config();
+  for (const auto& li : images) {
+    ImageResult r;
+    r.yaw = li.yaw;
+    r.pitch = li.pitch;
+    r.condition = li.condition;
+    const auto faces = analyzer.analyze(li.image);
+    r.found = !faces.empty();
+    r.posed = r.found && faces.front().pose.valid;
+    if (r.posed) {
+      r.found_yaw = faces.front().pose.yaw;
+      r.found_pitch = faces.front().pose.pitch;
+    }
+    r.truth_agent = truth_at_agent(li.yaw, li.pitch);
+    r.said_agent = r.posed && std::abs(r.found_yaw) <= c.agent_yaw && std::abs(r.found_pitch) <= c.agent_pitch;
+    results.push_back(std::move(r));
+  }
+  return tally(std::move(results), bin_width, range);
+}
+
+PoseEvaluation tally(std::vector<ImageResult> results, double bin_width, double range) {
   PoseEvaluation e;
-  for (double from = -range; from < range - 1e-9; from += bin_width) e.bins.push_back({from, from + bin_width});
+  // Bins centred on the multiples of the width (the angles a sweep renders), the outer ones open-ended:
+  // a rendered head's true angle strays a few degrees from the one asked for.
+  for (double centre = -range; centre <= range + 1e-9; centre += bin_width)
+    e.bins.push_back({centre - bin_width / 2, centre + bin_width / 2});
   int within = 0, within_found = 0, posed = 0, posed45 = 0, judged = 0, correct = 0;
   double yaw_err = 0, yaw_err45 = 0, pitch_err = 0;
-  for (const auto& li : images) {
+  for (const auto& r : results) {
     ++e.images;
-    const auto faces = analyzer.analyze(li.image);
-    const bool found = !faces.empty();
-    const bool has_pose = found && faces.front().pose.valid;
     AngleBin* bin = nullptr;
     for (auto& b : e.bins)
-      if (li.yaw >= b.from && (li.yaw < b.to || (b.to >= range && li.yaw <= b.to))) bin = &b;
-    if (std::abs(li.yaw) <= 45) {
+      if (r.yaw >= b.from && r.yaw < b.to) bin = &b;
+    if (!bin && !e.bins.empty()) bin = r.yaw < 0 ? &e.bins.front() : &e.bins.back();
+    // "Within 45" by the bin: a head asked to turn 45 degrees may truly turn 47.
+    const bool in45 = bin ? std::abs((bin->from + bin->to) / 2) <= 45 + 1e-9 : std::abs(r.yaw) <= 45;
+    if (in45) {
       ++within;
-      within_found += found;
+      within_found += r.found;
     }
     if (bin) {
       ++bin->images;
-      bin->detected += found;
+      bin->detected += r.found;
     }
-    if (has_pose) {
-      const double ey = std::abs(faces.front().pose.yaw - li.yaw);
-      const double ep = std::abs(faces.front().pose.pitch - li.pitch);
+    if (r.posed) {
+      const double ey = std::abs(r.found_yaw - r.yaw);
+      const double ep = std::abs(r.found_pitch - r.pitch);
       yaw_err += ey;
       pitch_err += ep;
       ++posed;
-      if (std::abs(li.yaw) <= 45) {
+      if (in45) {
         yaw_err45 += ey;
         ++posed45;
       }
@@ -86,14 +111,12 @@ PoseEvaluation evaluate_pose(FaceAnalyzer& analyzer, const std::vector<LabelledI
         ++bin->posed;
       }
     }
-    if (auto truth = truth_at_agent(li.yaw, li.pitch)) {
-      const FaceConfig& c = analyzer.config();
-      const bool said = has_pose && std::abs(faces.front().pose.yaw) <= c.agent_yaw && std::abs(faces.front().pose.pitch) <= c.agent_pitch;
+    if (r.truth_agent) {
       ++judged;
-      correct += said == *truth;
+      correct += r.said_agent == *r.truth_agent;
       if (bin) {
         ++bin->attention_judged;
-        bin->attention_correct += said == *truth;
+        bin->attention_correct += r.said_agent == *r.truth_agent;
       }
     }
   }
@@ -108,15 +131,16 @@ PoseEvaluation evaluate_pose(FaceAnalyzer& analyzer, const std::vector<LabelledI
   e.mean_yaw_error_within_45 = posed45 ? yaw_err45 / posed45 : 0;
   e.mean_pitch_error = posed ? pitch_err / posed : 0;
   e.attention_accuracy = judged ? static_cast<double>(correct) / judged : 0;
+  e.results = std::move(results);
   return e;
 }
 
 std::string PoseEvaluation::table() const {
-  std::string out = "yaw bin      images  detected  yaw err  pitch err  attention\n";
+  std::string out = "yaw bin  images  detected  yaw err  pitch err  attention\n";
   char line[160];
   for (const auto& b : bins) {
     if (!b.images) continue;
-    std::snprintf(line, sizeof line, "[%+4.0f,%+4.0f)  %6d  %7.1f%%  %7.1f  %9.1f  %s\n", b.from, b.to, b.images,
+    std::snprintf(line, sizeof line, "%+5.0f    %6d  %7.1f%%  %7.1f  %9.1f  %s\n", (b.from + b.to) / 2, b.images,
                   100.0 * b.detected / b.images, b.yaw_error, b.pitch_error,
                   b.attention_judged ? (std::to_string(b.attention_correct) + "/" + std::to_string(b.attention_judged)).c_str() : "-");
     out += line;

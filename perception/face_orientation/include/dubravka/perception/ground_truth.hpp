@@ -31,7 +31,7 @@ std::vector<LabelledImage> load_labelled_folder(const std::filesystem::path& fol
 std::optional<bool> truth_at_agent(double yaw, double pitch);
 
 struct AngleBin {
-  double from = 0, to = 0;     // truth yaw range [from, to)
+  double from = 0, to = 0;     // truth yaw range [from, to), centred on a multiple of the width; the outer bins take what lies beyond
   int images = 0, detected = 0;
   double yaw_error = 0;        // mean absolute, degrees, over the detected faces with a pose
   double pitch_error = 0;
@@ -39,16 +39,30 @@ struct AngleBin {
   int attention_judged = 0, attention_correct = 0;
 };
 
+// What the analyzer made of one labelled image.
+struct ImageResult {
+  double yaw = 0, pitch = 0;    // truth
+  std::string condition;
+  bool found = false, posed = false;
+  double found_yaw = 0, found_pitch = 0;  // the estimate, when posed
+  std::optional<bool> truth_agent;         // truth_at_agent()
+  bool said_agent = false;                 // the analyzer's verdict with the configured thresholds
+};
+
 struct PoseEvaluation {
+  std::vector<ImageResult> results;  // one per image, in order
   std::vector<AngleBin> bins;
   int images = 0;
-  double detection_within_45 = 0;   // share of the images with |yaw| <= 45 whose face is found
+  double detection_within_45 = 0;   // share of the images in the bins up to +-45 whose face is found
   double mean_yaw_error = 0;        // over every detected face with a pose (all angles)
   double mean_yaw_error_within_45 = 0;
   double mean_pitch_error = 0;
   double attention_accuracy = 0;    // over the images whose truth is not ambiguous (detection misses count as "not at agent")
   std::string table() const;        // a plain-text table, one line per bin, then the totals
 };
+
+// The table of a set of results (e.g. a subset of one evaluation's).
+PoseEvaluation tally(std::vector<ImageResult> results, double bin_width = 15, double range = 75);
 
 // The largest face of each image, analysed without tracking.
 PoseEvaluation evaluate_pose(FaceAnalyzer& analyzer, const std::vector<LabelledImage>& images, double bin_width = 15,
