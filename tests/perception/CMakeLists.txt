@@ -9,5 +9,7 @@ dubravka_test(perception_tests
     face_test.cpp
     fusion_test.cpp
     pipeline_test.cpp
-  DEPS dubravka_face_orientation dubravka_camera dubravka_motion_detector)
+    rendered_faces.cpp
+    rendered_pose_test.cpp
+  DEPS dubravka_face_orientation dubravka_camera dubravka_motion_detector dubravka_render)
 add_dependencies(perception_tests dubravka)

@@ -1,5 +1,6 @@
 #include "clip.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -13,9 +14,26 @@ namespace dubravka::perception::test {
 
 std::filesystem::path data_dir() { return std::filesystem::path(DUBRAVKA_TEST_DATA) / "data"; }
 
+namespace {
+// The scratch folders of this process, removed when it exits (the tests leave nothing in /tmp).
+struct ScratchFolders {
+  std::vector<std::filesystem::path> dirs;
+  ~ScratchFolders() {
+    std::error_code ec;
+    for (const auto& d : dirs) std::filesystem::remove_all(d, ec);
+  }
+};
+ScratchFolders& scratch() {
+  static ScratchFolders folders;
+  return folders;
+}
+}  // namespace
+
 std::filesystem::path temp_dir(const std::string& name) {
   auto dir = std::filesystem::temp_directory_path() / ("dubravka_perception_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
+  auto& s = scratch();
+  if (std::find(s.dirs.begin(), s.dirs.end(), dir) == s.dirs.end()) s.dirs.push_back(dir);
   return dir;
 }
 

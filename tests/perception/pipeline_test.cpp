@@ -169,6 +169,44 @@ TEST(Pipeline, VisitorsWalkInTurnAwayAndLeave) {
     }
 }
 
+// Rendered visitor characters (tests/data/rendered_visitors, made by bench/perception/perception_clip):
+// two walk in, stand, turn to each other for two seconds, look back and leave.
+TEST(Pipeline, RenderedVisitorsClip) {
+  const auto dir = std::filesystem::path(DUBRAVKA_TEST_DATA) / ".." / "data" / "rendered_visitors";
+  std::ifstream in(dir / "truth.json");
+  ASSERT_TRUE(in) << "missing " << (dir / "truth.json");
+  const auto truth = nlohmann::json::parse(in);
+  FileOptions fo;
+  fo.start = TimePoint(std::chrono::seconds(1'000'000));
+  VirtualClock clock(fo.start);
+  const auto areas = default_areas(640, 480);
+  const Observed o = perceive(make_file_source("front", dir / truth["video"].get<std::string>(), fo), areas, fo.start, clock);
+  ASSERT_FALSE(o.counts.empty());
+  for (const auto& v : truth["visitors"]) {
+    const std::string area = v["area"];
+    const auto arrivals = event_times(o, "arrival", area), departures = event_times(o, "departure", area);
+    ASSERT_EQ(arrivals.size(), 1u) << area;
+    ASSERT_EQ(departures.size(), 1u) << area;
+    EXPECT_NEAR(arrivals[0], v["arrival"].get<double>(), 0.5) << area;
+    EXPECT_NEAR(departures[0], v["departure"].get<double>(), 0.5) << area;
+  }
+  expect_counts(o, [&](double t) {
+    int n = 0;
+    for (const auto& v : truth["visitors"]) n += t >= v["arrival"].get<double>() && t < v["departure"].get<double>();
+    return n;
+  });
+  // Each visitor is seen at the agent while facing the camera before turning to the other visitor.
+  for (const auto& v : truth["visitors"]) {
+    const std::string area = v["area"];
+    const double turn = v["turned_to_other"][0].get<double>();
+    bool agent = false;
+    for (const auto& [t, u] : o.users)
+      for (const auto& user : u.users)
+        if (user.area == area && t < turn && user.attention == "agent") agent = true;
+    EXPECT_TRUE(agent) << area;
+  }
+}
+
 TEST(Pipeline, BlackFramesAndAVanishingCameraDoNotLoseTheUsers) {
   test::ClipSpec spec;
   spec.seconds = 10;
