@@ -142,25 +142,32 @@ struct Recognizer::Impl {
     return segs;
   }
 
+  // A known word keeps cmudict's pronunciations and gets the project dictionary's as variants
+  // (British vowels, non-rhotic endings); a word cmudict lacks comes from the project dictionary or,
+  // failing that, from espeak-ng's rules.
   void add_word(const std::string& word) {
-    if (ps_lookup_word(ps, word.c_str())) {
-      char* p = ps_lookup_word(ps, word.c_str());
+    std::set<std::string> known;
+    for (int i = 1;; ++i) {
+      char* p = ps_lookup_word(ps, (i == 1 ? word : word + "(" + std::to_string(i) + ")").c_str());
+      if (!p) break;
+      known.insert(p);
       ckd_free(p);
-      return;
     }
-    auto range = extra.equal_range(word);
     std::vector<std::string> prons;
-    for (auto it = range.first; it != range.second; ++it) prons.push_back(it->second);
-    if (prons.empty()) {
+    auto range = extra.equal_range(word);
+    for (auto it = range.first; it != range.second; ++it)
+      if (!known.count(it->second)) prons.push_back(it->second);
+    if (known.empty() && prons.empty()) {
       std::string guess = guess_pronunciation(word);
       if (!guess.empty()) prons.push_back(guess);
     }
-    if (prons.empty()) throw InputError(Diagnostic{"grammar", 0, 0, "no pronunciation for the word '" + word + "'"});
-    for (std::size_t i = 0; i < prons.size(); ++i) {
-      const std::string name = i == 0 ? word : word + "(" + std::to_string(i + 1) + ")";
-      if (ps_add_word(ps, name.c_str(), prons[i].c_str(), FALSE) < 0)
-        throw InputError(Diagnostic{"grammar", 0, 0, "cannot add '" + word + "' (" + prons[i] + ") to the dictionary: " + take_errors()});
-      added.emplace_back(word, prons[i]);
+    if (known.empty() && prons.empty()) throw InputError(Diagnostic{"grammar", 0, 0, "no pronunciation for the word '" + word + "'"});
+    std::size_t n = known.size();
+    for (auto& pron : prons) {
+      const std::string name = ++n == 1 ? word : word + "(" + std::to_string(n) + ")";
+      if (ps_add_word(ps, name.c_str(), pron.c_str(), FALSE) < 0)
+        throw InputError(Diagnostic{"grammar", 0, 0, "cannot add '" + word + "' (" + pron + ") to the dictionary: " + take_errors()});
+      added.emplace_back(word, pron);
     }
   }
 };
@@ -188,10 +195,10 @@ Recognizer::Recognizer(RecognizerOptions options) : impl_(std::make_unique<Impl>
     }
   }
   const std::string hmm_s = hmm.string(), dict_s = dict.string();
-  // Whole utterances: cepstral mean from the utterance itself (-cmn current); -wip 1e-3 keeps word
-  // loops from inserting short words; the phone loop uses context-independent phones (fast).
+  // Whole utterances: cepstral mean from the utterance itself (-cmn current); the phone loop uses
+  // context-independent phones (fast). Word insertion penalties are set per search (set_grammar).
   std::vector<std::string> args = {"-hmm", hmm_s, "-dict", dict_s, "-samprate", "16000", "-allphone_ci", "yes",
-                                    "-wip", "1e-3", "-remove_noise", "yes", "-remove_silence", "no", "-cmn", "current"};
+                                    "-remove_noise", "yes", "-remove_silence", "no", "-cmn", "current"};
   if (const char* env = std::getenv("DUBRAVKA_PS_ARGS")) {
     std::istringstream in(env);
     std::string a;
@@ -252,7 +259,9 @@ void Recognizer::set_grammar(const RecognitionGrammar& grammar) {
   // New searches under fresh names; the old ones are dropped only once everything is in place.
   const std::string gen = std::to_string(++d.generation);
   std::vector<Pass> passes;
-  auto add_jsgf = [&](const std::string& name, const std::string& text) {
+  // A search takes its word insertion penalty from the configuration when it is created.
+  auto add_jsgf = [&](const std::string& name, const std::string& text, double wip) {
+    cmd_ln_set_float_r(ps_get_config(d.ps), "-wip", wip);
     if (ps_set_jsgf_string(d.ps, name.c_str(), text.c_str()) < 0) {
       std::string why = take_errors();
       throw InputError(Diagnostic{source, 0, 0, "pocketsphinx refused the grammar" + (why.empty() ? std::string() : ": " + why)});
@@ -263,7 +272,7 @@ void Recognizer::set_grammar(const RecognitionGrammar& grammar) {
     if (full) {
       auto add_pass = [&](const std::string& label, const JsgfGrammar& g, double factor) {
         const std::string search = label + gen;
-        add_jsgf(search, g.to_text());
+        add_jsgf(search, g.to_text(), label == "closed" ? d.options.sentence_wip : d.options.word_loop_wip);
         created.push_back(search);
         passes.push_back({search, factor, label == "closed" ? "closed" : (label == "bounded" ? "bounded" : "open")});
       };
@@ -402,11 +411,23 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
         last = std::max(last, s.end);
       }
     const double utt_llr = (phone_sum(first, last) - gram) / std::max(1, last - first + 1);
+    // The same over the whole utterance: speech the grammar left to fillers outside its words
+    // ("bye" and a sentence of noise around it) counts against it too.
+    double all = 0;
+    int all_first = segs.front().start, all_last = segs.front().end;
+    for (auto& s : segs) {
+      all += s.ascr;
+      all_first = std::min(all_first, s.start);
+      all_last = std::max(all_last, s.end);
+    }
+    const double whole_llr = (phone_sum(all_first, all_last) - all) / std::max(1, all_last - all_first + 1);
     const double max_utt = d.options.max_utterance_llr * pass.factor;
     const double max_word = d.options.max_word_llr * pass.factor;
     std::string text;
     for (auto* w : words) text += (text.empty() ? "" : " ") + base_word(w->word);
-    const bool accept = utt_llr <= max_utt && worst <= max_word;
+    const bool accept = utt_llr <= max_utt && worst <= max_word && whole_llr <= d.options.max_whole_llr * pass.factor;
+    out.attempts.push_back({pass.label, text, utt_llr, worst, whole_llr, accept});
+    if (out.recognized) continue;  // try_every_pass: scored, but the first accepted one stands
     if (best_rejected.empty() || accept) {
       out.utterance_llr = utt_llr;
       out.worst_word_llr = worst;
@@ -430,7 +451,7 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
       out.words.push_back(rw);
     }
     out.confidence = std::min(logistic((max_utt - utt_llr) / (0.15 * max_utt)), std::max(conf_min, 0.5));
-    break;
+    if (!d.options.try_every_pass) break;
   }
   if (!out.recognized && !d.kws_search.empty()) {
     std::string hyp;

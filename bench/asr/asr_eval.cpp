@@ -3,6 +3,7 @@
 // the recognizer as in the kiosk. Usage: asr_eval [--quick] [--verbose] [--threads N]
 #include <atomic>
 #include <cstring>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -33,6 +34,7 @@ struct Outcome {
   double llr = 0, worst = 0;
   std::string pass;
   int utterances = 0;
+  std::vector<std::vector<DecodeAttempt>> attempts;  // per utterance
 };
 
 Outcome run(Recognizer& rec, const Samples& audio) {
@@ -53,6 +55,7 @@ Outcome run(Recognizer& rec, const Samples& audio) {
   o.utterances = static_cast<int>(utts.size());
   for (auto& u : utts) {
     Decoded d = rec.decode(u.samples);
+    o.attempts.push_back(d.attempts);
     o.llr = d.utterance_llr;
     o.worst = d.worst_word_llr;
     if (d.recognized) {
@@ -68,15 +71,29 @@ Outcome run(Recognizer& rec, const Samples& audio) {
 
 int main(int argc, char** argv) {
   bool quick = false, verbose = false;
+  std::string dump;  // every pass's scores, to tune the thresholds offline (tools/asr_sweep.py)
   RecognizerOptions ropts;
   int threads = 2;
+  int stride = 1;                // every stride-th item only (quick tuning runs)
+  std::string only;              // items of the sets whose name contains this only
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--quick")) quick = true;
     else if (!std::strcmp(argv[i], "--verbose")) verbose = true;
     else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) threads = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--wip") && i + 2 < argc) {
+      ropts.sentence_wip = std::atof(argv[++i]);
+      ropts.word_loop_wip = std::atof(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--stride") && i + 1 < argc) stride = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only = argv[++i];
+    else if (!std::strcmp(argv[i], "--dump") && i + 1 < argc) {
+      dump = argv[++i];
+      ropts.try_every_pass = true;
+    }
     else if (!std::strcmp(argv[i], "--max-llr") && i + 2 < argc) {
       ropts.max_utterance_llr = std::atof(argv[++i]);
       ropts.max_word_llr = std::atof(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--max-whole-llr") && i + 1 < argc) {
+      ropts.max_whole_llr = std::atof(argv[++i]);
     } else if (!std::strcmp(argv[i], "--open-factor") && i + 1 < argc) ropts.open_factor = std::atof(argv[++i]);
   }
   std::map<std::string, std::string> grammars;
@@ -149,6 +166,12 @@ int main(int argc, char** argv) {
     for (auto& r : cards) items.push_back({"in-grammar (real)", r.name, r.text, "cards", r.samples});
   }
 
+  if (stride > 1 || !only.empty()) {
+    std::vector<Item> kept;
+    for (std::size_t i = 0; i < items.size(); ++i)
+      if (i % static_cast<std::size_t>(stride) == 0 && items[i].set.find(only) != std::string::npos) kept.push_back(std::move(items[i]));
+    items = std::move(kept);
+  }
   std::vector<Outcome> outcomes(items.size());
   std::atomic<std::size_t> next{0};
   std::vector<std::thread> pool;
@@ -171,6 +194,17 @@ int main(int argc, char** argv) {
     });
   for (auto& t : pool) t.join();
 
+  if (!dump.empty()) {
+    std::ofstream out(dump);
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      out << items[i].set << '\t' << items[i].label << '\t' << items[i].reference << '\t' << items[i].grammar;
+      for (auto& utt : outcomes[i].attempts) {
+        out << '\t';
+        for (auto& a : utt) out << a.pass << ':' << a.text << ':' << a.utterance_llr << ':' << a.worst_word_llr << ':' << a.whole_llr << ';';
+      }
+      out << '\n';
+    }
+  }
   // Figures per set.
   std::map<std::string, std::array<int, 4>> table;  // correct, wrong text, unrecognized, total
   std::map<std::string, std::map<std::string, std::map<std::string, int>>> yesno;

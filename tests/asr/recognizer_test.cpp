@@ -52,6 +52,10 @@ TEST(Recognizer, PronunciationsForTheToursWords) {
   std::set<std::string> added;
   for (auto& [w, p] : rec.added_words()) added.insert(w);
   for (auto w : {"1667", "lovrijenac", "rectors", "sponza", "stradun"}) EXPECT_TRUE(added.count(w)) << w;
+  // Known words keep cmudict's pronunciation and get the project dictionary's British variants.
+  bool british_car = false;
+  for (auto& [w, p] : rec.added_words()) british_car |= w == "car" && p == "K AA";
+  EXPECT_TRUE(british_car);
   // A word nobody listed gets espeak-ng's pronunciation.
   rec.set_grammar(grammar("g", "#JSGF V1.0;\ngrammar g;\npublic <s> = where is zlatarska ulica;\n"));
   added.clear();
@@ -131,14 +135,15 @@ TEST(Recognizer, TourQuestionsFromEspeakVoices) {
   auto sentences = closed_sentences(tour_grammar());
   int correct = 0, total = 0;
   const auto voices = tour_voices();
+  // Every third question, the voices in turn (American and British, female and male, 140-175 wpm).
   for (std::size_t i = 0; i < sentences.size(); i += 3) {
-    const Voice& v = voices[(i / 3) % 2];
+    const Voice& v = voices[(i / 3) % voices.size()];
     auto t = recognize(rec, speak(sentences[i], v));
     ++total;
     if (t && *t == sentences[i]) ++correct;
   }
   std::cout << "in-grammar (espeak-ng subset): " << correct << "/" << total << "\n";
-  EXPECT_GE(static_cast<double>(correct) / total, 0.6);  // measured 80 % on the full set; target 95 %
+  EXPECT_GE(static_cast<double>(correct) / total, 0.75);  // measured 83 % (every third item, asr_eval --stride 3); target 95 %
 }
 
 TEST(Recognizer, OutOfGrammarSpeechIsRejected) {

@@ -33,11 +33,28 @@ struct RecognizerOptions {
   // units) for the utterance and for its worst word; larger means a worse fit.
   double max_utterance_llr = 46.0;
   double max_word_llr = 100.0;
+  double max_whole_llr = 25.0;          // the same over the whole utterance, fillers included
   double open_factor = 0.75;            // thresholds for the word-loop passes are multiplied by this
+  // Word insertion penalties. A fixed sentence pays per word, so a heavy penalty makes the search
+  // prefer short sentences and lose long ones to silence ("walls" for "how long are the walls");
+  // in a word loop it stops strings of short words from covering unrelated speech.
+  double sentence_wip = 0.65;
+  double word_loop_wip = 1e-3;
   bool unbounded_pass = false;          // also try the grammar with its repetitions unbounded
   bool open_decode = false;             // decode rejected speech with the en-us language model for the log
+  bool try_every_pass = false;          // evaluation: score every pass even after one accepted (Decoded::attempts)
   // Extra pocketsphinx options ("-beam", "1e-50", ...), applied after Dubravka's own (tuning only).
   std::vector<std::string> decoder_args;
+};
+
+// One grammar pass's best hypothesis and its scores (for the log and for tuning the thresholds).
+struct DecodeAttempt {
+  std::string pass;
+  std::string text;
+  double utterance_llr = 0.0;
+  double worst_word_llr = 0.0;
+  double whole_llr = 0.0;
+  bool accepted = false;
 };
 
 struct Decoded {
@@ -50,6 +67,7 @@ struct Decoded {
   std::string hypothesis;               // rejected: the best grammar match (or the open decode)
   double utterance_llr = 0.0;           // of the best grammar hypothesis (see RecognizerOptions)
   double worst_word_llr = 0.0;
+  std::vector<DecodeAttempt> attempts;  // the grammar passes tried, in order
   double audio_seconds = 0.0;
   double cpu_seconds = 0.0;             // CPU spent decoding (both decoder threads)
 };

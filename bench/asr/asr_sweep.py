@@ -1,0 +1,64 @@
+#!/usr/bin/env python3
+"""Threshold sweep over `asr_eval --dump FILE`: every pass's scores per utterance, decided offline
+with other utterance/word thresholds and word-loop factors, so tuning needs no second decoding run.
+Usage: asr_sweep.py DUMP [--top N]"""
+import itertools
+import sys
+
+TARGETS = {"in-grammar (espeak-ng)": 0.95, "yes/no (real speakers)": 0.95, "out-of-grammar": 0.90}
+
+
+def load(path):
+    items = []
+    for line in open(path):
+        cols = line.rstrip("\n").split("\t")
+        utts = []
+        for u in cols[4:]:
+            tries = []
+            for a in filter(None, u.split(";")):
+                p, text, *scores = a.split(":")
+                llr, worst, whole = (list(map(float, scores)) + [0.0])[:3]
+                tries.append((p, text, llr, worst, whole))
+            utts.append(tries)
+        items.append((cols[0], cols[1], cols[2], cols[3], utts))
+    return items
+
+
+def decide(utts, u, w, f, a):
+    texts = []
+    for tries in utts:
+        for p, text, llr, worst, whole in tries:
+            k = 1.0 if p == "closed" else f
+            if llr <= u * k and worst <= w * k and whole <= a * k:
+                texts.append(text)
+                break
+    return " ".join(texts) if texts else None
+
+
+def score(items, u, w, f, a):
+    sets = {}
+    for s, _, ref, g, utts in items:
+        t = decide(utts, u, w, f, a)
+        if g == "firsttime" and t == "yeah":
+            t = "yes"
+        ok = (t is None) if ref == "" else (t == ref)
+        key = "out-of-grammar" if s.startswith("out-of-grammar") else s
+        n, c = sets.get(key, (0, 0))
+        sets[key] = (n + 1, c + ok)
+    return {k: c / n for k, (n, c) in sets.items()}
+
+
+def main():
+    items = load(sys.argv[1])
+    rows = []
+    for u, w, f, a in itertools.product(range(30, 70, 2), range(40, 160, 10), (0.6, 0.75, 1.0), (15, 20, 25, 30, 35, 40, 50, 1e9)):
+        r = score(items, u, w, f, a)
+        worst = min(r.get(k, 1) / t for k, t in TARGETS.items())
+        rows.append((worst, u, w, f, a, r))
+    rows.sort(key=lambda x: -x[0])
+    for worst, u, w, f, a, r in rows[: int(sys.argv[3]) if len(sys.argv) > 3 else 10]:
+        print(f"{worst:.3f} u={u} w={w} f={f} whole={a:g} " + " ".join(f"{k}={v:.3f}" for k, v in sorted(r.items())))
+
+
+if __name__ == "__main__":
+    main()
