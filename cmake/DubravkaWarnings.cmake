@@ -1,5 +1,14 @@
 # Project-wide compile settings applied to every Dubravka target (never to third-party code).
 
+# gold links the many test programs (large static libraries, debug info) several times faster than bfd.
+option(DUBRAVKA_GOLD "Link with GNU gold when it is installed" ON)
+if(DUBRAVKA_GOLD AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  find_program(DUBRAVKA_LD_GOLD ld.gold)
+  if(DUBRAVKA_LD_GOLD)
+    add_link_options(-fuse-ld=gold)
+  endif()
+endif()
+
 if(DUBRAVKA_SANITIZE)
   string(REPLACE "," ";" _dubravka_sanitizers "${DUBRAVKA_SANITIZE}")
   foreach(_s IN LISTS _dubravka_sanitizers)

@@ -8,10 +8,10 @@ bash tools/install-deps.sh
 jobs=$(nproc)
 export CTEST_OUTPUT_ON_FAILURE=1
 
-echo "== default build"
-cmake --preset default -DDUBRAVKA_BUILD_TESTS=ON -DDUBRAVKA_BUILD_BENCH=ON >/dev/null
-cmake --build --preset default -j"$jobs"
-ctest --preset default
+echo "== optimized build (Release: the same code as the default preset, without debug info)"
+cmake --preset ci >/dev/null
+cmake --build --preset ci -j"$jobs"
+ctest --preset ci
 
 echo "== AddressSanitizer + UndefinedBehaviorSanitizer"
 cmake --preset sanitize >/dev/null
