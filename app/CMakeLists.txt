@@ -25,6 +25,6 @@ dubravka_module(dubravka_app
   PRIVATE_DEPS dubravka_camera dubravka_motion_detector dubravka_face_orientation dubravka_asr dubravka_info_state
                dubravka_realizer dubravka_render spdlog::spdlog PkgConfig::SNDFILE)
 
-add_executable(dubravka src/main.cpp)
+add_executable(dubravka src/main.cpp src/lsan_suppressions.cpp)
 target_link_libraries(dubravka PRIVATE dubravka_app spdlog::spdlog)
 dubravka_target_defaults(dubravka)
