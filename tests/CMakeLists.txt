@@ -1,15 +1,23 @@
 # GoogleTest suites, one executable per module, discovered by ctest.
 include(GoogleTest)
 
+# GL_DRIVER: the tests load Mesa's GL driver, which is dlopen'ed and unloaded at exit, so LeakSanitizer
+# cannot name (or be told to ignore) the allocations it keeps; leak checking is off for those tests only
+# (ASan and UBSan still check every access).
+set(DUBRAVKA_GL_TEST_ENV "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 function(dubravka_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(T "GL_DRIVER" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     DUBRAVKA_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}"
     DUBRAVKA_DUBRAVKA_EXE="$<TARGET_FILE:dubravka>")
   dubravka_target_defaults(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+  if(T_GL_DRIVER)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 ENVIRONMENT "${DUBRAVKA_GL_TEST_ENV}")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+  endif()
 endfunction()
 
 dubravka_test(core_tests

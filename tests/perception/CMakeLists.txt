@@ -1,6 +1,6 @@
 # Perception (issue 7): camera sources and the runner, user areas, motion, faces and head pose,
 # fusion, the pipeline on recorded sessions and generated clips, and `dubravka perceive`.
-dubravka_test(perception_tests
+dubravka_test(perception_tests GL_DRIVER  # the rendered-visitor tests
   SOURCES
     clip.cpp
     camera_test.cpp

@@ -1,7 +1,7 @@
 # Render suite (issue 6): the glTF loader on good and bad files, pose evaluation, offscreen reference renders
 # (compared with tests/render/data/*.png by SSIM and mean absolute difference), frame writing, the visitor
 # renderer, and `dubravka render`. The window back end has its own executable, run under xvfb-run.
-dubravka_test(render_tests
+dubravka_test(render_tests GL_DRIVER
   SOURCES
     render_test_support.cpp
     loader_test.cpp
@@ -29,7 +29,7 @@ dubravka_target_defaults(render_window_tests)
 if(XVFB_RUN)
   add_test(NAME RenderWindow.UnderXvfb
            COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:render_window_tests>)
-  set_tests_properties(RenderWindow.UnderXvfb PROPERTIES TIMEOUT 300)
+  set_tests_properties(RenderWindow.UnderXvfb PROPERTIES TIMEOUT 300 ENVIRONMENT "${DUBRAVKA_GL_TEST_ENV}")
 else()
   message(WARNING "xvfb-run not found: the window back end test is not run")
 endif()
