@@ -20,6 +20,17 @@ function(dubravka_test name)
   endif()
 endfunction()
 
+# ThreadSanitizer run (the tsan preset): the concurrent core on its own, so that build needs only
+# dubravka_core (core_tests also links the app for its session generator).
+if(DUBRAVKA_SANITIZE MATCHES "thread")
+  add_executable(core_concurrency_tests core/clock_test.cpp core/bus_test.cpp core/bus_stress_test.cpp
+                 core/origin_reorderer_test.cpp core/event_log_test.cpp)
+  target_link_libraries(core_concurrency_tests PRIVATE dubravka_core GTest::gtest GTest::gtest_main)
+  target_compile_definitions(core_concurrency_tests PRIVATE DUBRAVKA_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}")
+  dubravka_target_defaults(core_concurrency_tests)
+  gtest_discover_tests(core_concurrency_tests TEST_PREFIX "tsan." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endif()
+
 dubravka_test(core_tests
   SOURCES
     core/clock_test.cpp

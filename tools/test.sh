@@ -20,5 +20,5 @@ ctest --preset sanitize
 
 echo "== ThreadSanitizer (bus, clock, reorderer)"
 cmake --preset tsan >/dev/null
-cmake --build --preset tsan -j"$jobs" --target core_tests
+cmake --build --preset tsan -j"$jobs" --target core_concurrency_tests
 ctest --preset tsan
