@@ -2,34 +2,19 @@
 // dialogue, realizer), compared with its expected.json.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
+#include "cli_support.hpp"
+
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
 namespace {
 
-struct CommandResult {
-  int status = -1;
-  std::string output;
-};
-
-CommandResult run(const std::string& args) {
-  CommandResult r;
-  const std::string command = std::string(DUBRAVKA_DUBRAVKA_EXE) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf;
-  while (std::size_t n = fread(buf.data(), 1, buf.size(), pipe)) r.output.append(buf.data(), n);
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
-}
+using dubravka::test::CommandResult;
+using dubravka::test::run;
 
 const std::filesystem::path kSession = std::filesystem::path(DUBRAVKA_TEST_DATA) / "recorded_sessions" / "synthetic_two_visitors";
 
