@@ -4,6 +4,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 find_package(glfw3 3.3 REQUIRED)
 find_package(glm REQUIRED)
+find_package(meshoptimizer REQUIRED)  # levels of detail for distant characters
 
 # tinygltf and stb are header-only here (TINYGLTF_IMPLEMENTATION in src/tinygltf_impl.cpp); their folders are
 # system includes so their warnings do not trip -Werror.
@@ -14,6 +15,9 @@ dubravka_module(dubravka_render
   SOURCES
     src/tinygltf_impl.cpp
     src/model.cpp
+    src/lod.cpp
+    src/scene_target.cpp
+    src/ground_footprint.cpp
     src/rig.cpp
     src/camera.cpp
     src/renderer.cpp
@@ -27,7 +31,7 @@ dubravka_module(dubravka_render
     src/overlay.cpp
     src/timeline_strip.cpp
   PUBLIC_DEPS dubravka_core dubravka_opencv glm::glm
-  PRIVATE_DEPS PkgConfig::EPOXY glfw nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS PkgConfig::EPOXY glfw nlohmann_json::nlohmann_json meshoptimizer::meshoptimizer)
 target_include_directories(dubravka_render SYSTEM PRIVATE ${TINYGLTF_INCLUDE_DIR} ${STB_INCLUDE_DIR})
 # tinygltf's own JSON parser is nlohmann's; keep its implementation out of the sanitizer's way of -Werror.
 set_source_files_properties(src/tinygltf_impl.cpp PROPERTIES COMPILE_OPTIONS "-Wno-error")

@@ -25,7 +25,7 @@ void add_play_command(CLI::App& root, int& exit_code) {
   cmd->add_option("--character", args->character, "Draw this glTF file instead of the rig's own");
   cmd->add_option("--voice", options->voice, "espeak-ng voice")->capture_default_str();
   cmd->add_option("--tail", options->tail, "Seconds shown after the last behaviour ends")->capture_default_str()->check(CLI::Range(0.0, 60.0));
-  cmd->add_option("--msaa", args->msaa, "Multisample anti-aliasing samples (0 off)")->capture_default_str();
+  cmd->add_option("--msaa", args->msaa, "Multisample anti-aliasing samples (0: FXAA over the characters instead; 4 is smoother and much slower on llvmpipe)")->capture_default_str();
   cmd->add_flag("--timeline", args->timeline, "Headless: draw the controls and timeline strip into the video");
   cmd->add_flag("--no-mux", args->no_mux, "Headless: keep the mp4 silent even when ffmpeg exists");
   cmd->add_option("--quit-after", args->quit_after, "Window: close after this many seconds");

@@ -44,7 +44,7 @@ struct RenderArgs {
   bool no_vsync = false;
   bool loop = false;
   int frames = -1;  // window: stop after this many frames
-  int msaa = 4;
+  int msaa = 0;
   float lighting = 1.0f;
 };
 
@@ -342,7 +342,7 @@ void add_render_command(CLI::App& root, int& exit_code) {
   cmd->add_flag("--resample", a->resample, "Sample the poses at --fps by their time stamps instead of one frame per line");
   cmd->add_option("--backdrop", a->backdrop, "Backdrop image, or 'none' for the procedural sky (default: the project's Dubrovnik)");
   cmd->add_option("--lighting", a->lighting, "Light level (1 normal)")->capture_default_str();
-  cmd->add_option("--msaa", a->msaa, "Multisample anti-aliasing samples (0 off)")->capture_default_str();
+  cmd->add_option("--msaa", a->msaa, "Multisample anti-aliasing samples (0: FXAA over the characters instead; 4 is smoother and much slower on llvmpipe)")->capture_default_str();
   cmd->add_option("--audio", a->audio, "Speech audio to put alongside the video (same name)");
   cmd->add_flag("--window", a->window, "Show in a window instead (Esc or Q closes)");
   cmd->add_flag("--fullscreen", a->fullscreen, "Window: fullscreen on the primary monitor (the kiosk)");

@@ -21,7 +21,7 @@ struct PlaybackArgs {
   bool fullscreen = false;
   bool no_vsync = false;
   bool no_mux = false;           // headless: do not mux the wav into the mp4 even if ffmpeg exists
-  int msaa = 4;
+  int msaa = 0;
 };
 
 // The strip's rows (behaviour types, in order of first appearance) and bars.

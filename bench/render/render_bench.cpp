@@ -4,8 +4,10 @@
 // submit_ms (issuing GL calls, driver included).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <sys/resource.h>
 #include <memory>
 
 #include "dubravka/render/context.hpp"
@@ -46,13 +48,44 @@ CharacterPose animated(const Model& m, int frame) {
   return p;
 }
 
-void report(benchmark::State& state, double cpu_ms, double submit_ms, std::int64_t frames) {
+// CPU time of the whole process (every llvmpipe thread included), milliseconds: on a loaded machine it
+// still says what a frame costs, when wall time does not.
+double process_cpu_ms() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  auto ms = [](const timeval& t) { return double(t.tv_sec) * 1e3 + double(t.tv_usec) / 1e3; };
+  return ms(u.ru_utime) + ms(u.ru_stime);
+}
+
+void report(benchmark::State& state, double cpu_ms, double submit_ms, std::int64_t frames, double process_ms) {
   state.counters["fps"] = benchmark::Counter(double(frames), benchmark::Counter::kIsRate);
+  state.counters["all_threads_cpu_ms"] = process_ms / double(std::max<std::int64_t>(frames, 1));
   state.counters["cpu_ms"] = cpu_ms / double(std::max<std::int64_t>(frames, 1));
   state.counters["submit_ms"] = submit_ms / double(std::max<std::int64_t>(frames, 1));
 }
 
 #ifndef DUBRAVKA_BENCH_WINDOW
+// Full-body frames of the animated character, drawn and waited for, with the renderer's counters.
+void animate_offscreen(benchmark::State& state, OffscreenRenderer& off, const Model& m, int id, cv::Size size) {
+  off.renderer().set_camera(frame_character(m, relaxed_pose(m), Framing::FullBody, float(size.width) / float(size.height)));
+  std::vector<CharacterPose> poses;
+  for (int f = 0; f < 60; ++f) poses.push_back(animated(m, f));
+  int frame = 0;
+  double cpu = 0, submit = 0;
+  double process_start = process_cpu_ms();
+  for (auto _ : state) {
+    off.renderer().set_pose(id, poses[std::size_t(frame++ % 60)]);
+    off.render_and_wait();
+    cpu += off.renderer().last_stats().cpu_ms;
+    submit += off.renderer().last_stats().submit_ms;
+  }
+  report(state, cpu, submit, state.iterations(), process_cpu_ms() - process_start);
+  const FrameStats& last = off.renderer().last_stats();
+  state.counters["triangles"] = double(last.triangles);
+  state.counters["fxaa_px"] = double(last.smoothed_pixels);
+  state.counters["ground_px"] = double(last.ground_pixels);
+}
+
 void BM_LoadDubravka(benchmark::State& state) {
   for (auto _ : state) {
     Model m = load_model(glb());
@@ -70,20 +103,44 @@ void BM_OffscreenAnimated(benchmark::State& state) {
   auto m = model();
   int id = off.renderer().add_character(m);
   off.renderer().set_backdrop(kiosk_backdrop());
-  off.renderer().set_camera(frame_character(*m, relaxed_pose(*m), Framing::FullBody, float(size.width) / float(size.height)));
-  std::vector<CharacterPose> poses;
-  for (int f = 0; f < 60; ++f) poses.push_back(animated(*m, f));
-  int frame = 0;
-  double cpu = 0, submit = 0;
-  for (auto _ : state) {
-    off.renderer().set_pose(id, poses[std::size_t(frame++ % 60)]);
-    off.render_and_wait();
-    cpu += off.renderer().last_stats().cpu_ms;
-    submit += off.renderer().last_stats().submit_ms;
-  }
-  report(state, cpu, submit, state.iterations());
+  animate_offscreen(state, off, *m, id, size);
 }
-BENCHMARK(BM_OffscreenAnimated)->Args({1280, 720, 4})->Args({1280, 720, 0})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
+BENCHMARK(BM_OffscreenAnimated)->ArgNames({"w", "h", "msaa"})->Args({1280, 720, 0})->Args({1280, 720, 4})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
+
+// Where a frame's time goes: the same frames with parts of the scene turned off.
+// Args: msaa samples (0: FXAA, -1: no anti-aliasing), shadow map size (0 = no shadows), terrace on, backdrop
+// image on.
+void BM_OffscreenParts(benchmark::State& state) {
+  setenv("LP_NUM_THREADS", "2", 0);
+  cv::Size size(1280, 720);
+  RendererOptions opts;
+  opts.msaa_samples = std::max(0, int(state.range(0)));
+  opts.fxaa = state.range(0) == 0;
+  opts.shadow_map_size = std::max(256, int(state.range(1)));
+  OffscreenRenderer off(size, opts);
+  auto m = model();
+  int id = off.renderer().add_character(m);
+  if (state.range(3)) off.renderer().set_backdrop(kiosk_backdrop());
+  SceneOptions scene;
+  scene.ground = state.range(2) != 0;
+  off.renderer().set_scene(scene);
+  Lighting light;
+  light.shadows = state.range(1) > 0;
+  off.renderer().set_lighting(light);
+  animate_offscreen(state, off, *m, id, size);
+}
+BENCHMARK(BM_OffscreenParts)
+    ->ArgNames({"msaa", "shadow", "ground", "backdrop"})
+    ->Args({0, 1024, 1, 1})   // the default
+    ->Args({-1, 1024, 1, 1})  // no anti-aliasing
+    ->Args({4, 1024, 1, 1})   // 4x multisampling instead of FXAA
+    ->Args({0, 2048, 1, 1})
+    ->Args({0, 0, 1, 1})      // no shadows
+    ->Args({0, 0, 0, 1})      // no terrace
+    ->Args({0, 0, 0, 0})      // procedural sky instead of the backdrop image
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0)
+    ->UseRealTime();
 
 void BM_PoseBuildAndEvaluate(benchmark::State& state) {
   auto m = model();
@@ -121,6 +178,7 @@ void BM_WindowAnimated(benchmark::State& state) {
   for (int f = 0; f < 60; ++f) poses.push_back(animated(*m, f));
   int frame = 0;
   double cpu = 0, submit = 0;
+  double process_start = process_cpu_ms();
   for (auto _ : state) {
     r.set_pose(id, poses[std::size_t(frame++ % 60)]);
     r.render(0, window->framebuffer_width(), window->framebuffer_height());
@@ -129,9 +187,9 @@ void BM_WindowAnimated(benchmark::State& state) {
     cpu += r.last_stats().cpu_ms;
     submit += r.last_stats().submit_ms;
   }
-  report(state, cpu, submit, state.iterations());
+  report(state, cpu, submit, state.iterations(), process_cpu_ms() - process_start);
 }
-BENCHMARK(BM_WindowAnimated)->Args({1280, 720, 4})->Args({1280, 720, 0})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
+BENCHMARK(BM_WindowAnimated)->ArgNames({"w", "h", "msaa"})->Args({1280, 720, 0})->Args({1280, 720, 4})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 #endif
 
 }  // namespace

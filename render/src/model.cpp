@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "gltf.hpp"
+#include "lod.hpp"
 
 namespace dubravka::render {
 namespace {
@@ -791,6 +792,10 @@ Model convert(tinygltf::Model& g, const std::string& source, std::vector<std::st
   glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
   std::vector<char> reachable(model.nodes.size(), 0);
   for (int n : model.order) reachable[n] = 1;
+  std::vector<char> has_lods(model.meshes.size(), 0);
+  model.joint_boxes.assign(model.nodes.size(), Model::JointBox{});
+  std::vector<glm::mat4> inverse_world(world.size());
+  for (std::size_t n = 0; n < world.size(); ++n) inverse_world[n] = glm::inverse(world[n]);
   for (std::size_t i = 0; i < model.nodes.size(); ++i) {
     const Node& node = model.nodes[i];
     if (node.mesh < 0 || !reachable[i]) continue;
@@ -799,18 +804,38 @@ Model convert(tinygltf::Model& g, const std::string& source, std::vector<std::st
       const Skin& s = model.skins[node.skin];
       for (std::size_t j = 0; j < s.joints.size(); ++j) joints.push_back(world[s.joints[j]] * s.inverse_bind[j]);
     }
-    for (const auto& p : model.meshes[node.mesh].primitives) {
+    // Levels of detail from the first node that shows the mesh (its rest pose gives the errors in metres).
+    bool lods = options.build_lods && !has_lods[std::size_t(node.mesh)];
+    has_lods[std::size_t(node.mesh)] = 1;
+    for (auto& p : model.meshes[node.mesh].primitives) {
+      std::vector<glm::vec3> placed;
+      if (lods) placed.reserve(p.positions.size());
       for (std::size_t k = 0; k < p.positions.size(); ++k) {
         glm::vec4 v(p.positions[k], 1.0f);
         glm::vec4 w(0.0f);
         if (!joints.empty()) {
           for (int c = 0; c < 4; ++c) w += p.weights[k][c] * (joints[p.joints[k][c]] * v);
+          // The vertex follows its strongest joint most: that joint's reach covers it.
+          int strongest = 0;
+          for (int c = 1; c < 4; ++c)
+            if (p.weights[k][c] > p.weights[k][strongest]) strongest = c;
+          int joint = model.skins[node.skin].joints[p.joints[k][strongest]];
+          glm::vec3 local(inverse_world[std::size_t(joint)] * w);
+          Model::JointBox& box = model.joint_boxes[std::size_t(joint)];
+          box.min = glm::min(box.min, local);
+          box.max = glm::max(box.max, local);
         } else {
           w = world[i] * v;
         }
         lo = glm::min(lo, glm::vec3(w));
         hi = glm::max(hi, glm::vec3(w));
         any = true;
+        if (lods) placed.emplace_back(w);
+      }
+      if (lods) {
+        const Material* mat = p.material >= 0 ? &model.materials[std::size_t(p.material)] : nullptr;
+        p.indices = cache_ordered(p, mat);
+        p.lods = build_lods(p, placed, mat && mat->alpha_mode == AlphaMode::Blend);
       }
     }
   }

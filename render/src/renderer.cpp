@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <map>
+#include <optional>
+#include <tuple>
 #include <stdexcept>
 #include <string>
 
@@ -13,6 +16,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "dubravka/render/rig.hpp"
+#include "ground_footprint.hpp"
+#include "scene_target.hpp"
 #include "shaders.hpp"
 
 namespace dubravka::render {
@@ -91,9 +96,16 @@ struct SkinVertex {
 };
 
 // GPU data of one model, shared by all its instances.
+// One level of detail inside a primitive's index buffer.
+struct GpuLod {
+  std::size_t offset = 0;  // bytes
+  GLsizei count = 0;       // indices
+  float error_m = 0.0f;
+};
 struct GpuPrimitive {
   GLuint vbo = 0, skin_vbo = 0, ebo = 0;
   GLsizei index_count = 0;
+  std::vector<GpuLod> lods;  // the full list first, then coarser levels
   bool has_tangents = false;
   bool has_targets = false;
 };
@@ -148,16 +160,39 @@ GLuint make_solid_texture(std::uint8_t r, std::uint8_t g, std::uint8_t b, bool s
   return make_texture(img, Texture{}, srgb);
 }
 
+// What the cached background was drawn with.
+struct BackgroundKey {
+  int width = 0, height = 0, samples = 0;
+  Camera camera;
+  Lighting lighting;
+  int backdrop_version = 0;
+  bool ground = false;
+  float ground_radius = 0.0f;
+  glm::vec3 ground_centre{0.0f};
+  bool operator==(const BackgroundKey& o) const {
+    auto cam = [](const Camera& c) { return std::tie(c.position, c.target, c.up, c.fov_y_deg, c.near_clip, c.far_clip); };
+    auto light = [](const Lighting& l) {
+      return std::tie(l.level, l.key_direction, l.key_color, l.key, l.fill, l.rim, l.ambient, l.shadows, l.exposure);
+    };
+    return width == o.width && height == o.height && samples == o.samples && cam(camera) == cam(o.camera) &&
+           light(lighting) == light(o.lighting) && backdrop_version == o.backdrop_version && ground == o.ground &&
+           ground_radius == o.ground_radius && ground_centre == o.ground_centre;
+  }
+};
+
 }  // namespace
 
 struct Renderer::Impl {
   RendererOptions options;
-  Program character, shadow, ground, background;
+  Program character, shadow, ground, background, fxaa;
   GLuint empty_vao = 0;
   GLuint white_tex = 0, flat_normal_tex = 0, backdrop_tex = 0;
   GLuint shadow_fbo = 0, shadow_tex = 0;
-  GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth = 0;
-  int msaa_w = 0, msaa_h = 0;
+  SceneTarget scene_buffer;      // the frame is drawn here (multisampled when asked), then blitted to the target
+  SceneTarget background_cache;  // backdrop and terrace without the characters' shadows (see ground_footprint.hpp)
+  std::optional<BackgroundKey> background_key;  // what the cache shows; empty: nothing yet
+  int backdrop_version = 0;                      // counts set_backdrop calls
+  float shadow_extent_m = 1.0f;                  // the larger side of the shadow map's coverage, metres
   std::map<const Model*, std::weak_ptr<GpuModel>> gpu_cache;
   std::vector<Instance> instances;
   Camera camera;
@@ -175,6 +210,7 @@ struct Renderer::Impl {
     shadow = Program(shaders::kCharacterVertex, shaders::kShadowFragment, "shadow");
     ground = Program(shaders::kGroundVertex, head + shaders::kLighting + shaders::kGroundFragment, "ground");
     background = Program(shaders::kBackgroundVertex, shaders::kBackgroundFragment, "background");
+    fxaa = Program(shaders::kBackgroundVertex, shaders::kFxaaFragment, "fxaa");
     for (Program* p : {&character, &shadow}) {
       GLuint block = glGetUniformBlockIndex(p->id(), "Joints");
       if (block != GL_INVALID_INDEX) glUniformBlockBinding(p->id(), block, 0);
@@ -215,38 +251,13 @@ struct Renderer::Impl {
     shadow.destroy();
     ground.destroy();
     background.destroy();
+    fxaa.destroy();
     GLuint tex[] = {white_tex, flat_normal_tex, backdrop_tex, shadow_tex};
     glDeleteTextures(4, tex);
     glDeleteFramebuffers(1, &shadow_fbo);
     glDeleteVertexArrays(1, &empty_vao);
-    free_msaa();
-  }
-
-  void free_msaa() {
-    if (msaa_fbo) glDeleteFramebuffers(1, &msaa_fbo);
-    GLuint rb[] = {msaa_color, msaa_depth};
-    if (msaa_color) glDeleteRenderbuffers(2, rb);
-    msaa_fbo = msaa_color = msaa_depth = 0;
-    msaa_w = msaa_h = 0;
-  }
-
-  void ensure_msaa(int w, int h) {
-    if (msaa_fbo && w == msaa_w && h == msaa_h) return;
-    free_msaa();
-    glGenFramebuffers(1, &msaa_fbo);
-    glGenRenderbuffers(1, &msaa_color);
-    glGenRenderbuffers(1, &msaa_depth);
-    glBindRenderbuffer(GL_RENDERBUFFER, msaa_color);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, options.msaa_samples, GL_RGBA8, w, h);
-    glBindRenderbuffer(GL_RENDERBUFFER, msaa_depth);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, options.msaa_samples, GL_DEPTH24_STENCIL8, w, h);
-    glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, msaa_color);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, msaa_depth);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-      throw std::runtime_error("render: the multisample framebuffer is incomplete");
-    msaa_w = w;
-    msaa_h = h;
+    scene_buffer.release();
+    background_cache.release();
   }
 
   static void release(GpuModel& g) {
@@ -298,9 +309,16 @@ struct Renderer::Impl {
           glBindBuffer(GL_ARRAY_BUFFER, gp.skin_vbo);
           glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(s.size() * sizeof(SkinVertex)), s.data(), GL_STATIC_DRAW);
         }
+        // Every level of detail in one index buffer, the full list first.
+        std::vector<std::uint32_t> all = p.indices;
+        gp.lods.push_back({0, GLsizei(p.indices.size()), 0.0f});
+        for (const Lod& lod : p.lods) {
+          gp.lods.push_back({all.size() * sizeof(std::uint32_t), GLsizei(lod.indices.size()), lod.error_m});
+          all.insert(all.end(), lod.indices.begin(), lod.indices.end());
+        }
         glGenBuffers(1, &gp.ebo);
         glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gp.ebo);
-        glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(p.indices.size() * sizeof(std::uint32_t)), p.indices.data(), GL_STATIC_DRAW);
+        glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(all.size() * sizeof(std::uint32_t)), all.data(), GL_STATIC_DRAW);
         glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
         gp.index_count = GLsizei(p.indices.size());
         gp.has_targets = !p.targets.empty();
@@ -469,7 +487,8 @@ struct Renderer::Impl {
     inst.pose_dirty = false;
   }
 
-  void draw_character(Instance& inst, Program& prog, bool shading) {
+  // `max_error_m`: the largest geometric error (metres) that stays invisible at this view; 0 = full detail.
+  void draw_character(Instance& inst, Program& prog, bool shading, float max_error_m) {
     const Model& m = *inst.model;
     for (int n : m.order) {
       const Node& node = m.nodes[n];
@@ -515,32 +534,38 @@ struct Renderer::Impl {
           }
         }
         glBindVertexArray(inst.vaos[node.mesh][pi]);
-        glDrawElements(GL_TRIANGLES, gp.index_count, GL_UNSIGNED_INT, nullptr);
-        stats.triangles += std::size_t(gp.index_count / 3);
+        const GpuLod* lod = &gp.lods.front();
+        for (const GpuLod& l : gp.lods)
+          if (l.error_m <= max_error_m) lod = &l;
+        glDrawElements(GL_TRIANGLES, lod->count, GL_UNSIGNED_INT, reinterpret_cast<const void*>(lod->offset));
+        stats.triangles += std::size_t(lod->count / 3);
       }
     }
     glBindVertexArray(0);
     glDisable(GL_BLEND);
   }
 
+  // The geometric error (metres) below options.lod_pixel_error pixels at the part of `inst` nearest the camera.
+  float invisible_error(const Instance& inst, int height) const {
+    if (options.lod_pixel_error <= 0.0f) return 0.0f;
+    const Model& m = *inst.model;
+    glm::vec3 centre(root_matrix(inst.pose) * glm::vec4(0.5f * (m.rest_min + m.rest_max), 1.0f));
+    float radius = 0.5f * glm::length(m.rest_max - m.rest_min);
+    float nearest = std::max(glm::length(camera.position - centre) - radius, 0.02f);
+    float metres_per_pixel = 2.0f * nearest * std::tan(glm::radians(camera.fov_y_deg) * 0.5f) / float(std::max(height, 1));
+    return options.lod_pixel_error * metres_per_pixel;
+  }
+
   // The characters' bounding sphere (world space) from their posed rest bounds.
-  bool bounds(glm::vec3& centre, float& radius) {
-    bool any = false;
+  bool bounds(glm::vec3& centre, float& radius) const {
+    std::vector<glm::vec3> los, his;
+    character_boxes(los, his);
+    if (los.empty()) return false;
     glm::vec3 lo(1e30f), hi(-1e30f);
-    for (auto& inst : instances) {
-      if (!inst.visible) continue;
-      glm::mat4 root = root_matrix(inst.pose);
-      const Model& m = *inst.model;
-      for (int c = 0; c < 8; ++c) {
-        glm::vec3 corner((c & 1) ? m.rest_max.x : m.rest_min.x, (c & 2) ? m.rest_max.y : m.rest_min.y,
-                         (c & 4) ? m.rest_max.z : m.rest_min.z);
-        glm::vec3 w(root * glm::vec4(corner, 1));
-        lo = glm::min(lo, w);
-        hi = glm::max(hi, w);
-      }
-      any = true;
+    for (std::size_t i = 0; i < los.size(); ++i) {
+      lo = glm::min(lo, los[i]);
+      hi = glm::max(hi, his[i]);
     }
-    if (!any) return false;
     centre = 0.5f * (lo + hi);
     radius = std::max(0.5f * glm::length(hi - lo), 0.05f);
     return true;
@@ -574,6 +599,188 @@ struct Renderer::Impl {
     glUniform1i(p["u_shadow_map"], 2);
   }
 
+  // Bounds of each visible character as posed: its joints' reach spheres (after update()), or for a rigid model
+  // its rest bounds placed by its root.
+  void character_boxes(std::vector<glm::vec3>& lo, std::vector<glm::vec3>& hi) const {
+    for (const auto& inst : instances) {
+      if (!inst.visible) continue;
+      if (posed_box(inst, lo, hi)) continue;
+      glm::mat4 root = root_matrix(inst.pose);
+      const Model& m = *inst.model;
+      glm::vec3 a(1e30f), b(-1e30f);
+      for (int c = 0; c < 8; ++c) {
+        glm::vec3 corner((c & 1) ? m.rest_max.x : m.rest_min.x, (c & 2) ? m.rest_max.y : m.rest_min.y,
+                         (c & 4) ? m.rest_max.z : m.rest_min.z);
+        glm::vec3 w(root * glm::vec4(corner, 1));
+        a = glm::min(a, w);
+        b = glm::max(b, w);
+      }
+      lo.push_back(a);
+      hi.push_back(b);
+    }
+  }
+
+  static bool posed_box(const Instance& inst, std::vector<glm::vec3>& lo, std::vector<glm::vec3>& hi) {
+    const Model& m = *inst.model;
+    constexpr float kMargin = 0.03f;  // skinning blends between joints a little beyond each one's own box
+    glm::vec3 a(1e30f), b(-1e30f);
+    bool any = false;
+    for (std::size_t n = 0; n < m.joint_boxes.size() && n < inst.world.size(); ++n) {
+      const Model::JointBox& box = m.joint_boxes[n];
+      if (box.empty()) continue;
+      for (int c = 0; c < 8; ++c) {
+        glm::vec3 local((c & 1) ? box.max.x : box.min.x, (c & 2) ? box.max.y : box.min.y, (c & 4) ? box.max.z : box.min.z);
+        glm::vec3 w(inst.world[n] * glm::vec4(local, 1.0f));
+        a = glm::min(a, w);
+        b = glm::max(b, w);
+      }
+      any = true;
+    }
+    if (!any) return false;
+    lo.push_back(a - glm::vec3(kMargin));
+    hi.push_back(b + glm::vec3(kMargin));
+    return true;
+  }
+
+  // The middle of the characters' footprints as their roots place them (it moves only when they walk, so
+  // the background cache lasts while they gesture).
+  glm::vec3 terrace_centre() const {
+    glm::vec3 lo(1e30f), hi(-1e30f);
+    bool any = false;
+    for (const auto& inst : instances) {
+      if (!inst.visible) continue;
+      const Model& m = *inst.model;
+      glm::vec3 c(root_matrix(inst.pose) * glm::vec4(0.5f * (m.rest_min + m.rest_max), 1));
+      lo = glm::min(lo, c);
+      hi = glm::max(hi, c);
+      any = true;
+    }
+    if (!any) return glm::vec3(0.0f);
+    return glm::vec3(0.5f * (lo.x + hi.x), 0.0f, 0.5f * (lo.z + hi.z));
+  }
+
+  // Each visible character's contact shadow on the terrace: xz centre, xz radii (at most four).
+  std::vector<glm::vec4> contact_shadows() const {
+    std::vector<glm::vec4> contacts;
+    for (const auto& inst : instances) {
+      if (!inst.visible || contacts.size() == 4) continue;
+      glm::mat4 root = root_matrix(inst.pose);
+      const Model& m = *inst.model;
+      glm::vec3 c(root * glm::vec4(0.5f * (m.rest_min + m.rest_max), 1));
+      float h = m.rest_max.y - m.rest_min.y;
+      contacts.emplace_back(c.x, c.z, 0.16f * h, 0.12f * h);
+    }
+    return contacts;
+  }
+
+  // Everything the static background cache holds must be in this key.
+  BackgroundKey background_key_for(int width, int height, int samples, glm::vec3 ground_centre, bool have) const {
+    BackgroundKey k;
+    k.width = width;
+    k.height = height;
+    k.samples = samples;
+    k.camera = camera;
+    k.lighting = lighting;
+    k.backdrop_version = backdrop_version;
+    k.ground = scene.ground && have;
+    k.ground_radius = scene.ground_radius;
+    k.ground_centre = ground_centre;
+    return k;
+  }
+
+  // The backdrop, then the terrace over it (into the bound framebuffer, through any scissor set). `clear`:
+  // start from an empty colour and depth buffer.
+  void draw_background(const glm::mat4& view_proj, glm::vec3 ground_centre, bool have, const glm::mat4& shadow_matrix,
+                       bool shadow_on, const std::vector<glm::vec4>& contacts, bool clear = true) {
+    if (clear) {
+      glClearColor(0.5f, 0.6f, 0.7f, 1.0f);
+      glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    }
+    glDisable(GL_DEPTH_TEST);
+    glDepthMask(GL_FALSE);
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_BLEND);
+    glUseProgram(background.id());
+    glm::mat4 inv = glm::inverse(view_proj);
+    glUniformMatrix4fv(background["u_inv_view_proj"], 1, GL_FALSE, glm::value_ptr(inv));
+    glUniform3fv(background["u_camera_pos"], 1, glm::value_ptr(camera.position));
+    int mode = backdrop_tex ? (backdrop.mode == BackdropMode::Screen ? 2 : 1) : 0;
+    glUniform1i(background["u_mode"], mode);
+    float hfov = glm::radians(std::clamp(backdrop.horizontal_fov_deg, 5.0f, 360.0f));
+    float vfov = backdrop.image.empty() ? hfov : hfov * float(backdrop.image.rows) / float(backdrop.image.cols);
+    glUniform1f(background["u_hfov"], hfov);
+    glUniform1f(background["u_vfov"], vfov);
+    glUniform1f(background["u_horizon"], backdrop.horizon);
+    // A narrow field magnifies the backdrop: blur it like a lens focused on the guide would.
+    float blur = backdrop.depth_of_field * std::clamp(std::log2(32.0f / std::max(camera.fov_y_deg, 1.0f)) * 1.4f + 0.6f, 0.0f, 4.0f);
+    glUniform1f(background["u_blur"], blur);
+    glm::vec3 key = glm::normalize(lighting.key_direction);
+    glUniform3fv(background["u_sun_dir"], 1, glm::value_ptr(key));
+    glUniform1i(background["u_backdrop"], 0);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, backdrop_tex ? backdrop_tex : white_tex);
+    glBindVertexArray(empty_vao);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glDepthMask(GL_TRUE);
+    if (!(scene.ground && have)) return;
+
+    // The terrace is the first thing with depth: it always passes (its depth may already be there).
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_ALWAYS);
+    glActiveTexture(GL_TEXTURE2);
+    glBindTexture(GL_TEXTURE_2D, shadow_tex);
+    glUseProgram(ground.id());
+    set_light_uniforms(ground, shadow_matrix, shadow_on);
+    glUniformMatrix4fv(ground["u_view_proj"], 1, GL_FALSE, glm::value_ptr(view_proj));
+    glUniform3fv(ground["u_ground_center"], 1, glm::value_ptr(ground_centre));
+    glUniform1f(ground["u_ground_radius"], std::max(scene.ground_radius, 0.5f));
+    glUniform1i(ground["u_contact_count"], int(contacts.size()));
+    if (!contacts.empty()) glUniform4fv(ground["u_contacts"], GLsizei(contacts.size()), glm::value_ptr(contacts[0]));
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glBindVertexArray(empty_vao);
+    glDrawArrays(GL_TRIANGLES, 0, 6);
+    glDisable(GL_BLEND);
+    glDepthFunc(GL_LEQUAL);
+  }
+
+  // FXAA from the scene texture into the bound target, over the characters' screen rectangle only.
+  void smooth_characters(const glm::mat4& view_proj, int width, int height) {
+    std::vector<glm::vec3> box_min, box_max;
+    character_boxes(box_min, box_max);
+    if (box_min.empty()) return;
+    float x0 = 1e30f, y0 = 1e30f, x1 = -1e30f, y1 = -1e30f;
+    bool whole = false;
+    for (std::size_t i = 0; i < box_min.size() && !whole; ++i)
+      for (int c = 0; c < 8; ++c) {
+        glm::vec4 clip = view_proj * glm::vec4((c & 1) ? box_max[i].x : box_min[i].x, (c & 2) ? box_max[i].y : box_min[i].y,
+                                               (c & 4) ? box_max[i].z : box_min[i].z, 1.0f);
+        if (clip.w <= 1e-4f) {
+          whole = true;
+          break;
+        }
+        float px = (clip.x / clip.w * 0.5f + 0.5f) * float(width), py = (clip.y / clip.w * 0.5f + 0.5f) * float(height);
+        x0 = std::min(x0, px), x1 = std::max(x1, px), y0 = std::min(y0, py), y1 = std::max(y1, py);
+      }
+    int ix0 = whole ? 0 : std::max(0, int(std::floor(x0)) - 2), iy0 = whole ? 0 : std::max(0, int(std::floor(y0)) - 2);
+    int ix1 = whole ? width : std::min(width, int(std::ceil(x1)) + 2), iy1 = whole ? height : std::min(height, int(std::ceil(y1)) + 2);
+    if (ix1 <= ix0 || iy1 <= iy0) return;
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_BLEND);
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(ix0, iy0, ix1 - ix0, iy1 - iy0);
+    glUseProgram(fxaa.id());
+    glUniform1i(fxaa["u_scene"], 0);
+    glUniform2f(fxaa["u_texel"], 1.0f / float(width), 1.0f / float(height));
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, scene_buffer.color_texture());
+    glBindVertexArray(empty_vao);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glDisable(GL_SCISSOR_TEST);
+    glEnable(GL_DEPTH_TEST);
+    stats.smoothed_pixels = std::size_t(ix1 - ix0) * std::size_t(iy1 - iy0);
+  }
+
   void render(unsigned target, int width, int height) {
     stats = FrameStats{};
     if (width <= 0 || height <= 0) return;
@@ -601,7 +808,23 @@ struct Renderer::Impl {
       glm::vec3 key = glm::normalize(lighting.key_direction);
       glm::vec3 up = std::abs(key.y) > 0.99f ? glm::vec3(0, 0, 1) : glm::vec3(0, 1, 0);
       glm::mat4 lview = glm::lookAt(centre + key * (radius * 4.0f), centre, up);
-      glm::mat4 lproj = glm::ortho(-radius, radius, -radius, radius, radius * 1.0f, radius * 8.0f);
+      // Fitted to the characters' boxes as the light sees them (a standing figure is narrow from the front), so
+      // the map's texels go to the casters; the depth range reaches far behind them for the receivers.
+      std::vector<glm::vec3> box_min, box_max;
+      character_boxes(box_min, box_max);
+      glm::vec3 llo(1e30f), lhi(-1e30f);
+      for (std::size_t i = 0; i < box_min.size(); ++i)
+        for (int c = 0; c < 8; ++c) {
+          glm::vec3 p((c & 1) ? box_max[i].x : box_min[i].x, (c & 2) ? box_max[i].y : box_min[i].y,
+                      (c & 4) ? box_max[i].z : box_min[i].z);
+          glm::vec3 l(lview * glm::vec4(p, 1.0f));
+          llo = glm::min(llo, l);
+          lhi = glm::max(lhi, l);
+        }
+      float margin = 0.02f * radius;
+      glm::mat4 lproj = glm::ortho(llo.x - margin, lhi.x + margin, llo.y - margin, lhi.y + margin,
+                                   std::max(-lhi.z - margin, 0.01f), -llo.z + radius * 4.0f);
+      shadow_extent_m = std::max(lhi.x - llo.x, lhi.y - llo.y) + 2.0f * margin;
       glm::mat4 light_vp = lproj * lview;
       glm::mat4 bias = glm::translate(glm::mat4(1.0f), glm::vec3(0.5f)) * glm::scale(glm::mat4(1.0f), glm::vec3(0.5f));
       shadow_matrix = bias * light_vp;
@@ -612,75 +835,54 @@ struct Renderer::Impl {
       glPolygonOffset(1.5f, 2.0f);
       glUseProgram(shadow.id());
       glUniformMatrix4fv(shadow["u_view_proj"], 1, GL_FALSE, glm::value_ptr(light_vp));
+      // A shadow map texel, times the tolerance, is what the map can resolve.
+      float texel_m = shadow_extent_m / float(options.shadow_map_size);
       for (auto& inst : instances)
-        if (inst.visible) draw_character(inst, shadow, false);
+        if (inst.visible) draw_character(inst, shadow, false, options.lod_shadow_texels * texel_m);
       glDisable(GL_POLYGON_OFFSET_FILL);
     }
 
-    // Main pass into the multisample buffer (or straight into the target).
-    bool msaa = options.msaa_samples > 1;
-    if (msaa) ensure_msaa(width, height);
-    glBindFramebuffer(GL_FRAMEBUFFER, msaa ? msaa_fbo : target);
+    // The static background (backdrop and terrace) comes from its cache; only the rectangle where the
+    // characters darken the ground is drawn again.
+    int samples = options.msaa_samples > 1 ? options.msaa_samples : 0;
+    bool fresh_scene = scene_buffer.ensure(width, height, samples);
+    glm::vec3 ground_centre = terrace_centre();
+    std::vector<glm::vec4> contacts = contact_shadows();
     glViewport(0, 0, width, height);
-    glClearColor(0.5f, 0.6f, 0.7f, 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-
-    // Backdrop.
-    glDisable(GL_DEPTH_TEST);
-    glDepthMask(GL_FALSE);
-    glDisable(GL_CULL_FACE);
-    glUseProgram(background.id());
-    glm::mat4 inv = glm::inverse(view_proj);
-    glUniformMatrix4fv(background["u_inv_view_proj"], 1, GL_FALSE, glm::value_ptr(inv));
-    glUniform3fv(background["u_camera_pos"], 1, glm::value_ptr(camera.position));
-    int mode = backdrop_tex ? (backdrop.mode == BackdropMode::Screen ? 2 : 1) : 0;
-    glUniform1i(background["u_mode"], mode);
-    float hfov = glm::radians(std::clamp(backdrop.horizontal_fov_deg, 5.0f, 360.0f));
-    float vfov = backdrop.image.empty() ? hfov : hfov * float(backdrop.image.rows) / float(backdrop.image.cols);
-    glUniform1f(background["u_hfov"], hfov);
-    glUniform1f(background["u_vfov"], vfov);
-    glUniform1f(background["u_horizon"], backdrop.horizon);
-    // A narrow field magnifies the backdrop: blur it like a lens focused on the guide would.
-    float blur = backdrop.depth_of_field * std::clamp(std::log2(32.0f / std::max(camera.fov_y_deg, 1.0f)) * 1.4f + 0.6f, 0.0f, 4.0f);
-    glUniform1f(background["u_blur"], blur);
-    glm::vec3 key = glm::normalize(lighting.key_direction);
-    glUniform3fv(background["u_sun_dir"], 1, glm::value_ptr(key));
-    glUniform1i(background["u_backdrop"], 0);
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, backdrop_tex ? backdrop_tex : white_tex);
-    glBindVertexArray(empty_vao);
-    glDrawArrays(GL_TRIANGLES, 0, 3);
+    if (options.cache_background) {
+      BackgroundKey key = background_key_for(width, height, samples, ground_centre, have);
+      if (background_cache.ensure(width, height, samples) || fresh_scene || background_key != key) {
+        glBindFramebuffer(GL_FRAMEBUFFER, background_cache.framebuffer());
+        draw_background(view_proj, ground_centre, have, glm::mat4(1.0f), false, {});
+        background_key = key;
+        ++stats.background_draws;
+      }
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, background_cache.framebuffer());
+      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, scene_buffer.framebuffer());
+      glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+      glBindFramebuffer(GL_FRAMEBUFFER, scene_buffer.framebuffer());
+      if (scene.ground && have) {
+        std::vector<glm::vec3> box_min, box_max;
+        character_boxes(box_min, box_max);
+        PixelRect rect = ground_footprint(box_min, box_max, contacts, shadow_on, glm::normalize(lighting.key_direction),
+                                          view_proj, width, height);
+        if (!rect.empty()) {
+          glEnable(GL_SCISSOR_TEST);
+          glScissor(rect.x, rect.y, rect.width, rect.height);
+          draw_background(view_proj, ground_centre, have, shadow_matrix, shadow_on, contacts, false);
+          glDisable(GL_SCISSOR_TEST);
+          stats.ground_pixels = std::size_t(rect.width) * std::size_t(rect.height);
+        }
+      }
+    } else {
+      glBindFramebuffer(GL_FRAMEBUFFER, scene_buffer.framebuffer());
+      draw_background(view_proj, ground_centre, have, shadow_matrix, shadow_on, contacts);
+      stats.ground_pixels = std::size_t(width) * std::size_t(height);
+    }
     glEnable(GL_DEPTH_TEST);
-    glDepthMask(GL_TRUE);
-
+    glDepthFunc(GL_LEQUAL);
     glActiveTexture(GL_TEXTURE2);
     glBindTexture(GL_TEXTURE_2D, shadow_tex);
-
-    // Ground.
-    if (scene.ground && have) {
-      glUseProgram(ground.id());
-      set_light_uniforms(ground, shadow_matrix, shadow_on);
-      glUniformMatrix4fv(ground["u_view_proj"], 1, GL_FALSE, glm::value_ptr(view_proj));
-      glm::vec3 gc(centre.x, 0.0f, centre.z);
-      glUniform3fv(ground["u_ground_center"], 1, glm::value_ptr(gc));
-      glUniform1f(ground["u_ground_radius"], std::max(scene.ground_radius, 0.5f));
-      std::vector<glm::vec4> contacts;
-      for (auto& inst : instances) {
-        if (!inst.visible || contacts.size() == 4) continue;
-        glm::mat4 root = root_matrix(inst.pose);
-        const Model& m = *inst.model;
-        glm::vec3 c(root * glm::vec4(0.5f * (m.rest_min + m.rest_max), 1));
-        float h = m.rest_max.y - m.rest_min.y;
-        contacts.emplace_back(c.x, c.z, 0.16f * h, 0.12f * h);
-      }
-      glUniform1i(ground["u_contact_count"], int(contacts.size()));
-      if (!contacts.empty()) glUniform4fv(ground["u_contacts"], GLsizei(contacts.size()), glm::value_ptr(contacts[0]));
-      glEnable(GL_BLEND);
-      glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-      glBindVertexArray(empty_vao);
-      glDrawArrays(GL_TRIANGLES, 0, 6);
-      glDisable(GL_BLEND);
-    }
 
     // Characters.
     glUseProgram(character.id());
@@ -689,15 +891,14 @@ struct Renderer::Impl {
     glUniform1i(character["u_base_tex"], 0);
     glUniform1i(character["u_normal_tex"], 1);
     for (auto& inst : instances)
-      if (inst.visible) draw_character(inst, character, true);
+      if (inst.visible) draw_character(inst, character, true, invisible_error(inst, height));
     glDisable(GL_CULL_FACE);
 
-    if (msaa) {
-      glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo);
-      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target);
-      glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-    }
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, scene_buffer.framebuffer());
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target);
+    glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     glBindFramebuffer(GL_FRAMEBUFFER, target);
+    if (samples == 0 && options.fxaa) smooth_characters(view_proj, width, height);
     glUseProgram(0);
     gl_ms = ms_since(t1);
     stats.submit_ms = gl_ms;
@@ -705,6 +906,7 @@ struct Renderer::Impl {
 
   void set_backdrop(const Backdrop& b) {
     backdrop = b;
+    ++backdrop_version;
     if (backdrop_tex) glDeleteTextures(1, &backdrop_tex);
     backdrop_tex = 0;
     if (b.image.empty()) return;

@@ -40,7 +40,7 @@ void main() {
 }
 )";
 
-// Shared lighting: a key light with a soft (PCF, bilinear-filtered) shadow map, fill and rim lights, a
+// Shared lighting: a key light with a soft (4-tap PCF, bilinear-filtered) shadow map, fill and rim lights, a
 // sky/ground hemisphere, GGX specular; ACES-like tone mapping to sRGB.
 inline constexpr const char* kLighting = R"(
 const float PI = 3.14159265;
@@ -64,11 +64,12 @@ float shadow_at(vec3 p, vec3 n) {
   vec4 s = u_shadow_matrix * vec4(p + n * 0.006, 1.0);
   vec3 c = s.xyz / s.w;
   if (c.x < 0.0 || c.y < 0.0 || c.x > 1.0 || c.y > 1.0 || c.z > 1.0) return 1.0;
-  float sum = 0.0;
-  for (int y = -1; y <= 1; ++y)
-    for (int x = -1; x <= 1; ++x)
-      sum += texture(u_shadow_map, vec3(c.xy + vec2(x, y) * u_shadow_texel * 1.6, c.z - 0.0008));
-  return sum / 9.0;
+  // Four bilinear comparisons (2x2 texels each) spread over 3.5 texels: a soft edge at a quarter of 3x3's cost.
+  vec2 d = u_shadow_texel * 0.75;
+  float z = c.z - 0.0008;
+  float sum = texture(u_shadow_map, vec3(c.xy + vec2(-d.x, -d.y), z)) + texture(u_shadow_map, vec3(c.xy + vec2(d.x, -d.y), z)) +
+              texture(u_shadow_map, vec3(c.xy + vec2(-d.x, d.y), z)) + texture(u_shadow_map, vec3(c.xy + vec2(d.x, d.y), z));
+  return sum * 0.25;
 }
 
 vec3 shade(vec3 albedo, float rough, float metal, vec3 n, vec3 v, vec3 l, vec3 color, float wrap, float spec_scale) {
@@ -272,6 +273,34 @@ void main() {
     }
   }
   o_color = vec4(encode(c), 1.0);
+}
+)";
+
+// Fast approximate anti-aliasing over the characters (the background is smooth already): find the local edge
+// direction from the luma of the four diagonal neighbours, average along it, and fall back to the shorter
+// average where the longer one overshoots the neighbourhood's luma range. Uses the backdrop's vertex shader.
+inline constexpr const char* kFxaaFragment = R"(#version 330 core
+in vec2 v_ndc;
+uniform sampler2D u_scene;
+uniform vec2 u_texel;
+out vec4 o_color;
+float luma(vec3 c) { return dot(c, vec3(0.299, 0.587, 0.114)); }
+vec3 at(vec2 uv) { return texture(u_scene, uv).rgb; }
+void main() {
+  vec2 uv = v_ndc * 0.5 + 0.5;
+  vec3 m = at(uv);
+  float lm = luma(m);
+  float nw = luma(at(uv + vec2(-1.0, 1.0) * u_texel)), ne = luma(at(uv + vec2(1.0, 1.0) * u_texel));
+  float sw = luma(at(uv + vec2(-1.0, -1.0) * u_texel)), se = luma(at(uv + vec2(1.0, -1.0) * u_texel));
+  float lo = min(lm, min(min(nw, ne), min(sw, se))), hi = max(lm, max(max(nw, ne), max(sw, se)));
+  if (hi - lo < max(0.0625, hi * 0.166)) { o_color = vec4(m, 1.0); return; }  // texture detail, not an edge
+  vec2 dir = vec2(-((nw + ne) - (sw + se)), (nw + sw) - (ne + se));
+  float bias = max((nw + ne + sw + se) * 0.03125, 1.0 / 128.0);
+  dir = clamp(dir / (min(abs(dir.x), abs(dir.y)) + bias), vec2(-8.0), vec2(8.0)) * u_texel;
+  vec3 near = 0.5 * (at(uv - dir / 6.0) + at(uv + dir / 6.0));
+  vec3 far = 0.5 * near + 0.25 * (at(uv - dir * 0.5) + at(uv + dir * 0.5));
+  float lf = luma(far);
+  o_color = vec4((lf < lo || lf > hi) ? near : far, 1.0);
 }
 )";
 

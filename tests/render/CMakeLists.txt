@@ -11,6 +11,7 @@ dubravka_test(render_tests GL_DRIVER
     visitor_test.cpp
     cli_test.cpp
     play_test.cpp
+    speedup_test.cpp
   DEPS dubravka_render dubravka_realizer)
 add_dependencies(render_tests dubravka)
 target_compile_definitions(render_tests PRIVATE

@@ -77,6 +77,12 @@ struct MorphTarget {
   std::vector<glm::vec3> deltas;
 };
 
+// A coarser triangle list over a primitive's own vertices (see Primitive::lods).
+struct Lod {
+  std::vector<std::uint32_t> indices;
+  float error_m = 0.0f;  // largest deviation from the full mesh in the rest pose, metres
+};
+
 struct Primitive {
   std::vector<glm::vec3> positions;
   std::vector<glm::vec3> normals;
@@ -88,6 +94,8 @@ struct Primitive {
   int material = -1;
   std::vector<MorphTarget> targets;
   glm::vec3 min{0.0f}, max{0.0f};
+  // Coarser versions for distant views, finest first (empty when the loader was asked for none).
+  std::vector<Lod> lods;
 };
 
 struct Mesh {
@@ -109,6 +117,13 @@ struct Model {
   std::vector<std::string> warnings;
   // Bounds of the whole character in its rest pose, in model space (metres, y up).
   glm::vec3 rest_min{0.0f}, rest_max{0.0f};
+  // Per node: the box (in the node's own rest frame) around the vertices that follow it most as a joint;
+  // min > max for nodes that move no vertex. Placed by the posed joints, these boxes bound the posed character.
+  struct JointBox {
+    glm::vec3 min{1e30f}, max{-1e30f};
+    bool empty() const { return min.x > max.x; }
+  };
+  std::vector<JointBox> joint_boxes;
 
   // Node index by name (the first node of that name), or -1.
   int find_node(std::string_view name) const;
@@ -123,6 +138,8 @@ struct Model {
 struct LoadOptions {
   // Decode images (false: materials keep their texture indices but images stay empty; for tools and fuzzing).
   bool decode_images = true;
+  // Build levels of detail (Primitive::lods) for faster drawing from afar.
+  bool build_lods = true;
 };
 
 // Extensions the loader understands; any other name in extensionsRequired is an error.

@@ -2,8 +2,9 @@
 // The OpenGL 3.3 core renderer: characters (GPU skinning, sparse morph targets applied on the CPU for the
 // non-zero weights only, base colour and normal maps) in a kiosk scene (a paved terrace and a Dubrovnik
 // backdrop or a procedural sky), lit by a key light with a soft shadow map, fill, rim and sky light, with
-// multisample anti-aliasing. It draws into whatever framebuffer it is given, so the window and the offscreen
-// back end share this one drawing path. Needs a current OpenGL 3.3 core context (context.hpp).
+// FXAA or multisample anti-aliasing; distant characters are drawn at a coarser level of detail and the
+// static background is cached. It draws into whatever framebuffer it is given, so the window and the
+// offscreen back end share this one drawing path. Needs a current OpenGL 3.3 core context (context.hpp).
 #include <chrono>
 #include <memory>
 #include <vector>
@@ -49,8 +50,18 @@ struct SceneOptions {
 };
 
 struct RendererOptions {
-  int msaa_samples = 4;      // 0 or 1: no multisampling
-  int shadow_map_size = 2048;
+  // Multisample anti-aliasing samples; 0 or 1: none, and `fxaa` smooths the characters' edges instead (on
+  // llvmpipe 4x multisampling costs about as much as drawing the rest of the frame, FXAA a few milliseconds).
+  int msaa_samples = 0;
+  bool fxaa = true;
+  int shadow_map_size = 1024;  // fitted to the characters as the light sees them
+  // Levels of detail: the coarsest one whose error stays under this many pixels is drawn (0: always full).
+  float lod_pixel_error = 0.5f;
+  // The same for the shadow map, in its texels.
+  float lod_shadow_texels = 1.0f;
+  // Keep the backdrop and terrace of the last frame and redraw only where the characters shade the ground
+  // (the picture is the same; false draws everything every frame).
+  bool cache_background = true;
 };
 
 struct FrameStats {
@@ -58,6 +69,9 @@ struct FrameStats {
   double submit_ms = 0;   // time spent issuing GL calls (includes driver time)
   std::size_t morph_vertices = 0;  // sparse morph deltas applied this frame
   std::size_t triangles = 0;
+  int background_draws = 0;      // 1 when the static background was (re)drawn this frame
+  std::size_t ground_pixels = 0; // pixels of terrace and backdrop drawn this frame around the characters
+  std::size_t smoothed_pixels = 0;  // pixels FXAA went over
 };
 
 class Renderer {

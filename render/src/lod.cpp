@@ -1,0 +1,68 @@
+#include "lod.hpp"
+
+#include <meshoptimizer.h>
+
+namespace dubravka::render {
+namespace {
+
+// Error budgets tried, in metres: each level allows twice the deviation of the one before.
+constexpr float kFirstError = 0.0005f;
+constexpr int kLevels = 5;
+// A level must drop at least this share of the previous level's triangles to be kept.
+constexpr double kMinGain = 0.15;
+
+}  // namespace
+
+std::vector<std::uint32_t> cache_ordered(const Primitive& p, const Material* material) {
+  if (material && material->alpha_mode == AlphaMode::Blend) return p.indices;  // blending depends on the order
+  std::vector<std::uint32_t> out(p.indices.size());
+  meshopt_optimizeVertexCache(out.data(), p.indices.data(), p.indices.size(), p.positions.size());
+  return out;
+}
+
+std::vector<Lod> build_lods(const Primitive& p, std::span<const glm::vec3> world, bool keep_order) {
+  std::vector<Lod> lods;
+  if (p.indices.size() < 3 * 64 || world.size() != p.positions.size()) return lods;
+  std::vector<char> morphed(p.positions.size(), 0);
+  for (const MorphTarget& t : p.targets)
+    for (std::uint32_t v : t.vertices) morphed[v] = 1;
+  std::vector<std::uint32_t> fixed, free;
+  for (std::size_t i = 0; i + 2 < p.indices.size(); i += 3) {
+    const std::uint32_t* tri = &p.indices[i];
+    bool moves = morphed[tri[0]] || morphed[tri[1]] || morphed[tri[2]];
+    (moves ? fixed : free).insert((moves ? fixed : free).end(), tri, tri + 3);
+  }
+  if (free.size() < 3 * 64) return lods;
+  // With the morphing part kept whole, the seam to it must not move: lock every border.
+  unsigned options = fixed.empty() ? 0u : unsigned(meshopt_SimplifyLockBorder);
+  float scale = meshopt_simplifyScale(&world[0].x, world.size(), sizeof(glm::vec3));
+  if (!(scale > 0.0f)) return lods;
+  // Each level simplifies the one before (far fewer triangles to work on); its error is bounded by the sum.
+  std::size_t previous = p.indices.size();
+  float budget = kFirstError, reached = 0.0f;
+  std::vector<std::uint32_t> source = std::move(free);
+  for (int level = 0; level < kLevels; ++level, budget *= 2.0f) {
+    std::vector<std::uint32_t> simple(source.size());
+    float error = 0.0f;
+    simple.resize(meshopt_simplify(simple.data(), source.data(), source.size(), &world[0].x, world.size(),
+                                   sizeof(glm::vec3), 0, (budget - reached) / scale, options, &error));
+    std::size_t total = fixed.size() + simple.size();
+    if (double(total) > double(previous) * (1.0 - kMinGain)) continue;
+    reached += error * scale;
+    source = simple;
+    Lod lod;
+    lod.indices = fixed;
+    lod.indices.insert(lod.indices.end(), simple.begin(), simple.end());
+    if (!keep_order) {
+      std::vector<std::uint32_t> ordered(lod.indices.size());
+      meshopt_optimizeVertexCache(ordered.data(), lod.indices.data(), lod.indices.size(), p.positions.size());
+      lod.indices.swap(ordered);
+    }
+    lod.error_m = reached;
+    previous = total;
+    lods.push_back(std::move(lod));
+  }
+  return lods;
+}
+
+}  // namespace dubravka::render

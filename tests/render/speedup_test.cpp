@@ -1,0 +1,165 @@
+// The renderer's speed-ups must not change the picture: levels of detail for distant views, the cached
+// static background with only the characters' ground footprint redrawn, and FXAA over the characters.
+#include <set>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "dubravka/render/image_compare.hpp"
+#include "dubravka/render/scene.hpp"
+#include "render_test_support.hpp"
+
+namespace dubravka::render {
+namespace {
+
+using test::dubravka;
+
+// A frame of dubravka with the given options (its own renderer, so options differ from the shared one).
+struct Shot {
+  cv::Mat image;
+  FrameStats stats;
+};
+
+Shot shoot(const RendererOptions& options, const CharacterPose& pose, Framing framing, cv::Size size = {320, 240},
+           int frames = 1) {
+  test::pin_software_rendering();
+  OffscreenRenderer off(size, options);
+  auto m = dubravka();
+  int id = off.renderer().add_character(m);
+  off.renderer().set_backdrop(kiosk_backdrop());
+  off.renderer().set_camera(frame_character(*m, pose, framing, float(size.width) / float(size.height)));
+  off.renderer().set_pose(id, pose);
+  Shot s;
+  for (int f = 0; f < frames; ++f) s.image = off.render();
+  s.stats = off.renderer().last_stats();
+  return s;
+}
+
+RendererOptions plain() {
+  RendererOptions o;
+  o.lod_pixel_error = 0.0f;
+  o.cache_background = false;
+  o.fxaa = false;
+  return o;
+}
+
+TEST(RenderLod, LevelsAreCoarserAndKeepTheMorphingFace) {
+  auto m = dubravka();
+  std::size_t with_lods = 0;
+  for (const Mesh& mesh : m->meshes)
+    for (const Primitive& p : mesh.primitives) {
+      std::set<std::uint32_t> moved;
+      for (const MorphTarget& t : p.targets) moved.insert(t.vertices.begin(), t.vertices.end());
+      std::size_t previous = p.indices.size();
+      float error = 0.0f;
+      for (const Lod& lod : p.lods) {
+        EXPECT_LT(lod.indices.size(), previous) << mesh.name;
+        EXPECT_GE(lod.error_m, error) << mesh.name;
+        EXPECT_EQ(lod.indices.size() % 3, 0u);
+        for (std::uint32_t v : lod.indices) ASSERT_LT(v, p.positions.size()) << mesh.name;
+        // Every triangle that a morph target moves is still there, so visemes and action units look the same.
+        std::size_t kept = 0, needed = 0;
+        for (std::size_t i = 0; i < p.indices.size(); i += 3)
+          needed += moved.count(p.indices[i]) || moved.count(p.indices[i + 1]) || moved.count(p.indices[i + 2]);
+        for (std::size_t i = 0; i < lod.indices.size(); i += 3)
+          kept += moved.count(lod.indices[i]) || moved.count(lod.indices[i + 1]) || moved.count(lod.indices[i + 2]);
+        EXPECT_EQ(kept, needed) << mesh.name;
+        previous = lod.indices.size();
+        error = lod.error_m;
+      }
+      with_lods += !p.lods.empty();
+    }
+  EXPECT_GE(with_lods, 4u);  // body, teeth and hair at least
+}
+
+TEST(RenderLod, FullBodyDrawsFewerTrianglesAndLooksTheSame) {
+  auto m = dubravka();
+  CharacterPose pose = test::gesture_pose(*m);
+  RendererOptions lod = plain();
+  lod.lod_pixel_error = 0.5f;
+  Shot full = shoot(plain(), pose, Framing::FullBody), coarse = shoot(lod, pose, Framing::FullBody);
+  test::save("lod_full_detail", full.image);
+  test::save("lod_coarse", coarse.image);
+  EXPECT_LT(coarse.stats.triangles, full.stats.triangles * 2 / 3);
+  EXPECT_LT(mean_abs_diff(full.image, coarse.image), 0.5);
+  EXPECT_GT(ssim(full.image, coarse.image), 0.99);
+  EXPECT_LT(max_tile_mad(full.image, coarse.image, 8), 5.0);
+  // Up close the full mesh is drawn.
+  RendererOptions close = plain();
+  close.lod_pixel_error = 0.5f;
+  Shot face_full = shoot(plain(), pose, Framing::Face), face_lod = shoot(close, pose, Framing::Face);
+  EXPECT_EQ(face_lod.stats.triangles, face_full.stats.triangles);
+}
+
+TEST(RenderBackgroundCache, SameImageAsDrawingEverything) {
+  auto m = dubravka();
+  RendererOptions cached = plain();
+  cached.cache_background = true;
+  for (CharacterPose pose : {test::neutral_pose(*m), test::gesture_pose(*m)}) {
+    Shot direct = shoot(plain(), pose, Framing::FullBody);
+    Shot again = shoot(cached, pose, Framing::FullBody, {320, 240}, 3);
+    cv::Mat diff;
+    cv::absdiff(direct.image, again.image, diff);
+    double worst = 0;
+    cv::minMaxLoc(diff.reshape(1), nullptr, &worst);
+    EXPECT_LE(worst, 1.0);
+    EXPECT_EQ(again.stats.background_draws, 0);  // the third frame came from the cache
+    EXPECT_GT(again.stats.ground_pixels, 0u);
+    EXPECT_LT(again.stats.ground_pixels, std::size_t(320 * 240 / 2));
+  }
+}
+
+TEST(RenderBackgroundCache, RedrawnWhenTheCameraOrLightChanges) {
+  test::pin_software_rendering();
+  OffscreenRenderer off({160, 120});
+  auto m = dubravka();
+  int id = off.renderer().add_character(m);
+  CharacterPose pose = test::neutral_pose(*m);
+  off.renderer().set_pose(id, pose);
+  Camera cam = frame_character(*m, pose, Framing::FullBody, 160.0f / 120.0f);
+  off.renderer().set_camera(cam);
+  off.render();
+  EXPECT_EQ(off.renderer().last_stats().background_draws, 1);
+  off.render();
+  EXPECT_EQ(off.renderer().last_stats().background_draws, 0);
+  cam.position.x += 0.1f;
+  off.renderer().set_camera(cam);
+  off.render();
+  EXPECT_EQ(off.renderer().last_stats().background_draws, 1);
+  Lighting dim;
+  dim.level = 0.5f;
+  off.renderer().set_lighting(dim);
+  off.render();
+  EXPECT_EQ(off.renderer().last_stats().background_draws, 1);
+  off.renderer().set_backdrop(kiosk_backdrop());
+  off.render();
+  EXPECT_EQ(off.renderer().last_stats().background_draws, 1);
+}
+
+TEST(RenderFxaa, SmoothsTheCharactersEdgesTowardsMultisampling) {
+  auto m = dubravka();
+  CharacterPose pose = test::gesture_pose(*m);
+  RendererOptions fx = plain(), msaa = plain();
+  fx.fxaa = true;
+  msaa.msaa_samples = 4;
+  Shot none = shoot(plain(), pose, Framing::UpperBody), smooth = shoot(fx, pose, Framing::UpperBody),
+       ms = shoot(msaa, pose, Framing::UpperBody);
+  test::save("fxaa_none", none.image);
+  test::save("fxaa_on", smooth.image);
+  test::save("fxaa_msaa4", ms.image);
+  EXPECT_GT(smooth.stats.smoothed_pixels, 0u);
+  EXPECT_GT(mean_abs_diff(none.image, smooth.image), 0.0);
+  // Where multisampling changes the picture (the jagged edges), FXAA comes closer to it than no smoothing.
+  cv::Mat jag, fx_off, none_off, mask;
+  cv::absdiff(none.image, ms.image, none_off);
+  cv::absdiff(smooth.image, ms.image, fx_off);
+  cv::cvtColor(none_off, jag, cv::COLOR_BGR2GRAY);
+  mask = jag > 12;
+  ASSERT_GT(cv::countNonZero(mask), 50);
+  double before = cv::mean(none_off, mask)[0] + cv::mean(none_off, mask)[1] + cv::mean(none_off, mask)[2];
+  double after = cv::mean(fx_off, mask)[0] + cv::mean(fx_off, mask)[1] + cv::mean(fx_off, mask)[2];
+  EXPECT_LT(after, 0.85 * before) << "edge error without smoothing " << before << ", with FXAA " << after;
+}
+
+}  // namespace
+}  // namespace dubravka::render
