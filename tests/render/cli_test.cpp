@@ -1,6 +1,5 @@
 // `dubravka render`: poses from JSON lines to PNG frames and mp4, the visitor and info subcommands, and
 // clear errors for bad input.
-#include <array>
 #include <cstdio>
 #include <fstream>
 
@@ -9,28 +8,14 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "cli_support.hpp"
 #include "render_test_support.hpp"
 
 namespace dubravka::render {
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string out;  // stdout and stderr
-};
-
-CliRun run(const std::string& args) {
-  CliRun r;
-  std::string command = std::string(DUBRAVKA_DUBRAVKA_EXE) + " render " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buffer{};
-  std::size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.out.append(buffer.data(), n);
-  int status = pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+// `dubravka render ARGS`.
+dubravka::test::CommandResult run(const std::string& args) { return dubravka::test::run("render " + args); }
 
 std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
 
@@ -60,9 +45,9 @@ TEST(RenderCli, PosesToPngFramesAndMp4) {
   auto poses = write_poses("cli_poses.jsonl", 3);
   auto dir = test::out_dir() / "cli_frames";
   std::filesystem::remove_all(dir);
-  CliRun r = run(q(test::dubravka_glb()) + " --poses " + q(poses) + " --out " + q(dir) + " --size 160x120 --framing face");
-  ASSERT_EQ(r.status, 0) << r.out;
-  EXPECT_NE(r.out.find("wrote 3 frames"), std::string::npos) << r.out;
+  auto r = run(q(test::dubravka_glb()) + " --poses " + q(poses) + " --out " + q(dir) + " --size 160x120 --framing face");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("wrote 3 frames"), std::string::npos) << r.output;
   cv::Mat f0 = cv::imread((dir / "frame_00000.png").string()), f1 = cv::imread((dir / "frame_00001.png").string());
   ASSERT_EQ(f0.size(), cv::Size(160, 120));
   ASSERT_FALSE(f1.empty());
@@ -70,7 +55,7 @@ TEST(RenderCli, PosesToPngFramesAndMp4) {
 
   auto video = test::out_dir() / "cli.mp4";
   r = run(q(test::dubravka_glb()) + " --poses " + q(poses) + " --out " + q(video) + " --size 160x120 --resample --fps 50");
-  ASSERT_EQ(r.status, 0) << r.out;
+  ASSERT_EQ(r.status, 0) << r.output;
   cv::VideoCapture cap(video.string());
   int n = 0;
   for (cv::Mat f; cap.read(f);) ++n;
@@ -79,19 +64,19 @@ TEST(RenderCli, PosesToPngFramesAndMp4) {
 
 TEST(RenderCli, SingleImageAndInfo) {
   auto png = test::out_dir() / "cli_default.png";
-  CliRun r = run(q(test::dubravka_glb()) + " --out " + q(png) + " --size 120x160 --backdrop none");
-  ASSERT_EQ(r.status, 0) << r.out;
+  auto r = run(q(test::dubravka_glb()) + " --out " + q(png) + " --size 120x160 --backdrop none");
+  ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_FALSE(cv::imread(png.string()).empty());
   r = run("info " + q(test::dubravka_glb()));
-  ASSERT_EQ(r.status, 0) << r.out;
-  EXPECT_NE(r.out.find("LeftEye"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("h_expressions.RsmileOpen_h"), std::string::npos);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("LeftEye"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("h_expressions.RsmileOpen_h"), std::string::npos);
 }
 
 TEST(RenderCli, VisitorSubcommand) {
   auto png = test::out_dir() / "cli_visitor.png";
-  CliRun r = run("visitor " + q(test::assets() / "characters/visitors/Black_M_1_Casual.glb") + " --yaw 30 --pitch -10 --size 128x96 --out " + q(png));
-  ASSERT_EQ(r.status, 0) << r.out;
+  auto r = run("visitor " + q(test::assets() / "characters/visitors/Black_M_1_Casual.glb") + " --yaw 30 --pitch -10 --size 128x96 --out " + q(png));
+  ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(cv::imread(png.string()).size(), cv::Size(128, 96));
 }
 
@@ -104,22 +89,22 @@ TEST(RenderCli, ClearErrors) {
     in.read(head.data(), std::streamsize(head.size()));
     std::ofstream(bad, std::ios::binary).write(head.data(), std::streamsize(head.size()));
   }
-  CliRun r = run(q(bad) + " --out " + q(test::out_dir() / "never.png"));
+  auto r = run(q(bad) + " --out " + q(test::out_dir() / "never.png"));
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.out.find("truncated glb"), std::string::npos) << r.out;
+  EXPECT_NE(r.output.find("truncated glb"), std::string::npos) << r.output;
 
   auto junk = test::out_dir() / "cli_junk.jsonl";
   std::ofstream(junk) << "not json\n{\"joints\": 5}\n";
   r = run(q(test::dubravka_glb()) + " --poses " + q(junk) + " --out " + q(test::out_dir() / "never2.png"));
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.out.find("cli_junk.jsonl:1"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("no poses"), std::string::npos) << r.out;
+  EXPECT_NE(r.output.find("cli_junk.jsonl:1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("no poses"), std::string::npos) << r.output;
 
   r = run(q(test::dubravka_glb()) + " --size 12 --out x.png");
   EXPECT_EQ(r.status, 2);
   r = run(q(test::dubravka_glb()));
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.out.find("--out"), std::string::npos) << r.out;
+  EXPECT_NE(r.output.find("--out"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -1,7 +1,6 @@
 // `dubravka play` (issue 6, the BML player): the thesis's speech + gesture + nod example end to end,
 // headless into an mp4 with the speech beside it, and in a window under xvfb-run with scripted clicks;
 // bad and missing BML files give clear errors. Also the strip's hit testing.
-#include <array>
 #include <cstdio>
 #include <fstream>
 #include <cmath>
@@ -16,27 +15,13 @@
 #include "dubravka/realizer/speech/audio.hpp"
 #include "dubravka/render/image_compare.hpp"
 #include "dubravka/render/timeline_strip.hpp"
+#include "cli_support.hpp"
 #include "render_test_support.hpp"
 
 namespace dubravka::render {
 namespace {
 
-struct CliResult {
-  int status = -1;
-  std::string out;  // stdout and stderr
-};
-
-CliResult run(const std::string& command_line) {
-  CliResult r;
-  FILE* pipe = popen((command_line + " 2>&1").c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buffer{};
-  std::size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.out.append(buffer.data(), n);
-  int status = pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using dubravka::test::run_command;
 
 std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
 std::string play() { return std::string(DUBRAVKA_DUBRAVKA_EXE) + " play "; }
@@ -88,11 +73,11 @@ TEST(Play, ThesisExampleHeadlessIntoMp4WithSpeech) {
   auto wav = test::out_dir() / "play_trust_me.wav";
   std::filesystem::remove(video);
   std::filesystem::remove(wav);
-  CliResult r = run(play() + q(thesis_bml()) + " --headless --out " + q(video) + " --size 320x240 --fps 10 --framing upper --no-mux");
-  ASSERT_EQ(r.status, 0) << r.out;
-  Summary s = summary(r.out);
-  ASSERT_GT(s.frames, 10) << r.out;
-  EXPECT_TRUE(s.types.count("speech") && s.types.count("gesture") && s.types.count("head")) << r.out;
+  auto r = run_command(play() + q(thesis_bml()) + " --headless --out " + q(video) + " --size 320x240 --fps 10 --framing upper --no-mux");
+  ASSERT_EQ(r.status, 0) << r.output;
+  Summary s = summary(r.output);
+  ASSERT_GT(s.frames, 10) << r.output;
+  EXPECT_TRUE(s.types.count("speech") && s.types.count("gesture") && s.types.count("head")) << r.output;
   // The video holds every frame and lasts as long as the speech (plus the settling tail).
   EXPECT_EQ(s.frames, int(std::lround(s.duration * 10)) + 1);
   EXPECT_GE(s.duration, s.speech);
@@ -105,13 +90,13 @@ TEST(Play, ThesisExampleHeadlessIntoMp4WithSpeech) {
   auto audio = realizer::speech::read_wav(wav, &error);
   ASSERT_TRUE(audio) << error;
   EXPECT_NEAR(audio->duration(), s.speech, 0.05);
-  ASSERT_TRUE(s.spans.count("speech bml2:s1")) << r.out;
+  ASSERT_TRUE(s.spans.count("speech bml2:s1")) << r.output;
   auto [speech_start, speech_end] = s.spans["speech bml2:s1"];
   std::size_t rate = std::size_t(audio->sample_rate);
   EXPECT_GT(rms(audio->samples, std::size_t(speech_start * double(rate)), std::size_t(speech_end * double(rate))), 300.0);
 
   // Mid-gesture the picture is not the first frame's (the beat moves the arm, the nod the head).
-  ASSERT_TRUE(s.spans.count("gesture bml2:g1")) << r.out;
+  ASSERT_TRUE(s.spans.count("gesture bml2:g1")) << r.output;
   auto [g_start, g_end] = s.spans["gesture bml2:g1"];
   int mid = std::clamp(int(std::lround((g_start + g_end) / 2 * 10)), 0, s.frames - 1);
   test::save("play_trust_me_first", frames.front());
@@ -121,9 +106,9 @@ TEST(Play, ThesisExampleHeadlessIntoMp4WithSpeech) {
 
 TEST(Play, HeadlessTimelineStripShowsAMovingPlayhead) {
   auto video = test::out_dir() / "play_timeline.mp4";
-  CliResult r = run(play() + q(thesis_bml()) + " --headless --timeline --out " + q(video) + " --size 480x320 --fps 5 --no-mux");
-  ASSERT_EQ(r.status, 0) << r.out;
-  Summary s = summary(r.out);
+  auto r = run_command(play() + q(thesis_bml()) + " --headless --timeline --out " + q(video) + " --size 480x320 --fps 5 --no-mux");
+  ASSERT_EQ(r.status, 0) << r.output;
+  Summary s = summary(r.output);
   std::vector<cv::Mat> frames = read_video(video);
   ASSERT_EQ(int(frames.size()), s.frames);
   ASSERT_GE(frames.size(), 3u);
@@ -147,23 +132,23 @@ TEST(Play, WindowUnderXvfbWithScriptedClicks) {
   std::filesystem::remove(shot);
   // Clicks by frame count (a loaded machine may draw a frame a second): pause, play on, stop, quit. A long
   // tail keeps the end out of reach, so the resumed position must be the paused one.
-  CliResult r = run("xvfb-run -a -s '-screen 0 640x480x24' " + play() + q(thesis_bml()) +
+  auto r = run_command("xvfb-run -a -s '-screen 0 640x480x24' " + play() + q(thesis_bml()) +
                     " --size 480x320 --tail 30 --quit-after 120 --actions '#2:click-pause,#4:click-play,#6:click-stop,#7:quit'"
                     " --screenshot " + q(shot));
-  ASSERT_EQ(r.status, 0) << r.out;
+  ASSERT_EQ(r.status, 0) << r.output;
   std::smatch paused;
-  ASSERT_TRUE(std::regex_search(r.out, paused, std::regex(R"(pause: paused at ([0-9.]+) s)"))) << r.out;
-  EXPECT_GT(std::stod(paused[1]), 0.0) << r.out;
-  EXPECT_NE(r.out.find("play: playing at " + paused[1].str() + " s"), std::string::npos) << "resumed elsewhere: " << r.out;
-  EXPECT_NE(r.out.find("stop: stopped at 0.00 s"), std::string::npos) << r.out;
+  ASSERT_TRUE(std::regex_search(r.output, paused, std::regex(R"(pause: paused at ([0-9.]+) s)"))) << r.output;
+  EXPECT_GT(std::stod(paused[1]), 0.0) << r.output;
+  EXPECT_NE(r.output.find("play: playing at " + paused[1].str() + " s"), std::string::npos) << "resumed elsewhere: " << r.output;
+  EXPECT_NE(r.output.find("stop: stopped at 0.00 s"), std::string::npos) << r.output;
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(r.out, m, std::regex(R"(closed after [0-9.]+ s: (\d+) frames drawn .*position ([0-9.]+) s, (\w+))"))) << r.out;
+  ASSERT_TRUE(std::regex_search(r.output, m, std::regex(R"(closed after [0-9.]+ s: (\d+) frames drawn .*position ([0-9.]+) s, (\w+))"))) << r.output;
   EXPECT_GE(std::stoi(m[1]), 7);
   EXPECT_EQ(m[3].str(), "stopped");
   cv::Mat image = cv::imread(shot.string());
-  ASSERT_FALSE(image.empty()) << r.out;
+  ASSERT_FALSE(image.empty()) << r.output;
   EXPECT_EQ(image.size(), cv::Size(480, 320));
-  Summary s = summary(r.out);
+  Summary s = summary(r.output);
   TimelineStrip strip(480, 320, int(s.types.size()));
   glm::vec4 b = strip.button(StripControl::Stop);
   cv::Vec3b px = image.at<cv::Vec3b>(int(b.y + 3), int(b.x + 3));
@@ -173,10 +158,10 @@ TEST(Play, WindowUnderXvfbWithScriptedClicks) {
 
 TEST(Play, WindowQuitsAfterTheGivenSeconds) {
   if (std::system("command -v xvfb-run >/dev/null 2>&1") != 0) GTEST_SKIP() << "no xvfb-run";
-  CliResult r = run("xvfb-run -a -s '-screen 0 640x480x24' " + play() + q(thesis_bml()) + " --size 320x240 --quit-after 1");
-  ASSERT_EQ(r.status, 0) << r.out;
+  auto r = run_command("xvfb-run -a -s '-screen 0 640x480x24' " + play() + q(thesis_bml()) + " --size 320x240 --quit-after 1");
+  ASSERT_EQ(r.status, 0) << r.output;
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(r.out, m, std::regex(R"(closed after ([0-9.]+) s: (\d+) frames drawn)"))) << r.out;
+  ASSERT_TRUE(std::regex_search(r.output, m, std::regex(R"(closed after ([0-9.]+) s: (\d+) frames drawn)"))) << r.output;
   EXPECT_GE(std::stod(m[1]), 1.0);
   EXPECT_GE(std::stoi(m[2]), 1);
 }
@@ -185,25 +170,25 @@ TEST(Play, BadAndMissingBmlFilesAreClearErrors) {
   auto bad = test::out_dir() / "play_bad.xml";
   std::filesystem::create_directories(test::out_dir());
   std::ofstream(bad) << "<bml id=\"b1\"><speech id=\"s1\"><text>unclosed";
-  CliResult r = run(play() + q(bad) + " --headless --out " + q(test::out_dir() / "play_bad.mp4"));
-  EXPECT_EQ(r.status, 1) << r.out;
-  EXPECT_NE(r.out.find(bad.string()), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("not well-formed"), std::string::npos) << r.out;
+  auto r = run_command(play() + q(bad) + " --headless --out " + q(test::out_dir() / "play_bad.mp4"));
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find(bad.string()), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("not well-formed"), std::string::npos) << r.output;
 
   auto empty = test::out_dir() / "play_empty.xml";
   std::ofstream(empty) << "<act><note/></act>";
-  r = run(play() + q(empty) + " --headless --out " + q(test::out_dir() / "play_empty.mp4"));
-  EXPECT_EQ(r.status, 1) << r.out;
-  EXPECT_NE(r.out.find("no BML block"), std::string::npos) << r.out;
+  r = run_command(play() + q(empty) + " --headless --out " + q(test::out_dir() / "play_empty.mp4"));
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("no BML block"), std::string::npos) << r.output;
 
   auto missing = test::out_dir() / "no_such_file.xml";
-  r = run(play() + q(missing));
-  EXPECT_EQ(r.status, 1) << r.out;
-  EXPECT_NE(r.out.find(missing.string() + ": cannot read"), std::string::npos) << r.out;
+  r = run_command(play() + q(missing));
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find(missing.string() + ": cannot read"), std::string::npos) << r.output;
 
-  r = run(play() + q(thesis_bml()) + " --headless");
-  EXPECT_EQ(r.status, 2) << r.out;
-  EXPECT_NE(r.out.find("--out"), std::string::npos) << r.out;
+  r = run_command(play() + q(thesis_bml()) + " --headless");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--out"), std::string::npos) << r.output;
 }
 
 TEST(TimelineStrip, HitTestsButtonsAndSeeks) {
