@@ -33,7 +33,7 @@ struct PerceiveArgs {
   std::string camera_id;   // which camera of a session; the id of the others
   std::string areas;
   std::string annotate;
-  std::string detector = "cascade";
+  std::string detector = FaceConfig{}.detector;  // the kiosk's
   std::string labelled;
   std::vector<std::string> only;
   bool no_faces = false;
@@ -41,7 +41,7 @@ struct PerceiveArgs {
   bool changes = false;
   double fps = 0;
   double seconds = 0;      // stop after this much input (0: to the end)
-  int detect_every = 3;
+  int detect_every = FaceConfig{}.detect_every;
   double retry_max = 30;
 };
 
@@ -296,7 +296,7 @@ void add_perceive_command(CLI::App& root, int& exit_code) {
                   "User areas: 'halves' (default), 'left=0,0,320,480;right=320,0,320,480', percentages "
                   "'left=0%,0%,50%,100%;...', or JSON {\"left\": [x,y,w,h], ...}; a session's own areas otherwise");
   cmd->add_option("--annotate", args->annotate, "Write the video with areas, faces, landmarks, head directions and attention");
-  cmd->add_option("--detector", args->detector, "Face detector: cascade, haar-default, lbp, dlib, dlib-up, or a cascade file")
+  cmd->add_option("--detector", args->detector, "Face detector: dlib-up, dlib-up+profile, cascade, haar-default, lbp, dlib, profile (NAME@T moves a dlib threshold by T), or a cascade file")
       ->capture_default_str();
   cmd->add_option("--detect-every", args->detect_every, "Run the face detector on every n-th frame while faces are tracked")
       ->check(CLI::Range(1, 100))

@@ -96,6 +96,8 @@ void detect(benchmark::State& state, const char* name) {
 BENCHMARK_CAPTURE(detect, haar_alt2, "cascade")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(detect, lbp, "lbp")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(detect, dlib_hog, "dlib")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(detect, dlib_hog_upsampled, "dlib-up")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(detect, profile_both_sides, "profile")->Unit(benchmark::kMillisecond);
 
 void BM_Landmarks(benchmark::State& state) {
   cv::Mat grey;
@@ -127,7 +129,9 @@ BENCHMARK(BM_Pose)->Unit(benchmark::kMicrosecond);
 
 // Two streams at once, each on its own thread: decode + the whole pipeline, as fast as they go.
 void BM_TwoStreams(benchmark::State& state) {
-  const std::string detector = state.range(0) == 0 ? "cascade" : "dlib";
+  // 0: the kiosk's default detector; 1: the haar cascade (the default before dlib-up).
+  const std::string detector = state.range(0) == 0 ? FaceConfig{}.detector : "cascade";
+  state.SetLabel(detector);
   clip(0);
   clip(1);
   double frames_total = 0, seconds_total = 0;

@@ -9,6 +9,9 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <sstream>
+#include <algorithm>
+#include <cstdlib>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -55,7 +58,14 @@ double ms(steady::duration d) { return std::chrono::duration<double, std::milli>
 
 int photos(std::vector<fs::path> files) {
   if (files.empty()) files = default_photos();
-  const std::vector<std::string> detectors = {"cascade", "haar-default", "lbp", "dlib", "dlib-up"};
+  std::vector<std::string> detectors = {"cascade", "haar-default", "lbp", "dlib", "dlib-up", "dlib-up@-0.6", "profile"};
+  if (const char* only = std::getenv("DUBRAVKA_EVAL_DETECTORS")) {  // e.g. "dlib-up,dlib-up@-0.6"
+    detectors.clear();
+    std::stringstream ss(only);
+    for (std::string d; std::getline(ss, d, ',');)
+      if (!d.empty()) detectors.push_back(d);
+    if (std::find(detectors.begin(), detectors.end(), "dlib-up") == detectors.end()) detectors.push_back("dlib-up");
+  }
   std::map<std::string, std::unique_ptr<FaceDetector>> made;
   for (const auto& d : detectors) made[d] = make_detector(d);
   std::map<std::string, double> time;
@@ -246,7 +256,7 @@ int main(int argc, char** argv) {
     if (what == "photos") return photos(rest);
     if (what == "rotate") return rotate(rest);
     if (what == "motion") return motion(rest.empty() ? fs::path() : rest[0]);
-    if (what == "labelled" && !rest.empty()) return labelled(rest[0], argc > 3 ? argv[3] : "cascade");
+    if (what == "labelled" && !rest.empty()) return labelled(rest[0], argc > 3 ? argv[3] : FaceConfig{}.detector);
   } catch (const std::exception& e) {
     std::cerr << "perception_eval: " << e.what() << "\n";
     return 1;

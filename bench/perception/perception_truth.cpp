@@ -1,8 +1,8 @@
 // Head pose against rendered ground truth (issue 7): the visitor characters rendered at known head yaw
 // (-75..+75) and pitch (-30..+30) over several backgrounds, distances, lighting levels and bearings,
 // analysed by each face detector with dlib's landmarks and the bearing-corrected solvePnP pose.
-//   perception_truth [--detectors cascade,dlib-up,dlib-up+cascade] [--per-angle N] [--yaw-step D] [--min-face PX]
-//                    [--out DIR] [--seed S]
+//   perception_truth [--detectors dlib-up@-0.6,dlib-up,cascade] [--per-angle N] [--yaw-step D] [--min-face PX]
+//                    [--out DIR] [--seed S] [--misses]
 // --per-angle: conditions sampled (fixed seed) for each character, yaw and pitch; --out also writes the
 // frames and DIR/labels.csv, which `dubravka perceive --labelled DIR` reads.
 #include <chrono>
@@ -32,12 +32,13 @@ using steady = std::chrono::steady_clock;
 namespace {
 
 struct Options {
-  std::vector<std::string> detectors{"cascade", "dlib-up", "dlib-up+cascade"};
+  std::vector<std::string> detectors{FaceConfig{}.detector, "dlib-up", "cascade"};
   int per_angle = 2;
   double yaw_step = 15;
   int min_face = 24;  // a face 2.5 m away is about 27 px (dlib box) in 640x480
   fs::path out;
   unsigned seed = 7;
+  bool misses = false;  // list the frames within +-45 degrees whose face was not found
 };
 
 std::vector<std::string> split(const std::string& s, char sep) {
@@ -163,6 +164,9 @@ int run(const Options& o) {
     for (auto& r : by_pitch) r.condition = "pitch=" + std::to_string(static_cast<int>(std::lround(r.pitch / 15) * 15));
     summary_by("pitch", by_pitch);
     for (const char* key : {"d", "bearing", "light", "bg", "char"}) summary_by(key, results[a]);
+    if (o.misses)
+      for (const auto& r : results[a])
+        if (!r.found && std::abs(r.yaw) <= 52.5) std::printf("  missed yaw %+5.1f pitch %+5.1f %s\n", r.yaw, r.pitch, r.condition.c_str());
   }
   return 0;
 }
@@ -181,8 +185,9 @@ int main(int argc, char** argv) {
       else if (a == "--min-face" && has) o.min_face = std::stoi(argv[++i]);
       else if (a == "--out" && has) o.out = argv[++i];
       else if (a == "--seed" && has) o.seed = static_cast<unsigned>(std::stoul(argv[++i]));
+      else if (a == "--misses") o.misses = true;
       else {
-        std::cerr << "usage: perception_truth [--detectors D,D] [--per-angle N] [--yaw-step DEG] [--min-face PX] [--out DIR] [--seed S]\n";
+        std::cerr << "usage: perception_truth [--detectors D,D] [--per-angle N] [--yaw-step DEG] [--min-face PX] [--out DIR] [--seed S] [--misses]\n";
         return 2;
       }
     } catch (const std::exception&) {

@@ -52,7 +52,8 @@ cv::Mat centred_face(int width = 130) {
 
 TEST(FaceDetection, FindsTheFaceInTheBundledPhotoWithEveryDetector) {
   const cv::Mat img = centred_face();
-  for (const char* name : {"cascade", "dlib", "lbp"}) {
+  const std::string kiosk = FaceConfig{}.detector;  // a lowered dlib threshold: still no second, false face
+  for (const char* name : {"cascade", "dlib", "lbp", "dlib-up", kiosk.c_str()}) {
     FaceConfig c;
     c.detector = name;
     FaceAnalyzer a(c, model());
@@ -64,6 +65,18 @@ TEST(FaceDetection, FindsTheFaceInTheBundledPhotoWithEveryDetector) {
     EXPECT_LT(std::abs(faces[0].pose.yaw), 15) << name;
     EXPECT_LT(std::abs(faces[0].pose.pitch), 20) << name;
   }
+}
+
+TEST(FaceDetection, DetectorNamesAndThresholds) {
+  EXPECT_EQ(make_detector("profile")->name(), "profile");
+  EXPECT_EQ(make_detector("dlib-up+profile@-0.3")->name(), "dlib-hog+profile");
+  try {
+    make_detector("dlib-up@low");
+    ADD_FAILURE() << "a threshold that is not a number was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("must be a number"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(make_detector("no-such-detector"), std::invalid_argument);
 }
 
 TEST(FaceDetection, RealPhotosFromOpencvDoc) {

@@ -54,7 +54,8 @@ class CascadeDetector final : public FaceDetector {
 
 class DlibDetector final : public FaceDetector {
  public:
-  explicit DlibDetector(int upsample) : detector_(dlib::get_frontal_face_detector()), upsample_(upsample) {}
+  DlibDetector(int upsample, double threshold)
+      : detector_(dlib::get_frontal_face_detector()), upsample_(upsample), threshold_(threshold) {}
   std::vector<FaceBox> detect(const cv::Mat& grey, int min_size, int max_size) override {
     // dlib's smallest face is 80 px; shrink the image as far as min_size allows (faster).
     double scale = 1.0;
@@ -70,13 +71,13 @@ class DlibDetector final : public FaceDetector {
       dlib::array2d<unsigned char> up;
       dlib::assign_image(up, view);
       for (int i = 0; i < upsample_; ++i) dlib::pyramid_up(up);
-      detector_(up, dets, 0.0);
+      detector_(up, dets, threshold_);
       const double f = std::pow(2.0, upsample_);
       for (auto& d : dets)
         d.rect = dlib::rectangle(static_cast<long>(d.rect.left() / f), static_cast<long>(d.rect.top() / f),
                                  static_cast<long>(d.rect.right() / f), static_cast<long>(d.rect.bottom() / f));
     } else {
-      detector_(view, dets, 0.0);
+      detector_(view, dets, threshold_);
     }
     std::vector<FaceBox> out;
     for (const auto& d : dets) {
@@ -93,6 +94,30 @@ class DlibDetector final : public FaceDetector {
  private:
   dlib::frontal_face_detector detector_;
   int upsample_;
+  double threshold_;  // added to dlib's decision threshold: below 0 finds more (turned, tipped) faces
+};
+
+// OpenCV's profile cascade (faces turned 40-90 degrees) on the image and on its mirror image, for
+// the faces turned the other way.
+class ProfileDetector final : public FaceDetector {
+ public:
+  explicit ProfileDetector(const std::filesystem::path& file) : cascade_(file, 1.1, 4) {}
+  std::vector<FaceBox> detect(const cv::Mat& grey, int min_size, int max_size) override {
+    std::vector<FaceBox> out = cascade_.detect(grey, min_size, max_size);
+    cv::Mat mirrored;
+    cv::flip(grey, mirrored, 1);
+    for (auto b : cascade_.detect(mirrored, min_size, max_size)) {
+      b.box.x = grey.cols - b.box.x - b.box.width;
+      out.push_back(b);
+    }
+    for (auto& b : out) b.detector = "profile";
+    return out;
+  }
+  std::string name() const override { return "profile"; }
+  int window() const override { return cascade_.window(); }
+
+ private:
+  CascadeDetector cascade_;
 };
 
 // dlib's HOG (precise, faces from 40 px when upsampled, turned faces too) and the cascade (small
@@ -138,20 +163,40 @@ std::unique_ptr<FaceDetector> make_cascade_detector(const std::filesystem::path&
   return std::make_unique<CascadeDetector>(cascade_file, scale_factor, min_neighbors);
 }
 
-std::unique_ptr<FaceDetector> make_dlib_detector(int upsample) { return std::make_unique<DlibDetector>(upsample); }
+std::unique_ptr<FaceDetector> make_dlib_detector(int upsample, double threshold) {
+  return std::make_unique<DlibDetector>(upsample, threshold);
+}
 
-std::unique_ptr<FaceDetector> make_detector(const std::string& name) {
+std::unique_ptr<FaceDetector> make_detector(const std::string& spec) {
+  // "NAME@T": a dlib detector with its threshold moved by T (e.g. dlib-up@-0.4).
+  const auto at = std::filesystem::exists(spec) ? std::string::npos : spec.rfind('@');
+  const std::string name = spec.substr(0, at);
+  double threshold = kDlibThreshold;
+  if (at != std::string::npos) {
+    const std::string t = spec.substr(at + 1);
+    std::size_t used = 0;
+    try {
+      threshold = std::stod(t, &used);
+    } catch (const std::exception&) {
+    }
+    if (used == 0 || used != t.size())
+      throw std::invalid_argument("face detector '" + spec + "': the threshold after @ must be a number");
+  }
   if (name == "cascade" || name == "haar") return make_cascade_detector(opencv_cascade_dir() / "haarcascade_frontalface_alt2.xml");
   if (name == "haar-default") return make_cascade_detector(opencv_cascade_dir() / "haarcascade_frontalface_default.xml", 1.1, 5);
   if (name == "lbp")
     return make_cascade_detector(opencv_cascade_dir().parent_path() / "lbpcascades" / "lbpcascade_frontalface_improved.xml");
-  if (name == "dlib") return make_dlib_detector(0);
-  if (name == "dlib-up") return make_dlib_detector(1);
+  if (name == "dlib") return make_dlib_detector(0, threshold);
+  if (name == "dlib-up") return make_dlib_detector(1, threshold);
   if (name == "dlib-up+cascade")
-    return std::make_unique<UnionDetector>(make_dlib_detector(1),
+    return std::make_unique<UnionDetector>(make_dlib_detector(1, threshold),
                                            make_cascade_detector(opencv_cascade_dir() / "haarcascade_frontalface_alt2.xml"));
+  if (name == "profile") return std::make_unique<ProfileDetector>(opencv_cascade_dir() / "haarcascade_profileface.xml");
+  if (name == "dlib-up+profile")
+    return std::make_unique<UnionDetector>(make_dlib_detector(1, threshold),
+                                           std::make_unique<ProfileDetector>(opencv_cascade_dir() / "haarcascade_profileface.xml"));
   if (std::filesystem::exists(name)) return make_cascade_detector(name);
-  throw std::invalid_argument("unknown face detector '" + name + "' (cascade, haar-default, lbp, dlib, dlib-up, dlib-up+cascade, or a cascade file)");
+  throw std::invalid_argument("unknown face detector '" + name + "' (cascade, haar-default, lbp, dlib, dlib-up, dlib-up+cascade, profile, dlib-up+profile, a dlib one with @THRESHOLD, or a cascade file)");
 }
 
 struct LandmarkModel::Impl {

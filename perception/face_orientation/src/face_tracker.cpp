@@ -114,6 +114,21 @@ FaceTracker::FaceTracker(std::string camera, std::vector<UserArea> areas, FaceCo
   }
 }
 
+std::vector<cv::Rect> FaceTracker::search_regions(bool everywhere) const {
+  if (everywhere || tracks_.empty()) return {region_};
+  // One visitor per user area: an area whose face is tracked needs no search for a new one (the
+  // full search now and then still finds a second face there).
+  std::vector<cv::Rect> out;
+  const int pad = analyzer_.config().min_face;  // a face on the border between two areas
+  for (const auto& a : areas_) {
+    if (std::any_of(tracks_.begin(), tracks_.end(), [&](const Track& t) { return t.area == a.name && t.confirmations >= 2; }))
+      continue;
+    out.emplace_back(a.rect.x - pad, a.rect.y - pad, a.rect.width + 2 * pad, a.rect.height + 2 * pad);
+  }
+  if (out.size() == areas_.size()) return {region_};
+  return out;
+}
+
 std::string FaceTracker::area_of(const cv::Rect& box) const {
   const cv::Point2d c = centre(box);
   for (const auto& a : areas_)
@@ -221,7 +236,12 @@ std::vector<FaceOrientation> FaceTracker::process(const cv::Mat& bgr, TimePoint 
   const bool detect_now = tracks_.empty() ? frame_ % 2 == 0 : frame_ % std::max(1, c.detect_every) == 0;
   ++frame_;
   if (detect_now) {
-    const std::vector<FaceBox> found = analyzer_.detect(grey, region_, &times_);
+    std::vector<FaceBox> found;
+    const bool everywhere = searches_++ % std::max(1, c.search_tracked_every) == 0;
+    for (const cv::Rect& r : search_regions(everywhere)) {
+      auto more = analyzer_.detect(grey, r, &times_);
+      found.insert(found.end(), more.begin(), more.end());
+    }
     std::vector<bool> used(found.size(), false);
     for (std::size_t i = 0; i < tracks_.size(); ++i) {
       for (std::size_t j = 0; j < found.size(); ++j) {

@@ -39,7 +39,9 @@ std::unique_ptr<FaceDetector> make_cascade_detector(const std::filesystem::path&
                                                     int min_neighbors = 4);
 // dlib's HOG face detector (frontal and rotated-to-the-side filters). `upsample` doubles the image
 // that many times first (its smallest face is 80 px, 40 px with one upsample).
-std::unique_ptr<FaceDetector> make_dlib_detector(int upsample = 0);
+// `threshold` is added to dlib's decision threshold (below 0: more faces, more false ones).
+inline constexpr double kDlibThreshold = 0.0;
+std::unique_ptr<FaceDetector> make_dlib_detector(int upsample = 0, double threshold = kDlibThreshold);
 // "cascade" (haar frontalface_alt2), "lbp", "dlib", or a path to a cascade file.
 std::unique_ptr<FaceDetector> make_detector(const std::string& name);
 

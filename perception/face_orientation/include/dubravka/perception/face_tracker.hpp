@@ -16,10 +16,13 @@
 namespace dubravka::perception {
 
 struct FaceConfig {
-  std::string detector = "cascade";  // see make_detector(): cascade, lbp, dlib, ...
-  int detect_width = 320;            // new faces are looked for on the frame shrunk to at most this width
-  int min_face = 40;                 // smallest face, pixels of the original frame (the dlib-sized box: eyebrows to chin)
-  int detect_every = 5;              // full detection every n-th frame while faces are tracked (1: always)
+  // See make_detector(). dlib's HOG on the image doubled, its threshold 0.6 lower: 97 % of the rendered
+  // visitors within +-45 degrees of yaw found (perception/README.md); dlib's own threshold finds 89 %.
+  std::string detector = "dlib-up@-0.6";
+  int detect_width = 320;            // a cascade looks for new faces on the frame shrunk to at most this width
+  int min_face = 24;                 // smallest face, pixels of the original frame (the dlib-sized box: eyebrows to chin); 2.5 m away: ~27
+  int detect_every = 5;              // look for new faces every n-th frame while faces are tracked (1: always)
+  int search_tracked_every = 6;      // ... and in the areas whose face is tracked only every n-th time
   double horizontal_fov = 60;        // degrees, for the camera model
   cv::Vec3d agent_position{0, 0, 0};  // the agent's screen centre relative to the camera, cm (x right, y down)
   double agent_yaw = 25;             // |yaw| and |pitch| (relative to the line to the agent) within these:
@@ -105,6 +108,7 @@ class FaceTracker {
 
  private:
   std::string area_of(const cv::Rect& box) const;
+  std::vector<cv::Rect> search_regions(bool everywhere) const;
   void update_attention(Track& t, const std::vector<std::string>& occupied) const;
 
   std::string camera_;
@@ -113,6 +117,7 @@ class FaceTracker {
   std::vector<Track> tracks_;
   int next_id_ = 1;
   std::int64_t frame_ = 0;
+  std::int64_t searches_ = 0;  // searches for new faces so far
   StageTimes times_;
   cv::Rect region_;  // where faces are looked for: the union of the areas
 };
