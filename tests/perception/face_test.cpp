@@ -202,6 +202,22 @@ TEST(FaceTracking, OneIdentityPerVisitorAcrossAClip) {
   EXPECT_GT(tracker.times().fits, 0);
 }
 
+TEST(FaceTracking, FacesInATextureNeverReachTheBus) {
+  // The lowered dlib threshold finds faces in opencv-doc's box.png; a new track needs dlib's own.
+  if (!std::filesystem::exists(kDoc / "box.png")) GTEST_SKIP() << "opencv-doc is not installed";
+  const cv::Mat box = cv::imread((kDoc / "box.png").string(), cv::IMREAD_COLOR);
+  ASSERT_FALSE(box.empty());
+  cv::Mat frame(480, 640, CV_8UC3, cv::Scalar(120, 120, 120));
+  box.copyTo(frame(cv::Rect(160, 120, box.cols, box.rows)));
+  FaceAnalyzer analyzer(FaceConfig{}, model());
+  ASSERT_FALSE(analyzer.analyze(frame).empty()) << "the precondition: the kiosk's detector alone finds a face here";
+  FaceTracker tracker("front", default_areas(640, 480), FaceConfig{}, model());
+  for (int i = 0; i < 12; ++i) {
+    const auto faces = tracker.process(frame, TimePoint{} + from_seconds(i / 10.0), {"left", "right"});
+    EXPECT_TRUE(faces.empty()) << "frame " << i << ": a face at x " << faces.front().x;
+  }
+}
+
 TEST(GroundTruth, EvaluatesLabelledImages) {
   // The hook for rendered ground truth, fed here with photos turned by known camera rotations:
   // a face that looks at the camera is at yaw 0 whatever its bearing.

@@ -20,6 +20,12 @@ double iou(const cv::Rect& a, const cv::Rect& b) {
 
 cv::Point2d centre(const cv::Rect& r) { return {r.x + r.width / 2.0, r.y + r.height / 2.0}; }
 
+// A new track needs a dlib face that passes dlib's own threshold (confidence 0.5); a tracked face
+// only the configured one, lowered to keep turned and tipped heads. The lowered threshold alone finds
+// faces in textures (27 on opencv-doc's photos against 1): this hysteresis keeps them off the bus.
+constexpr double kNewDlibTrackConfidence = 0.5;
+bool may_start_track(const FaceBox& f) { return f.detector != "dlib" || f.confidence >= kNewDlibTrackConfidence; }
+
 bool same_face(const cv::Rect& a, const cv::Rect& b) {
   if (iou(a, b) > 0.3) return true;
   const cv::Point2d d = centre(a) - centre(b);
@@ -252,7 +258,7 @@ std::vector<FaceOrientation> FaceTracker::process(const cv::Mat& bgr, TimePoint 
       }
     }
     for (std::size_t j = 0; j < found.size(); ++j) {
-      if (used[j]) continue;
+      if (used[j] || !may_start_track(found[j])) continue;
       Track t;
       const FaceAnalysis f = analyzer_.fit(grey, found[j], camera, nullptr, &times_);
       if (!refresh(t, f, true)) continue;
