@@ -15,7 +15,7 @@ namespace dubravka::perception {
 struct FaceBox {
   cv::Rect box;             // in the image given to detect()
   double confidence = 0.0;  // 0..1
-  std::string detector;     // "cascade", "dlib"
+  std::string detector;     // "cascade", "dlib", "profile"
 };
 
 class FaceDetector {
@@ -42,7 +42,9 @@ std::unique_ptr<FaceDetector> make_cascade_detector(const std::filesystem::path&
 // `threshold` is added to dlib's decision threshold (below 0: more faces, more false ones).
 inline constexpr double kDlibThreshold = 0.0;
 std::unique_ptr<FaceDetector> make_dlib_detector(int upsample = 0, double threshold = kDlibThreshold);
-// "cascade" (haar frontalface_alt2), "lbp", "dlib", or a path to a cascade file.
+// "cascade" (haar frontalface_alt2), "haar-default", "lbp", "dlib", "dlib-up" (upsampled once),
+// "profile" (haar profileface, both sides), "dlib-up+cascade", "dlib-up+profile", or a path to a cascade
+// file; "NAME@T" moves a dlib detector's threshold by T (the kiosk's default: "dlib-up@-0.6").
 std::unique_ptr<FaceDetector> make_detector(const std::string& name);
 
 using Landmarks = std::array<cv::Point2f, 68>;
