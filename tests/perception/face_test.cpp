@@ -52,7 +52,8 @@ cv::Mat centred_face(int width = 130) {
 
 TEST(FaceDetection, FindsTheFaceInTheBundledPhotoWithEveryDetector) {
   const cv::Mat img = centred_face();
-  for (const char* name : {"cascade", "dlib", "lbp"}) {
+  const std::string kiosk = FaceConfig{}.detector;  // a lowered dlib threshold: still no second, false face
+  for (const char* name : {"cascade", "dlib", "lbp", "dlib-up", kiosk.c_str()}) {
     FaceConfig c;
     c.detector = name;
     FaceAnalyzer a(c, model());
@@ -64,6 +65,18 @@ TEST(FaceDetection, FindsTheFaceInTheBundledPhotoWithEveryDetector) {
     EXPECT_LT(std::abs(faces[0].pose.yaw), 15) << name;
     EXPECT_LT(std::abs(faces[0].pose.pitch), 20) << name;
   }
+}
+
+TEST(FaceDetection, DetectorNamesAndThresholds) {
+  EXPECT_EQ(make_detector("profile")->name(), "profile");
+  EXPECT_EQ(make_detector("dlib-up+profile@-0.3")->name(), "dlib-hog+profile");
+  try {
+    make_detector("dlib-up@low");
+    ADD_FAILURE() << "a threshold that is not a number was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("must be a number"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(make_detector("no-such-detector"), std::invalid_argument);
 }
 
 TEST(FaceDetection, RealPhotosFromOpencvDoc) {
@@ -187,6 +200,22 @@ TEST(FaceTracking, OneIdentityPerVisitorAcrossAClip) {
   EXPECT_EQ(ids.size(), 1u) << history;
   EXPECT_GE(frames_with_face, standing_frames - 1);
   EXPECT_GT(tracker.times().fits, 0);
+}
+
+TEST(FaceTracking, FacesInATextureNeverReachTheBus) {
+  // The lowered dlib threshold finds faces in opencv-doc's box.png; a new track needs dlib's own.
+  if (!std::filesystem::exists(kDoc / "box.png")) GTEST_SKIP() << "opencv-doc is not installed";
+  const cv::Mat box = cv::imread((kDoc / "box.png").string(), cv::IMREAD_COLOR);
+  ASSERT_FALSE(box.empty());
+  cv::Mat frame(480, 640, CV_8UC3, cv::Scalar(120, 120, 120));
+  box.copyTo(frame(cv::Rect(160, 120, box.cols, box.rows)));
+  FaceAnalyzer analyzer(FaceConfig{}, model());
+  ASSERT_FALSE(analyzer.analyze(frame).empty()) << "the precondition: the kiosk's detector alone finds a face here";
+  FaceTracker tracker("front", default_areas(640, 480), FaceConfig{}, model());
+  for (int i = 0; i < 12; ++i) {
+    const auto faces = tracker.process(frame, TimePoint{} + from_seconds(i / 10.0), {"left", "right"});
+    EXPECT_TRUE(faces.empty()) << "frame " << i << ": a face at x " << faces.front().x;
+  }
 }
 
 TEST(GroundTruth, EvaluatesLabelledImages) {

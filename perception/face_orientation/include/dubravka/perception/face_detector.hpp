@@ -15,7 +15,7 @@ namespace dubravka::perception {
 struct FaceBox {
   cv::Rect box;             // in the image given to detect()
   double confidence = 0.0;  // 0..1
-  std::string detector;     // "cascade", "dlib"
+  std::string detector;     // "cascade", "dlib", "profile"
 };
 
 class FaceDetector {
@@ -39,8 +39,12 @@ std::unique_ptr<FaceDetector> make_cascade_detector(const std::filesystem::path&
                                                     int min_neighbors = 4);
 // dlib's HOG face detector (frontal and rotated-to-the-side filters). `upsample` doubles the image
 // that many times first (its smallest face is 80 px, 40 px with one upsample).
-std::unique_ptr<FaceDetector> make_dlib_detector(int upsample = 0);
-// "cascade" (haar frontalface_alt2), "lbp", "dlib", or a path to a cascade file.
+// `threshold` is added to dlib's decision threshold (below 0: more faces, more false ones).
+inline constexpr double kDlibThreshold = 0.0;
+std::unique_ptr<FaceDetector> make_dlib_detector(int upsample = 0, double threshold = kDlibThreshold);
+// "cascade" (haar frontalface_alt2), "haar-default", "lbp", "dlib", "dlib-up" (upsampled once),
+// "profile" (haar profileface, both sides), "dlib-up+cascade", "dlib-up+profile", or a path to a cascade
+// file; "NAME@T" moves a dlib detector's threshold by T (the kiosk's default: "dlib-up@-0.6").
 std::unique_ptr<FaceDetector> make_detector(const std::string& name);
 
 using Landmarks = std::array<cv::Point2f, 68>;
