@@ -63,8 +63,16 @@ struct TrainArgs {
   std::size_t max_sentences = 20000;
   int epochs = 16;
   int thesis_epochs = 40;
+  int hidden1 = TrainOptions{}.hidden1, hidden2 = TrainOptions{}.hidden2;
+  std::string cache_dir;
   bool quiet = false;
 };
+
+// <dir>/<voice>.<part>.tsv, or nothing when no cache folder was given.
+std::filesystem::path cache_file(const std::string& dir, const std::string& voice, const char* part) {
+  if (dir.empty()) return {};
+  return std::filesystem::path(dir) / (timing_weights_path(voice).stem().string() + "." + part + ".tsv");
+}
 
 std::vector<std::string> capped(const std::vector<std::string>& v, std::size_t n) {
   if (v.size() <= n) return v;
@@ -87,7 +95,7 @@ int run_train(const TrainArgs& a) {
                  corpus.eval.size(), voice.name);
     ProgressBar bar(!a.quiet);
     auto progress = [&bar](std::size_t d, std::size_t t, const std::string& w) { bar(d, t, w); };
-    std::vector<Utterance> data = measure_all(train, voice, progress);
+    std::vector<Utterance> data = measure_all_cached(train, voice, cache_file(a.cache_dir, voice.name, "train"), progress);
     RateTable rates = measure_rates(train, voice, progress);
     std::size_t words = 0;
     for (const Utterance& u : data) words += u.words.size();
@@ -99,6 +107,8 @@ int run_train(const TrainArgs& a) {
     net.rates = rates;
     TrainOptions options;
     options.epochs = a.epochs;
+    options.hidden1 = a.hidden1;
+    options.hidden2 = a.hidden2;
     net.train(data, options, progress);
     bar.finish();
     ThesisNetworks thesis;
@@ -124,6 +134,7 @@ struct EvalArgs {
   std::vector<std::string> languages{"en", "hr"};
   std::string weights_dir;
   std::size_t max_sentences = 4000;
+  std::string cache_dir;
   bool json = false;
 };
 
@@ -167,7 +178,7 @@ int run_eval(const EvalArgs& a) {
       status = 1;
       continue;
     }
-    std::vector<Utterance> data = measure_all(capped(corpus.eval, a.max_sentences), voice);
+    std::vector<Utterance> data = measure_all_cached(capped(corpus.eval, a.max_sentences), voice, cache_file(a.cache_dir, voice.name, "eval"));
     std::vector<std::pair<std::string, TimingEval>> cols;
     for (double interval : {0.5, 1.5}) {
       cols.emplace_back("net", evaluate(net, data, interval, voice.rate));
@@ -299,6 +310,9 @@ void add_speech_command(CLI::App& root, int& exit_code) {
   t->add_option("--max-sentences", train->max_sentences, "Training sentences per language");
   t->add_option("--epochs", train->epochs, "Epochs of our network");
   t->add_option("--thesis-epochs", train->thesis_epochs, "Epochs of the thesis-layout baseline");
+  t->add_option("--hidden", train->hidden1, "Units in our network's first hidden layer");
+  t->add_option("--hidden2", train->hidden2, "Units in our network's second hidden layer");
+  t->add_option("--cache", train->cache_dir, "Folder keeping the espeak-ng measurements between runs (<voice>.train.tsv)");
   t->add_flag("--quiet", train->quiet, "No progress bar");
   t->callback([train, &exit_code] { exit_code = run_train(*train); });
 
@@ -307,6 +321,7 @@ void add_speech_command(CLI::App& root, int& exit_code) {
   e->add_option("--lang", eval->languages, "Languages")->delimiter(',');
   e->add_option("--weights", eval->weights_dir, "Folder with the weights (default: assets/timing)");
   e->add_option("--max-sentences", eval->max_sentences, "Held-out sentences per language");
+  e->add_option("--cache", eval->cache_dir, "Folder keeping the espeak-ng measurements between runs (<voice>.eval.tsv)");
   e->add_flag("--json", eval->json, "One JSON object per table column");
   e->callback([eval, &exit_code] { exit_code = run_eval(*eval); });
 }

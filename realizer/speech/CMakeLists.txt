@@ -18,6 +18,7 @@ target_sources(dubravka_realizer PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/tts.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/corpus.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/word_timing.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/utterance_cache.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/lipsync.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/audio.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/recorded.cpp

@@ -111,7 +111,7 @@ struct Reader {
   }
 };
 
-constexpr char kMagicOurs[8] = {'D', 'B', 'V', 'T', 'N', 'E', 'T', '1'};
+constexpr char kMagicOurs[8] = {'D', 'B', 'V', 'T', 'N', 'E', 'T', '2'};  // 2: 16384 buckets, 40 dense features
 constexpr char kMagicThesis[8] = {'D', 'B', 'V', 'T', 'H', 'S', 'S', '1'};
 
 bool open_writer(Writer& w, const std::filesystem::path& file, const char (&magic)[8], std::string* error) {
@@ -134,6 +134,10 @@ bool open_reader(Reader& r, const std::filesystem::path& file, const char (&magi
   }
   char m[8] = {};
   r.in.read(m, 8);
+  if (r.in && std::memcmp(m, magic, 7) == 0 && m[7] != magic[7]) {
+    if (error) *error = file.string() + ": weights of another network layout (version " + m[7] + ", expected " + magic[7] + "); run 'dubravka speech train-timing'";
+    return false;
+  }
   if (!r.in || std::memcmp(m, magic, 8) != 0) {
     if (error) *error = file.string() + " is not a word-timing weights file";
     return false;
@@ -144,23 +148,29 @@ bool open_reader(Reader& r, const std::filesystem::path& file, const char (&magi
 float relu(float x) { return x > 0 ? x : 0; }
 float sigmoid(float x) { return 1.0f / (1.0f + std::exp(-x)); }
 
-// Adam over a flat parameter vector; `rows` limits an update to the given rows (sparse embeddings).
+// Adam over a flat parameter vector; a step may touch only some entries (the sparse embedding rows).
+// The bias corrections depend on the step number only, so they are computed once per step.
+struct AdamStep {
+  float lr = 0, c1 = 1, c2 = 1;  // c1 = 1 / (1 - b1^t), c2 = 1 / (1 - b2^t)
+  AdamStep(float rate, int t)
+      : lr(rate), c1(1.0f / (1.0f - std::pow(0.9f, static_cast<float>(t)))), c2(1.0f / (1.0f - std::pow(0.999f, static_cast<float>(t)))) {}
+};
 struct Adam {
   std::vector<float> m, v;
   void init(std::size_t n) { m.assign(n, 0), v.assign(n, 0); }
-  void step(std::vector<float>& p, std::vector<float>& g, std::size_t i, float lr, int t) {
-    constexpr float b1 = 0.9f, b2 = 0.999f, eps = 1e-8f;
-    m[i] = b1 * m[i] + (1 - b1) * g[i];
-    v[i] = b2 * v[i] + (1 - b2) * g[i] * g[i];
-    float mh = m[i] / (1 - std::pow(b1, static_cast<float>(t)));
-    float vh = v[i] / (1 - std::pow(b2, static_cast<float>(t)));
-    p[i] -= lr * mh / (std::sqrt(vh) + eps);
+  void step(float* p, float* g, std::size_t i, const AdamStep& s) {
+    m[i] = 0.9f * m[i] + 0.1f * g[i];
+    v[i] = 0.999f * v[i] + 0.001f * g[i] * g[i];
+    p[i] -= s.lr * m[i] * s.c1 / (std::sqrt(v[i] * s.c2) + 1e-8f);
     g[i] = 0;
   }
-  void step_all(std::vector<float>& p, std::vector<float>& g, float lr, int t) {
-    for (std::size_t i = 0; i < p.size(); ++i) step(p, g, i, lr, t);
+  void step_all(std::vector<float>& p, std::vector<float>& g, const AdamStep& s) {
+    for (std::size_t i = 0; i < p.size(); ++i) step(p.data(), g.data(), i, s);
   }
 };
+
+// Derivative of the Huber loss (quadratic up to `delta`, linear beyond).
+float huber_slope(float e, float delta) { return 2 * std::clamp(e, -delta, delta); }
 
 constexpr float kOutScale = 10.0f;  // the network works in tenths of a second
 
@@ -271,8 +281,11 @@ RateTable measure_rates(const std::vector<std::string>& sentences, const Voice& 
 TimingNetwork::Features TimingNetwork::features(const std::vector<std::string>& words, std::size_t i) {
   Features f;
   const std::string& token = words[i];
-  std::string core = core_word(token);
-  std::vector<std::uint32_t> cps = code_points(core);
+  const std::size_t n = words.size();
+  auto letters = [&](std::size_t k) { return k < n ? code_points(core_word(words[k])) : std::vector<std::uint32_t>{}; };
+  std::vector<std::uint32_t> cps = letters(i);
+  std::vector<std::uint32_t> prev = i > 0 ? letters(i - 1) : std::vector<std::uint32_t>{};
+  std::vector<std::uint32_t> next = letters(i + 1);
   std::vector<std::uint32_t> framed;
   framed.reserve(cps.size() + 2);
   framed.push_back('^');
@@ -281,22 +294,21 @@ TimingNetwork::Features TimingNetwork::features(const std::vector<std::string>& 
   auto add = [&](std::uint32_t h) {
     if (f.n_sparse < static_cast<int>(f.sparse.size())) f.sparse[static_cast<std::size_t>(f.n_sparse++)] = static_cast<std::uint16_t>(h % kBuckets);
   };
+  const int punct = punctuation_class(token);
   if (!cps.empty()) {
     add(hash_ngram(cps.data(), static_cast<int>(cps.size()), 0x5157u));  // the whole word
-    // The neighbours as words: stress and linking depend on them.
-    if (i + 1 < words.size()) {
-      std::vector<std::uint32_t> next = code_points(core_word(words[i + 1]));
-      if (!next.empty()) add(hash_ngram(next.data(), static_cast<int>(next.size()), 0x4e58u));
-    }
-    if (i > 0) {
-      std::vector<std::uint32_t> prev = code_points(core_word(words[i - 1]));
-      if (!prev.empty()) add(hash_ngram(prev.data(), static_cast<int>(prev.size()), 0x5052u));
-    }
-    std::uint32_t wp = static_cast<std::uint32_t>(punctuation_class(token)) + 0x7000u;
+    // The neighbours as words: stress, reduction and linking depend on them.
+    if (!next.empty()) add(hash_ngram(next.data(), static_cast<int>(next.size()), 0x4e58u));
+    if (!prev.empty()) add(hash_ngram(prev.data(), static_cast<int>(prev.size()), 0x5052u));
+    std::vector<std::uint32_t> after = punct == 0 ? letters(i + 2) : std::vector<std::uint32_t>{};
+    if (!after.empty()) add(hash_ngram(after.data(), static_cast<int>(after.size()), 0x4e32u));  // the word after next
+    // The next word's first letters: the final consonant moves into a vowel-initial word ("town_is").
+    if (!next.empty() && punct == 0) add(hash_ngram(next.data(), std::min<int>(2, static_cast<int>(next.size())), 0x4649u));
+    std::uint32_t wp = static_cast<std::uint32_t>(punct) + 0x7000u;
     add(hash_ngram(cps.data(), static_cast<int>(cps.size()), wp));  // the word before its punctuation
-    for (int n = 3; n >= 1; --n)
-      for (std::size_t k = 0; k + static_cast<std::size_t>(n) <= framed.size(); ++k)
-        if (n > 1 || (k > 0 && k + 1 < framed.size())) add(hash_ngram(framed.data() + k, n, static_cast<std::uint32_t>(n)));
+    for (int g = 4; g >= 1; --g)
+      for (std::size_t k = 0; k + static_cast<std::size_t>(g) <= framed.size(); ++k)
+        if (g > 1 || (k > 0 && k + 1 < framed.size())) add(hash_ngram(framed.data() + k, g, static_cast<std::uint32_t>(g)));
   }
   const int len = static_cast<int>(cps.size());
   int groups = 0, digits = 0, upper = 0, tail = 0;
@@ -310,12 +322,15 @@ TimingNetwork::Features TimingNetwork::features(const std::vector<std::string>& 
   }
   for (std::uint32_t c : code_points(token))
     if (c < 128 && std::isupper(static_cast<int>(c))) ++upper;
-  const int punct = punctuation_class(token);
-  const std::size_t n = words.size();
-  std::size_t until = 0;
-  for (std::size_t k = i; k < n && punctuation_class(words[k]) == 0; ++k) ++until;
+  // The clause around the word: from after the previous punctuation to the next punctuated word.
+  std::size_t until = 0, clause_end = n - 1;
+  for (std::size_t k = i; k < n; ++k, ++until)
+    if (punctuation_class(words[k]) != 0) { clause_end = k; break; }
+  std::size_t clause_start = i;
+  while (clause_start > 0 && punctuation_class(words[clause_start - 1]) == 0) --clause_start;
   int clauses = 0;
   for (std::size_t k = 0; k < i; ++k) clauses += punctuation_class(words[k]) != 0;
+  const int terminator = punctuation_class(words[clause_end]);
   auto& d = f.dense;
   d[0] = len / 10.0f;
   d[1] = d[0] * d[0];
@@ -330,19 +345,23 @@ TimingNetwork::Features TimingNetwork::features(const std::vector<std::string>& 
   d[15] = static_cast<float>(i) / 20.0f;
   d[16] = static_cast<float>(n - 1 - i) / 20.0f;
   d[17] = i > 0 && punctuation_class(words[i - 1]) != 0;
-  if (i + 1 < n) {
-    std::vector<std::uint32_t> next = code_points(core_word(words[i + 1]));
-    d[18] = next.size() / 10.0f;
-    d[19] = !next.empty() && is_vowel_cp(next[0]);
-  }
+  d[18] = next.size() / 10.0f;
+  d[19] = !next.empty() && is_vowel_cp(next[0]);
   d[20] = std::min<std::size_t>(until, 8) / 8.0f;
   d[21] = token.find('\'') != std::string::npos;
   d[22] = token.find('-') != std::string::npos;
-  d[23] = i > 0 ? code_points(core_word(words[i - 1])).size() / 10.0f : 0;
+  d[23] = prev.size() / 10.0f;
   d[24] = digits * digits / 16.0f;
   d[25] = tail / 4.0f;
   d[26] = len <= 3;
   d[27] = std::min(clauses, 5) / 5.0f;
+  d[static_cast<std::size_t>(28 + terminator)] = 1;  // how the clause ends (its intonation)
+  d[34] = static_cast<float>(std::min<std::size_t>(clause_end - clause_start + 1, 24)) / 12.0f;
+  d[35] = static_cast<float>(std::min<std::size_t>(i - clause_start, 24)) / 12.0f;
+  d[36] = until == 1;  // the clause's last word comes next: where its last stress tends to fall
+  d[37] = !prev.empty() && is_vowel_cp(prev.back());
+  d[38] = !cps.empty() && is_vowel_cp(cps.front());
+  d[39] = clause_start == 0 && clause_end + 1 == n;  // a sentence of one clause
   return f;
 }
 
@@ -392,32 +411,43 @@ std::vector<double> TimingNetwork::durations(const std::vector<std::string>& wor
 void TimingNetwork::train(const std::vector<Utterance>& data, const TrainOptions& o, const Progress& progress) {
   h1_ = std::clamp(o.hidden1, 4, 256);
   h2_ = std::clamp(o.hidden2, 2, 256);
+  const auto H1 = static_cast<std::size_t>(h1_), H2 = static_cast<std::size_t>(h2_);
   std::mt19937 rng(o.seed);
   auto init = [&](std::vector<float>& t, std::size_t n, float sd) {
     std::normal_distribution<float> g(0, sd);
     t.resize(n);
     for (float& v : t) v = g(rng);
   };
-  init(embed_, static_cast<std::size_t>(kBuckets * h1_), 0.05f);
-  init(dense_, static_cast<std::size_t>(kDense * h1_), 1.0f / std::sqrt(static_cast<float>(kDense)));
-  b1_.assign(static_cast<std::size_t>(h1_), 0.1f);
-  init(w2_, static_cast<std::size_t>(h1_ * h2_), std::sqrt(2.0f / h1_));
-  b2_.assign(static_cast<std::size_t>(h2_), 0.1f);
-  init(w3_, static_cast<std::size_t>(h2_), std::sqrt(1.0f / h2_));
+  init(embed_, kBuckets * H1, 0.05f);
+  init(dense_, kDense * H1, 1.0f / std::sqrt(static_cast<float>(kDense)));
+  b1_.assign(H1, 0.1f);
+  init(w2_, H1 * H2, std::sqrt(2.0f / h1_));
+  b2_.assign(H2, 0.1f);
+  init(w3_, H2, std::sqrt(1.0f / h2_));
 
-  struct Sample {
-    Features f;
-    float y;
+  // One sentence: the features and durations (in network units) of its words.
+  struct Sentence {
+    std::vector<Features> f;
+    std::vector<float> y;
   };
-  std::vector<Sample> samples;
+  std::vector<Sentence> sentences;
   double mean = 0;
-  for (const Utterance& u : data)
+  std::size_t n_words = 0;
+  for (const Utterance& u : data) {
+    if (u.words.empty()) continue;
+    Sentence s;
     for (std::size_t i = 0; i < u.words.size(); ++i) {
-      samples.push_back({features(u.words, i), static_cast<float>(u.duration(i)) * kOutScale});
-      mean += samples.back().y;
+      s.f.push_back(features(u.words, i));
+      s.y.push_back(static_cast<float>(u.duration(i)) * kOutScale);
+      mean += s.y.back();
     }
-  if (samples.empty()) return;
-  b3_ = static_cast<float>(mean / samples.size()) * 0.5f;
+    n_words += s.y.size();
+    sentences.push_back(std::move(s));
+  }
+  if (sentences.empty()) return;
+  b3_ = static_cast<float>(mean / static_cast<double>(n_words)) * 0.5f;
+  const float delta = static_cast<float>(o.huber) * kOutScale;
+  const auto onset_weight = static_cast<float>(o.onset_weight);
 
   std::vector<float> g_embed(embed_.size()), g_dense(dense_.size()), g_b1(b1_.size()), g_w2(w2_.size()), g_b2(b2_.size()), g_w3(w3_.size());
   float g_b3 = 0;
@@ -426,74 +456,105 @@ void TimingNetwork::train(const std::vector<Utterance>& data, const TrainOptions
   float m_b3 = 0, v_b3 = 0;
   std::vector<std::uint16_t> touched;
   std::vector<char> is_touched(kBuckets, 0);
-  std::vector<float> a1, a2, d1(static_cast<std::size_t>(h1_)), d2(static_cast<std::size_t>(h2_));
-  std::vector<std::size_t> order(samples.size());
+  std::vector<float> a1, a2, d1(H1), d2(H2);
+  std::vector<std::vector<float>> acts1, acts2;  // per word of the sentence
+  std::vector<float> out, slope;
+  std::vector<std::size_t> order(sentences.size());
   std::iota(order.begin(), order.end(), 0);
-  constexpr std::size_t kBatch = 32;
+  constexpr std::size_t kBatchWords = 32;  // a step after at least this many words (whole sentences)
+  const int epochs = std::max(o.epochs, 1);
+  // Progress and the learning-rate schedule count words (the number of steps depends on the shuffle).
+  const std::size_t total_words = n_words * static_cast<std::size_t>(epochs);
+  std::size_t words_done = 0, step = 0;
   int t = 0;
-  const std::size_t steps_per_epoch = (samples.size() + kBatch - 1) / kBatch;
-  const std::size_t total_steps = steps_per_epoch * static_cast<std::size_t>(std::max(o.epochs, 1));
-  std::size_t step = 0;
-  for (int epoch = 0; epoch < std::max(o.epochs, 1); ++epoch) {
-    std::shuffle(order.begin(), order.end(), rng);
-    for (std::size_t b = 0; b < samples.size(); b += kBatch) {
-      std::size_t e = std::min(samples.size(), b + kBatch);
-      float scale = 1.0f / static_cast<float>(e - b);
-      for (std::size_t k = b; k < e; ++k) {
-        const Sample& s = samples[order[k]];
-        float y = forward(s.f, &a1, &a2);
-        float dy = 2 * (y - s.y) * scale;
-        g_b3 += dy;
-        for (int j = 0; j < h2_; ++j) {
-          g_w3[static_cast<std::size_t>(j)] += dy * a2[static_cast<std::size_t>(j)];
-          d2[static_cast<std::size_t>(j)] = a2[static_cast<std::size_t>(j)] > 0 ? dy * w3_[static_cast<std::size_t>(j)] : 0;
-          g_b2[static_cast<std::size_t>(j)] += d2[static_cast<std::size_t>(j)];
-        }
-        for (int i = 0; i < h1_; ++i) {
-          float acc = 0;
-          const float ai = a1[static_cast<std::size_t>(i)];
-          float* gw = &g_w2[static_cast<std::size_t>(i * h2_)];
-          const float* w = &w2_[static_cast<std::size_t>(i * h2_)];
-          for (int j = 0; j < h2_; ++j) {
-            gw[j] += ai * d2[static_cast<std::size_t>(j)];
-            acc += w[j] * d2[static_cast<std::size_t>(j)];
-          }
-          d1[static_cast<std::size_t>(i)] = ai > 0 ? acc : 0;
-          g_b1[static_cast<std::size_t>(i)] += d1[static_cast<std::size_t>(i)];
-        }
-        for (int q = 0; q < s.f.n_sparse; ++q) {
-          std::uint16_t r = s.f.sparse[static_cast<std::size_t>(q)];
-          if (!is_touched[r]) is_touched[r] = 1, touched.push_back(r);
-          float* g = &g_embed[static_cast<std::size_t>(r) * static_cast<std::size_t>(h1_)];
-          for (int i = 0; i < h1_; ++i) g[i] += d1[static_cast<std::size_t>(i)];
-        }
-        for (int k2 = 0; k2 < kDense; ++k2) {
-          float x = s.f.dense[static_cast<std::size_t>(k2)];
-          if (x == 0) continue;
-          float* g = &g_dense[static_cast<std::size_t>(k2 * h1_)];
-          for (int i = 0; i < h1_; ++i) g[i] += x * d1[static_cast<std::size_t>(i)];
-        }
-      }
-      ++t;
-      double progress_frac = static_cast<double>(step++) / static_cast<double>(total_steps);
-      float lr = static_cast<float>(o.learning_rate * (0.05 + 0.95 * 0.5 * (1 + std::cos(3.14159265358979 * progress_frac))));
-      for (std::uint16_t r : touched) {
-        for (int i = 0; i < h1_; ++i) a_embed.step(embed_, g_embed, static_cast<std::size_t>(r) * static_cast<std::size_t>(h1_) + static_cast<std::size_t>(i), lr, t);
-        is_touched[r] = 0;
-      }
-      touched.clear();
-      a_dense.step_all(dense_, g_dense, lr, t);
-      a_b1.step_all(b1_, g_b1, lr, t);
-      a_w2.step_all(w2_, g_w2, lr, t);
-      a_b2.step_all(b2_, g_b2, lr, t);
-      a_w3.step_all(w3_, g_w3, lr, t);
-      m_b3 = 0.9f * m_b3 + 0.1f * g_b3;
-      v_b3 = 0.999f * v_b3 + 0.001f * g_b3 * g_b3;
-      b3_ -= lr * (m_b3 / (1 - std::pow(0.9f, static_cast<float>(t)))) / (std::sqrt(v_b3 / (1 - std::pow(0.999f, static_cast<float>(t)))) + 1e-8f);
-      g_b3 = 0;
-      if (progress && (step % 256 == 0 || step == total_steps)) progress(step, total_steps, "training epoch " + std::to_string(epoch + 1));
+
+  // Gradient of one word with output slope `dy` into the accumulators.
+  auto backward = [&](const Features& f, const std::vector<float>& x1, const std::vector<float>& x2, float dy) {
+    g_b3 += dy;
+    for (std::size_t j = 0; j < H2; ++j) {
+      g_w3[j] += dy * x2[j];
+      d2[j] = x2[j] > 0 ? dy * w3_[j] : 0;
+      g_b2[j] += d2[j];
     }
+    for (std::size_t i = 0; i < H1; ++i) {
+      float acc = 0;
+      const float ai = x1[i];
+      float* gw = &g_w2[i * H2];
+      const float* w = &w2_[i * H2];
+      for (std::size_t j = 0; j < H2; ++j) {
+        gw[j] += ai * d2[j];
+        acc += w[j] * d2[j];
+      }
+      d1[i] = ai > 0 ? acc : 0;
+      g_b1[i] += d1[i];
+    }
+    for (int q = 0; q < f.n_sparse; ++q) {
+      std::uint16_t r = f.sparse[static_cast<std::size_t>(q)];
+      if (!is_touched[r]) is_touched[r] = 1, touched.push_back(r);
+      float* g = &g_embed[r * H1];
+      for (std::size_t i = 0; i < H1; ++i) g[i] += d1[i];
+    }
+    for (std::size_t k = 0; k < static_cast<std::size_t>(kDense); ++k) {
+      float x = f.dense[k];
+      if (x == 0) continue;
+      float* g = &g_dense[k * H1];
+      for (std::size_t i = 0; i < H1; ++i) g[i] += x * d1[i];
+    }
+  };
+  auto apply = [&](std::size_t words_in_batch, int epoch) {
+    ++t;
+    words_done += words_in_batch;
+    double frac = static_cast<double>(words_done) / static_cast<double>(total_words);
+    float lr = static_cast<float>(o.learning_rate * (0.05 + 0.95 * 0.5 * (1 + std::cos(3.14159265358979 * std::min(frac, 1.0)))));
+    // The gradients are sums over the batch's words: scale them to a mean.
+    const float scale = 1.0f / static_cast<float>(words_in_batch);
+    auto scaled = [&](std::vector<float>& g) { for (float& v : g) v *= scale; };
+    scaled(g_dense), scaled(g_b1), scaled(g_w2), scaled(g_b2), scaled(g_w3);
+    g_b3 *= scale;
+    AdamStep s(lr, t);
+    for (std::uint16_t r : touched) {
+      for (std::size_t i = 0; i < H1; ++i) g_embed[r * H1 + i] *= scale, a_embed.step(embed_.data(), g_embed.data(), r * H1 + i, s);
+      is_touched[r] = 0;
+    }
+    touched.clear();
+    a_dense.step_all(dense_, g_dense, s);
+    a_b1.step_all(b1_, g_b1, s);
+    a_w2.step_all(w2_, g_w2, s);
+    a_b2.step_all(b2_, g_b2, s);
+    a_w3.step_all(w3_, g_w3, s);
+    m_b3 = 0.9f * m_b3 + 0.1f * g_b3;
+    v_b3 = 0.999f * v_b3 + 0.001f * g_b3 * g_b3;
+    b3_ -= s.lr * m_b3 * s.c1 / (std::sqrt(v_b3 * s.c2) + 1e-8f);
+    g_b3 = 0;
+    if (progress && (++step % 256 == 0)) progress(words_done, total_words, "training epoch " + std::to_string(epoch + 1));
+  };
+
+  for (int epoch = 0; epoch < epochs; ++epoch) {
+    std::shuffle(order.begin(), order.end(), rng);
+    std::size_t in_batch = 0;
+    for (std::size_t si : order) {
+      const Sentence& sen = sentences[si];
+      const std::size_t n = sen.y.size();
+      acts1.resize(n), acts2.resize(n), out.resize(n), slope.resize(n);
+      for (std::size_t i = 0; i < n; ++i) out[i] = forward(sen.f[i], &acts1[i], &acts2[i]);
+      // Each word's own error, and the error of every later onset (the running sum up to it), which
+      // each earlier word shares: slope_i = l'(r_i) + w/n * sum over k > i of l'(E_k).
+      float onset_error = 0, later = 0;
+      std::vector<float>& own = slope;
+      for (std::size_t i = 0; i < n; ++i) own[i] = huber_slope(out[i] - sen.y[i], delta);
+      std::vector<float> cumulative(n);
+      for (std::size_t i = 0; i < n; ++i) onset_error += out[i] - sen.y[i], cumulative[i] = huber_slope(onset_error, delta);
+      const float share = onset_weight / static_cast<float>(n);
+      for (std::size_t i = n; i-- > 0;) {
+        later += cumulative[i];
+        backward(sen.f[i], acts1[i], acts2[i], own[i] + share * later);
+      }
+      in_batch += n;
+      if (in_batch >= kBatchWords) apply(in_batch, epoch), in_batch = 0;
+    }
+    if (in_batch > 0) apply(in_batch, epoch);
   }
+  if (progress) progress(total_words, total_words, "training epoch " + std::to_string(epochs));
 }
 
 double TimingNetwork::mean_error(const std::vector<Utterance>& data) const {

@@ -58,7 +58,7 @@ TEST(TimingNetwork, TrainsSavesAndLoads) {
   TimingNetwork net;
   net.voice = "en+f3";
   TrainOptions o;
-  o.epochs = 60;
+  o.epochs = 200;  // a step per 32 words: about two steps per epoch on these ten sentences
   o.hidden1 = 16;
   o.hidden2 = 8;
   net.train(data, o);
@@ -75,9 +75,34 @@ TEST(TimingNetwork, TrainsSavesAndLoads) {
   TimingEval e = evaluate(net, data, 0.5, 175);
   EXPECT_GT(e.handled, 5u);
   // A damaged file is refused with a message.
-  std::ofstream(f, std::ios::binary | std::ios::trunc) << "DBVTNET1garbage";
+  std::ofstream(f, std::ios::binary | std::ios::trunc) << "DBVTNET2garbage";
   EXPECT_FALSE(back.load(f, &error));
   EXPECT_NE(error.find("damaged"), std::string::npos) << error;
+  // Weights of the earlier layout are refused with what to do about it.
+  std::ofstream(f, std::ios::binary | std::ios::trunc) << "DBVTNET1garbage";
+  EXPECT_FALSE(back.load(f, &error));
+  EXPECT_NE(error.find("train-timing"), std::string::npos) << error;
+  fs::remove(f);
+}
+
+TEST(UtteranceCache, RoundTripsAndRefusesOtherSentences) {
+  std::vector<std::string> s = {"The old town is surrounded by walls.", "Boats leave the harbour, early."};
+  std::vector<Utterance> d = measure_all(s, Voice{});
+  ASSERT_EQ(d.size(), 2u);
+  fs::path f = fs::temp_directory_path() / ("dubravka_cache_" + std::to_string(::getpid()) + ".tsv");
+  std::string error;
+  ASSERT_TRUE(save_utterances(f, s, d, &error)) << error;
+  auto back = load_utterances(f, s);
+  ASSERT_TRUE(back.has_value());
+  ASSERT_EQ(back->size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ((*back)[k].words, d[k].words);
+    EXPECT_NEAR((*back)[k].end, d[k].end, 1e-6);
+    ASSERT_EQ((*back)[k].starts.size(), d[k].starts.size());
+    for (std::size_t i = 0; i < d[k].starts.size(); ++i) EXPECT_NEAR((*back)[k].starts[i], d[k].starts[i], 1e-6);
+  }
+  EXPECT_FALSE(load_utterances(f, {s[0], "Another sentence than the one measured."}).has_value());
+  EXPECT_FALSE(load_utterances(f, {s[0]}).has_value());
   fs::remove(f);
 }
 

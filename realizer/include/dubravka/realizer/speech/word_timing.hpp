@@ -3,11 +3,14 @@
 // next word's start, pauses included) from its letters, length, following punctuation and position,
 // so that a gesture can be planned before the TTS says anything.
 //
-// TimingNetwork (ours): one small network for every word. Inputs: hashed letter 1-, 2- and 3-grams of
-// the word with its boundaries and the whole word (a sparse bag, an embedding sum), plus dense features:
-// length, vowel groups, digits, capitals, the punctuation after it (6 classes), position in the
-// sentence and in the clause, the neighbours' lengths. Two hidden layers (ReLU), one output (seconds at
-// the reference rate); other rates scale by a table measured at training time.
+// TimingNetwork (ours): one small network for every word. Inputs: hashed letter 1- to 4-grams of the
+// word with its boundaries, the whole word, the word with its punctuation and the words around it (a
+// sparse bag, an embedding sum), plus dense features: length, vowel groups, digits, capitals, the
+// punctuation after it (6 classes), position in the sentence and in the clause, the clause's length and
+// how it ends, the neighbours' lengths and edges. Two hidden layers (ReLU), one output (seconds at the
+// reference rate); other rates scale by a table measured at training time. Trained on each word's
+// duration and on every onset of the sentence (the running sum, what a sync point needs), both with a
+// Huber loss, so that small errors do not pile up over a sentence and rare outliers do not dominate.
 //
 // ThesisNetworks (baseline): the thesis's layout, a pair of two-layer sigmoid networks per word length
 // 1..16 (plain words, words before punctuation), letter codes as inputs, 15 hidden units per letter.
@@ -17,6 +20,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,6 +42,16 @@ using Progress = std::function<void(std::size_t done, std::size_t total, const s
 
 std::vector<Utterance> measure_all(const std::vector<std::string>& sentences, const Voice& voice, const Progress& progress = {});
 
+// Measurements kept on disk (train-timing/eval-timing --cache): one tab-separated line per sentence.
+bool save_utterances(const std::filesystem::path& file, const std::vector<std::string>& sentences,
+                     const std::vector<Utterance>& data, std::string* error = nullptr);
+// The stored measurements when `file` holds exactly `sentences` (in order); nothing otherwise.
+std::optional<std::vector<Utterance>> load_utterances(const std::filesystem::path& file, const std::vector<std::string>& sentences);
+// measure_all() through the cache file (none when `cache` is empty): read when it matches, else measured and written.
+std::vector<Utterance> measure_all_cached(const std::vector<std::string>& sentences, const Voice& voice,
+                                          const std::filesystem::path& cache, const Progress& progress = {},
+                                          std::string* error = nullptr);
+
 // Shared interface of the two predictors.
 class DurationModel {
  public:
@@ -53,6 +67,8 @@ struct TrainOptions {
   double learning_rate = 0.002;
   std::uint32_t seed = 1;
   int hidden1 = 64, hidden2 = 32;
+  double onset_weight = 2.0;  // weight of the running-sum (onset) errors against the word durations' own
+  double huber = 0.05;        // seconds: errors above this count linearly
 };
 
 // Duration ratio against the reference rate (175 wpm), measured at a few rates and interpolated.
@@ -63,8 +79,8 @@ struct RateTable {
 
 class TimingNetwork final : public DurationModel {
  public:
-  static constexpr int kBuckets = 8192;   // hashed sparse features
-  static constexpr int kDense = 28;       // dense features
+  static constexpr int kBuckets = 16384;  // hashed sparse features
+  static constexpr int kDense = 40;       // dense features
   static constexpr int kReferenceRate = 175;
 
   TimingNetwork() = default;
@@ -84,7 +100,7 @@ class TimingNetwork final : public DurationModel {
   RateTable rates;
 
   struct Features {
-    std::array<std::uint16_t, 48> sparse{};
+    std::array<std::uint16_t, 72> sparse{};
     int n_sparse = 0;
     std::array<float, kDense> dense{};
   };
