@@ -30,7 +30,7 @@ bool save_utterances(const std::filesystem::path& file, const std::vector<std::s
   if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path(), ec);
   std::ofstream out(file, std::ios::trunc);
   out.imbue(std::locale::classic());
-  out.precision(9);
+  out.precision(17);  // exact round trip: a run from the cache equals one from espeak-ng
   for (std::size_t k = 0; k < data.size() && k < sentences.size(); ++k) {
     const Utterance& u = data[k];
     out << sentences[k] << '\t' << u.end;

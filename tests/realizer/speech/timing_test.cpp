@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -130,7 +131,10 @@ TEST(RateTable, Interpolates) {
   EXPECT_DOUBLE_EQ(RateTable{}.factor(200), 1.0);
 }
 
-// The committed weights: ours must beat the thesis layout on held-out sentences.
+// The committed weights: ours must beat the thesis layout on held-out sentences, and keep the issue's
+// targets (97 % within 80 ms at 500 ms, 92 % at 1500 ms on the whole held-out set; on these 150
+// sentences a little lower for the smaller sample). The weights trained before the onset fix scored
+// 96.7 % and 87.0 % on the whole set: they fail here.
 TEST(CommittedWeights, BeatTheThesisLayoutOnHeldOutSentences) {
   TimingNetwork net;
   ThesisNetworks thesis;
@@ -141,10 +145,15 @@ TEST(CommittedWeights, BeatTheThesisLayoutOnHeldOutSentences) {
   if (c.eval.size() < 100) GTEST_SKIP() << "the fortunes package is not installed";
   std::vector<std::string> some(c.eval.begin(), c.eval.begin() + 150);
   std::vector<Utterance> data = measure_all(some, Voice{});
-  TimingEval ours = evaluate(net, data, 0.5, 175), theirs = evaluate(thesis, data, 0.5, 175);
-  EXPECT_GT(ours.handled, 100u);
-  EXPECT_GT(ours.within80, theirs.within80);
-  EXPECT_GT(ours.within80, 0.85);
+  for (double interval : {0.5, 1.5}) {
+    TimingEval ours = evaluate(net, data, interval, 175), theirs = evaluate(thesis, data, interval, 175);
+    std::printf("%.0f ms: %zu words, within 80 ms: net %.2f %%, thesis %.2f %%; mean %.1f / %.1f ms\n", interval * 1000, ours.handled,
+                ours.within80 * 100, theirs.within80 * 100, ours.mean * 1000, theirs.mean * 1000);
+    EXPECT_GT(ours.handled, 100u);
+    EXPECT_GT(ours.within80, theirs.within80);
+    EXPECT_LT(ours.mean, theirs.mean);
+    EXPECT_GE(ours.within80, interval < 1 ? 0.96 : 0.88) << interval;
+  }
 }
 
 }  // namespace
