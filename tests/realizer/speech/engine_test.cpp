@@ -97,6 +97,8 @@ TEST(SpeechTimingModes, StrokesOnTheirWordsIn200GeneratedSentences) {
   EXPECT_GE(exact, 0.99);
   EXPECT_GE(corrected, 0.99);
   EXPECT_LE(predicted, corrected);
+  // The network alone: 85.5 % with the committed weights, 52 % with the ones trained on the old onsets.
+  EXPECT_GE(predicted, 0.75);
 }
 
 TEST(SpeechTimingModes, PredictedPlansWithoutSynthesizing) {
