@@ -278,14 +278,23 @@ RateTable measure_rates(const std::vector<std::string>& sentences, const Voice& 
 // ------------------------------------------------------------------------------------------------
 // TimingNetwork
 
-TimingNetwork::Features TimingNetwork::features(const std::vector<std::string>& words, std::size_t i) {
+TimingNetwork::Sentence::Sentence(const std::vector<std::string>& w) : words(w) {
+  letters.reserve(w.size());
+  punct.reserve(w.size());
+  for (const std::string& token : w) letters.push_back(code_points(core_word(token))), punct.push_back(punctuation_class(token));
+}
+
+TimingNetwork::Features TimingNetwork::features(const Sentence& sentence, std::size_t i) {
   Features f;
+  const std::vector<std::string>& words = sentence.words;
   const std::string& token = words[i];
   const std::size_t n = words.size();
-  auto letters = [&](std::size_t k) { return k < n ? code_points(core_word(words[k])) : std::vector<std::uint32_t>{}; };
-  std::vector<std::uint32_t> cps = letters(i);
-  std::vector<std::uint32_t> prev = i > 0 ? letters(i - 1) : std::vector<std::uint32_t>{};
-  std::vector<std::uint32_t> next = letters(i + 1);
+  static const std::vector<std::uint32_t> kNone;
+  auto letters = [&](std::size_t k) -> const std::vector<std::uint32_t>& { return k < n ? sentence.letters[k] : kNone; };
+  auto punctuation = [&](std::size_t k) { return sentence.punct[k]; };
+  const std::vector<std::uint32_t>& cps = letters(i);
+  const std::vector<std::uint32_t>& prev = i > 0 ? letters(i - 1) : kNone;
+  const std::vector<std::uint32_t>& next = letters(i + 1);
   std::vector<std::uint32_t> framed;
   framed.reserve(cps.size() + 2);
   framed.push_back('^');
@@ -294,13 +303,13 @@ TimingNetwork::Features TimingNetwork::features(const std::vector<std::string>& 
   auto add = [&](std::uint32_t h) {
     if (f.n_sparse < static_cast<int>(f.sparse.size())) f.sparse[static_cast<std::size_t>(f.n_sparse++)] = static_cast<std::uint16_t>(h % kBuckets);
   };
-  const int punct = punctuation_class(token);
+  const int punct = punctuation(i);
   if (!cps.empty()) {
     add(hash_ngram(cps.data(), static_cast<int>(cps.size()), 0x5157u));  // the whole word
     // The neighbours as words: stress, reduction and linking depend on them.
     if (!next.empty()) add(hash_ngram(next.data(), static_cast<int>(next.size()), 0x4e58u));
     if (!prev.empty()) add(hash_ngram(prev.data(), static_cast<int>(prev.size()), 0x5052u));
-    std::vector<std::uint32_t> after = punct == 0 ? letters(i + 2) : std::vector<std::uint32_t>{};
+    const std::vector<std::uint32_t>& after = punct == 0 ? letters(i + 2) : kNone;
     if (!after.empty()) add(hash_ngram(after.data(), static_cast<int>(after.size()), 0x4e32u));  // the word after next
     // The next word's first letters: the final consonant moves into a vowel-initial word ("town_is").
     if (!next.empty() && punct == 0) add(hash_ngram(next.data(), std::min<int>(2, static_cast<int>(next.size())), 0x4649u));
@@ -325,12 +334,12 @@ TimingNetwork::Features TimingNetwork::features(const std::vector<std::string>& 
   // The clause around the word: from after the previous punctuation to the next punctuated word.
   std::size_t until = 0, clause_end = n - 1;
   for (std::size_t k = i; k < n; ++k, ++until)
-    if (punctuation_class(words[k]) != 0) { clause_end = k; break; }
+    if (punctuation(k) != 0) { clause_end = k; break; }
   std::size_t clause_start = i;
-  while (clause_start > 0 && punctuation_class(words[clause_start - 1]) == 0) --clause_start;
+  while (clause_start > 0 && punctuation(clause_start - 1) == 0) --clause_start;
   int clauses = 0;
-  for (std::size_t k = 0; k < i; ++k) clauses += punctuation_class(words[k]) != 0;
-  const int terminator = punctuation_class(words[clause_end]);
+  for (std::size_t k = 0; k < i; ++k) clauses += punctuation(k) != 0;
+  const int terminator = punctuation(clause_end);
   auto& d = f.dense;
   d[0] = len / 10.0f;
   d[1] = d[0] * d[0];
@@ -344,7 +353,7 @@ TimingNetwork::Features TimingNetwork::features(const std::vector<std::string>& 
   d[14] = i + 1 == n;
   d[15] = static_cast<float>(i) / 20.0f;
   d[16] = static_cast<float>(n - 1 - i) / 20.0f;
-  d[17] = i > 0 && punctuation_class(words[i - 1]) != 0;
+  d[17] = i > 0 && punctuation(i - 1) != 0;
   d[18] = next.size() / 10.0f;
   d[19] = !next.empty() && is_vowel_cp(next[0]);
   d[20] = std::min<std::size_t>(until, 8) / 8.0f;
@@ -403,8 +412,10 @@ double TimingNetwork::duration(const std::vector<std::string>& words, std::size_
 
 std::vector<double> TimingNetwork::durations(const std::vector<std::string>& words, int rate) const {
   std::vector<double> out(words.size());
+  if (!trained()) return out;
   double k = rates.factor(rate);
-  for (std::size_t i = 0; i < words.size(); ++i) out[i] = duration(words, i) * k;
+  Sentence sentence(words);
+  for (std::size_t i = 0; i < words.size(); ++i) out[i] = std::max(0.0f, forward(features(sentence, i), nullptr, nullptr)) / kOutScale * k;
   return out;
 }
 
@@ -426,18 +437,19 @@ void TimingNetwork::train(const std::vector<Utterance>& data, const TrainOptions
   init(w3_, H2, std::sqrt(1.0f / h2_));
 
   // One sentence: the features and durations (in network units) of its words.
-  struct Sentence {
+  struct Measured {
     std::vector<Features> f;
     std::vector<float> y;
   };
-  std::vector<Sentence> sentences;
+  std::vector<Measured> sentences;
   double mean = 0;
   std::size_t n_words = 0;
   for (const Utterance& u : data) {
     if (u.words.empty()) continue;
-    Sentence s;
+    Measured s;
+    Sentence letters(u.words);
     for (std::size_t i = 0; i < u.words.size(); ++i) {
-      s.f.push_back(features(u.words, i));
+      s.f.push_back(features(letters, i));
       s.y.push_back(static_cast<float>(u.duration(i)) * kOutScale);
       mean += s.y.back();
     }
@@ -533,7 +545,7 @@ void TimingNetwork::train(const std::vector<Utterance>& data, const TrainOptions
     std::shuffle(order.begin(), order.end(), rng);
     std::size_t in_batch = 0;
     for (std::size_t si : order) {
-      const Sentence& sen = sentences[si];
+      const Measured& sen = sentences[si];
       const std::size_t n = sen.y.size();
       acts1.resize(n), acts2.resize(n), out.resize(n), slope.resize(n);
       for (std::size_t i = 0; i < n; ++i) out[i] = forward(sen.f[i], &acts1[i], &acts2[i]);

@@ -104,7 +104,15 @@ class TimingNetwork final : public DurationModel {
     int n_sparse = 0;
     std::array<float, kDense> dense{};
   };
-  static Features features(const std::vector<std::string>& words, std::size_t i);
+  // The letters and punctuation of every word of a sentence, found once for all its words.
+  struct Sentence {
+    explicit Sentence(const std::vector<std::string>& words);
+    const std::vector<std::string>& words;
+    std::vector<std::vector<std::uint32_t>> letters;  // code points of core_word()
+    std::vector<int> punct;                           // punctuation_class()
+  };
+  static Features features(const Sentence& sentence, std::size_t i);
+  static Features features(const std::vector<std::string>& words, std::size_t i) { return features(Sentence(words), i); }
 
  private:
   float forward(const Features& f, std::vector<float>* a1, std::vector<float>* a2) const;
