@@ -95,7 +95,9 @@ int run_train(const TrainArgs& a) {
                  corpus.eval.size(), voice.name);
     ProgressBar bar(!a.quiet);
     auto progress = [&bar](std::size_t d, std::size_t t, const std::string& w) { bar(d, t, w); };
-    std::vector<Utterance> data = measure_all_cached(train, voice, cache_file(a.cache_dir, voice.name, "train"), progress);
+    std::string cache_error;
+    std::vector<Utterance> data = measure_all_cached(train, voice, cache_file(a.cache_dir, voice.name, "train"), progress, &cache_error);
+    if (!cache_error.empty()) spdlog::warn("{} (the measurements are not kept)", cache_error);
     RateTable rates = measure_rates(train, voice, progress);
     std::size_t words = 0;
     for (const Utterance& u : data) words += u.words.size();
@@ -178,7 +180,9 @@ int run_eval(const EvalArgs& a) {
       status = 1;
       continue;
     }
-    std::vector<Utterance> data = measure_all_cached(capped(corpus.eval, a.max_sentences), voice, cache_file(a.cache_dir, voice.name, "eval"));
+    std::string cache_error;
+    std::vector<Utterance> data = measure_all_cached(capped(corpus.eval, a.max_sentences), voice, cache_file(a.cache_dir, voice.name, "eval"), {}, &cache_error);
+    if (!cache_error.empty()) spdlog::warn("{} (the measurements are not kept)", cache_error);
     std::vector<std::pair<std::string, TimingEval>> cols;
     for (double interval : {0.5, 1.5}) {
       cols.emplace_back("net", evaluate(net, data, interval, voice.rate));
