@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -58,7 +59,7 @@ TEST(TimingNetwork, TrainsSavesAndLoads) {
   TimingNetwork net;
   net.voice = "en+f3";
   TrainOptions o;
-  o.epochs = 60;
+  o.epochs = 200;  // a step per 32 words: about two steps per epoch on these ten sentences
   o.hidden1 = 16;
   o.hidden2 = 8;
   net.train(data, o);
@@ -75,9 +76,34 @@ TEST(TimingNetwork, TrainsSavesAndLoads) {
   TimingEval e = evaluate(net, data, 0.5, 175);
   EXPECT_GT(e.handled, 5u);
   // A damaged file is refused with a message.
-  std::ofstream(f, std::ios::binary | std::ios::trunc) << "DBVTNET1garbage";
+  std::ofstream(f, std::ios::binary | std::ios::trunc) << "DBVTNET2garbage";
   EXPECT_FALSE(back.load(f, &error));
   EXPECT_NE(error.find("damaged"), std::string::npos) << error;
+  // Weights of the earlier layout are refused with what to do about it.
+  std::ofstream(f, std::ios::binary | std::ios::trunc) << "DBVTNET1garbage";
+  EXPECT_FALSE(back.load(f, &error));
+  EXPECT_NE(error.find("train-timing"), std::string::npos) << error;
+  fs::remove(f);
+}
+
+TEST(UtteranceCache, RoundTripsAndRefusesOtherSentences) {
+  std::vector<std::string> s = {"The old town is surrounded by walls.", "Boats leave the harbour, early."};
+  std::vector<Utterance> d = measure_all(s, Voice{});
+  ASSERT_EQ(d.size(), 2u);
+  fs::path f = fs::temp_directory_path() / ("dubravka_cache_" + std::to_string(::getpid()) + ".tsv");
+  std::string error;
+  ASSERT_TRUE(save_utterances(f, s, d, &error)) << error;
+  auto back = load_utterances(f, s);
+  ASSERT_TRUE(back.has_value());
+  ASSERT_EQ(back->size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ((*back)[k].words, d[k].words);
+    EXPECT_NEAR((*back)[k].end, d[k].end, 1e-6);
+    ASSERT_EQ((*back)[k].starts.size(), d[k].starts.size());
+    for (std::size_t i = 0; i < d[k].starts.size(); ++i) EXPECT_NEAR((*back)[k].starts[i], d[k].starts[i], 1e-6);
+  }
+  EXPECT_FALSE(load_utterances(f, {s[0], "Another sentence than the one measured."}).has_value());
+  EXPECT_FALSE(load_utterances(f, {s[0]}).has_value());
   fs::remove(f);
 }
 
@@ -105,7 +131,10 @@ TEST(RateTable, Interpolates) {
   EXPECT_DOUBLE_EQ(RateTable{}.factor(200), 1.0);
 }
 
-// The committed weights: ours must beat the thesis layout on held-out sentences.
+// The committed weights: ours must beat the thesis layout on held-out sentences, and keep the issue's
+// targets (97 % within 80 ms at 500 ms, 92 % at 1500 ms on the whole held-out set; on these 150
+// sentences a little lower for the smaller sample). The weights trained before the onset fix scored
+// 96.7 % and 87.0 % on the whole set: they fail here.
 TEST(CommittedWeights, BeatTheThesisLayoutOnHeldOutSentences) {
   TimingNetwork net;
   ThesisNetworks thesis;
@@ -116,10 +145,15 @@ TEST(CommittedWeights, BeatTheThesisLayoutOnHeldOutSentences) {
   if (c.eval.size() < 100) GTEST_SKIP() << "the fortunes package is not installed";
   std::vector<std::string> some(c.eval.begin(), c.eval.begin() + 150);
   std::vector<Utterance> data = measure_all(some, Voice{});
-  TimingEval ours = evaluate(net, data, 0.5, 175), theirs = evaluate(thesis, data, 0.5, 175);
-  EXPECT_GT(ours.handled, 100u);
-  EXPECT_GT(ours.within80, theirs.within80);
-  EXPECT_GT(ours.within80, 0.85);
+  for (double interval : {0.5, 1.5}) {
+    TimingEval ours = evaluate(net, data, interval, 175), theirs = evaluate(thesis, data, interval, 175);
+    std::printf("%.0f ms: %zu words, within 80 ms: net %.2f %%, thesis %.2f %%; mean %.1f / %.1f ms\n", interval * 1000, ours.handled,
+                ours.within80 * 100, theirs.within80 * 100, ours.mean * 1000, theirs.mean * 1000);
+    EXPECT_GT(ours.handled, 100u);
+    EXPECT_GT(ours.within80, theirs.within80);
+    EXPECT_LT(ours.mean, theirs.mean);
+    EXPECT_GE(ours.within80, interval < 1 ? 0.96 : 0.88) << interval;
+  }
 }
 
 }  // namespace
