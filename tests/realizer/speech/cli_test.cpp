@@ -92,6 +92,42 @@ TEST(BmlRealizeAudioOut, WordsInTheWavAreWhereTheFeedbackSaysWithin20ms) {
   fs::remove(wav);
 }
 
+// The measurement without the aligner's 20-50 ms blur: the WAV is espeak-ng's own audio of the text, sample
+// for sample, placed where the feedback says the speech started, and every syncPointProgress is espeak's word
+// event for that word (to the millisecond the feedback prints).
+TEST(BmlRealizeAudioOut, TheWavIsTheSynthesisAndTheFeedbackItsWordEvents) {
+  const std::vector<std::string> words = {"Welcome", "to", "Dubrovnik.", "The", "walls", "are", "very", "famous."};
+  std::string text, plain;
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    text += "<sync id=\"w" + std::to_string(i) + "\"/>" + words[i] + " ";
+    plain += (i ? " " : "") + words[i];
+  }
+  fs::path bml = temp("exact.xml"), wav = temp("exact.wav");
+  std::ofstream(bml) << "<bml xmlns=\"http://www.bml-initiative.org/bml/bml-1.0\" id=\"bml1\">"
+                        "<speech id=\"s1\"><text>" << text << "</text></speech></bml>";
+  const Voice voice{"en-us+f3"};
+  Result r = run("bml realize --audio-out " + wav.string() + " --timing exact --voice " + voice.name + " " + bml.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  std::map<std::string, double> marks = feedback_times(r.out, "s1");
+  ASSERT_TRUE(marks.count("start")) << r.out;
+  std::optional<AudioBuffer> written = read_wav(wav);
+  ASSERT_TRUE(written);
+  Synthesis own = Tts::instance().say(plain, voice);
+  ASSERT_EQ(own.words.size(), words.size());
+  ASSERT_EQ(written->sample_rate, own.sample_rate);
+  const auto offset = static_cast<std::size_t>(std::lround(marks["start"] * own.sample_rate));
+  ASSERT_GE(written->samples.size(), offset + own.samples.size());
+  std::size_t same = 0;
+  for (std::size_t k = 0; k < own.samples.size(); ++k) same += written->samples[offset + k] == own.samples[k];
+  EXPECT_GE(same * 1000, own.samples.size() * 999);  // a few samples at the very end may be cut or faded
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    ASSERT_TRUE(marks.count("w" + std::to_string(i)));
+    EXPECT_NEAR(marks["w" + std::to_string(i)] - marks["start"], own.words[i].start, 0.0015) << words[i];
+  }
+  fs::remove(bml);
+  fs::remove(wav);
+}
+
 // --pose-out beside --audio-out: in each frame the strongest viseme channel is the viseme of the espeak
 // phoneme sounding at that moment (or, within the blend, of its neighbour: coarticulation), and on
 // p, b and m the lips are shut: viseme_PP full and no jaw opening.
