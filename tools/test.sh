@@ -13,6 +13,11 @@ cmake --preset ci >/dev/null
 cmake --build --preset ci -j"$jobs"
 ctest --preset ci
 
+# The sanitize test preset leaves out the five tests that run the whole perception pipeline over the long
+# recorded clips (the bundled session replays, Pipeline.VisitorsWalkInTurnAwayAndLeave, ...RenderedVisitorsClip,
+# ...BundledSyntheticSession): dlib's upsampled HOG detector under ASan takes 2-3 minutes per clip, which
+# would push the run past CI's 45 minutes. They run in the optimized pass; the same code runs under the
+# sanitizers in the perception, replay and kiosk tests on short inputs.
 echo "== AddressSanitizer + UndefinedBehaviorSanitizer"
 cmake --preset sanitize >/dev/null
 cmake --build --preset sanitize -j"$jobs"
