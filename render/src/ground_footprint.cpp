@@ -25,8 +25,7 @@ PixelRect ground_footprint(std::span<const glm::vec3> box_min, std::span<const g
     glm::vec2 run = glm::vec2(towards_light.x, towards_light.z) / towards_light.y;
     for (std::size_t i = 0; i < box_min.size() && i < box_max.size(); ++i)
       for (int c = 0; c < 8; ++c) {
-        glm::vec3 p((c & 1) ? box_max[i].x : box_min[i].x, (c & 2) ? box_max[i].y : box_min[i].y,
-                    (c & 4) ? box_max[i].z : box_min[i].z);
+        glm::vec3 p = box_corner(box_min[i], box_max[i], c);
         glm::vec2 foot(p.x, p.z);
         ground.push_back(foot);
         ground.push_back(foot - run * std::max(p.y, 0.0f));  // away from the light

@@ -8,6 +8,11 @@
 
 namespace dubravka::render {
 
+// Corner `c` (0..7: bit 0 picks x, bit 1 y, bit 2 z from `hi` instead of `lo`) of an axis-aligned box.
+inline glm::vec3 box_corner(glm::vec3 lo, glm::vec3 hi, int c) {
+  return {(c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z};
+}
+
 struct PixelRect {
   int x = 0, y = 0, width = 0, height = 0;  // GL convention: y from the bottom
   bool empty() const { return width <= 0 || height <= 0; }

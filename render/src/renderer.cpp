@@ -556,10 +556,8 @@ struct Renderer::Impl {
     return options.lod_pixel_error * metres_per_pixel;
   }
 
-  // The characters' bounding sphere (world space) from their posed rest bounds.
-  bool bounds(glm::vec3& centre, float& radius) const {
-    std::vector<glm::vec3> los, his;
-    character_boxes(los, his);
+  // The characters' bounding sphere (world space) from their posed boxes.
+  static bool bounds(const std::vector<glm::vec3>& los, const std::vector<glm::vec3>& his, glm::vec3& centre, float& radius) {
     if (los.empty()) return false;
     glm::vec3 lo(1e30f), hi(-1e30f);
     for (std::size_t i = 0; i < los.size(); ++i) {
@@ -609,9 +607,7 @@ struct Renderer::Impl {
       const Model& m = *inst.model;
       glm::vec3 a(1e30f), b(-1e30f);
       for (int c = 0; c < 8; ++c) {
-        glm::vec3 corner((c & 1) ? m.rest_max.x : m.rest_min.x, (c & 2) ? m.rest_max.y : m.rest_min.y,
-                         (c & 4) ? m.rest_max.z : m.rest_min.z);
-        glm::vec3 w(root * glm::vec4(corner, 1));
+        glm::vec3 w(root * glm::vec4(box_corner(m.rest_min, m.rest_max, c), 1));
         a = glm::min(a, w);
         b = glm::max(b, w);
       }
@@ -629,8 +625,7 @@ struct Renderer::Impl {
       const Model::JointBox& box = m.joint_boxes[n];
       if (box.empty()) continue;
       for (int c = 0; c < 8; ++c) {
-        glm::vec3 local((c & 1) ? box.max.x : box.min.x, (c & 2) ? box.max.y : box.min.y, (c & 4) ? box.max.z : box.min.z);
-        glm::vec3 w(inst.world[n] * glm::vec4(local, 1.0f));
+        glm::vec3 w(inst.world[n] * glm::vec4(box_corner(box.min, box.max, c), 1.0f));
         a = glm::min(a, w);
         b = glm::max(b, w);
       }
@@ -745,16 +740,14 @@ struct Renderer::Impl {
   }
 
   // FXAA from the scene texture into the bound target, over the characters' screen rectangle only.
-  void smooth_characters(const glm::mat4& view_proj, int width, int height) {
-    std::vector<glm::vec3> box_min, box_max;
-    character_boxes(box_min, box_max);
+  void smooth_characters(const std::vector<glm::vec3>& box_min, const std::vector<glm::vec3>& box_max,
+                         const glm::mat4& view_proj, int width, int height) {
     if (box_min.empty()) return;
     float x0 = 1e30f, y0 = 1e30f, x1 = -1e30f, y1 = -1e30f;
     bool whole = false;
     for (std::size_t i = 0; i < box_min.size() && !whole; ++i)
       for (int c = 0; c < 8; ++c) {
-        glm::vec4 clip = view_proj * glm::vec4((c & 1) ? box_max[i].x : box_min[i].x, (c & 2) ? box_max[i].y : box_min[i].y,
-                                               (c & 4) ? box_max[i].z : box_min[i].z, 1.0f);
+        glm::vec4 clip = view_proj * glm::vec4(box_corner(box_min[i], box_max[i], c), 1.0f);
         if (clip.w <= 1e-4f) {
           whole = true;
           break;
@@ -795,10 +788,14 @@ struct Renderer::Impl {
     glm::mat4 view = camera.view(), proj = camera.projection(aspect);
     glm::mat4 view_proj = proj * view;
 
+    // The posed characters' boxes, once a frame: the shadow fit, the ground footprint and FXAA use them.
+    std::vector<glm::vec3> box_min, box_max;
+    character_boxes(box_min, box_max);
+
     // Shadow pass: an orthographic key light fitted to the characters' bounding sphere.
     glm::vec3 centre(0.0f);
     float radius = 1.0f;
-    bool have = bounds(centre, radius);
+    bool have = bounds(box_min, box_max, centre, radius);
     bool shadow_on = lighting.shadows && have;
     glm::mat4 shadow_matrix(1.0f);
     glEnable(GL_DEPTH_TEST);
@@ -810,14 +807,10 @@ struct Renderer::Impl {
       glm::mat4 lview = glm::lookAt(centre + key * (radius * 4.0f), centre, up);
       // Fitted to the characters' boxes as the light sees them (a standing figure is narrow from the front), so
       // the map's texels go to the casters; the depth range reaches far behind them for the receivers.
-      std::vector<glm::vec3> box_min, box_max;
-      character_boxes(box_min, box_max);
       glm::vec3 llo(1e30f), lhi(-1e30f);
       for (std::size_t i = 0; i < box_min.size(); ++i)
         for (int c = 0; c < 8; ++c) {
-          glm::vec3 p((c & 1) ? box_max[i].x : box_min[i].x, (c & 2) ? box_max[i].y : box_min[i].y,
-                      (c & 4) ? box_max[i].z : box_min[i].z);
-          glm::vec3 l(lview * glm::vec4(p, 1.0f));
+          glm::vec3 l(lview * glm::vec4(box_corner(box_min[i], box_max[i], c), 1.0f));
           llo = glm::min(llo, l);
           lhi = glm::max(lhi, l);
         }
@@ -862,8 +855,6 @@ struct Renderer::Impl {
       glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);
       glBindFramebuffer(GL_FRAMEBUFFER, scene_buffer.framebuffer());
       if (scene.ground && have) {
-        std::vector<glm::vec3> box_min, box_max;
-        character_boxes(box_min, box_max);
         PixelRect rect = ground_footprint(box_min, box_max, contacts, shadow_on, glm::normalize(lighting.key_direction),
                                           view_proj, width, height);
         if (!rect.empty()) {
@@ -898,7 +889,7 @@ struct Renderer::Impl {
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target);
     glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     glBindFramebuffer(GL_FRAMEBUFFER, target);
-    if (samples == 0 && options.fxaa) smooth_characters(view_proj, width, height);
+    if (samples == 0 && options.fxaa) smooth_characters(box_min, box_max, view_proj, width, height);
     glUseProgram(0);
     gl_ms = ms_since(t1);
     stats.submit_ms = gl_ms;
