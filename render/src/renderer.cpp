@@ -569,6 +569,15 @@ struct Renderer::Impl {
     return true;
   }
 
+  // Makes `p` (the terrace or the characters) current with the camera, the lights and the shadow map bound.
+  void use_lit_program(Program& p, const glm::mat4& view_proj, const glm::mat4& shadow_matrix, bool shadow_on) {
+    glActiveTexture(GL_TEXTURE2);
+    glBindTexture(GL_TEXTURE_2D, shadow_tex);
+    glUseProgram(p.id());
+    set_light_uniforms(p, shadow_matrix, shadow_on);
+    glUniformMatrix4fv(p["u_view_proj"], 1, GL_FALSE, glm::value_ptr(view_proj));
+  }
+
   void set_light_uniforms(Program& p, const glm::mat4& shadow_matrix, bool shadow_on) {
     float level = std::max(lighting.level, 0.0f);
     glm::vec3 key = glm::normalize(lighting.key_direction);
@@ -722,11 +731,7 @@ struct Renderer::Impl {
     // The terrace is the first thing with depth: it always passes (its depth may already be there).
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_ALWAYS);
-    glActiveTexture(GL_TEXTURE2);
-    glBindTexture(GL_TEXTURE_2D, shadow_tex);
-    glUseProgram(ground.id());
-    set_light_uniforms(ground, shadow_matrix, shadow_on);
-    glUniformMatrix4fv(ground["u_view_proj"], 1, GL_FALSE, glm::value_ptr(view_proj));
+    use_lit_program(ground, view_proj, shadow_matrix, shadow_on);
     glUniform3fv(ground["u_ground_center"], 1, glm::value_ptr(ground_centre));
     glUniform1f(ground["u_ground_radius"], std::max(scene.ground_radius, 0.5f));
     glUniform1i(ground["u_contact_count"], int(contacts.size()));
@@ -872,13 +877,9 @@ struct Renderer::Impl {
     }
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LEQUAL);
-    glActiveTexture(GL_TEXTURE2);
-    glBindTexture(GL_TEXTURE_2D, shadow_tex);
 
     // Characters.
-    glUseProgram(character.id());
-    set_light_uniforms(character, shadow_matrix, shadow_on);
-    glUniformMatrix4fv(character["u_view_proj"], 1, GL_FALSE, glm::value_ptr(view_proj));
+    use_lit_program(character, view_proj, shadow_matrix, shadow_on);
     glUniform1i(character["u_base_tex"], 0);
     glUniform1i(character["u_normal_tex"], 1);
     for (auto& inst : instances)
