@@ -57,9 +57,21 @@ double process_cpu_ms() {
   return ms(u.ru_utime) + ms(u.ru_stime);
 }
 
-void report(benchmark::State& state, double cpu_ms, double submit_ms, std::int64_t frames, double process_ms) {
+// CPU time of the calling thread, milliseconds: llvmpipe runs vertex shading, clipping, triangle setup and
+// binning here (its rasteriser threads only shade fragments), so when this nears the wall time per frame the
+// calling thread is what limits the frame rate.
+double thread_cpu_ms() {
+  rusage u{};
+  getrusage(RUSAGE_THREAD, &u);
+  auto ms = [](const timeval& t) { return double(t.tv_sec) * 1e3 + double(t.tv_usec) / 1e3; };
+  return ms(u.ru_utime) + ms(u.ru_stime);
+}
+
+void report(benchmark::State& state, double cpu_ms, double submit_ms, std::int64_t frames, double process_ms,
+            double thread_ms) {
   state.counters["fps"] = benchmark::Counter(double(frames), benchmark::Counter::kIsRate);
   state.counters["all_threads_cpu_ms"] = process_ms / double(std::max<std::int64_t>(frames, 1));
+  state.counters["main_thread_cpu_ms"] = thread_ms / double(std::max<std::int64_t>(frames, 1));
   state.counters["cpu_ms"] = cpu_ms / double(std::max<std::int64_t>(frames, 1));
   state.counters["submit_ms"] = submit_ms / double(std::max<std::int64_t>(frames, 1));
 }
@@ -72,14 +84,14 @@ void animate_offscreen(benchmark::State& state, OffscreenRenderer& off, const Mo
   for (int f = 0; f < 60; ++f) poses.push_back(animated(m, f));
   int frame = 0;
   double cpu = 0, submit = 0;
-  double process_start = process_cpu_ms();
+  double process_start = process_cpu_ms(), thread_start = thread_cpu_ms();
   for (auto _ : state) {
     off.renderer().set_pose(id, poses[std::size_t(frame++ % 60)]);
     off.render_and_wait();
     cpu += off.renderer().last_stats().cpu_ms;
     submit += off.renderer().last_stats().submit_ms;
   }
-  report(state, cpu, submit, state.iterations(), process_cpu_ms() - process_start);
+  report(state, cpu, submit, state.iterations(), process_cpu_ms() - process_start, thread_cpu_ms() - thread_start);
   const FrameStats& last = off.renderer().last_stats();
   state.counters["triangles"] = double(last.triangles);
   state.counters["fxaa_px"] = double(last.smoothed_pixels);
@@ -178,7 +190,7 @@ void BM_WindowAnimated(benchmark::State& state) {
   for (int f = 0; f < 60; ++f) poses.push_back(animated(*m, f));
   int frame = 0;
   double cpu = 0, submit = 0;
-  double process_start = process_cpu_ms();
+  double process_start = process_cpu_ms(), thread_start = thread_cpu_ms();
   for (auto _ : state) {
     r.set_pose(id, poses[std::size_t(frame++ % 60)]);
     r.render(0, window->framebuffer_width(), window->framebuffer_height());
@@ -187,7 +199,7 @@ void BM_WindowAnimated(benchmark::State& state) {
     cpu += r.last_stats().cpu_ms;
     submit += r.last_stats().submit_ms;
   }
-  report(state, cpu, submit, state.iterations(), process_cpu_ms() - process_start);
+  report(state, cpu, submit, state.iterations(), process_cpu_ms() - process_start, thread_cpu_ms() - thread_start);
 }
 BENCHMARK(BM_WindowAnimated)->ArgNames({"w", "h", "msaa"})->Args({1280, 720, 0})->Args({1280, 720, 4})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 #endif
