@@ -20,6 +20,15 @@ dubravka_module(dubravka_render
     src/ground_footprint.cpp
     src/rig.cpp
     src/camera.cpp
+    src/gl_program.cpp
+    src/gl_texture.cpp
+    src/character_gpu.cpp
+    src/character_bounds.cpp
+    src/lit_program.cpp
+    src/character_pass.cpp
+    src/shadow_pass.cpp
+    src/background_pass.cpp
+    src/fxaa_pass.cpp
     src/renderer.cpp
     src/context_egl.cpp
     src/context_glfw.cpp

@@ -1,0 +1,14 @@
+#pragma once
+// 2D textures from decoded glTF images (mipmapped, the sampler's wrap and filter modes).
+#include <cstdint>
+
+#include <epoxy/gl.h>
+
+#include "dubravka/render/model.hpp"
+
+namespace dubravka::render {
+
+GLuint make_texture(const Image& image, const Texture& sampler, bool srgb);
+GLuint make_solid_texture(std::uint8_t r, std::uint8_t g, std::uint8_t b, bool srgb);  // 1x1
+
+}  // namespace dubravka::render
