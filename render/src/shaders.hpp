@@ -87,7 +87,9 @@ vec3 shade(vec3 albedo, float rough, float metal, vec3 n, vec3 v, vec3 l, vec3 c
   float k = a * 0.5;
   float V = 0.25 / ((nl * (1.0 - k) + k) * (nv * (1.0 - k) + k));
   vec3 f0 = mix(vec3(0.04), albedo, metal);
-  vec3 F = f0 + (1.0 - f0) * pow(1.0 - vh, 5.0);
+  // Schlick's (1 - v.h)^5 by multiplication: llvmpipe evaluates pow() as exp2(log2()) in every lane.
+  float fr = 1.0 - vh, fr2 = fr * fr;
+  vec3 F = f0 + (1.0 - f0) * (fr2 * fr2 * fr);
   vec3 kd = (1.0 - F) * (1.0 - metal);
   return (kd * albedo * diffuse + PI * D * V * F * nl * spec_scale) * color;
 }
