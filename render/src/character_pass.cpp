@@ -33,24 +33,29 @@ void bind_joints_block(GlProgram& p) {
 CharacterPass::CharacterPass() {
   std::string head = "#version 330 core\n";
   lit_ = GlProgram(shaders::kCharacterVertex, head + shaders::kLighting + shaders::kCharacterFragment, "character");
+  lit_normal_mapped_ = GlProgram(shaders::kCharacterVertex,
+                                 head + "#define NORMAL_MAP\n" + shaders::kLighting + shaders::kCharacterFragment,
+                                 "normal-mapped character");
   depth_ = GlProgram(shaders::kCharacterVertex, shaders::kShadowFragment, "shadow");
-  bind_joints_block(lit_);
-  bind_joints_block(depth_);
+  for (GlProgram* p : {&lit_, &lit_normal_mapped_, &depth_}) bind_joints_block(*p);
 }
 
 CharacterPass::~CharacterPass() {
   lit_.destroy();
+  lit_normal_mapped_.destroy();
   depth_.destroy();
 }
 
 void CharacterPass::draw_lit(std::vector<CharacterInstance>& instances, const Camera& camera, const glm::mat4& view_proj,
                              const Lighting& lighting, const ShadowMapView& shadow, float lod_pixel_error, int height,
                              FrameStats& stats) {
+  use_lit_program(lit_normal_mapped_, lighting, camera.position, view_proj, shadow);
+  glUniform1i(lit_normal_mapped_["u_base_tex"], 0);
+  glUniform1i(lit_normal_mapped_["u_normal_tex"], 1);
   use_lit_program(lit_, lighting, camera.position, view_proj, shadow);
   glUniform1i(lit_["u_base_tex"], 0);
-  glUniform1i(lit_["u_normal_tex"], 1);
   for (auto& inst : instances)
-    if (inst.visible) draw(inst, lit_, true, invisible_error(inst, camera, lod_pixel_error, height), stats);
+    if (inst.visible) draw(inst, true, invisible_error(inst, camera, lod_pixel_error, height), stats);
   glDisable(GL_CULL_FACE);
 }
 
@@ -59,24 +64,20 @@ void CharacterPass::draw_depth(std::vector<CharacterInstance>& instances, const 
   glUseProgram(depth_.id());
   glUniformMatrix4fv(depth_["u_view_proj"], 1, GL_FALSE, glm::value_ptr(view_proj));
   for (auto& inst : instances)
-    if (inst.visible) draw(inst, depth_, false, max_error_m, stats);
+    if (inst.visible) draw(inst, false, max_error_m, stats);
   glDisable(GL_CULL_FACE);
 }
 
-void CharacterPass::draw(CharacterInstance& inst, GlProgram& prog, bool shading, float max_error_m, FrameStats& stats) {
+void CharacterPass::draw(CharacterInstance& inst, bool lit, float max_error_m, FrameStats& stats) {
   const Model& m = *inst.model;
+  GLuint current = lit ? lit_.id() : depth_.id();
+  glUseProgram(current);
   for (int n : m.order) {
     const Node& node = m.nodes[n];
     if (node.mesh < 0) continue;
     bool skinned = node.skin >= 0;
-    glUniform1i(prog["u_skinned"], skinned ? 1 : 0);
-    if (skinned) {
-      glBindBufferBase(GL_UNIFORM_BUFFER, 0, inst.skin_ubos[node.skin]);
-    } else {
-      glUniformMatrix4fv(prog["u_model"], 1, GL_FALSE, glm::value_ptr(inst.world[n]));
-      glm::mat3 nm = glm::transpose(glm::inverse(glm::mat3(inst.world[n])));
-      glUniformMatrix3fv(prog["u_normal_matrix"], 1, GL_FALSE, glm::value_ptr(nm));
-    }
+    if (skinned) glBindBufferBase(GL_UNIFORM_BUFFER, 0, inst.skin_ubos[node.skin]);
+    glm::mat3 normal_matrix = skinned ? glm::mat3(1.0f) : glm::transpose(glm::inverse(glm::mat3(inst.world[n])));
     const auto& prims = m.meshes[node.mesh].primitives;
     for (std::size_t pi = 0; pi < prims.size(); ++pi) {
       const Primitive& p = prims[pi];
@@ -84,18 +85,26 @@ void CharacterPass::draw(CharacterInstance& inst, GlProgram& prog, bool shading,
       if (skinned && !gp.skin_vbo) continue;
       Material mat;
       if (p.material >= 0) mat = m.materials[p.material];
+      const MaterialTextures& tex = p.material >= 0 ? inst.gpu->materials[p.material] : inst.gpu->no_material;
+      bool normal_mapped = lit && tex.has_normal && gp.has_tangents;
+      GlProgram& prog = !lit ? depth_ : normal_mapped ? lit_normal_mapped_ : lit_;
+      if (prog.id() != current) glUseProgram(current = prog.id());
+      glUniform1i(prog["u_skinned"], skinned ? 1 : 0);
+      if (!skinned) {
+        glUniformMatrix4fv(prog["u_model"], 1, GL_FALSE, glm::value_ptr(inst.world[n]));
+        glUniformMatrix3fv(prog["u_normal_matrix"], 1, GL_FALSE, glm::value_ptr(normal_matrix));
+      }
       if (mat.double_sided) glDisable(GL_CULL_FACE);
       else glEnable(GL_CULL_FACE);
-      if (shading) {
-        const MaterialTextures& tex = p.material >= 0 ? inst.gpu->materials[p.material] : inst.gpu->no_material;
-        bool use_normal = tex.has_normal && gp.has_tangents;
+      if (lit) {
         glActiveTexture(GL_TEXTURE0);
         glBindTexture(GL_TEXTURE_2D, tex.base);
-        glActiveTexture(GL_TEXTURE1);
-        glBindTexture(GL_TEXTURE_2D, use_normal ? tex.normal : inst.gpu->no_material.normal);
-        glUniform1i(prog["u_use_normal_tex"], use_normal ? 1 : 0);
+        if (normal_mapped) {
+          glActiveTexture(GL_TEXTURE1);
+          glBindTexture(GL_TEXTURE_2D, tex.normal);
+          glUniform1f(prog["u_normal_scale"], mat.normal_scale);
+        }
         glUniform4fv(prog["u_base_color"], 1, glm::value_ptr(mat.base_color));
-        glUniform1f(prog["u_normal_scale"], mat.normal_scale);
         glUniform1f(prog["u_roughness"], mat.roughness);
         glUniform1f(prog["u_metallic"], mat.metallic);
         glUniform3fv(prog["u_emissive"], 1, glm::value_ptr(mat.emissive));

@@ -25,8 +25,9 @@ class CharacterPass {
   void draw_depth(std::vector<CharacterInstance>& instances, const glm::mat4& view_proj, float max_error_m, FrameStats& stats);
 
  private:
-  void draw(CharacterInstance& inst, GlProgram& prog, bool shading, float max_error_m, FrameStats& stats);
-  GlProgram lit_, depth_;
+  // `lit`: draw with the lit programs (the plain one or the normal-mapped one, by primitive), else `depth_`.
+  void draw(CharacterInstance& inst, bool lit, float max_error_m, FrameStats& stats);
+  GlProgram lit_, lit_normal_mapped_, depth_;
 };
 
 }  // namespace dubravka::render

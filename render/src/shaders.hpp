@@ -106,16 +106,19 @@ vec4 finish(vec3 c, float alpha) {
 }
 )";
 
+// NORMAL_MAP defined: the variant for primitives with a normal map and tangents. A separate program rather
+// than a uniform switch: on llvmpipe the switched-off code still cost ~1% of a frame (bench/README.md).
 inline constexpr const char* kCharacterFragment = R"(
 in vec3 v_world;
 in vec3 v_normal;
 in vec2 v_uv;
 in vec4 v_tangent;
 uniform sampler2D u_base_tex;
+#ifdef NORMAL_MAP
 uniform sampler2D u_normal_tex;
-uniform bool u_use_normal_tex;
-uniform vec4 u_base_color;
 uniform float u_normal_scale;
+#endif
+uniform vec4 u_base_color;
 uniform float u_roughness;
 uniform float u_metallic;
 uniform vec3 u_emissive;
@@ -129,7 +132,8 @@ void main() {
   vec3 geo = normalize(v_normal);
   if (!gl_FrontFacing) geo = -geo;
   vec3 n = geo;
-  if (u_use_normal_tex) {
+#ifdef NORMAL_MAP
+  {
     vec3 t = v_tangent.xyz - n * dot(n, v_tangent.xyz);
     if (dot(t, t) > 1e-12) {
       t = normalize(t);
@@ -139,6 +143,7 @@ void main() {
       n = normalize(mat3(t, b, n) * tn);
     }
   }
+#endif
   vec3 v = normalize(u_camera_pos - v_world);
   vec3 albedo = base.rgb;
   float sh = shadow_at(v_world, geo);
