@@ -16,6 +16,7 @@
 #include <future>
 #include <mutex>
 #include <optional>
+#include <random>
 #include <sstream>
 #include <unistd.h>
 
@@ -86,6 +87,21 @@ struct Pass {
 };
 
 double logistic(double x) { return 1.0 / (1.0 + std::exp(-x)); }
+
+// Digital silence (exact zeros: synthetic speech, padded or edited files) gives frames of zero
+// energy whose log spectra throw the cepstral mean, and with it every frame's scores, far off.
+// One least significant bit of triangular noise fixes that without changing real audio. The seed is
+// fixed so that the same audio always decodes the same way (pocketsphinx's own -dither draws from
+// one process-wide generator: a result would depend on what was decoded before, on any thread).
+std::vector<std::int16_t> dithered(std::span<const std::int16_t> samples) {
+  std::vector<std::int16_t> out(samples.begin(), samples.end());
+  std::minstd_rand rng(12345);
+  for (auto& s : out) {
+    const int noise = static_cast<int>(rng() % 2) - static_cast<int>(rng() % 2);
+    s = static_cast<std::int16_t>(std::clamp(s + noise, -32768, 32767));
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -197,8 +213,14 @@ Recognizer::Recognizer(RecognizerOptions options) : impl_(std::make_unique<Impl>
   const std::string hmm_s = hmm.string(), dict_s = dict.string();
   // Whole utterances: cepstral mean from the utterance itself (-cmn current); the phone loop uses
   // context-independent phones (fast). Word insertion penalties are set per search (set_grammar).
+  // -compallsen: pocketsphinx scores each frame relative to its best senone among those it computed;
+  // by default only the active ones, which differ between the grammar and the phone loop, so their
+  // scores would not be comparable. Computing every senone in both gives one reference and makes
+  // the phone-loop test a true likelihood ratio (in noise it was off by tens of units a frame).
+  // (It doubles the decoding cost; -topn 8 on top gained little for another 40 %.)
   std::vector<std::string> args = {"-hmm", hmm_s, "-dict", dict_s, "-samprate", "16000", "-allphone_ci", "yes",
-                                    "-remove_noise", "yes", "-remove_silence", "no", "-cmn", "current"};
+                                    "-remove_noise", "yes", "-remove_silence", "no", "-cmn", "current",
+                                    "-compallsen", "yes"};
   if (const char* env = std::getenv("DUBRAVKA_PS_ARGS")) {
     std::istringstream in(env);
     std::string a;
@@ -346,6 +368,11 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
     out.cpu_seconds = thread_cpu_seconds() - cpu0;
     return out;
   }
+  std::vector<std::int16_t> dither_buffer;
+  if (d.options.dither) {
+    dither_buffer = dithered(samples);
+    samples = dither_buffer;
+  }
   // The phone loop runs on its own decoder, on another thread, while the grammars are tried here.
   double phone_cpu = 0;
   std::future<std::vector<Segment>> phone_future = std::async(std::launch::async, [&d, samples, &phone_cpu] {
@@ -399,8 +426,11 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
       if (!is_filler(s.word)) {
         word_llr.push_back(llr);
         worst = std::max(worst, llr);
-      } else if (len >= 15) {
-        worst = std::max(worst, llr);  // silence or noise laid over speech
+      } else if (len >= 15 && s.start > span_a && s.end < span_b) {
+        // Silence laid over speech between words. Not at the edges: there the lead-in and tail are
+        // background noise, which the phone loop fits as fricatives better than the silence model
+        // does; speech left to fillers there counts in the whole-utterance test.
+        worst = std::max(worst, llr);
       }
     }
     // Frames of the span: fillers inside it count too (from their first to the last word's end).

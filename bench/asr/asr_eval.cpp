@@ -2,7 +2,9 @@
 // out-of-grammar rejection, with confusion tables. Every utterance goes through the endpointer and
 // the recognizer as in the kiosk. Usage: asr_eval [--quick] [--verbose] [--threads N]
 #include <atomic>
+#include <cctype>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -11,6 +13,7 @@
 #include <thread>
 
 #include "../../tests/asr/speech_corpus.hpp"
+#include "dubravka/asr/audio.hpp"
 #include "dubravka/asr/endpointer.hpp"
 #include "dubravka/asr/recognizer.hpp"
 
@@ -37,15 +40,17 @@ struct Outcome {
   std::vector<std::vector<DecodeAttempt>> attempts;  // per utterance
 };
 
+EndpointerOptions endpointer_options;
+
 Outcome run(Recognizer& rec, const Samples& audio) {
-  Endpointer ep;
+  Endpointer ep(endpointer_options);
   const int c = ep.add_channel("m", "left");
   std::vector<Utterance> utts;
   auto take = [&](std::vector<EndpointEvent> ev) {
     for (auto& e : ev)
       if (e.utterance) utts.push_back(std::move(*e.utterance));
   };
-  const Samples padded = pad(audio, 0.6, 0.8);
+  const Samples& padded = audio;  // silence or background noise before and after the speech is already there
   for (std::size_t i = 0; i < padded.size(); i += 320) {
     const std::size_t n = std::min<std::size_t>(320, padded.size() - i);
     take(ep.push(c, TimePoint{} + Duration(static_cast<std::int64_t>(i) * 62500), std::span<const std::int16_t>(padded.data() + i, n)));
@@ -76,6 +81,8 @@ int main(int argc, char** argv) {
   int threads = 2;
   int stride = 1;                // every stride-th item only (quick tuning runs)
   std::string only;              // items of the sets whose name contains this only
+  std::string save_audio;        // a folder: every selected item's audio as a WAV (to listen or decode alone)
+  std::string label;             // items whose label contains this only (with DUBRAVKA_ASR_DEBUG=1: one item's passes)
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--quick")) quick = true;
     else if (!std::strcmp(argv[i], "--verbose")) verbose = true;
@@ -85,6 +92,12 @@ int main(int argc, char** argv) {
       ropts.word_loop_wip = std::atof(argv[++i]);
     } else if (!std::strcmp(argv[i], "--stride") && i + 1 < argc) stride = std::max(1, std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only = argv[++i];
+    else if (!std::strcmp(argv[i], "--label") && i + 1 < argc) label = argv[++i];
+    else if (!std::strcmp(argv[i], "--no-dither")) ropts.dither = false;
+    else if (!std::strcmp(argv[i], "--save-audio") && i + 1 < argc) save_audio = argv[++i];
+    else if (!std::strcmp(argv[i], "--start-db") && i + 1 < argc) endpointer_options.start_db = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--hold-db") && i + 1 < argc) endpointer_options.hold_db = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--min-speech") && i + 1 < argc) endpointer_options.min_speech = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--dump") && i + 1 < argc) {
       dump = argv[++i];
       ropts.try_every_pass = true;
@@ -107,7 +120,7 @@ int main(int argc, char** argv) {
   for (auto& s : closed_sentences(grammars["tour"])) {
     for (std::size_t v = 0; v < voices.size(); ++v) {
       Samples a = speak(s, voices[v]);
-      if ((v + seed) % 2 == 0) a = add_noise(a, 20, seed);
+      a = (v + seed) % 2 == 0 ? pad_in_noise(a, 0.6, 0.8, 20, seed) : pad(a, 0.6, 0.8);
       items.push_back({"in-grammar (espeak-ng)", describe(voices[v]) + ((v + seed) % 2 == 0 ? " +noise20" : ""), s, "tour", std::move(a)});
     }
     ++seed;
@@ -116,7 +129,7 @@ int main(int argc, char** argv) {
   for (auto& s : std::vector<std::string>{"yes", "no", "not really", "it is", "i have been here before", "yeah"}) {
     for (std::size_t v = 0; v < voices.size(); ++v) {
       Samples a = speak(s, voices[v]);
-      if (v % 2 == 1) a = add_noise(a, 15, seed++);
+      a = v % 2 == 1 ? pad_in_noise(a, 0.6, 0.8, 15, seed++) : pad(a, 0.6, 0.8);
       items.push_back({"answers (espeak-ng)", describe(voices[v]), s, "firsttime", std::move(a)});
     }
   }
@@ -129,7 +142,7 @@ int main(int argc, char** argv) {
       for (double gain : {0.0, -12.0})
         for (double snr : {99.0, 20.0, 10.0}) {
           Samples a = scale(speed(r.samples, sp), gain);
-          if (snr < 90) a = add_noise(a, snr, seed++);
+          a = snr < 90 ? pad_in_noise(a, 0.6, 0.8, snr, seed++) : pad(a, 0.6, 0.8);
           std::ostringstream l;
           l << r.name << " x" << sp << " " << gain << "dB" << (snr < 90 ? " snr" + std::to_string(static_cast<int>(snr)) : "");
           items.push_back({yesno ? "yes/no (real speakers)" : "other words (real)", l.str(), ref, "firsttime", std::move(a)});
@@ -141,11 +154,11 @@ int main(int argc, char** argv) {
   for (auto& s : out_of_grammar_sentences())
     for (std::size_t v = 0; v < voices.size(); v += (quick ? 2 : 1)) {
       Samples a = speak(s, voices[v]);
-      if (v % 2 == 1) a = add_noise(a, 20, seed++);
+      a = v % 2 == 1 ? pad_in_noise(a, 0.6, 0.8, 20, seed++) : pad(a, 0.6, 0.8);
       items.push_back({"out-of-grammar (espeak-ng)", describe(voices[v]) + ": " + s, "", "tour", std::move(a)});
     }
   for (auto set : {librispeech_clips(), rhasspy_clips(), pocketsphinx_librivox_clips()})
-    for (auto& r : set) items.push_back({"out-of-grammar (real)", r.name + ": " + r.text, "", "tour", r.samples});
+    for (auto& r : set) items.push_back({"out-of-grammar (real)", r.name + ": " + r.text, "", "tour", pad(r.samples, 0.6, 0.8)});
   // Real in-grammar: each recording set against a grammar of its own sentences.
   auto own = [&](const std::vector<Recording>& set, const std::string& key) {
     std::vector<std::string> sentences;
@@ -156,21 +169,32 @@ int main(int argc, char** argv) {
       sentences.push_back(r.text);
     }
     grammars[key] = sentence_grammar(sentences, key);
-    for (auto& r : set) items.push_back({"in-grammar (real)", r.name, r.text, key, r.samples});
+    for (auto& r : set) items.push_back({"in-grammar (real)", r.name, r.text, key, pad(r.samples, 0.6, 0.8)});
   };
   own(librispeech_clips(), "librispeech");
   own(pocketsphinx_librivox_clips(), "librivox");
   {
     auto cards = pocketsphinx_cards_clips();
     grammars["cards"] = read_text(pocketsphinx_testdata_dir() / "cards" / "cards.gram");
-    for (auto& r : cards) items.push_back({"in-grammar (real)", r.name, r.text, "cards", r.samples});
+    for (auto& r : cards) items.push_back({"in-grammar (real)", r.name, r.text, "cards", pad(r.samples, 0.6, 0.8)});
   }
 
-  if (stride > 1 || !only.empty()) {
+  if (stride > 1 || !only.empty() || !label.empty()) {
     std::vector<Item> kept;
     for (std::size_t i = 0; i < items.size(); ++i)
-      if (i % static_cast<std::size_t>(stride) == 0 && items[i].set.find(only) != std::string::npos) kept.push_back(std::move(items[i]));
+      if (i % static_cast<std::size_t>(stride) == 0 && items[i].set.find(only) != std::string::npos &&
+          items[i].label.find(label) != std::string::npos)
+        kept.push_back(std::move(items[i]));
     items = std::move(kept);
+  }
+  if (!save_audio.empty()) {
+    std::filesystem::create_directories(save_audio);
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      std::string name = items[i].label.substr(0, 60);
+      for (char& ch : name)
+        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+      save_wav(std::filesystem::path(save_audio) / (std::to_string(i) + "_" + name + ".wav"), PcmAudio{16000, items[i].samples});
+    }
   }
   std::vector<Outcome> outcomes(items.size());
   std::atomic<std::size_t> next{0};

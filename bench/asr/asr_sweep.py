@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
 """Threshold sweep over `asr_eval --dump FILE`: every pass's scores per utterance, decided offline
 with other utterance/word thresholds and word-loop factors, so tuning needs no second decoding run.
-Usage: asr_sweep.py DUMP [--top N]"""
+Usage: asr_sweep.py DUMP [--top N] [--holdout]
+--holdout: choose the thresholds on the even-numbered utterances only and report the odd-numbered ones
+(held out) beside them, to see how much the choice fits the evaluation set itself."""
+import argparse
 import itertools
-import sys
 
 TARGETS = {"in-grammar (espeak-ng)": 0.95, "yes/no (real speakers)": 0.95, "out-of-grammar": 0.90}
 
@@ -49,15 +51,23 @@ def score(items, u, w, f, a):
 
 
 def main():
-    items = load(sys.argv[1])
+    ap = argparse.ArgumentParser()
+    ap.add_argument("dump")
+    ap.add_argument("--top", type=int, default=10)
+    ap.add_argument("--holdout", action="store_true")
+    args = ap.parse_args()
+    items = load(args.dump)
+    tune, held = (items[0::2], items[1::2]) if args.holdout else (items, [])
     rows = []
-    for u, w, f, a in itertools.product(range(30, 70, 2), range(40, 160, 10), (0.6, 0.75, 1.0), (15, 20, 25, 30, 35, 40, 50, 1e9)):
-        r = score(items, u, w, f, a)
+    for u, w, f, a in itertools.product(range(30, 80, 2), range(40, 160, 10), (0.6, 0.75, 1.0), (15, 20, 25, 30, 35, 40, 45, 50, 60, 1e9)):
+        r = score(tune, u, w, f, a)
         worst = min(r.get(k, 1) / t for k, t in TARGETS.items())
         rows.append((worst, u, w, f, a, r))
     rows.sort(key=lambda x: -x[0])
-    for worst, u, w, f, a, r in rows[: int(sys.argv[3]) if len(sys.argv) > 3 else 10]:
+    for worst, u, w, f, a, r in rows[: args.top]:
         print(f"{worst:.3f} u={u} w={w} f={f} whole={a:g} " + " ".join(f"{k}={v:.3f}" for k, v in sorted(r.items())))
+        if held:
+            print("      held out: " + " ".join(f"{k}={v:.3f}" for k, v in sorted(score(held, u, w, f, a).items())))
 
 
 if __name__ == "__main__":

@@ -1,13 +1,19 @@
 // ASR benchmarks. The figure of the issue: real-time factor of whole-utterance decoding with both
 // channels decoding at once (one decoder each, as AsrPipeline runs them), target < 0.1 each.
-// Also: the endpointer's cost per second of two-channel audio.
+// Also: the endpointer's cost per second of two-channel audio, and the time from the end of speech
+// to the recognition message on the bus (target: median under 300 ms beyond the end silence).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <mutex>
 #include <thread>
 
 #include "../../tests/asr/speech_corpus.hpp"
 #include "dubravka/asr/endpointer.hpp"
+#include "dubravka/asr/pipeline.hpp"
 #include "dubravka/asr/recognizer.hpp"
+#include "dubravka/core/clock.hpp"
+#include "dubravka/core/local_bus.hpp"
 
 using namespace dubravka;
 using namespace dubravka::asr;
@@ -89,6 +95,51 @@ void BM_EndpointerTwoChannels(benchmark::State& state) {
   state.counters["audio_s_per_s"] = benchmark::Counter(a.size() / 16000.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_EndpointerTwoChannels)->Unit(benchmark::kMillisecond);
+
+// Five questions spoken into one microphone, delivered in real time as a device would; for each, the
+// time from the end of speech (the endpointer's speech-end message) to the recognized or unrecognized
+// message, minus the configured 0.5 s end silence that has to pass before anyone can know speech ended.
+void BM_LatencyFromTheEndOfSpeech(benchmark::State& state) {
+  const std::string jsgf = "#JSGF V1.0;\ngrammar t;\npublic <s> = how high are the walls | where is the cathedral | yes | no | who is saint blaise;\n";
+  const Samples audio = questions_in_a_row({"yes", "how high are the walls", "no", "where is the cathedral", "who is saint blaise"});
+  std::vector<double> beyond;
+  for (auto _ : state) {
+    LocalBus bus;
+    SystemClock clock;
+    std::mutex mutex;
+    std::vector<TimePoint> ends, results;
+    SubscribeOptions inline_delivery;
+    inline_delivery.delivery = Delivery::Inline;
+    auto sub = bus.subscribe("input.speech.*", [&](const Message& m) {
+      std::lock_guard lock(mutex);
+      if (m.type == "input.speech.activity" && !m.get<SpeechActivity>()->speaking) ends.push_back(m.origin);
+      if (m.type == "input.speech.recognized" || m.type == "input.speech.unrecognized") results.push_back(m.created);
+    }, inline_delivery);
+    AsrOptions options;
+    options.endpoint.end_silence = 0.5;
+    AsrPipeline asr(bus, clock, options);
+    RecognitionGrammar g;
+    g.name = "Tour";
+    g.jsgf = jsgf;
+    asr.set_grammar(g);
+    asr.add_microphone("left", "left");
+    speak_into_microphone(bus, clock, audio, "left");
+    asr.finish();
+    std::lock_guard lock(mutex);
+    if (results.size() != ends.size()) {
+      state.SkipWithError("not one result per utterance");
+      return;
+    }
+    std::sort(results.begin(), results.end());
+    for (std::size_t i = 0; i < results.size(); ++i) beyond.push_back(to_seconds(results[i] - ends[i]) * 1000.0 - 500.0);
+  }
+  std::sort(beyond.begin(), beyond.end());
+  if (beyond.empty()) return;
+  state.counters["median_ms"] = beyond[beyond.size() / 2];
+  state.counters["max_ms"] = beyond.back();
+  state.counters["utterances"] = static_cast<double>(beyond.size());
+}
+BENCHMARK(BM_LatencyFromTheEndOfSpeech)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 
 }  // namespace
 

@@ -1,6 +1,6 @@
 // The recognizer on the bus, with its sources: messages and their fields, grammar switching,
 // collisions, a device failing mid-utterance, PortAudio without any sound device (this machine), and
-// the latency from the end of speech to the recognition message.
+// each utterance answered after its own end of speech (how long after: bench_asr).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -279,7 +279,9 @@ TEST(AsrPipeline, PortAudioWithoutTheDeviceFailsGracefully) {
 
 // Microphone audio delivered at its real pace: the recognition message follows the end of speech
 // by the end-of-speech silence plus the decoding time.
-TEST(AsrPipeline, LatencyFromTheEndOfSpeech) {
+// Every utterance delivered in real time gets its result after its own end of speech. How long after
+// is a speed figure: bench_asr BM_LatencyFromTheEndOfSpeech measures it.
+TEST(AsrPipeline, EachUtteranceInRealTimeGetsItsResultAfterItsEnd) {
   LocalBus bus;
   SystemClock clock;
   Recorder rec(bus);
@@ -288,18 +290,7 @@ TEST(AsrPipeline, LatencyFromTheEndOfSpeech) {
   AsrPipeline asr(bus, clock, options);
   asr.set_grammar(grammar("Tour", kGrammar));
   asr.add_microphone("left", "left");
-  Samples audio(8000, 0);
-  for (auto* s : {"yes", "how high are the walls", "no", "where is the cathedral", "who is saint blaise"}) {
-    Samples q = pad(trim(speak(s, {"en-us", 150, 50})), 0, 1.2);
-    audio.insert(audio.end(), q.begin(), q.end());
-  }
-  audio = add_noise(audio, 35, 3);
-  CaptureOptions co;
-  co.realtime = true;
-  Capture cap(bus, clock, co);
-  cap.add(std::make_unique<MemorySource>(audio, SourceSpec{"left", "left"}, clock.now()));
-  cap.start();
-  cap.wait_files();
+  speak_into_microphone(bus, clock, questions_in_a_row({"yes", "how high are the walls", "no", "where is the cathedral", "who is saint blaise"}), "left");
   asr.finish();
   auto ends = rec.of("input.speech.activity");
   std::vector<TimePoint> speech_end;
@@ -310,9 +301,10 @@ TEST(AsrPipeline, LatencyFromTheEndOfSpeech) {
   std::sort(results.begin(), results.end(), [](auto& a, auto& b) { return a.origin < b.origin; });
   ASSERT_EQ(results.size(), speech_end.size());
   ASSERT_EQ(results.size(), 5u);
-  std::vector<double> beyond;
-  for (std::size_t i = 0; i < results.size(); ++i) beyond.push_back(to_seconds(results[i].created - speech_end[i]) - 0.5);
-  std::sort(beyond.begin(), beyond.end());
-  std::cout << "latency beyond the 0.5 s end silence: median " << beyond[beyond.size() / 2] * 1000 << " ms, max " << beyond.back() * 1000 << " ms\n";
-  EXPECT_LT(beyond[beyond.size() / 2], 0.3);
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    EXPECT_GE(results[i].created, speech_end[i] + std::chrono::milliseconds(500)) << "result " << i << " before its end silence passed";
+    if (i + 1 < results.size()) {
+      EXPECT_LT(results[i].created, speech_end[i + 1]) << "result " << i << " came only after the next utterance ended";
+    }
+  }
 }

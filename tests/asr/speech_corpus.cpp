@@ -1,5 +1,7 @@
 #include "speech_corpus.hpp"
 
+#include "dubravka/asr/capture.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -57,10 +59,9 @@ double speech_level_db(const Samples& s) {
 
 static std::int16_t clip(double v) { return static_cast<std::int16_t>(std::clamp(std::lround(v), -32768L, 32767L)); }
 
-Samples add_noise(const Samples& samples, double snr_db, unsigned seed) {
+static Samples add_noise_at(const Samples& samples, double speech, double snr_db, unsigned seed) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> n(0, 1);
-  const double speech = speech_level_db(samples);
   const double noise_rms = 32768.0 * std::pow(10.0, (speech - snr_db) / 20.0);
   Samples out(samples.size());
   double rumble = 0;
@@ -71,6 +72,14 @@ Samples add_noise(const Samples& samples, double snr_db, unsigned seed) {
     out[i] = clip(samples[i] + noise_rms * v);
   }
   return out;
+}
+
+Samples add_noise(const Samples& samples, double snr_db, unsigned seed) {
+  return add_noise_at(samples, speech_level_db(samples), snr_db, seed);
+}
+
+Samples pad_in_noise(const Samples& clip, double before_s, double after_s, double snr_db, unsigned seed) {
+  return add_noise_at(pad(clip, before_s, after_s), speech_level_db(clip), snr_db, seed);
 }
 
 Samples pad(const Samples& samples, double before_s, double after_s) {
@@ -282,6 +291,24 @@ std::string sentence_grammar(const std::vector<std::string>& sentences, const st
   std::string g = "#JSGF V1.0;\ngrammar " + name + ";\npublic <s> = ";
   for (std::size_t i = 0; i < sentences.size(); ++i) g += (i ? " | " : "") + sentences[i];
   return g + ";\n";
+}
+
+Samples questions_in_a_row(const std::vector<std::string>& texts) {
+  Samples audio(8000, 0);
+  for (auto& s : texts) {
+    Samples q = pad(trim(speak(s, {"en-us", 150, 50})), 0, 1.2);
+    audio.insert(audio.end(), q.begin(), q.end());
+  }
+  return add_noise(audio, 35, 3);
+}
+
+void speak_into_microphone(Bus& bus, Clock& clock, const Samples& audio, const std::string& name) {
+  CaptureOptions options;
+  options.realtime = true;
+  Capture capture(bus, clock, options);
+  capture.add(std::make_unique<MemorySource>(audio, SourceSpec{name, name}, clock.now()));
+  capture.start();
+  capture.wait_files();
 }
 
 }  // namespace dubravka::asr::testing

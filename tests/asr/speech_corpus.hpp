@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "dubravka/asr/jsgf.hpp"
+#include "dubravka/core/bus.hpp"
+#include "dubravka/core/clock.hpp"
 
 namespace dubravka::asr::testing {
 
@@ -29,6 +31,9 @@ Samples speak(const std::string& text, const Voice& voice);
 // a little low-passed rumble), reproducible for a seed.
 Samples add_noise(const Samples& samples, double snr_db, unsigned seed);
 Samples pad(const Samples& samples, double before_s, double after_s);
+// The clip with silence before and after it and background noise over all of it, as in a room where
+// the noise was there before the visitor spoke (SNR against the clip's own speech level).
+Samples pad_in_noise(const Samples& clip, double before_s, double after_s, double snr_db, unsigned seed);
 // Without the leading and trailing silence (10 ms frames below -50 dBFS).
 Samples trim(const Samples& samples);
 Samples scale(const Samples& samples, double gain_db);
@@ -68,5 +73,10 @@ std::vector<Recording> pocketsphinx_cards_clips();
 
 // "a b c" -> "#JSGF V1.0; grammar g; public <s> = a b c | ...;"
 std::string sentence_grammar(const std::vector<std::string>& sentences, const std::string& name = "g");
+
+// Questions spoken one after another (en-us, 150 wpm), 1.2 s apart, in quiet background noise.
+Samples questions_in_a_row(const std::vector<std::string>& texts);
+// Plays `audio` into microphone `name` (area `name`) in real time, as a device would, until it is all delivered.
+void speak_into_microphone(Bus& bus, Clock& clock, const Samples& audio, const std::string& name);
 
 }  // namespace dubravka::asr::testing

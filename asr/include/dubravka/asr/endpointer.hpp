@@ -29,7 +29,7 @@ struct EndpointerOptions {
   double start_speech = 0.08;      // s of own speech that starts one
   double pre_roll = 0.25;          // s of audio kept before the start (the decoder needs a lead-in)
   double tail = 0.15;              // s kept after the last speech frame
-  double min_speech = 0.15;        // s: shorter bursts (clicks, coughs) are dropped
+  double min_speech = 0.10;        // s: shorter bursts (clicks) are dropped; a "yes" in 10 dB noise has ~0.11 s above the hold threshold
   double max_utterance = 15.0;     // s: longer speech is cut here
   double start_db = 10.0;          // above the noise floor to count as speech
   double hold_db = 6.0;            // above the noise floor to go on counting once speaking

@@ -31,15 +31,16 @@ struct RecognizerOptions {
   std::filesystem::path extra_dictionary;  // "" = the project's asr/data/dubravka.dict
   // Acceptance: per-frame log-likelihood ratio (phone loop minus grammar path, pocketsphinx score
   // units) for the utterance and for its worst word; larger means a worse fit.
-  double max_utterance_llr = 46.0;
-  double max_word_llr = 100.0;
-  double max_whole_llr = 25.0;          // the same over the whole utterance, fillers included
-  double open_factor = 0.75;            // thresholds for the word-loop passes are multiplied by this
+  double max_utterance_llr = 47.0;
+  double max_word_llr = 110.0;
+  double max_whole_llr = 38.0;          // the same over the whole utterance, fillers included
+  double open_factor = 0.5;             // thresholds for the word-loop passes are multiplied by this
   // Word insertion penalties. A fixed sentence pays per word, so a heavy penalty makes the search
   // prefer short sentences and lose long ones to silence ("walls" for "how long are the walls");
   // in a word loop it stops strings of short words from covering unrelated speech.
   double sentence_wip = 0.65;
   double word_loop_wip = 1e-3;
+  bool dither = true;                   // one bit of fixed-seed noise against digital silence
   bool unbounded_pass = false;          // also try the grammar with its repetitions unbounded
   bool open_decode = false;             // decode rejected speech with the en-us language model for the log
   bool try_every_pass = false;          // evaluation: score every pass even after one accepted (Decoded::attempts)
