@@ -50,10 +50,10 @@ Outcome run(Recognizer& rec, const Samples& audio) {
     for (auto& e : ev)
       if (e.utterance) utts.push_back(std::move(*e.utterance));
   };
-  const Samples& padded = audio;  // silence or background noise before and after the speech is already there
-  for (std::size_t i = 0; i < padded.size(); i += 320) {
-    const std::size_t n = std::min<std::size_t>(320, padded.size() - i);
-    take(ep.push(c, TimePoint{} + Duration(static_cast<std::int64_t>(i) * 62500), std::span<const std::int16_t>(padded.data() + i, n)));
+  // `audio` already has its silence or background noise before and after the speech.
+  for (std::size_t i = 0; i < audio.size(); i += 320) {
+    const std::size_t n = std::min<std::size_t>(320, audio.size() - i);
+    take(ep.push(c, TimePoint{} + Duration(static_cast<std::int64_t>(i) * 62500), std::span<const std::int16_t>(audio.data() + i, n)));
   }
   take(ep.flush());
   Outcome o;

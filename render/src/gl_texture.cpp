@@ -25,4 +25,11 @@ GLuint make_solid_texture(std::uint8_t r, std::uint8_t g, std::uint8_t b, bool s
   return make_texture(img, Texture{}, srgb);
 }
 
+void set_unmipmapped_clamped_sampling(GLenum filter) {
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, static_cast<GLint>(filter));
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, static_cast<GLint>(filter));
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+}
+
 }  // namespace dubravka::render

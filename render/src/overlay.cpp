@@ -8,6 +8,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "gl_texture.hpp"
+
 namespace dubravka::render {
 namespace {
 
@@ -101,10 +103,7 @@ struct Overlay::Impl {
     glBindTexture(GL_TEXTURE_2D, l.texture);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, l.width, l.height, 0, GL_RED, GL_UNSIGNED_BYTE, mask.data);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    set_unmipmapped_clamped_sampling(GL_NEAREST);
     return labels.emplace(key, l).first->second;
   }
 };
