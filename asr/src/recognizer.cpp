@@ -13,7 +13,8 @@
 #include <cstdarg>
 #include <cstdio>
 #include <fstream>
-#include <future>
+#include <filesystem>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <random>
@@ -107,8 +108,9 @@ std::vector<std::int16_t> dithered(std::span<const std::int16_t> samples) {
 
 struct Recognizer::Impl {
   RecognizerOptions options;
-  ps_decoder_t* ps = nullptr;        // grammars and keywords
-  ps_decoder_t* phone_ps = nullptr;  // the phone loop, decoded at the same time on another thread
+  ps_decoder_t* ps = nullptr;        // grammars and keywords, searched on the phone loop's scores
+  ps_decoder_t* phone_ps = nullptr;  // the phone loop; computes the senone scores and logs them
+  std::filesystem::path score_dir;   // where phone_ps logs each utterance's senone scores
   std::filesystem::path model;
   std::string grammar_name;
   bool has_grammar = false;
@@ -122,21 +124,42 @@ struct Recognizer::Impl {
   ~Impl() {
     if (ps) ps_free(ps);
     if (phone_ps) ps_free(phone_ps);
+    std::error_code ec;
+    if (!score_dir.empty()) std::filesystem::remove_all(score_dir, ec);
   }
 
-  std::vector<Segment> run(const std::string& search, std::span<const std::int16_t> samples, std::string* hyp_out) {
-    return run_on(ps, search, samples, hyp_out);
+  // The phone loop on the audio itself. A fresh stream (frame numbers from 0) and the whole utterance
+  // at once, so that cepstral mean normalisation uses this utterance alone: every decode is
+  // independent of the ones before. Returns the senone score log of this utterance.
+  std::vector<Segment> run_phone_loop(std::span<const std::int16_t> samples, std::filesystem::path* scores) {
+    std::error_code ec;
+    std::filesystem::create_directories(score_dir, ec);  // again, should a temp cleaner have taken it
+    for (auto& e : std::filesystem::directory_iterator(score_dir, ec)) std::filesystem::remove(e.path(), ec);
+    select(phone_ps, "_phone");
+    ps_start_utt(phone_ps);
+    ps_process_raw(phone_ps, samples.data(), samples.size(), FALSE, TRUE);
+    ps_end_utt(phone_ps);
+    scores->clear();
+    for (auto& e : std::filesystem::directory_iterator(score_dir, ec)) *scores = e.path();
+    return segments(phone_ps, "_phone", nullptr);
   }
 
-  static std::vector<Segment> run_on(ps_decoder_t* ps, const std::string& search, std::span<const std::int16_t> samples, std::string* hyp_out) {
+  // A grammar, keyword or language-model search over senone scores already computed: the scores are
+  // the same for every search (all senones, one reference), so they are computed once per utterance.
+  std::vector<Segment> run(const std::string& search, std::FILE* scores, std::string* hyp_out) {
+    select(ps, search);
+    std::rewind(scores);
+    ps_decode_senscr(ps, scores);
+    return segments(ps, search, hyp_out);
+  }
+
+  static void select(ps_decoder_t* decoder, const std::string& search) {
+    if (ps_set_search(decoder, search.c_str()) < 0) throw std::runtime_error("pocketsphinx: no search '" + search + "': " + take_errors());
+    ps_start_stream(decoder);
+  }
+
+  static std::vector<Segment> segments(ps_decoder_t* ps, const std::string& search, std::string* hyp_out) {
     std::vector<Segment> segs;
-    if (ps_set_search(ps, search.c_str()) < 0) throw std::runtime_error("pocketsphinx: no search '" + search + "': " + take_errors());
-    // A fresh stream (frame numbers from 0) and the whole utterance at once, so that cepstral mean
-    // normalisation uses this utterance alone: every decode is independent of the ones before.
-    ps_start_stream(ps);
-    ps_start_utt(ps);
-    ps_process_raw(ps, samples.data(), samples.size(), FALSE, TRUE);
-    ps_end_utt(ps);
     int32 score = 0;
     const char* hyp = ps_get_hyp(ps, &score);
     if (hyp_out) *hyp_out = hyp ? hyp : "";
@@ -217,24 +240,36 @@ Recognizer::Recognizer(RecognizerOptions options) : impl_(std::make_unique<Impl>
   // by default only the active ones, which differ between the grammar and the phone loop, so their
   // scores would not be comparable. Computing every senone in both gives one reference and makes
   // the phone-loop test a true likelihood ratio (in noise it was off by tens of units a frame).
-  // (It doubles the decoding cost; -topn 8 on top gained little for another 40 %.)
+  // (Computed once per utterance for all searches, see below; -topn 8 gained little for 40 % more.)
+  // -maxhmmpf 3000: the word loops tried on rejected speech are the costliest search; capped so, the
+  // whole evaluation gives the same figures (one more stray word rejected) in less time.
   std::vector<std::string> args = {"-hmm", hmm_s, "-dict", dict_s, "-samprate", "16000", "-allphone_ci", "yes",
                                     "-remove_noise", "yes", "-remove_silence", "no", "-cmn", "current",
-                                    "-compallsen", "yes"};
+                                    "-compallsen", "yes", "-maxhmmpf", "3000"};
   if (const char* env = std::getenv("DUBRAVKA_PS_ARGS")) {
     std::istringstream in(env);
     std::string a;
     while (in >> a) args.push_back(a);
   }
   args.insert(args.end(), options.decoder_args.begin(), options.decoder_args.end());
-  std::vector<char*> argv{const_cast<char*>("dubravka")};
-  for (auto& a : args) argv.push_back(a.data());
-  cmd_ln_t* config = cmd_ln_parse_r(nullptr, ps_args(), static_cast<int32>(argv.size()), argv.data(), FALSE);
-  if (!config) throw ModelError("pocketsphinx configuration refused: " + take_errors());
-  impl_->ps = ps_init(config);
-  impl_->phone_ps = impl_->ps ? ps_init(config) : nullptr;
-  cmd_ln_free_r(config);
-  if (!impl_->ps || !impl_->phone_ps) throw ModelError("pocketsphinx could not load " + dir.string() + ": " + take_errors());
+  // The phone loop logs its senone scores (a private directory, one file per utterance) and the
+  // grammar searches read them instead of computing them again.
+  std::string score_dir = (std::filesystem::temp_directory_path() / "dubravka-asr-XXXXXX").string();
+  if (!mkdtemp(score_dir.data())) throw ModelError("cannot create a directory for senone scores in " + std::filesystem::temp_directory_path().string());
+  impl_->score_dir = score_dir;
+  auto configure = [&](std::vector<std::string> a) {
+    std::vector<char*> argv{const_cast<char*>("dubravka")};
+    for (auto& x : a) argv.push_back(x.data());
+    cmd_ln_t* config = cmd_ln_parse_r(nullptr, ps_args(), static_cast<int32>(argv.size()), argv.data(), FALSE);
+    if (!config) throw ModelError("pocketsphinx configuration refused: " + take_errors());
+    ps_decoder_t* decoder = ps_init(config);
+    cmd_ln_free_r(config);
+    if (!decoder) throw ModelError("pocketsphinx could not load " + dir.string() + ": " + take_errors());
+    return decoder;
+  };
+  impl_->ps = configure(args);
+  args.insert(args.end(), {"-senlogdir", score_dir});
+  impl_->phone_ps = configure(args);
   if (ps_set_allphone_file(impl_->phone_ps, "_phone", phone_lm.string().c_str()) < 0)
     throw ModelError("pocketsphinx could not load the phone loop " + phone_lm.string() + ": " + take_errors());
   take_errors();
@@ -373,37 +408,28 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
     dither_buffer = dithered(samples);
     samples = dither_buffer;
   }
-  // The phone loop runs on its own decoder, on another thread, while the grammars are tried here.
-  double phone_cpu = 0;
-  std::future<std::vector<Segment>> phone_future = std::async(std::launch::async, [&d, samples, &phone_cpu] {
-    const double t0 = thread_cpu_seconds();
-    auto segs = Impl::run_on(d.phone_ps, "_phone", samples, nullptr);
-    phone_cpu = thread_cpu_seconds() - t0;
-    return segs;
-  });
+  // The phone loop first: it computes every senone's score, which the grammar passes then read.
+  std::filesystem::path score_file;
+  const std::vector<Segment> phone_segs = d.run_phone_loop(samples, &score_file);
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> scores(score_file.empty() ? nullptr : std::fopen(score_file.c_str(), "rb"), &std::fclose);
+  if (!scores)
+    throw std::runtime_error("pocketsphinx wrote no senone scores to " + d.score_dir.string() + ": " + take_errors());
   std::vector<double> phone_frame;  // per-frame acoustic score of the phone loop
   auto phone_scores = [&]() -> const std::vector<double>& {
     if (!phone_frame.empty()) return phone_frame;
-    auto segs = phone_future.get();
     int n = 0;
-    for (auto& s : segs) n = std::max(n, s.end + 1);
+    for (auto& s : phone_segs) n = std::max(n, s.end + 1);
     phone_frame.assign(static_cast<std::size_t>(std::max(n, 1)), 0.0);
-    for (auto& s : segs) {
+    for (auto& s : phone_segs) {
       const double per = s.ascr / (s.end - s.start + 1);
       for (int f = s.start; f <= s.end; ++f) phone_frame[static_cast<std::size_t>(f)] = per;
     }
     return phone_frame;
   };
-  struct Join {  // never leave the phone loop running on `samples` after returning
-    std::future<std::vector<Segment>>& f;
-    ~Join() {
-      if (f.valid()) f.wait();
-    }
-  } join{phone_future};
   std::string best_rejected;
   for (auto& pass : d.passes) {
     std::string hyp;
-    auto segs = d.run(pass.search, samples, &hyp);
+    auto segs = d.run(pass.search, scores.get(), &hyp);
     std::vector<const Segment*> words;
     for (auto& s : segs)
       if (!is_filler(s.word)) words.push_back(&s);
@@ -485,7 +511,7 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
   }
   if (!out.recognized && !d.kws_search.empty()) {
     std::string hyp;
-    auto segs = d.run(d.kws_search, samples, &hyp);
+    auto segs = d.run(d.kws_search, scores.get(), &hyp);
     for (auto& s : segs) {
       if (is_filler(s.word)) continue;
       RecognizedWord rw;
@@ -515,7 +541,7 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
       }
       if (d.has_lm) {
         std::string hyp;
-        d.run("_lm", samples, &hyp);
+        d.run("_lm", scores.get(), &hyp);
         std::string clean;
         std::istringstream in(hyp);
         std::string w;
@@ -528,8 +554,7 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
     out.text.clear();
   }
   take_errors();
-  if (phone_future.valid()) phone_future.wait();
-  out.cpu_seconds = thread_cpu_seconds() - cpu0 + phone_cpu;
+  out.cpu_seconds = thread_cpu_seconds() - cpu0;
   return out;
 }
 

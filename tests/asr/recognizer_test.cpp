@@ -4,6 +4,10 @@
 // tests run a subset and guard against regressions.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 
 #include "asr_test_support.hpp"
@@ -163,4 +167,34 @@ TEST(Recognizer, OutOfGrammarSpeechIsRejected) {
   }
   std::cout << "out-of-grammar rejected: " << rejected << "/" << total << "\n";
   EXPECT_GE(static_cast<double>(rejected) / total, 0.6);  // measured 80 % on the full set; target 90 %
+}
+
+// The grammar passes read the senone scores the phone loop logged for the same utterance: every
+// decode must use its own utterance's scores only, and nothing may be left in the temp folder.
+TEST(Recognizer, EachDecodeUsesItsOwnScoresAndLeavesNoFilesBehind) {
+  const Samples walls = pad(speak("how high are the walls", tour_voices()[0]), 0.3, 0.3);
+  const Samples palace = pad(speak("where is the rectors palace", tour_voices()[1]), 0.3, 0.3);
+  const std::filesystem::path tmp = std::filesystem::temp_directory_path() / ("dubravka-asr-test-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(tmp);
+  std::filesystem::create_directories(tmp);
+  const std::string old_tmpdir = std::getenv("TMPDIR") ? std::getenv("TMPDIR") : "";
+  ::setenv("TMPDIR", tmp.c_str(), 1);
+  {
+    Recognizer rec;
+    rec.set_grammar(grammar("Tour", tour_grammar()));
+    const Decoded a = rec.decode(walls);
+    const Decoded b = rec.decode(palace);
+    std::filesystem::remove_all(tmp);  // a temp cleaner takes the folder between two utterances
+    const Decoded c = rec.decode(walls);
+    EXPECT_EQ(a.text, "how high are the walls");
+    EXPECT_EQ(b.text, "where is the rectors palace");
+    EXPECT_EQ(c.text, a.text);
+    EXPECT_EQ(c.utterance_llr, a.utterance_llr);
+    EXPECT_EQ(c.worst_word_llr, a.worst_word_llr);
+  }
+  if (old_tmpdir.empty()) ::unsetenv("TMPDIR");
+  else ::setenv("TMPDIR", old_tmpdir.c_str(), 1);
+  std::error_code ec;
+  EXPECT_TRUE(!std::filesystem::exists(tmp, ec) || std::filesystem::is_empty(tmp, ec)) << tmp;
+  std::filesystem::remove_all(tmp, ec);
 }
