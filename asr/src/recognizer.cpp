@@ -13,6 +13,7 @@
 #include <cstdarg>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <filesystem>
 #include <memory>
 #include <mutex>
@@ -81,11 +82,50 @@ struct Segment {
   double ascr = 0;
 };
 
+// Sounding frames inside fillers reached from a word's edge without crossing a pause (kMaxGap
+// quiet frames in a row).
+template <class Sounding>
+int speech_attached_to_words(const std::vector<Segment>& segs, Sounding sounding) {
+  constexpr int kMaxGap = 8;
+  if (segs.empty()) return 0;
+  const int n = segs.back().end + 1;
+  std::vector<char> word(static_cast<std::size_t>(std::max(n, 0)), 0);
+  for (auto& s : segs)
+    if (!is_filler(s.word))
+      for (int f = std::max(s.start, 0); f <= s.end && f < n; ++f) word[static_cast<std::size_t>(f)] = 1;
+  std::vector<char> counted(word.size(), 0);
+  int total = 0;
+  auto walk = [&](int from, int step) {
+    for (int f = from, quiet = 0; f >= 0 && f < n && !word[static_cast<std::size_t>(f)] && quiet < kMaxGap; f += step) {
+      if (!sounding(f)) {
+        ++quiet;
+        continue;
+      }
+      quiet = 0;
+      if (!counted[static_cast<std::size_t>(f)]) total += counted[static_cast<std::size_t>(f)] = 1;
+    }
+  };
+  for (int f = 0; f < n; ++f) {
+    if (!word[static_cast<std::size_t>(f)]) continue;
+    if (f > 0 && !word[static_cast<std::size_t>(f - 1)]) walk(f - 1, -1);
+    if (f + 1 < n && !word[static_cast<std::size_t>(f + 1)]) walk(f + 1, +1);
+  }
+  return total;
+}
+
 struct Pass {
   std::string search;  // pocketsphinx search name
   double factor = 1.0;
   const char* label = "closed";
 };
+
+// The value that a `fraction` of `values` reach or exceed (the loudest 5 %: speech's peak level without a click).
+double nth_loudest(std::vector<double> values, double fraction) {
+  if (values.empty()) return -120.0;
+  const auto k = static_cast<std::size_t>(fraction * static_cast<double>(values.size() - 1));
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(k), values.end(), std::greater<>());
+  return values[k];
+}
 
 double logistic(double x) { return 1.0 / (1.0 + std::exp(-x)); }
 
@@ -393,12 +433,17 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
   out.audio_seconds = static_cast<double>(samples.size()) / 16000.0;
   const double cpu0 = thread_cpu_seconds();
   // Nothing to decode: no grammar, under 0.1 s, or no frame that could be speech.
+  std::vector<double> block_db;  // energy of each 10 ms block
   double loudest = -120;
   for (std::size_t i = 0; i + 160 <= samples.size(); i += 160) {
     double sum = 0;
     for (std::size_t k = i; k < i + 160; ++k) sum += (samples[k] / 32768.0) * (samples[k] / 32768.0);
-    loudest = std::max(loudest, sum > 0 ? 10 * std::log10(sum / 160) : -120.0);
+    block_db.push_back(sum > 0 ? 10 * std::log10(sum / 160) : -120.0);
+    loudest = std::max(loudest, block_db.back());
   }
+  const double speech_db = nth_loudest(block_db, 0.05) - 12.0;  // as loud as speech: within 12 dB of its peak
+  // Frame f's analysis window (25.6 ms from sample 160 f) is centred on block f + 1.
+  auto sounding = [&](int f) { return f + 1 >= 0 && static_cast<std::size_t>(f + 1) < block_db.size() && block_db[static_cast<std::size_t>(f + 1)] >= speech_db; };
   if (!d.has_grammar || samples.size() < 1600 || loudest < -65) {
     out.cpu_seconds = thread_cpu_seconds() - cpu0;
     return out;
@@ -481,8 +526,13 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
     const double max_word = d.options.max_word_llr * pass.factor;
     std::string text;
     for (auto* w : words) text += (text.empty() ? "" : " ") + base_word(w->word);
-    const bool accept = utt_llr <= max_utt && worst <= max_word && whole_llr <= d.options.max_whole_llr * pass.factor;
-    out.attempts.push_back({pass.label, text, utt_llr, worst, whole_llr, accept});
+    // Speech the grammar left to its fillers although it runs on from a word: a long sentence heard
+    // as "bye" with the rest given to noise. Sounds set apart from the words by a pause (a
+    // hesitation, a cough) do not count; the likelihood tests above judge them.
+    const double speech_left_out = speech_attached_to_words(segs, sounding) * 0.01;
+    const bool accept = utt_llr <= max_utt && worst <= max_word && whole_llr <= d.options.max_whole_llr * pass.factor &&
+                        speech_left_out <= d.options.max_speech_left_out;
+    out.attempts.push_back({pass.label, text, utt_llr, worst, whole_llr, speech_left_out, accept});
     if (out.recognized) continue;  // try_every_pass: scored, but the first accepted one stands
     if (best_rejected.empty() || accept) {
       out.utterance_llr = utt_llr;

@@ -107,6 +107,8 @@ int main(int argc, char** argv) {
       ropts.max_word_llr = std::atof(argv[++i]);
     } else if (!std::strcmp(argv[i], "--max-whole-llr") && i + 1 < argc) {
       ropts.max_whole_llr = std::atof(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--max-left-out") && i + 1 < argc) {
+      ropts.max_speech_left_out = std::atof(argv[++i]);
     } else if (!std::strcmp(argv[i], "--open-factor") && i + 1 < argc) ropts.open_factor = std::atof(argv[++i]);
   }
   std::map<std::string, std::string> grammars;
@@ -224,7 +226,7 @@ int main(int argc, char** argv) {
       out << items[i].set << '\t' << items[i].label << '\t' << items[i].reference << '\t' << items[i].grammar;
       for (auto& utt : outcomes[i].attempts) {
         out << '\t';
-        for (auto& a : utt) out << a.pass << ':' << a.text << ':' << a.utterance_llr << ':' << a.worst_word_llr << ':' << a.whole_llr << ';';
+        for (auto& a : utt) out << a.pass << ':' << a.text << ':' << a.utterance_llr << ':' << a.worst_word_llr << ':' << a.whole_llr << ':' << a.speech_left_out << ';';
       }
       out << '\n';
     }

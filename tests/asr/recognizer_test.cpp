@@ -166,7 +166,7 @@ TEST(Recognizer, OutOfGrammarSpeechIsRejected) {
     if (!recognize(rec, r.samples)) ++rejected;
   }
   std::cout << "out-of-grammar rejected: " << rejected << "/" << total << "\n";
-  EXPECT_GE(static_cast<double>(rejected) / total, 0.6);  // measured 80 % on the full set; target 90 %
+  EXPECT_GE(static_cast<double>(rejected) / total, 0.8);  // 12 of these 14; 93 % on the full set (target 90 %)
 }
 
 // The grammar passes read the senone scores the phone loop logged for the same utterance: every
@@ -197,4 +197,34 @@ TEST(Recognizer, EachDecodeUsesItsOwnScoresAndLeavesNoFilesBehind) {
   std::error_code ec;
   EXPECT_TRUE(!std::filesystem::exists(tmp, ec) || std::filesystem::is_empty(tmp, ec)) << tmp;
   std::filesystem::remove_all(tmp, ec);
+}
+
+// A long sentence outside the grammar that the search fits as one short phrase, giving the rest of
+// the speech to its noise fillers ("my children are hungry and tired" came out "sorry").
+TEST(Recognizer, ASentenceHeardAsAShortPhraseAndNoiseIsRejected) {
+  const Samples children = speak("my children are hungry and tired", tour_voices()[0]);
+  const Samples photo = speak("let us take a photograph together", tour_voices()[0]);
+  RecognizerOptions without_rule;
+  without_rule.max_speech_left_out = 1e9;
+  Recognizer lenient(without_rule);
+  lenient.set_grammar(grammar("Tour", tour_grammar()));
+  EXPECT_TRUE(recognize(lenient, children).has_value());  // what the rule is there for
+  EXPECT_TRUE(recognize(lenient, photo).has_value());
+  Recognizer& rec = shared_recognizer();
+  rec.set_grammar(grammar("Tour", tour_grammar()));
+  EXPECT_EQ(recognize(rec, children), std::nullopt);
+  EXPECT_EQ(recognize(rec, photo), std::nullopt);
+}
+
+// "Umm" and a short pause before the question: the hesitation is left to the fillers, but it is set
+// apart from the words by the pause, so it is not taken for speech the grammar failed to explain.
+TEST(Recognizer, AHesitationBeforeTheQuestionIsNotHeldAgainstIt) {
+  Samples audio = trim(speak("umm", tour_voices()[0]));
+  audio.resize(audio.size() + 1600, 0);  // 0.1 s
+  const Samples question = trim(speak("where is the cathedral", tour_voices()[0]));
+  audio.insert(audio.end(), question.begin(), question.end());
+  Recognizer& rec = shared_recognizer();
+  rec.set_grammar(grammar("t", "#JSGF V1.0;\ngrammar t;\npublic <s> = where is the cathedral | how high are the walls | yes | no;\n"));
+  EXPECT_EQ(recognize(rec, audio), "where is the cathedral");
+  EXPECT_EQ(recognize(rec, question), "where is the cathedral");
 }

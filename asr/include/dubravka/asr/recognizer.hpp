@@ -35,6 +35,9 @@ struct RecognizerOptions {
   double max_word_llr = 110.0;
   double max_whole_llr = 38.0;          // the same over the whole utterance, fillers included
   double open_factor = 0.5;             // thresholds for the word-loop passes are multiplied by this
+  // Speech (within 12 dB of the utterance's peak level) that the search gave to silence and noise
+  // fillers instead of words: a long sentence heard as "bye" plus noise. Seconds; not scaled.
+  double max_speech_left_out = 0.25;
   // Word insertion penalties. A fixed sentence pays per word, so a heavy penalty makes the search
   // prefer short sentences and lose long ones to silence ("walls" for "how long are the walls");
   // in a word loop it stops strings of short words from covering unrelated speech.
@@ -55,6 +58,7 @@ struct DecodeAttempt {
   double utterance_llr = 0.0;
   double worst_word_llr = 0.0;
   double whole_llr = 0.0;
+  double speech_left_out = 0.0;  // seconds as loud as speech that the search gave to fillers
   bool accepted = false;
 };
 
