@@ -31,9 +31,9 @@ struct RecognizerOptions {
   std::filesystem::path extra_dictionary;  // "" = the project's asr/data/dubravka.dict
   // Acceptance: per-frame log-likelihood ratio (phone loop minus grammar path, pocketsphinx score
   // units) for the utterance and for its worst word; larger means a worse fit.
-  double max_utterance_llr = 47.0;
+  double max_utterance_llr = 48.0;
   double max_word_llr = 110.0;
-  double max_whole_llr = 38.0;          // the same over the whole utterance, fillers included
+  double max_whole_llr = 40.0;          // the same over the whole utterance, fillers included
   double open_factor = 0.5;             // thresholds for the word-loop passes are multiplied by this
   // Speech (within 12 dB of the utterance's peak level) that the search gave to silence and noise
   // fillers instead of words: a long sentence heard as "bye" plus noise. Seconds; not scaled.
