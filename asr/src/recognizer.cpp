@@ -175,10 +175,12 @@ struct Recognizer::Impl {
     std::error_code ec;
     std::filesystem::create_directories(score_dir, ec);  // again, should a temp cleaner have taken it
     for (auto& e : std::filesystem::directory_iterator(score_dir, ec)) std::filesystem::remove(e.path(), ec);
+    const double t0 = thread_cpu_seconds();
     select(phone_ps, "_phone");
     ps_start_utt(phone_ps);
     ps_process_raw(phone_ps, samples.data(), samples.size(), FALSE, TRUE);
     ps_end_utt(phone_ps);
+    if (std::getenv("DUBRAVKA_ASR_DEBUG")) std::fprintf(stderr, "_phone: %.1f ms CPU\n", (thread_cpu_seconds() - t0) * 1e3);
     scores->clear();
     for (auto& e : std::filesystem::directory_iterator(score_dir, ec)) *scores = e.path();
     return segments(phone_ps, "_phone", nullptr);
@@ -187,9 +189,11 @@ struct Recognizer::Impl {
   // A grammar, keyword or language-model search over senone scores already computed: the scores are
   // the same for every search (all senones, one reference), so they are computed once per utterance.
   std::vector<Segment> run(const std::string& search, std::FILE* scores, std::string* hyp_out) {
+    const double t0 = thread_cpu_seconds();
     select(ps, search);
     std::rewind(scores);
     ps_decode_senscr(ps, scores);
+    if (std::getenv("DUBRAVKA_ASR_DEBUG")) std::fprintf(stderr, "%s: %.1f ms CPU\n", search.c_str(), (thread_cpu_seconds() - t0) * 1e3);
     return segments(ps, search, hyp_out);
   }
 
@@ -281,8 +285,8 @@ Recognizer::Recognizer(RecognizerOptions options) : impl_(std::make_unique<Impl>
   // scores would not be comparable. Computing every senone in both gives one reference and makes
   // the phone-loop test a true likelihood ratio (in noise it was off by tens of units a frame).
   // (Computed once per utterance for all searches, see below; -topn 8 gained little for 40 % more.)
-  // -maxhmmpf 3000: the word loops tried on rejected speech are the costliest search; capped so, the
-  // whole evaluation gives the same figures (one more stray word rejected) in less time.
+  // -maxhmmpf: at most 3000 HMMs a frame (1000 in the word loops, set per search below); capped so,
+  // the whole evaluation gives the same figures (two or three more stray words rejected) in less time.
   std::vector<std::string> args = {"-hmm", hmm_s, "-dict", dict_s, "-samprate", "16000", "-allphone_ci", "yes",
                                     "-remove_noise", "yes", "-remove_silence", "no", "-cmn", "current",
                                     "-compallsen", "yes", "-maxhmmpf", "3000"};
@@ -356,10 +360,14 @@ void Recognizer::set_grammar(const RecognitionGrammar& grammar) {
   // New searches under fresh names; the old ones are dropped only once everything is in place.
   const std::string gen = std::to_string(++d.generation);
   std::vector<Pass> passes;
-  // A search takes its word insertion penalty from the configuration when it is created.
-  auto add_jsgf = [&](const std::string& name, const std::string& text, double wip) {
+  // A search takes its word insertion penalty and HMM cap from the configuration when it is created.
+  // The word loops get the tighter cap: they are the costliest search, and tried on rejected speech.
+  auto add_jsgf = [&](const std::string& name, const std::string& text, double wip, int max_hmm_per_frame) {
     cmd_ln_set_float_r(ps_get_config(d.ps), "-wip", wip);
-    if (ps_set_jsgf_string(d.ps, name.c_str(), text.c_str()) < 0) {
+    cmd_ln_set_int32_r(ps_get_config(d.ps), "-maxhmmpf", max_hmm_per_frame);
+    const int rc = ps_set_jsgf_string(d.ps, name.c_str(), text.c_str());
+    cmd_ln_set_int32_r(ps_get_config(d.ps), "-maxhmmpf", 3000);  // for the searches created later
+    if (rc < 0) {
       std::string why = take_errors();
       throw InputError(Diagnostic{source, 0, 0, "pocketsphinx refused the grammar" + (why.empty() ? std::string() : ": " + why)});
     }
@@ -369,7 +377,8 @@ void Recognizer::set_grammar(const RecognitionGrammar& grammar) {
     if (full) {
       auto add_pass = [&](const std::string& label, const JsgfGrammar& g, double factor) {
         const std::string search = label + gen;
-        add_jsgf(search, g.to_text(), label == "closed" ? d.options.sentence_wip : d.options.word_loop_wip);
+        const bool sentences = label == "closed";
+        add_jsgf(search, g.to_text(), sentences ? d.options.sentence_wip : d.options.word_loop_wip, sentences ? 3000 : 1000);
         created.push_back(search);
         passes.push_back({search, factor, label == "closed" ? "closed" : (label == "bounded" ? "bounded" : "open")});
       };
