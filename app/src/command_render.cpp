@@ -45,6 +45,7 @@ struct RenderArgs {
   bool loop = false;
   int frames = -1;  // window: stop after this many frames
   int msaa = 0;
+  float render_scale = 1.0f;
   float lighting = 1.0f;
 };
 
@@ -175,6 +176,7 @@ int run_render(const RenderArgs& a) {
   lighting.level = a.lighting;
   RendererOptions ropts;
   ropts.msaa_samples = a.msaa;
+  ropts.render_scale = a.render_scale;
 
   try {
     Backdrop backdrop = choose_backdrop(a.backdrop);
@@ -342,6 +344,7 @@ void add_render_command(CLI::App& root, int& exit_code) {
   cmd->add_flag("--resample", a->resample, "Sample the poses at --fps by their time stamps instead of one frame per line");
   cmd->add_option("--backdrop", a->backdrop, "Backdrop image, or 'none' for the procedural sky (default: the project's Dubrovnik)");
   cmd->add_option("--lighting", a->lighting, "Light level (1 normal)")->capture_default_str();
+  cmd->add_option("--render-scale", a->render_scale, "Draw the scene at this fraction of the output size and scale it up (0.5: a quarter of the pixels; for software rendering such as llvmpipe)")->check(CLI::Range(0.1, 1.0))->capture_default_str();
   cmd->add_option("--msaa", a->msaa, "Multisample anti-aliasing samples (0: FXAA over the characters instead; 4 is smoother and much slower on llvmpipe)")->capture_default_str();
   cmd->add_option("--audio", a->audio, "Speech audio to put alongside the video (same name)");
   cmd->add_flag("--window", a->window, "Show in a window instead (Esc or Q closes)");

@@ -48,6 +48,7 @@ int play_headless(const Realization& r, const PlaybackArgs& a) {
     PlayScene scene = prepare_scene(r, a);
     render::RendererOptions options;
     options.msaa_samples = a.msaa;
+    options.render_scale = a.render_scale;
     render::OffscreenRenderer off(scene.size, options);
     int id = stage(off.renderer(), scene, r, float(scene.size.width) / float(scene.size.height));
     render::FrameWriter writer(a.out, r.fps, scene.size);

@@ -161,6 +161,7 @@ int play_window(const Realization& r, const PlaybackArgs& a) {
     render::Window window(wo);
     render::RendererOptions options;
     options.msaa_samples = a.msaa;
+    options.render_scale = a.render_scale;
     render::Renderer renderer(options);
     const int fw = window.framebuffer_width(), fh = std::max(1, window.framebuffer_height());
     int id = stage(renderer, scene, r, float(fw) / float(fh));

@@ -111,13 +111,15 @@ void BM_OffscreenAnimated(benchmark::State& state) {
   cv::Size size(int(state.range(0)), int(state.range(1)));
   RendererOptions opts;
   opts.msaa_samples = int(state.range(2));
+  opts.render_scale = float(state.range(3)) / 100.0f;
   OffscreenRenderer off(size, opts);
   auto m = model();
   int id = off.renderer().add_character(m);
   off.renderer().set_backdrop(kiosk_backdrop());
   animate_offscreen(state, off, *m, id, size);
 }
-BENCHMARK(BM_OffscreenAnimated)->ArgNames({"w", "h", "msaa"})->Args({1280, 720, 0})->Args({1280, 720, 4})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
+// scale: RendererOptions::render_scale in percent (50: the scene at 640x360, scaled up to 1280x720).
+BENCHMARK(BM_OffscreenAnimated)->ArgNames({"w", "h", "msaa", "scale"})->Args({1280, 720, 0, 100})->Args({1280, 720, 4, 100})->Args({1280, 720, 0, 71})->Args({1280, 720, 0, 50})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 
 // Where a frame's time goes: the same frames with parts of the scene turned off.
 // Args: msaa samples (0: FXAA, -1: no anti-aliasing), shadow map size (0 = no shadows), terrace on, backdrop
@@ -181,6 +183,7 @@ void BM_WindowAnimated(benchmark::State& state) {
   }
   RendererOptions opts;
   opts.msaa_samples = int(state.range(2));
+  opts.render_scale = float(state.range(3)) / 100.0f;
   Renderer r(opts);
   auto m = model();
   int id = r.add_character(m);
@@ -201,7 +204,7 @@ void BM_WindowAnimated(benchmark::State& state) {
   }
   report(state, cpu, submit, state.iterations(), process_cpu_ms() - process_start, thread_cpu_ms() - thread_start);
 }
-BENCHMARK(BM_WindowAnimated)->ArgNames({"w", "h", "msaa"})->Args({1280, 720, 0})->Args({1280, 720, 4})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
+BENCHMARK(BM_WindowAnimated)->ArgNames({"w", "h", "msaa", "scale"})->Args({1280, 720, 0, 100})->Args({1280, 720, 4, 100})->Args({1280, 720, 0, 71})->Args({1280, 720, 0, 50})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 #endif
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -118,7 +119,13 @@ struct Renderer::Impl {
                                  characters.draw_depth(instances, light_vp, options.lod_shadow_texels * texel_m, stats);
                                });
 
-    int samples = options.msaa_samples > 1 ? options.msaa_samples : 0;
+    const float scale = std::clamp(options.render_scale, 0.1f, 1.0f);
+    // A multisampled buffer resolves only at its own size: scaled, the scale-up is the smoothing.
+    int samples = options.msaa_samples > 1 && scale == 1.0f ? options.msaa_samples : 0;
+    const int out_width = width, out_height = height;
+    width = std::max(1, int(std::lround(float(width) * scale)));
+    height = std::max(1, int(std::lround(float(height) * scale)));
+    const bool scaled = width != out_width || height != out_height;
     bool fresh_scene = scene_buffer.ensure(width, height, samples);
     glViewport(0, 0, width, height);
     BackgroundFrame bg;
@@ -141,9 +148,10 @@ struct Renderer::Impl {
 
     glBindFramebuffer(GL_READ_FRAMEBUFFER, scene_buffer.framebuffer());
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target);
-    glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBlitFramebuffer(0, 0, width, height, 0, 0, out_width, out_height, GL_COLOR_BUFFER_BIT, scaled ? GL_LINEAR : GL_NEAREST);
     glBindFramebuffer(GL_FRAMEBUFFER, target);
-    if (samples == 0 && options.fxaa)
+    glViewport(0, 0, out_width, out_height);
+    if (samples == 0 && options.fxaa && !scaled)
       stats.smoothed_pixels = fxaa.draw(scene_buffer.color_texture(), box_min, box_max, view_proj, width, height);
     glUseProgram(0);
     stats.submit_ms = ms_since(t1);

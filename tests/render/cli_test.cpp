@@ -67,6 +67,11 @@ TEST(RenderCli, SingleImageAndInfo) {
   auto r = run(q(test::dubravka_glb()) + " --out " + q(png) + " --size 120x160 --backdrop none");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_FALSE(cv::imread(png.string()).empty());
+  auto scaled = test::out_dir() / "cli_scaled.png";
+  r = run(q(test::dubravka_glb()) + " --out " + q(scaled) + " --size 120x160 --backdrop none --render-scale 0.5");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(cv::imread(scaled.string()).size(), cv::Size(120, 160));
+  EXPECT_NE(run(q(test::dubravka_glb()) + " --out " + q(scaled) + " --render-scale 0").status, 0);  // out of range
   r = run("info " + q(test::dubravka_glb()));
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("LeftEye"), std::string::npos) << r.output;

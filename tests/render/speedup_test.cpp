@@ -1,5 +1,6 @@
 // The renderer's speed-ups must not change the picture: levels of detail for distant views, the cached
 // static background with only the characters' ground footprint redrawn, and FXAA over the characters.
+#include <cstdio>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -159,6 +160,37 @@ TEST(RenderFxaa, SmoothsTheCharactersEdgesTowardsMultisampling) {
   double before = cv::mean(none_off, mask)[0] + cv::mean(none_off, mask)[1] + cv::mean(none_off, mask)[2];
   double after = cv::mean(fx_off, mask)[0] + cv::mean(fx_off, mask)[1] + cv::mean(fx_off, mask)[2];
   EXPECT_LT(after, 0.85 * before) << "edge error without smoothing " << before << ", with FXAA " << after;
+}
+
+}  // namespace
+}  // namespace dubravka::render
+
+namespace dubravka::render {
+namespace {
+
+// Drawn at half size and scaled up: the picture keeps its size and layout and is only softer.
+TEST(RenderScale, HalfSizeSceneScaledUpLooksLikeTheFullOne) {
+  auto m = dubravka();
+  CharacterPose pose = test::gesture_pose(*m);
+  RendererOptions half;
+  half.render_scale = 0.5f;
+  RendererOptions half_msaa = half;
+  half_msaa.msaa_samples = 4;  // cannot resolve while scaling: drawn without it
+  const cv::Size size(480, 360);
+  Shot full = shoot(RendererOptions{}, pose, Framing::UpperBody, size);
+  Shot scaled = shoot(half, pose, Framing::UpperBody, size, 2);
+  Shot scaled_msaa = shoot(half_msaa, pose, Framing::UpperBody, size);
+  test::save("scale_full", full.image);
+  test::save("scale_half", scaled.image);
+  ASSERT_EQ(scaled.image.size(), size);
+  std::printf("half-size scene scaled up vs full: mean abs diff %.2f, SSIM %.3f\n", mean_abs_diff(full.image, scaled.image),
+              ssim(full.image, scaled.image));
+  EXPECT_EQ(scaled.stats.smoothed_pixels, 0u);  // no FXAA when scaled
+  EXPECT_GT(full.stats.smoothed_pixels, 0u);
+  EXPECT_GT(mean_abs_diff(full.image, scaled.image), 0.2);  // it did draw at the lower resolution
+  EXPECT_LT(mean_abs_diff(full.image, scaled.image), 4.0);
+  EXPECT_GT(ssim(full.image, scaled.image), 0.9);  // measured 0.945 (mean abs diff 2.5)
+  EXPECT_LT(mean_abs_diff(scaled.image, scaled_msaa.image), 0.5);
 }
 
 }  // namespace

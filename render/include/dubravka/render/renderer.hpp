@@ -62,6 +62,10 @@ struct RendererOptions {
   // Keep the backdrop and terrace of the last frame and redraw only where the characters shade the ground
   // (the picture is the same; false draws everything every frame).
   bool cache_background = true;
+  // The scene is drawn at this fraction of the output size and scaled up bilinearly when copied out
+  // (0.5: a quarter of the pixels to shade). For software rendering (llvmpipe), where a frame's time is
+  // almost all fragment work; FXAA is skipped when scaled (the scale-up softens the edges instead).
+  float render_scale = 1.0f;
 };
 
 struct FrameStats {
