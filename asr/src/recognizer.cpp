@@ -113,10 +113,15 @@ int speech_attached_to_words(const std::vector<Segment>& segs, Sounding sounding
   return total;
 }
 
+// Most HMMs a frame a search keeps (-maxhmmpf): fixed sentences, and the costlier word loops.
+constexpr int kSentenceMaxHmms = 3000;
+constexpr int kWordLoopMaxHmms = 1000;
+
 struct Pass {
   std::string search;  // pocketsphinx search name
   double factor = 1.0;
   const char* label = "closed";
+  int max_hmms = kSentenceMaxHmms;  // -maxhmmpf while this pass is searched
 };
 
 // The value that a `fraction` of `values` reach or exceed (the loudest 5 %: speech's peak level without a click).
@@ -188,8 +193,11 @@ struct Recognizer::Impl {
 
   // A grammar, keyword or language-model search over senone scores already computed: the scores are
   // the same for every search (all senones, one reference), so they are computed once per utterance.
-  std::vector<Segment> run(const std::string& search, std::FILE* scores, std::string* hyp_out) {
+  // pocketsphinx reads -maxhmmpf from the shared configuration when a search runs, not when it is
+  // created, so the cap of each pass is set here.
+  std::vector<Segment> run(const std::string& search, std::FILE* scores, std::string* hyp_out, int max_hmms = kSentenceMaxHmms) {
     const double t0 = thread_cpu_seconds();
+    cmd_ln_set_int32_r(ps_get_config(ps), "-maxhmmpf", max_hmms);
     select(ps, search);
     std::rewind(scores);
     ps_decode_senscr(ps, scores);
@@ -285,11 +293,11 @@ Recognizer::Recognizer(RecognizerOptions options) : impl_(std::make_unique<Impl>
   // scores would not be comparable. Computing every senone in both gives one reference and makes
   // the phone-loop test a true likelihood ratio (in noise it was off by tens of units a frame).
   // (Computed once per utterance for all searches, see below; -topn 8 gained little for 40 % more.)
-  // -maxhmmpf: at most 3000 HMMs a frame (1000 in the word loops, set per search below); capped so,
+  // -maxhmmpf: at most 3000 HMMs a frame (1000 in the word loops, set per pass in run()); capped so,
   // the whole evaluation gives the same figures (two or three more stray words rejected) in less time.
   std::vector<std::string> args = {"-hmm", hmm_s, "-dict", dict_s, "-samprate", "16000", "-allphone_ci", "yes",
                                     "-remove_noise", "yes", "-remove_silence", "no", "-cmn", "current",
-                                    "-compallsen", "yes", "-maxhmmpf", "3000"};
+                                    "-compallsen", "yes", "-maxhmmpf", std::to_string(kSentenceMaxHmms)};
   if (const char* env = std::getenv("DUBRAVKA_PS_ARGS")) {
     std::istringstream in(env);
     std::string a;
@@ -360,14 +368,10 @@ void Recognizer::set_grammar(const RecognitionGrammar& grammar) {
   // New searches under fresh names; the old ones are dropped only once everything is in place.
   const std::string gen = std::to_string(++d.generation);
   std::vector<Pass> passes;
-  // A search takes its word insertion penalty and HMM cap from the configuration when it is created.
-  // The word loops get the tighter cap: they are the costliest search, and tried on rejected speech.
-  auto add_jsgf = [&](const std::string& name, const std::string& text, double wip, int max_hmm_per_frame) {
+  // A search takes its word insertion penalty from the configuration when it is created.
+  auto add_jsgf = [&](const std::string& name, const std::string& text, double wip) {
     cmd_ln_set_float_r(ps_get_config(d.ps), "-wip", wip);
-    cmd_ln_set_int32_r(ps_get_config(d.ps), "-maxhmmpf", max_hmm_per_frame);
-    const int rc = ps_set_jsgf_string(d.ps, name.c_str(), text.c_str());
-    cmd_ln_set_int32_r(ps_get_config(d.ps), "-maxhmmpf", 3000);  // for the searches created later
-    if (rc < 0) {
+    if (ps_set_jsgf_string(d.ps, name.c_str(), text.c_str()) < 0) {
       std::string why = take_errors();
       throw InputError(Diagnostic{source, 0, 0, "pocketsphinx refused the grammar" + (why.empty() ? std::string() : ": " + why)});
     }
@@ -378,9 +382,10 @@ void Recognizer::set_grammar(const RecognitionGrammar& grammar) {
       auto add_pass = [&](const std::string& label, const JsgfGrammar& g, double factor) {
         const std::string search = label + gen;
         const bool sentences = label == "closed";
-        add_jsgf(search, g.to_text(), sentences ? d.options.sentence_wip : d.options.word_loop_wip, sentences ? 3000 : 1000);
+        add_jsgf(search, g.to_text(), sentences ? d.options.sentence_wip : d.options.word_loop_wip);
         created.push_back(search);
-        passes.push_back({search, factor, label == "closed" ? "closed" : (label == "bounded" ? "bounded" : "open")});
+        passes.push_back({search, factor, sentences ? "closed" : (label == "bounded" ? "bounded" : "open"),
+                          sentences ? kSentenceMaxHmms : kWordLoopMaxHmms});
       };
       if (!full->has_repetition()) {
         add_pass("closed", *full, 1.0);
@@ -469,30 +474,23 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
   if (!scores)
     throw std::runtime_error("pocketsphinx wrote no senone scores to " + d.score_dir.string() + ": " + take_errors());
   std::vector<double> phone_frame;  // per-frame acoustic score of the phone loop
-  auto phone_scores = [&]() -> const std::vector<double>& {
-    if (!phone_frame.empty()) return phone_frame;
-    int n = 0;
-    for (auto& s : phone_segs) n = std::max(n, s.end + 1);
-    phone_frame.assign(static_cast<std::size_t>(std::max(n, 1)), 0.0);
-    for (auto& s : phone_segs) {
-      const double per = s.ascr / (s.end - s.start + 1);
-      for (int f = s.start; f <= s.end; ++f) phone_frame[static_cast<std::size_t>(f)] = per;
-    }
-    return phone_frame;
-  };
+  for (auto& s : phone_segs) {
+    if (static_cast<std::size_t>(s.end + 1) > phone_frame.size()) phone_frame.resize(static_cast<std::size_t>(s.end + 1), 0.0);
+    const double per = s.ascr / (s.end - s.start + 1);
+    for (int f = s.start; f <= s.end; ++f) phone_frame[static_cast<std::size_t>(f)] = per;
+  }
   std::string best_rejected;
   for (auto& pass : d.passes) {
     std::string hyp;
-    auto segs = d.run(pass.search, scores.get(), &hyp);
+    auto segs = d.run(pass.search, scores.get(), &hyp, pass.max_hmms);
     std::vector<const Segment*> words;
     for (auto& s : segs)
       if (!is_filler(s.word)) words.push_back(&s);
     if (words.empty()) continue;
-    const auto& ph = phone_scores();
     auto phone_sum = [&](int a, int b) {
       double t = 0;
       for (int f = a; f <= b; ++f)
-        if (f >= 0 && static_cast<std::size_t>(f) < ph.size()) t += ph[static_cast<std::size_t>(f)];
+        if (f >= 0 && static_cast<std::size_t>(f) < phone_frame.size()) t += phone_frame[static_cast<std::size_t>(f)];
       return t;
     };
     const int span_a = words.front()->start, span_b = words.back()->end;
