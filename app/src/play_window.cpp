@@ -102,27 +102,31 @@ class Player {
       case Command::Replay: transport_.replay(t); break;
       default: return;
     }
-    log(c);
-    restart_sound();
+    // Logged and sounded at the command's own clock reading: read again, the clock has moved on and a
+    // resumed position would be printed a few milliseconds past the paused one.
+    log(c, t);
+    restart_sound(t);
   }
   void seek(double to) {
-    transport_.seek(to, now());
-    std::cout << "seek to " << std::fixed << std::setprecision(2) << position() << " s\n";
-    restart_sound();
+    const double t = now();
+    transport_.seek(to, t);
+    std::cout << "seek to " << std::fixed << std::setprecision(2) << transport_.position(t) << " s\n";
+    restart_sound(t);
   }
 
  private:
-  void log(Command c) {
+  void log(Command c, double t) {
     static const char* names[] = {"", "play", "pause", "toggle", "stop", "replay"};
-    std::cout << names[int(c)] << ": " << state_name(state()) << " at " << std::fixed << std::setprecision(2) << position() << " s\n";
+    std::cout << names[int(c)] << ": " << state_name(transport_.state(t)) << " at " << std::fixed << std::setprecision(2)
+              << transport_.position(t) << " s\n";
   }
-  // Sound from the current position when playing; none otherwise.
-  void restart_sound() {
+  // Sound from the position at clock reading t when playing; none otherwise.
+  void restart_sound(double t) {
     if (!audio_.ok()) return;
     audio_.stop();
-    if (state() != Transport::State::Playing) return;
+    if (transport_.state(t) != Transport::State::Playing) return;
     const auto& samples = r_.audio.samples;
-    std::size_t from = std::size_t(std::max(0.0, position()) * r_.audio.sample_rate);
+    std::size_t from = std::size_t(std::max(0.0, transport_.position(t)) * r_.audio.sample_rate);
     if (from < samples.size()) audio_.play(samples.data() + from, samples.size() - from);
   }
 
