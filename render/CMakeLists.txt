@@ -30,6 +30,7 @@ dubravka_module(dubravka_render
     src/background_pass.cpp
     src/fxaa_pass.cpp
     src/renderer.cpp
+    src/quality.cpp
     src/context_egl.cpp
     src/context_glfw.cpp
     src/offscreen.cpp

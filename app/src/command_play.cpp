@@ -26,6 +26,7 @@ void add_play_command(CLI::App& root, int& exit_code) {
   cmd->add_option("--voice", options->voice, "espeak-ng voice")->capture_default_str();
   cmd->add_option("--tail", options->tail, "Seconds shown after the last behaviour ends")->capture_default_str()->check(CLI::Range(0.0, 60.0));
   cmd->add_option("--render-scale", args->render_scale, "Draw the scene at this fraction of the output size and scale it up (0.5: a quarter of the pixels; for software rendering such as llvmpipe)")->check(CLI::Range(0.1, 1.0))->capture_default_str();
+  cmd->add_option("--quality", args->quality, "Drawing quality: auto (fast on a software rasteriser such as llvmpipe, full on a GPU), full, or fast (scene at half size, coarser detail, no shadow map); offscreen, auto means full")->check(CLI::IsMember({"auto", "full", "fast"}))->capture_default_str();
   cmd->add_option("--msaa", args->msaa, "Multisample anti-aliasing samples (0: FXAA over the characters instead; 4 is smoother and much slower on llvmpipe)")->capture_default_str();
   cmd->add_flag("--timeline", args->timeline, "Headless: draw the controls and timeline strip into the video");
   cmd->add_flag("--no-mux", args->no_mux, "Headless: keep the mp4 silent even when ffmpeg exists");

@@ -19,6 +19,7 @@
 #include "dubravka/render/context.hpp"
 #include "dubravka/render/frame_writer.hpp"
 #include "dubravka/render/offscreen.hpp"
+#include "dubravka/render/quality.hpp"
 #include "dubravka/render/rig.hpp"
 #include "dubravka/render/scene.hpp"
 #include "dubravka/render/visitor.hpp"
@@ -46,6 +47,7 @@ struct RenderArgs {
   int frames = -1;  // window: stop after this many frames
   int msaa = 0;
   float render_scale = 1.0f;
+  std::string quality = "auto";
   float lighting = 1.0f;
 };
 
@@ -194,7 +196,9 @@ int run_render(const RenderArgs& a) {
       window.on_key([&window](int key, int action) {
         if (action == 1 && (key == 256 /* Esc */ || key == 81 /* Q */)) window.request_close();
       });
-      Renderer renderer(ropts);
+      const Quality quality = resolve_quality(parse_quality(a.quality).value_or(Quality::Auto));
+      std::cout << "drawing at " << quality_name(quality) << " quality on " << current_renderer_name() << "\n";
+      Renderer renderer(with_quality(ropts, quality));
       int id = renderer.add_character(model);
       renderer.set_backdrop(backdrop);
       renderer.set_lighting(lighting);
@@ -224,7 +228,7 @@ int run_render(const RenderArgs& a) {
       (void)seconds;
       return 0;
     }
-    OffscreenRenderer off(size, ropts);
+    OffscreenRenderer off(size, ropts, offline_quality(a.quality));
     Renderer& renderer = off.renderer();
     int id = renderer.add_character(model);
     renderer.set_backdrop(backdrop);
@@ -344,6 +348,7 @@ void add_render_command(CLI::App& root, int& exit_code) {
   cmd->add_flag("--resample", a->resample, "Sample the poses at --fps by their time stamps instead of one frame per line");
   cmd->add_option("--backdrop", a->backdrop, "Backdrop image, or 'none' for the procedural sky (default: the project's Dubrovnik)");
   cmd->add_option("--lighting", a->lighting, "Light level (1 normal)")->capture_default_str();
+  cmd->add_option("--quality", a->quality, "Drawing quality: auto (fast on a software rasteriser such as llvmpipe, full on a GPU), full, or fast (scene at half size, coarser detail, no shadow map); offscreen, auto means full")->check(CLI::IsMember({"auto", "full", "fast"}))->capture_default_str();
   cmd->add_option("--render-scale", a->render_scale, "Draw the scene at this fraction of the output size and scale it up (0.5: a quarter of the pixels; for software rendering such as llvmpipe)")->check(CLI::Range(0.1, 1.0))->capture_default_str();
   cmd->add_option("--msaa", a->msaa, "Multisample anti-aliasing samples (0: FXAA over the characters instead; 4 is smoother and much slower on llvmpipe)")->capture_default_str();
   cmd->add_option("--audio", a->audio, "Speech audio to put alongside the video (same name)");

@@ -49,7 +49,7 @@ int play_headless(const Realization& r, const PlaybackArgs& a) {
     render::RendererOptions options;
     options.msaa_samples = a.msaa;
     options.render_scale = a.render_scale;
-    render::OffscreenRenderer off(scene.size, options);
+    render::OffscreenRenderer off(scene.size, options, render::offline_quality(a.quality));
     int id = stage(off.renderer(), scene, r, float(scene.size.width) / float(scene.size.height));
     render::FrameWriter writer(a.out, r.fps, scene.size);
     std::unique_ptr<render::Overlay> overlay;

@@ -23,6 +23,7 @@ struct PlaybackArgs {
   bool no_mux = false;           // headless: do not mux the wav into the mp4 even if ffmpeg exists
   int msaa = 0;
   float render_scale = 1.0f;
+  std::string quality = "auto";  // render::parse_quality; offscreen, auto is full
 };
 
 // The strip's rows (behaviour types, in order of first appearance) and bars.

@@ -13,6 +13,7 @@
 #include "dubravka/core/clock.hpp"
 #include "dubravka/render/context.hpp"
 #include "dubravka/render/overlay.hpp"
+#include "dubravka/render/quality.hpp"
 #include "play_frame_setup.hpp"
 #include "play_transport.hpp"
 
@@ -166,7 +167,9 @@ int play_window(const Realization& r, const PlaybackArgs& a) {
     render::RendererOptions options;
     options.msaa_samples = a.msaa;
     options.render_scale = a.render_scale;
-    render::Renderer renderer(options);
+    const render::Quality quality = render::resolve_quality(render::parse_quality(a.quality).value_or(render::Quality::Auto));
+    std::cout << "drawing at " << render::quality_name(quality) << " quality on " << render::current_renderer_name() << "\n";
+    render::Renderer renderer(render::with_quality(options, quality));
     const int fw = window.framebuffer_width(), fh = std::max(1, window.framebuffer_height());
     int id = stage(renderer, scene, r, float(fw) / float(fh));
     render::Overlay overlay;

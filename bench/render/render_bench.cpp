@@ -12,6 +12,7 @@
 
 #include "dubravka/render/context.hpp"
 #include "dubravka/render/offscreen.hpp"
+#include "dubravka/render/quality.hpp"
 #include "dubravka/render/rig.hpp"
 #include "dubravka/render/scene.hpp"
 
@@ -112,18 +113,19 @@ void BM_OffscreenAnimated(benchmark::State& state) {
   RendererOptions opts;
   opts.msaa_samples = int(state.range(2));
   opts.render_scale = float(state.range(3)) / 100.0f;
-  OffscreenRenderer off(size, opts);
+  OffscreenRenderer off(size, opts, state.range(4) ? Quality::Fast : Quality::Full);
   auto m = model();
   int id = off.renderer().add_character(m);
   off.renderer().set_backdrop(kiosk_backdrop());
   animate_offscreen(state, off, *m, id, size);
 }
-// scale: RendererOptions::render_scale in percent (50: the scene at 640x360, scaled up to 1280x720).
-BENCHMARK(BM_OffscreenAnimated)->ArgNames({"w", "h", "msaa", "scale"})->Args({1280, 720, 0, 100})->Args({1280, 720, 4, 100})->Args({1280, 720, 0, 71})->Args({1280, 720, 0, 50})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
+// scale: RendererOptions::render_scale in percent (50: the scene at 640x360, scaled up to 1280x720); fast: the
+// Fast quality preset (quality.hpp) on top.
+BENCHMARK(BM_OffscreenAnimated)->ArgNames({"w", "h", "msaa", "scale", "fast"})->Args({1280, 720, 0, 100, 0})->Args({1280, 720, 4, 100, 0})->Args({1280, 720, 0, 71, 0})->Args({1280, 720, 0, 50, 0})->Args({1280, 720, 0, 100, 1})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 
 // Where a frame's time goes: the same frames with parts of the scene turned off.
 // Args: msaa samples (0: FXAA, -1: no anti-aliasing), shadow map size (0 = no shadows), terrace on, backdrop
-// image on.
+// image on, render scale in percent.
 void BM_OffscreenParts(benchmark::State& state) {
   setenv("LP_NUM_THREADS", "2", 0);
   cv::Size size(1280, 720);
@@ -131,6 +133,7 @@ void BM_OffscreenParts(benchmark::State& state) {
   opts.msaa_samples = std::max(0, int(state.range(0)));
   opts.fxaa = state.range(0) == 0;
   opts.shadow_map_size = std::max(256, int(state.range(1)));
+  opts.render_scale = float(state.range(4)) / 100.0f;
   OffscreenRenderer off(size, opts);
   auto m = model();
   int id = off.renderer().add_character(m);
@@ -144,14 +147,17 @@ void BM_OffscreenParts(benchmark::State& state) {
   animate_offscreen(state, off, *m, id, size);
 }
 BENCHMARK(BM_OffscreenParts)
-    ->ArgNames({"msaa", "shadow", "ground", "backdrop"})
-    ->Args({0, 1024, 1, 1})   // the default
-    ->Args({-1, 1024, 1, 1})  // no anti-aliasing
-    ->Args({4, 1024, 1, 1})   // 4x multisampling instead of FXAA
-    ->Args({0, 2048, 1, 1})
-    ->Args({0, 0, 1, 1})      // no shadows
-    ->Args({0, 0, 0, 1})      // no terrace
-    ->Args({0, 0, 0, 0})      // procedural sky instead of the backdrop image
+    ->ArgNames({"msaa", "shadow", "ground", "backdrop", "scale"})
+    ->Args({0, 1024, 1, 1, 100})   // the default
+    ->Args({-1, 1024, 1, 1, 100})  // no anti-aliasing
+    ->Args({4, 1024, 1, 1, 100})   // 4x multisampling instead of FXAA
+    ->Args({0, 2048, 1, 1, 100})
+    ->Args({0, 0, 1, 1, 100})      // no shadows
+    ->Args({0, 0, 0, 1, 100})      // no terrace
+    ->Args({0, 0, 0, 0, 100})      // procedural sky instead of the backdrop image
+    ->Args({0, 1024, 1, 1, 50})    // the same at half size (a quarter of the pixels)
+    ->Args({0, 512, 1, 1, 50})
+    ->Args({0, 0, 1, 1, 50})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(2.0)
     ->UseRealTime();
@@ -184,7 +190,7 @@ void BM_WindowAnimated(benchmark::State& state) {
   RendererOptions opts;
   opts.msaa_samples = int(state.range(2));
   opts.render_scale = float(state.range(3)) / 100.0f;
-  Renderer r(opts);
+  Renderer r(with_quality(opts, state.range(4) ? Quality::Fast : Quality::Full));
   auto m = model();
   int id = r.add_character(m);
   r.set_backdrop(kiosk_backdrop());
@@ -204,7 +210,7 @@ void BM_WindowAnimated(benchmark::State& state) {
   }
   report(state, cpu, submit, state.iterations(), process_cpu_ms() - process_start, thread_cpu_ms() - thread_start);
 }
-BENCHMARK(BM_WindowAnimated)->ArgNames({"w", "h", "msaa", "scale"})->Args({1280, 720, 0, 100})->Args({1280, 720, 4, 100})->Args({1280, 720, 0, 71})->Args({1280, 720, 0, 50})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
+BENCHMARK(BM_WindowAnimated)->ArgNames({"w", "h", "msaa", "scale", "fast"})->Args({1280, 720, 0, 100, 0})->Args({1280, 720, 4, 100, 0})->Args({1280, 720, 0, 71, 0})->Args({1280, 720, 0, 50, 0})->Args({1280, 720, 0, 100, 1})->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 #endif
 
 }  // namespace

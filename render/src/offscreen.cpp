@@ -4,11 +4,11 @@
 
 namespace dubravka::render {
 
-OffscreenRenderer::OffscreenRenderer(cv::Size size, const RendererOptions& options)
+OffscreenRenderer::OffscreenRenderer(cv::Size size, const RendererOptions& options, Quality quality)
     : context_(std::make_unique<OffscreenContext>()) {
   context_->make_current();
   target_ = std::make_unique<OffscreenTarget>(size.width, size.height);
-  renderer_ = std::make_unique<Renderer>(options);
+  renderer_ = std::make_unique<Renderer>(with_quality(options, quality));
 }
 
 OffscreenRenderer::~OffscreenRenderer() {

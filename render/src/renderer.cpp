@@ -112,7 +112,7 @@ struct Renderer::Impl {
     glDepthFunc(GL_LEQUAL);
     glDisable(GL_BLEND);
     ShadowMapView shadow_map = shadow.off();
-    if (lighting.shadows && have)
+    if (lighting.shadows && options.shadow_map && have)
       shadow_map = shadow.draw(box_min, box_max, centre, radius, lighting.key_direction,
                                [&](const glm::mat4& light_vp, float texel_m) {
                                  // A shadow map texel, times the tolerance, is what the map can resolve.

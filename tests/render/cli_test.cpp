@@ -9,6 +9,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "cli_support.hpp"
+#include "dubravka/render/image_compare.hpp"
 #include "render_test_support.hpp"
 
 namespace dubravka::render {
@@ -72,6 +73,15 @@ TEST(RenderCli, SingleImageAndInfo) {
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(cv::imread(scaled.string()).size(), cv::Size(120, 160));
   EXPECT_NE(run(q(test::dubravka_glb()) + " --out " + q(scaled) + " --render-scale 0").status, 0);  // out of range
+  // Offscreen the default quality (auto) is full: the same picture as asking for it.
+  auto full = test::out_dir() / "cli_full.png", fast = test::out_dir() / "cli_fast.png";
+  ASSERT_EQ(run(q(test::dubravka_glb()) + " --out " + q(full) + " --size 120x160 --backdrop none --quality full").status, 0);
+  ASSERT_EQ(run(q(test::dubravka_glb()) + " --out " + q(fast) + " --size 120x160 --backdrop none --quality fast").status, 0);
+  EXPECT_EQ(mean_abs_diff(cv::imread(png.string()), cv::imread(full.string())), 0.0);
+  EXPECT_GT(mean_abs_diff(cv::imread(full.string()), cv::imread(fast.string())), 0.0);
+  r = run(q(test::dubravka_glb()) + " --out " + q(fast) + " --quality best");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("best"), std::string::npos) << r.output;
   r = run("info " + q(test::dubravka_glb()));
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("LeftEye"), std::string::npos) << r.output;

@@ -141,6 +141,10 @@ TEST(Play, WindowUnderXvfbWithScriptedClicks) {
   EXPECT_GT(std::stod(paused[1]), 0.0) << r.output;
   EXPECT_NE(r.output.find("play: playing at " + paused[1].str() + " s"), std::string::npos) << "resumed elsewhere: " << r.output;
   EXPECT_NE(r.output.find("stop: stopped at 0.00 s"), std::string::npos) << r.output;
+  // In a window the default quality (auto) is fast on a software rasteriser, full on a GPU.
+  std::smatch drawing;
+  ASSERT_TRUE(std::regex_search(r.output, drawing, std::regex(R"(drawing at (\w+) quality on (.*))"))) << r.output;
+  EXPECT_EQ(drawing[1].str(), drawing[2].str().find("llvmpipe") != std::string::npos ? "fast" : "full") << r.output;
   std::smatch m;
   ASSERT_TRUE(std::regex_search(r.output, m, std::regex(R"(closed after [0-9.]+ s: (\d+) frames drawn .*position ([0-9.]+) s, (\w+))"))) << r.output;
   EXPECT_GE(std::stoi(m[1]), 7);

@@ -1,5 +1,6 @@
 // The renderer's speed-ups must not change the picture: levels of detail for distant views, the cached
-// static background with only the characters' ground footprint redrawn, and FXAA over the characters.
+// static background with only the characters' ground footprint redrawn, and FXAA over the characters; and
+// the Fast quality preset for software rasterisers (quality.hpp) must keep what the picture shows.
 #include <cstdio>
 #include <set>
 
@@ -7,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "dubravka/render/image_compare.hpp"
+#include "dubravka/render/quality.hpp"
 #include "dubravka/render/scene.hpp"
 #include "render_test_support.hpp"
 
@@ -22,9 +24,9 @@ struct Shot {
 };
 
 Shot shoot(const RendererOptions& options, const CharacterPose& pose, Framing framing, cv::Size size = {320, 240},
-           int frames = 1) {
+           int frames = 1, Quality quality = Quality::Full) {
   test::pin_software_rendering();
-  OffscreenRenderer off(size, options);
+  OffscreenRenderer off(size, options, quality);
   auto m = dubravka();
   int id = off.renderer().add_character(m);
   off.renderer().set_backdrop(kiosk_backdrop());
@@ -191,6 +193,64 @@ TEST(RenderScale, HalfSizeSceneScaledUpLooksLikeTheFullOne) {
   EXPECT_LT(mean_abs_diff(full.image, scaled.image), 4.0);
   EXPECT_GT(ssim(full.image, scaled.image), 0.9);  // measured 0.945 (mean abs diff 2.5)
   EXPECT_LT(mean_abs_diff(scaled.image, scaled_msaa.image), 0.5);
+}
+
+TEST(RenderQuality, NamesAndSoftwareRasterizers) {
+  EXPECT_EQ(parse_quality("auto"), Quality::Auto);
+  EXPECT_EQ(parse_quality("Full"), Quality::Full);
+  EXPECT_EQ(parse_quality("fast"), Quality::Fast);
+  EXPECT_FALSE(parse_quality("best").has_value());
+  EXPECT_FALSE(parse_quality("").has_value());
+  for (auto q : {Quality::Auto, Quality::Full, Quality::Fast}) EXPECT_EQ(parse_quality(quality_name(q)), q);
+  EXPECT_TRUE(is_software_rasterizer("llvmpipe (LLVM 15.0.6, 256 bits)"));
+  EXPECT_TRUE(is_software_rasterizer("softpipe"));
+  EXPECT_TRUE(is_software_rasterizer("Software Rasterizer"));
+  EXPECT_FALSE(is_software_rasterizer("Mesa Intel(R) UHD Graphics 620 (KBL GT2)"));
+  EXPECT_FALSE(is_software_rasterizer("NVIDIA GeForce RTX 3060/PCIe/SSE2"));
+  EXPECT_FALSE(is_software_rasterizer(""));
+  // Offscreen (a video), Auto is Full; anything unknown is Auto there too.
+  EXPECT_EQ(offline_quality("auto"), Quality::Full);
+  EXPECT_EQ(offline_quality("fast"), Quality::Fast);
+  EXPECT_EQ(offline_quality("nonsense"), Quality::Full);
+}
+
+// Fast draws fewer triangles at half size and without the shadow map, yet the guide, her pose and the
+// scene are where they were; Auto picks it on this machine's llvmpipe.
+TEST(RenderQuality, FastKeepsThePictureWithFewerTrianglesAndNoShadowMap) {
+  auto m = dubravka();
+  CharacterPose pose = test::gesture_pose(*m);
+  const cv::Size size(480, 360);
+  Shot full = shoot(RendererOptions{}, pose, Framing::FullBody, size);
+  Shot fast = shoot(RendererOptions{}, pose, Framing::FullBody, size, 1, Quality::Fast);
+  RendererOptions no_shadow;
+  no_shadow.shadow_map = false;
+  Shot unshadowed = shoot(no_shadow, pose, Framing::FullBody, size);
+  test::save("quality_full", full.image);
+  test::save("quality_fast", fast.image);
+  ASSERT_EQ(fast.image.size(), size);
+  std::printf("fast vs full: mean abs diff %.2f, SSIM %.3f, triangles %zu vs %zu\n", mean_abs_diff(full.image, fast.image),
+              ssim(full.image, fast.image), fast.stats.triangles, full.stats.triangles);
+  EXPECT_LT(double(fast.stats.triangles), 0.6 * double(full.stats.triangles));  // no shadow pass, coarser levels
+  EXPECT_EQ(fast.stats.smoothed_pixels, 0u);
+  EXPECT_GT(mean_abs_diff(full.image, fast.image), 0.5);  // it is another picture...
+  EXPECT_LT(mean_abs_diff(full.image, fast.image), 5.0);  // ...of the same scene
+  EXPECT_GT(ssim(full.image, fast.image), 0.85);
+  // Without the shadow map the shadow cast on the terrace is gone, and that is most of the difference.
+  EXPECT_GT(mean_abs_diff(full.image, unshadowed.image), 0.5);
+  EXPECT_LT(mean_abs_diff(unshadowed.image, fast.image), mean_abs_diff(full.image, fast.image));
+
+  test::pin_software_rendering();
+  OffscreenContext context;
+  context.make_current();
+  const bool software = current_context_is_software();
+  EXPECT_EQ(software, is_software_rasterizer(context.renderer_name()));
+  EXPECT_EQ(resolve_quality(Quality::Auto), software ? Quality::Fast : Quality::Full) << context.renderer_name();
+  EXPECT_EQ(resolve_quality(Quality::Full), Quality::Full);
+  RendererOptions small;
+  small.render_scale = 0.3f;  // Fast lowers what it is given, never raises it
+  EXPECT_FLOAT_EQ(with_quality(small, Quality::Fast).render_scale, 0.3f);
+  EXPECT_FALSE(with_quality(small, Quality::Fast).shadow_map);
+  EXPECT_TRUE(with_quality(small, Quality::Full).shadow_map);
 }
 
 }  // namespace

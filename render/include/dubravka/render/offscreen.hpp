@@ -6,13 +6,16 @@
 #include <opencv2/core.hpp>
 
 #include "dubravka/render/context.hpp"
+#include "dubravka/render/quality.hpp"
 #include "dubravka/render/renderer.hpp"
 
 namespace dubravka::render {
 
 class OffscreenRenderer {
  public:
-  explicit OffscreenRenderer(cv::Size size, const RendererOptions& options = {});
+  // `quality` is applied to `options` once the context exists (Auto looks at its GL_RENDERER). Full by
+  // default: offscreen frames are usually a video, where quality matters more than speed.
+  explicit OffscreenRenderer(cv::Size size, const RendererOptions& options = {}, Quality quality = Quality::Full);
   ~OffscreenRenderer();
   Renderer& renderer() { return *renderer_; }
   OffscreenContext& context() { return *context_; }

@@ -55,6 +55,9 @@ struct RendererOptions {
   int msaa_samples = 0;
   bool fxaa = true;
   int shadow_map_size = 1024;  // fitted to the characters as the light sees them
+  // false: no shadow map even when the lighting asks for shadows (the contact shadows under the characters
+  // stay); see quality.hpp.
+  bool shadow_map = true;
   // Levels of detail: the coarsest one whose error stays under this many pixels is drawn (0: always full).
   float lod_pixel_error = 0.5f;
   // The same for the shadow map, in its texels.
