@@ -14,16 +14,19 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <filesystem>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <random>
 #include <sstream>
+#include <string>
 #include <unistd.h>
 
 #include <spdlog/spdlog.h>
 
+#include "dubravka/asr/audio.hpp"
 #include "dubravka/asr/jsgf.hpp"
 #include "dubravka/asr/pronunciation.hpp"
 #include "dubravka/core/diagnostic.hpp"
@@ -450,9 +453,7 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
   std::vector<double> block_db;  // energy of each 10 ms block
   double loudest = -120;
   for (std::size_t i = 0; i + 160 <= samples.size(); i += 160) {
-    double sum = 0;
-    for (std::size_t k = i; k < i + 160; ++k) sum += (samples[k] / 32768.0) * (samples[k] / 32768.0);
-    block_db.push_back(sum > 0 ? 10 * std::log10(sum / 160) : -120.0);
+    block_db.push_back(level_db(samples.subspan(i, 160)));
     loudest = std::max(loudest, block_db.back());
   }
   const double speech_db = nth_loudest(block_db, 0.05) - 12.0;  // as loud as speech: within 12 dB of its peak
@@ -470,7 +471,14 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
   // The phone loop first: it computes every senone's score, which the grammar passes then read.
   std::filesystem::path score_file;
   const std::vector<Segment> phone_segs = d.run_phone_loop(samples, &score_file);
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> scores(score_file.empty() ? nullptr : std::fopen(score_file.c_str(), "rb"), &std::fclose);
+  // Read once into memory: every pass rewinds and reads all of it (about 1 MB per second of audio).
+  std::string score_bytes;
+  if (!score_file.empty()) {
+    std::ifstream in(score_file, std::ios::binary);
+    score_bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> scores(
+      score_bytes.empty() ? nullptr : fmemopen(score_bytes.data(), score_bytes.size(), "rb"), &std::fclose);
   if (!scores)
     throw std::runtime_error("pocketsphinx wrote no senone scores to " + d.score_dir.string() + ": " + take_errors());
   std::vector<double> phone_frame;  // per-frame acoustic score of the phone loop

@@ -110,6 +110,16 @@ int main(int argc, char** argv) {
     } else if (!std::strcmp(argv[i], "--max-left-out") && i + 1 < argc) {
       ropts.max_speech_left_out = std::atof(argv[++i]);
     } else if (!std::strcmp(argv[i], "--open-factor") && i + 1 < argc) ropts.open_factor = std::atof(argv[++i]);
+    else {
+      // An option misspelt, or one without its value, must not start a run of several minutes.
+      std::fprintf(stderr,
+                   "asr_eval: unknown option or missing value: %s\n"
+                   "options: --quick --verbose --threads N --wip SENTENCE WORDLOOP --stride N --only SET --label TEXT\n"
+                   "         --no-dither --save-audio DIR --start-db DB --hold-db DB --min-speech S --dump FILE\n"
+                   "         --max-llr UTTERANCE WORD --max-whole-llr LLR --max-left-out S --open-factor F\n",
+                   argv[i]);
+      return 2;
+    }
   }
   std::map<std::string, std::string> grammars;
   grammars["tour"] = tour_grammar();
