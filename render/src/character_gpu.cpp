@@ -45,7 +45,7 @@ GpuPrimitive upload_primitive(const Primitive& p) {
   std::vector<std::uint32_t> all = p.indices;
   gp.lods.push_back({0, GLsizei(p.indices.size()), 0.0f});
   for (const Lod& lod : p.lods) {
-    gp.lods.push_back({all.size() * sizeof(std::uint32_t), GLsizei(lod.indices.size()), lod.error_m});
+    gp.lods.push_back({all.size() * sizeof(std::uint32_t), GLsizei(lod.indices.size()), lod.error_m, lod.shadow_only});
     all.insert(all.end(), lod.indices.begin(), lod.indices.end());
   }
   glGenBuffers(1, &gp.ebo);

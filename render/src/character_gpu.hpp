@@ -21,6 +21,7 @@ struct GpuLod {
   std::size_t offset = 0;  // bytes
   GLsizei count = 0;       // indices
   float error_m = 0.0f;
+  bool shadow_only = false;  // Lod::shadow_only
 };
 
 struct GpuPrimitive {

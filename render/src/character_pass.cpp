@@ -120,8 +120,8 @@ void CharacterPass::draw(CharacterInstance& inst, bool lit, float max_error_m, F
       }
       glBindVertexArray(inst.vaos[node.mesh][pi]);
       const GpuLod* lod = &gp.lods.front();
-      for (const GpuLod& l : gp.lods)
-        if (l.error_m <= max_error_m) lod = &l;
+      for (const GpuLod& l : gp.lods)  // fewer triangles along the list: the last that fits
+        if (l.error_m <= max_error_m && !(lit && l.shadow_only)) lod = &l;
       glDrawElements(GL_TRIANGLES, lod->count, GL_UNSIGNED_INT, reinterpret_cast<const void*>(lod->offset));
       stats.triangles += std::size_t(lod->count / 3);
     }

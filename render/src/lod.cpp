@@ -8,6 +8,9 @@ namespace {
 // Error budgets tried, in metres: each level allows twice the deviation of the one before.
 constexpr float kFirstError = 0.0005f;
 constexpr int kLevels = 5;
+// Levels for the shadow map only: budgets from 2 mm (a texel of a 1024² map over a standing figure), doubling.
+constexpr float kShadowFirstError = 0.002f;
+constexpr int kShadowLevels = 3;
 // A level must drop at least this share of the previous level's triangles to be kept.
 constexpr double kMinGain = 0.15;
 
@@ -60,6 +63,39 @@ std::vector<Lod> build_lods(const Primitive& p, std::span<const glm::vec3> world
     }
     lod.error_m = reached;
     previous = total;
+    lods.push_back(std::move(lod));
+  }
+  if (fixed.empty()) return lods;
+  // For the shadow map, coarser levels that simplify the morphing part as well, nothing locked: the
+  // shadow pass would otherwise draw the face's few thousand triangles at every distance.
+  // They start from the finest level of at most kShadowFirstError / 2 (fewer triangles to work on).
+  std::vector<std::uint32_t> all = p.indices;
+  reached = 0.0f;
+  for (const Lod& l : lods)
+    if (l.error_m <= kShadowFirstError * 0.5f) {
+      all = l.indices;
+      reached = l.error_m;
+    }
+  previous = lods.empty() ? p.indices.size() : lods.back().indices.size();
+  budget = kShadowFirstError;
+  for (int level = 0; level < kShadowLevels; ++level, budget *= 2.0f) {
+    std::vector<std::uint32_t> simple(all.size());
+    float error = 0.0f;
+    simple.resize(meshopt_simplify(simple.data(), all.data(), all.size(), &world[0].x, world.size(), sizeof(glm::vec3), 0,
+                                   (budget - reached) / scale, 0, &error));
+    if (double(simple.size()) > double(previous) * (1.0 - kMinGain)) continue;
+    reached += error * scale;
+    all = simple;
+    Lod lod;
+    lod.indices = std::move(simple);
+    if (!keep_order) {
+      std::vector<std::uint32_t> ordered(lod.indices.size());
+      meshopt_optimizeVertexCache(ordered.data(), lod.indices.data(), lod.indices.size(), p.positions.size());
+      lod.indices.swap(ordered);
+    }
+    lod.error_m = reached;
+    lod.shadow_only = true;
+    previous = all.size();
     lods.push_back(std::move(lod));
   }
   return lods;

@@ -13,8 +13,9 @@ namespace dubravka::render {
 
 // Coarser levels of `p` (finest first), for the rest-pose world positions of its vertices. Triangles that touch
 // a vertex moved by a morph target are kept as they are (the face must still form every viseme and action unit);
-// the rest is simplified with that seam locked. Unless `keep_order` (blended materials: their look depends on
-// the drawing order), each level is reordered for the vertex cache.
+// the rest is simplified with that seam locked. Then up to two coarser levels marked shadow_only simplify the
+// morphing part too, for the shadow map. Unless `keep_order` (blended materials: their look depends on the
+// drawing order), each level is reordered for the vertex cache.
 std::vector<Lod> build_lods(const Primitive& p, std::span<const glm::vec3> world_positions, bool keep_order);
 
 // The same triangles reordered for the post-transform vertex cache (a no-op for blended primitives).

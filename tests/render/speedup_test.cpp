@@ -55,8 +55,10 @@ TEST(RenderLod, LevelsAreCoarserAndKeepTheMorphingFace) {
       for (const MorphTarget& t : p.targets) moved.insert(t.vertices.begin(), t.vertices.end());
       std::size_t previous = p.indices.size();
       float error = 0.0f;
+      std::size_t shadow_only = 0;
       for (const Lod& lod : p.lods) {
         EXPECT_LT(lod.indices.size(), previous) << mesh.name;
+        if (lod.shadow_only && shadow_only == 0) error = 0.0f;  // the shadow levels' own chain
         EXPECT_GE(lod.error_m, error) << mesh.name;
         EXPECT_EQ(lod.indices.size() % 3, 0u);
         for (std::uint32_t v : lod.indices) ASSERT_LT(v, p.positions.size()) << mesh.name;
@@ -66,7 +68,16 @@ TEST(RenderLod, LevelsAreCoarserAndKeepTheMorphingFace) {
           needed += moved.count(p.indices[i]) || moved.count(p.indices[i + 1]) || moved.count(p.indices[i + 2]);
         for (std::size_t i = 0; i < lod.indices.size(); i += 3)
           kept += moved.count(lod.indices[i]) || moved.count(lod.indices[i + 1]) || moved.count(lod.indices[i + 2]);
-        EXPECT_EQ(kept, needed) << mesh.name;
+        // ...except in the levels for the shadow map, which come last.
+        if (lod.shadow_only) {
+          ++shadow_only;
+          if (needed > 0) {
+            EXPECT_LT(kept, needed) << mesh.name;
+          }
+        } else {
+          EXPECT_EQ(shadow_only, 0u) << mesh.name;
+          EXPECT_EQ(kept, needed) << mesh.name;
+        }
         previous = lod.indices.size();
         error = lod.error_m;
       }

@@ -81,6 +81,8 @@ struct MorphTarget {
 struct Lod {
   std::vector<std::uint32_t> indices;
   float error_m = 0.0f;  // largest deviation from the full mesh in the rest pose, metres
+  // The morphing triangles simplified too: for the shadow map only (a shadow does not show a viseme).
+  bool shadow_only = false;
 };
 
 struct Primitive {
