@@ -6,6 +6,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <set>
@@ -62,6 +63,23 @@ std::string take_errors() {
   std::string s;
   s.swap(sphinx_errors);
   return s;
+}
+
+// A private folder for the phone loop's senone scores: in the temp folder ($TMPDIR), or, should that be
+// missing or read-only (a locked-down kiosk), the user's runtime folder, /dev/shm or /var/tmp.
+std::filesystem::path make_score_dir() {
+  std::vector<std::filesystem::path> candidates;
+  std::error_code ec;
+  if (auto tmp = std::filesystem::temp_directory_path(ec); !ec) candidates.push_back(tmp);
+  if (const char* run = std::getenv("XDG_RUNTIME_DIR"); run && *run) candidates.push_back(run);
+  for (const char* p : {"/tmp", "/dev/shm", "/var/tmp"}) candidates.push_back(p);
+  std::string tried;
+  for (const auto& dir : candidates) {
+    std::string name = (dir / "dubravka-asr-XXXXXX").string();
+    if (mkdtemp(name.data())) return name;
+    tried += (tried.empty() ? "" : ", ") + dir.string() + " (" + std::strerror(errno) + ")";
+  }
+  throw ModelError("cannot create a folder for the senone scores in any of " + tried);
 }
 
 double thread_cpu_seconds() {
@@ -309,8 +327,7 @@ Recognizer::Recognizer(RecognizerOptions options) : impl_(std::make_unique<Impl>
   args.insert(args.end(), options.decoder_args.begin(), options.decoder_args.end());
   // The phone loop logs its senone scores (a private directory, one file per utterance) and the
   // grammar searches read them instead of computing them again.
-  std::string score_dir = (std::filesystem::temp_directory_path() / "dubravka-asr-XXXXXX").string();
-  if (!mkdtemp(score_dir.data())) throw ModelError("cannot create a directory for senone scores in " + std::filesystem::temp_directory_path().string());
+  const std::string score_dir = make_score_dir().string();
   impl_->score_dir = score_dir;
   auto configure = [&](std::vector<std::string> a) {
     std::vector<char*> argv{const_cast<char*>("dubravka")};

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "asr_test_support.hpp"
 #include "dubravka/asr/recognizer.hpp"
@@ -197,6 +198,19 @@ TEST(Recognizer, EachDecodeUsesItsOwnScoresAndLeavesNoFilesBehind) {
   std::error_code ec;
   EXPECT_TRUE(!std::filesystem::exists(tmp, ec) || std::filesystem::is_empty(tmp, ec)) << tmp;
   std::filesystem::remove_all(tmp, ec);
+}
+
+// A kiosk whose temp folder is missing or read-only still recognizes: the scores go to another folder.
+TEST(Recognizer, WorksWhenTheTempFolderCannotBeWritten) {
+  const std::string old_tmpdir = std::getenv("TMPDIR") ? std::getenv("TMPDIR") : "";
+  ::setenv("TMPDIR", "/proc", 1);  // a folder nobody can create anything in, root included
+  std::optional<Recognizer> rec;
+  EXPECT_NO_THROW(rec.emplace());
+  if (old_tmpdir.empty()) ::unsetenv("TMPDIR");
+  else ::setenv("TMPDIR", old_tmpdir.c_str(), 1);
+  ASSERT_TRUE(rec.has_value());
+  rec->set_grammar(grammar("Tour", tour_grammar()));
+  EXPECT_EQ(rec->decode(pad(speak("how high are the walls", tour_voices()[0]), 0.3, 0.3)).text, "how high are the walls");
 }
 
 // A long sentence outside the grammar that the search fits as one short phrase, giving the rest of
