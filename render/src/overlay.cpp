@@ -174,22 +174,28 @@ void Overlay::draw(unsigned framebuffer, int width, int height) {
   glUniform1i(m.mask_uniform, 0);
   glBindVertexArray(m.vao);
   glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
-  if (!m.shapes.empty()) {
-    glUniform1i(m.textured_uniform, 0);
-    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(m.shapes.size() * sizeof(Vertex)), m.shapes.data(), GL_STREAM_DRAW);
-    glDrawArrays(GL_TRIANGLES, 0, GLsizei(m.shapes.size()));
-  }
-  glUniform1i(m.textured_uniform, 1);
-  glActiveTexture(GL_TEXTURE0);
+  // Shapes and every label's quad in one upload: re-specifying the buffer between draws that still use
+  // it made llvmpipe finish the frame so far at each label (the strip cost 1.7 ms a frame that way).
+  std::vector<Vertex> all = m.shapes;
   for (const auto& t : m.texts) {
     const Label& l = *t.label;
     float x0 = std::round(t.x) - 2, y0 = std::round(t.y) - float(l.top);
     float x1 = x0 + float(l.width), y1 = y0 + float(l.height);
-    Vertex quad[6] = {{{x0, y0}, {0, 0}, t.color}, {{x1, y0}, {1, 0}, t.color}, {{x1, y1}, {1, 1}, t.color},
-                      {{x0, y0}, {0, 0}, t.color}, {{x1, y1}, {1, 1}, t.color}, {{x0, y1}, {0, 1}, t.color}};
-    glBindTexture(GL_TEXTURE_2D, l.texture);
-    glBufferData(GL_ARRAY_BUFFER, sizeof quad, quad, GL_STREAM_DRAW);
-    glDrawArrays(GL_TRIANGLES, 0, 6);
+    all.insert(all.end(), {{{x0, y0}, {0, 0}, t.color}, {{x1, y0}, {1, 0}, t.color}, {{x1, y1}, {1, 1}, t.color},
+                           {{x0, y0}, {0, 0}, t.color}, {{x1, y1}, {1, 1}, t.color}, {{x0, y1}, {0, 1}, t.color}});
+  }
+  if (!all.empty()) glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(all.size() * sizeof(Vertex)), all.data(), GL_STREAM_DRAW);
+  if (!m.shapes.empty()) {
+    glUniform1i(m.textured_uniform, 0);
+    glDrawArrays(GL_TRIANGLES, 0, GLsizei(m.shapes.size()));
+  }
+  glUniform1i(m.textured_uniform, 1);
+  glActiveTexture(GL_TEXTURE0);
+  GLint first = GLint(m.shapes.size());
+  for (const auto& t : m.texts) {
+    glBindTexture(GL_TEXTURE_2D, t.label->texture);
+    glDrawArrays(GL_TRIANGLES, first, 6);
+    first += 6;
   }
   glBindVertexArray(0);
   glDisable(GL_BLEND);
