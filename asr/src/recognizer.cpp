@@ -23,6 +23,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <signal.h>
 #include <unistd.h>
 
 #include <spdlog/spdlog.h>
@@ -67,6 +68,24 @@ std::string take_errors() {
 
 // A private folder for the phone loop's senone scores: in the temp folder ($TMPDIR), or, should that be
 // missing or read-only (a locked-down kiosk), the user's runtime folder, /dev/shm or /var/tmp.
+// Removes the score folders of recognizers whose process is gone (a crash skips the destructor): their
+// names carry the process id. A kiosk that restarts after crashes would otherwise collect them.
+void remove_stale_score_dirs(const std::filesystem::path& dir) {
+  std::error_code ec;
+  const std::string prefix = "dubravka-asr-";
+  for (auto it = std::filesystem::directory_iterator(dir, ec); !ec && it != std::filesystem::directory_iterator(); it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    char* end = nullptr;
+    const long pid = std::strtol(name.c_str() + prefix.size(), &end, 10);
+    if (pid <= 0 || end == name.c_str() + prefix.size() || *end != '-') continue;  // not one of ours
+    if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
+      std::error_code rm;
+      std::filesystem::remove_all(it->path(), rm);
+    }
+  }
+}
+
 std::filesystem::path make_score_dir() {
   std::vector<std::filesystem::path> candidates;
   std::error_code ec;
@@ -75,8 +94,11 @@ std::filesystem::path make_score_dir() {
   for (const char* p : {"/tmp", "/dev/shm", "/var/tmp"}) candidates.push_back(p);
   std::string tried;
   for (const auto& dir : candidates) {
-    std::string name = (dir / "dubravka-asr-XXXXXX").string();
-    if (mkdtemp(name.data())) return name;
+    std::string name = (dir / ("dubravka-asr-" + std::to_string(::getpid()) + "-XXXXXX")).string();
+    if (mkdtemp(name.data())) {
+      remove_stale_score_dirs(dir);
+      return name;
+    }
     tried += (tried.empty() ? "" : ", ") + dir.string() + " (" + std::strerror(errno) + ")";
   }
   throw ModelError("cannot create a folder for the senone scores in any of " + tried);

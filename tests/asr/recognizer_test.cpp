@@ -8,6 +8,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <optional>
 
@@ -198,6 +199,36 @@ TEST(Recognizer, EachDecodeUsesItsOwnScoresAndLeavesNoFilesBehind) {
   std::error_code ec;
   EXPECT_TRUE(!std::filesystem::exists(tmp, ec) || std::filesystem::is_empty(tmp, ec)) << tmp;
   std::filesystem::remove_all(tmp, ec);
+}
+
+// A crashed recognizer's score folder (its process gone) is removed by the next one; a live one's is not.
+TEST(Recognizer, RemovesTheScoreFoldersOfProcessesThatAreGone) {
+  const std::filesystem::path tmp = std::filesystem::temp_directory_path() / ("dubravka-asr-stale-test-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(tmp);
+  std::filesystem::create_directories(tmp);
+  long pid_max = 4194304;
+  std::ifstream("/proc/sys/kernel/pid_max") >> pid_max;
+  const auto dead = tmp / ("dubravka-asr-" + std::to_string(pid_max + 1) + "-AbC123");  // no such process
+  const auto alive = tmp / ("dubravka-asr-" + std::to_string(::getppid()) + "-XyZ789");
+  const auto other = tmp / "dubravka-asr-notapid";
+  for (const auto& d : {dead, alive, other}) {
+    std::filesystem::create_directories(d);
+    std::ofstream(d / "scores") << "x";
+  }
+  const std::string old_tmpdir = std::getenv("TMPDIR") ? std::getenv("TMPDIR") : "";
+  ::setenv("TMPDIR", tmp.c_str(), 1);
+  std::size_t folders_meanwhile = 0;
+  {
+    Recognizer rec;
+    for (auto& e : std::filesystem::directory_iterator(tmp)) folders_meanwhile += e.is_directory();
+  }
+  if (old_tmpdir.empty()) ::unsetenv("TMPDIR");
+  else ::setenv("TMPDIR", old_tmpdir.c_str(), 1);
+  EXPECT_FALSE(std::filesystem::exists(dead));
+  EXPECT_TRUE(std::filesystem::exists(alive / "scores"));
+  EXPECT_TRUE(std::filesystem::exists(other / "scores"));
+  EXPECT_EQ(folders_meanwhile, 3u);  // the live and foreign ones, and the recognizer's own
+  std::filesystem::remove_all(tmp);
 }
 
 // A kiosk whose temp folder is missing or read-only still recognizes: the scores go to another folder.
