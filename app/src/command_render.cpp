@@ -196,7 +196,7 @@ int run_render(const RenderArgs& a) {
       window.on_key([&window](int key, int action) {
         if (action == 1 && (key == 256 /* Esc */ || key == 81 /* Q */)) window.request_close();
       });
-      const Quality quality = resolve_quality(parse_quality(a.quality).value_or(Quality::Auto));
+      const Quality quality = window_quality(a.quality);
       std::cout << "drawing at " << quality_name(quality) << " quality on " << current_renderer_name() << "\n";
       Renderer renderer(with_quality(ropts, quality));
       int id = renderer.add_character(model);

@@ -167,7 +167,7 @@ int play_window(const Realization& r, const PlaybackArgs& a) {
     render::RendererOptions options;
     options.msaa_samples = a.msaa;
     options.render_scale = a.render_scale;
-    const render::Quality quality = render::resolve_quality(render::parse_quality(a.quality).value_or(render::Quality::Auto));
+    const render::Quality quality = render::window_quality(a.quality);
     std::cout << "drawing at " << render::quality_name(quality) << " quality on " << render::current_renderer_name() << "\n";
     render::Renderer renderer(render::with_quality(options, quality));
     const int fw = window.framebuffer_width(), fh = std::max(1, window.framebuffer_height());

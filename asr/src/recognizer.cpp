@@ -66,8 +66,6 @@ std::string take_errors() {
   return s;
 }
 
-// A private folder for the phone loop's senone scores: in the temp folder ($TMPDIR), or, should that be
-// missing or read-only (a locked-down kiosk), the user's runtime folder, /dev/shm or /var/tmp.
 // Removes the score folders of recognizers whose process is gone (a crash skips the destructor): their
 // names carry the process id. A kiosk that restarts after crashes would otherwise collect them.
 void remove_stale_score_dirs(const std::filesystem::path& dir) {
@@ -86,6 +84,8 @@ void remove_stale_score_dirs(const std::filesystem::path& dir) {
   }
 }
 
+// A private folder for the phone loop's senone scores: in the temp folder ($TMPDIR), or, should that be
+// missing or read-only (a locked-down kiosk), the user's runtime folder, /tmp, /dev/shm or /var/tmp.
 std::filesystem::path make_score_dir() {
   std::vector<std::filesystem::path> candidates;
   std::error_code ec;

@@ -6,6 +6,7 @@
 #include <mutex>
 
 #include "dubravka/render/context.hpp"
+#include "dubravka/render/quality.hpp"
 #include "dubravka/render/renderer.hpp"
 
 namespace dubravka::render {
@@ -83,10 +84,7 @@ void OffscreenContext::make_current() {
 
 void OffscreenContext::release_current() { eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT); }
 
-std::string OffscreenContext::renderer_name() const {
-  const auto* s = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-  return s ? s : "";
-}
+std::string OffscreenContext::renderer_name() const { return current_renderer_name(); }
 
 OffscreenTarget::OffscreenTarget(int width, int height) : width_(width), height_(height) { allocate(); }
 OffscreenTarget::~OffscreenTarget() { free(); }

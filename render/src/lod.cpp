@@ -14,12 +14,20 @@ constexpr int kShadowLevels = 3;
 // A level must drop at least this share of the previous level's triangles to be kept.
 constexpr double kMinGain = 0.15;
 
+// `indices` reordered for the post-transform vertex cache, unless `keep_order`.
+void reorder_for_cache(std::vector<std::uint32_t>& indices, std::size_t vertices, bool keep_order) {
+  if (keep_order) return;
+  std::vector<std::uint32_t> ordered(indices.size());
+  meshopt_optimizeVertexCache(ordered.data(), indices.data(), indices.size(), vertices);
+  indices.swap(ordered);
+}
+
 }  // namespace
 
 std::vector<std::uint32_t> cache_ordered(const Primitive& p, const Material* material) {
-  if (material && material->alpha_mode == AlphaMode::Blend) return p.indices;  // blending depends on the order
-  std::vector<std::uint32_t> out(p.indices.size());
-  meshopt_optimizeVertexCache(out.data(), p.indices.data(), p.indices.size(), p.positions.size());
+  std::vector<std::uint32_t> out = p.indices;
+  // Blending depends on the order.
+  reorder_for_cache(out, p.positions.size(), material && material->alpha_mode == AlphaMode::Blend);
   return out;
 }
 
@@ -56,11 +64,7 @@ std::vector<Lod> build_lods(const Primitive& p, std::span<const glm::vec3> world
     Lod lod;
     lod.indices = fixed;
     lod.indices.insert(lod.indices.end(), simple.begin(), simple.end());
-    if (!keep_order) {
-      std::vector<std::uint32_t> ordered(lod.indices.size());
-      meshopt_optimizeVertexCache(ordered.data(), lod.indices.data(), lod.indices.size(), p.positions.size());
-      lod.indices.swap(ordered);
-    }
+    reorder_for_cache(lod.indices, p.positions.size(), keep_order);
     lod.error_m = reached;
     previous = total;
     lods.push_back(std::move(lod));
@@ -88,11 +92,7 @@ std::vector<Lod> build_lods(const Primitive& p, std::span<const glm::vec3> world
     all = simple;
     Lod lod;
     lod.indices = std::move(simple);
-    if (!keep_order) {
-      std::vector<std::uint32_t> ordered(lod.indices.size());
-      meshopt_optimizeVertexCache(ordered.data(), lod.indices.data(), lod.indices.size(), p.positions.size());
-      lod.indices.swap(ordered);
-    }
+    reorder_for_cache(lod.indices, p.positions.size(), keep_order);
     lod.error_m = reached;
     lod.shadow_only = true;
     previous = all.size();

@@ -176,22 +176,22 @@ void Overlay::draw(unsigned framebuffer, int width, int height) {
   glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
   // Shapes and every label's quad in one upload: re-specifying the buffer between draws that still use
   // it made llvmpipe finish the frame so far at each label (the strip cost 1.7 ms a frame that way).
-  std::vector<Vertex> all = m.shapes;
+  const std::size_t shape_count = m.shapes.size();
   for (const auto& t : m.texts) {
     const Label& l = *t.label;
     float x0 = std::round(t.x) - 2, y0 = std::round(t.y) - float(l.top);
     float x1 = x0 + float(l.width), y1 = y0 + float(l.height);
-    all.insert(all.end(), {{{x0, y0}, {0, 0}, t.color}, {{x1, y0}, {1, 0}, t.color}, {{x1, y1}, {1, 1}, t.color},
+    m.shapes.insert(m.shapes.end(), {{{x0, y0}, {0, 0}, t.color}, {{x1, y0}, {1, 0}, t.color}, {{x1, y1}, {1, 1}, t.color},
                            {{x0, y0}, {0, 0}, t.color}, {{x1, y1}, {1, 1}, t.color}, {{x0, y1}, {0, 1}, t.color}});
   }
-  if (!all.empty()) glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(all.size() * sizeof(Vertex)), all.data(), GL_STREAM_DRAW);
-  if (!m.shapes.empty()) {
+  if (!m.shapes.empty()) glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(m.shapes.size() * sizeof(Vertex)), m.shapes.data(), GL_STREAM_DRAW);
+  if (shape_count > 0) {
     glUniform1i(m.textured_uniform, 0);
-    glDrawArrays(GL_TRIANGLES, 0, GLsizei(m.shapes.size()));
+    glDrawArrays(GL_TRIANGLES, 0, GLsizei(shape_count));
   }
   glUniform1i(m.textured_uniform, 1);
   glActiveTexture(GL_TEXTURE0);
-  GLint first = GLint(m.shapes.size());
+  GLint first = GLint(shape_count);
   for (const auto& t : m.texts) {
     glBindTexture(GL_TEXTURE_2D, t.label->texture);
     glDrawArrays(GL_TRIANGLES, first, 6);

@@ -10,8 +10,8 @@ namespace {
 
 // Fast's settings, measured in bench/README.md (issue 6): at 1280x720 on llvmpipe with two cores the
 // scene at half size and one pixel of level-of-detail error halve the triangles shaded (llvmpipe shades a
-// 4x4 block for each, however small); the shadow map's depth pass costs as much again, even at 512² and
-// darkening only the ground (48 instead of 76 frames/s).
+// 4x4 block for each, however small); a shadow map costs as much again, even at 512² and darkening only
+// the ground (57 instead of 77 frames/s).
 constexpr float kFastRenderScale = 0.5f;
 constexpr float kFastLodPixelError = 1.0f;
 
@@ -56,6 +56,8 @@ Quality offline_quality(std::string_view name) {
   const Quality q = parse_quality(name).value_or(Quality::Auto);
   return q == Quality::Auto ? Quality::Full : q;
 }
+
+Quality window_quality(std::string_view name) { return resolve_quality(parse_quality(name).value_or(Quality::Auto)); }
 
 Quality resolve_quality(Quality q) {
   if (q != Quality::Auto) return q;

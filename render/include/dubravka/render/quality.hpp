@@ -28,6 +28,8 @@ Quality resolve_quality(Quality q);
 
 // Frames drawn offscreen (a video) do not race the clock: there Auto means Full.
 Quality offline_quality(std::string_view name);
+// In a window, a name resolved for the current context (unknown names are Auto).
+Quality window_quality(std::string_view name);
 
 // `base` with the preset applied (Auto is resolved for the current context first). Fast only lowers what
 // `base` asks for: a smaller render scale or a coarser level of detail given in `base` stays.
