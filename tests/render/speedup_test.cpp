@@ -254,7 +254,7 @@ TEST(RenderQuality, FastKeepsThePictureWithFewerTrianglesAndNoShadowMap) {
   OffscreenContext context;
   context.make_current();
   const bool software = current_context_is_software();
-  EXPECT_EQ(software, is_software_rasterizer(context.renderer_name()));
+  EXPECT_TRUE(software) << context.renderer_name();  // the tests pin llvmpipe: it must be recognized as software
   EXPECT_EQ(resolve_quality(Quality::Auto), software ? Quality::Fast : Quality::Full) << context.renderer_name();
   EXPECT_EQ(resolve_quality(Quality::Full), Quality::Full);
   RendererOptions small;
