@@ -6,9 +6,9 @@
 
 #include "dubravka/app/commands.hpp"
 #include "replay.hpp"
-#include "dubravka/app/kiosk.hpp"
-#include "dubravka/app/kiosk_inputs.hpp"
-#include "dubravka/app/session_check.hpp"
+#include "dubravka/kiosk/kiosk.hpp"
+#include "dubravka/kiosk/kiosk_inputs.hpp"
+#include "dubravka/kiosk/session_check.hpp"
 #include "dubravka/core/paths.hpp"
 #include "dubravka/core/event_log.hpp"
 #include "dubravka/core/local_bus.hpp"
@@ -16,6 +16,14 @@
 #include "dubravka/realizer/speech/audio.hpp"
 
 namespace dubravka::app {
+
+using kiosk::Kiosk;
+using kiosk::KioskInputs;
+using kiosk::KioskInputOptions;
+using kiosk::KioskInputStats;
+using kiosk::KioskOptions;
+using kiosk::SessionCheck;
+using kiosk::print_check;
 namespace {
 
 

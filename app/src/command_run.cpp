@@ -12,8 +12,8 @@
 #include <spdlog/spdlog.h>
 
 #include "dubravka/app/commands.hpp"
-#include "dubravka/app/kiosk.hpp"
-#include "dubravka/app/kiosk_inputs.hpp"
+#include "dubravka/kiosk/kiosk.hpp"
+#include "dubravka/kiosk/kiosk_inputs.hpp"
 #include "dubravka/asr/capture.hpp"
 #include "dubravka/asr/portaudio_source.hpp"
 #include "dubravka/core/event_log.hpp"
@@ -24,6 +24,11 @@
 #include "replay.hpp"
 
 namespace dubravka::app {
+
+using kiosk::Kiosk;
+using kiosk::KioskInputs;
+using kiosk::KioskInputOptions;
+using kiosk::KioskOptions;
 namespace {
 
 struct RunArgs {

@@ -3,9 +3,12 @@
 #include <memory>
 
 #include "dubravka/app/commands.hpp"
-#include "dubravka/app/synthetic_session.hpp"
+#include "dubravka/kiosk/synthetic_session.hpp"
 
 namespace dubravka::app {
+
+using kiosk::SyntheticSessionOptions;
+using kiosk::write_synthetic_session;
 namespace {
 
 int check_sessions(const std::vector<std::string>& dirs) {

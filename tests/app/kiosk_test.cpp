@@ -2,13 +2,13 @@
 // perception and ASR would publish goes in, the tour comes out and advances as utterances end.
 #include <gtest/gtest.h>
 
-#include "dubravka/app/kiosk.hpp"
+#include "dubravka/kiosk/kiosk.hpp"
 #include "dubravka/core/diagnostic.hpp"
 #include "dubravka/core/local_bus.hpp"
 #include "dubravka/core/perception_messages.hpp"
 #include "dubravka/core/speech_messages.hpp"
 
-namespace dubravka::app {
+namespace dubravka::kiosk {
 namespace {
 
 const std::filesystem::path kTests = DUBRAVKA_TEST_DATA;
@@ -103,9 +103,9 @@ TEST(Kiosk, RefusesToStartWithABadScriptAndNamesTheProblem) {
 }
 
 }  // namespace
-}  // namespace dubravka::app
+}  // namespace dubravka::kiosk
 
-namespace dubravka::app {
+namespace dubravka::kiosk {
 namespace {
 
 TEST_F(KioskTest, AnInterruptedTourStopResumesFromTheSentenceThatWasCutOff) {
@@ -129,4 +129,4 @@ TEST_F(KioskTest, AnInterruptedTourStopResumesFromTheSentenceThatWasCutOff) {
 }
 
 }  // namespace
-}  // namespace dubravka::app
+}  // namespace dubravka::kiosk

@@ -4,7 +4,7 @@
 #include <opencv2/videoio.hpp>
 #include <sndfile.h>
 
-#include "dubravka/app/synthetic_session.hpp"
+#include "dubravka/kiosk/synthetic_session.hpp"
 #include "dubravka/core/session.hpp"
 #include "test_support.hpp"
 
@@ -88,8 +88,8 @@ TEST(Session, GeneratorIsDeterministic) {
   TempDir a, b;
   app::SyntheticSessionOptions options;
   options.seconds = 10;
-  app::write_synthetic_session(a / "s", options);
-  app::write_synthetic_session(b / "s", options);
+  kiosk::write_synthetic_session(a / "s", options);
+  kiosk::write_synthetic_session(b / "s", options);
   for (const char* f : {"mic_left.wav", "mic_right.wav", "expected.json"})
     EXPECT_EQ(read_text(a / "s" / f), read_text(b / "s" / f)) << f;
   EXPECT_EQ(load_session(a / "s").cameras[0].frame_count, 100);

@@ -1,4 +1,4 @@
-#include "dubravka/app/kiosk.hpp"
+#include "dubravka/kiosk/kiosk.hpp"
 
 #include <mutex>
 #include <stdexcept>
@@ -12,7 +12,7 @@
 #include "dubravka/realizer/speech/speech_engine.hpp"
 #include "dubravka/realizer/speech_timing.hpp"
 
-namespace dubravka::app {
+namespace dubravka::kiosk {
 
 struct Kiosk::Stages {
   Stages(Bus& bus, Clock& clock, const KioskOptions& options)
@@ -147,4 +147,4 @@ std::string Kiosk::dialogue_state() const { return stages_->engine.state(); }
 
 bool Kiosk::realizer_idle() const { return stages_->realizer.idle(); }
 
-}  // namespace dubravka::app
+}  // namespace dubravka::kiosk

@@ -15,7 +15,7 @@
 #include "dubravka/core/bus.hpp"
 #include "dubravka/core/session.hpp"
 
-namespace dubravka::app {
+namespace dubravka::kiosk {
 
 struct CheckResult {
   const Expectation* expectation = nullptr;
@@ -42,4 +42,4 @@ class SessionCheck {
 // "expected.json:12: arrival left 2.0-3.5 s: met" lines; returns the number not met.
 int print_check(const std::vector<CheckResult>& results, std::ostream& out);
 
-}  // namespace dubravka::app
+}  // namespace dubravka::kiosk

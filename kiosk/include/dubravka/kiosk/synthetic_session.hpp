@@ -6,7 +6,7 @@
 
 #include "dubravka/core/session.hpp"
 
-namespace dubravka::app {
+namespace dubravka::kiosk {
 
 struct SyntheticSessionOptions {
   int width = 320;
@@ -19,4 +19,4 @@ struct SyntheticSessionOptions {
 // Writes session.json, camera_front.mp4, mic_left.wav, mic_right.wav and expected.json into `dir`.
 Session write_synthetic_session(const std::filesystem::path& dir, const SyntheticSessionOptions& options = {});
 
-}  // namespace dubravka::app
+}  // namespace dubravka::kiosk

@@ -11,7 +11,7 @@
 #include "dubravka/core/clock.hpp"
 #include "dubravka/core/behaviour_messages.hpp"
 
-namespace dubravka::app {
+namespace dubravka::kiosk {
 
 struct KioskOptions {
   std::filesystem::path script;         // the dialogue script, e.g. scripts/dubrovnik.aiml
@@ -58,4 +58,4 @@ class Kiosk {
   std::unique_ptr<Stages> stages_;
 };
 
-}  // namespace dubravka::app
+}  // namespace dubravka::kiosk

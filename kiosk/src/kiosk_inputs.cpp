@@ -1,4 +1,4 @@
-#include "dubravka/app/kiosk_inputs.hpp"
+#include "dubravka/kiosk/kiosk_inputs.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -7,7 +7,7 @@
 #include "dubravka/perception/pipeline.hpp"
 #include "dubravka/perception/user_areas.hpp"
 
-namespace dubravka::app {
+namespace dubravka::kiosk {
 
 struct KioskInputs::Stages {
   std::vector<std::unique_ptr<perception::PerceptionPipeline>> cameras;
@@ -64,4 +64,4 @@ KioskInputStats KioskInputs::stats() const {
   return s;
 }
 
-}  // namespace dubravka::app
+}  // namespace dubravka::kiosk

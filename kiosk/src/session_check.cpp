@@ -1,4 +1,4 @@
-#include "dubravka/app/session_check.hpp"
+#include "dubravka/kiosk/session_check.hpp"
 
 #include <algorithm>
 #include <mutex>
@@ -9,7 +9,7 @@
 #include "dubravka/core/perception_messages.hpp"
 #include "dubravka/core/speech_messages.hpp"
 
-namespace dubravka::app {
+namespace dubravka::kiosk {
 
 struct SessionCheck::Seen {
   TimePoint start;
@@ -177,4 +177,4 @@ int print_check(const std::vector<CheckResult>& results, std::ostream& out) {
   return failed;
 }
 
-}  // namespace dubravka::app
+}  // namespace dubravka::kiosk

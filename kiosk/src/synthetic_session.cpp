@@ -1,4 +1,4 @@
-#include "dubravka/app/synthetic_session.hpp"
+#include "dubravka/kiosk/synthetic_session.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +10,7 @@
 #include <opencv2/videoio.hpp>
 #include <sndfile.h>
 
-namespace dubravka::app {
+namespace dubravka::kiosk {
 namespace {
 
 // One drawn visitor's script, in seconds of the 24-second reference timeline.
@@ -186,4 +186,4 @@ Session write_synthetic_session(const std::filesystem::path& dir, const Syntheti
   return load_session(s.dir);
 }
 
-}  // namespace dubravka::app
+}  // namespace dubravka::kiosk

@@ -12,7 +12,7 @@
 #include "dubravka/core/clock.hpp"
 #include "dubravka/core/session.hpp"
 
-namespace dubravka::app {
+namespace dubravka::kiosk {
 
 struct KioskInputOptions {
   bool perception = true;
@@ -48,4 +48,4 @@ class KioskInputs {
   std::unique_ptr<Stages> stages_;
 };
 
-}  // namespace dubravka::app
+}  // namespace dubravka::kiosk
