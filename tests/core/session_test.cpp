@@ -86,7 +86,7 @@ TEST(Session, TheBundledSessionLoadsWithItsExpectations) {
 
 TEST(Session, GeneratorIsDeterministic) {
   TempDir a, b;
-  app::SyntheticSessionOptions options;
+  kiosk::SyntheticSessionOptions options;
   options.seconds = 10;
   kiosk::write_synthetic_session(a / "s", options);
   kiosk::write_synthetic_session(b / "s", options);
