@@ -3,6 +3,7 @@
 # expected.json, and the synthetic test session.
 dubravka_module(dubravka_kiosk
   SOURCES
+    src/gaze_share.cpp
     src/kiosk.cpp
     src/kiosk_inputs.cpp
     src/session_check.cpp

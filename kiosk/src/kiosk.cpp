@@ -7,9 +7,12 @@
 #include "dubravka/dialogue/bus_adapter.hpp"
 #include "dubravka/dialogue/engine.hpp"
 #include "dubravka/dialogue/script.hpp"
+#include "dubravka/core/pose.hpp"
+#include "dubravka/realizer/motion/engine.hpp"
 #include "dubravka/realizer/motion/gesture.hpp"
 #include "dubravka/realizer/realizer.hpp"
 #include "dubravka/realizer/speech/speech_engine.hpp"
+#include "dubravka/realizer/speech/mouth_channels.hpp"
 #include "dubravka/realizer/speech_timing.hpp"
 
 namespace dubravka::kiosk {
@@ -51,7 +54,42 @@ struct Kiosk::Stages {
           }
         },
         now));
-    adapter = std::make_unique<dialogue::BusAdapter>(engine, bus, clock);
+    dialogue::BusAdapterOptions speaking;
+    speaking.speaks = true;  // utterances when they play, one resumption per interruption, turn-taking
+    adapter = std::make_unique<dialogue::BusAdapter>(engine, bus, clock, speaking);
+    start_motion(options);
+  }
+
+  // The motion engine on the realizer's behaviours: realizer.pose on every tick (gaze, locomotion, face),
+  // what render draws and what the gaze measure reads. Without the rig or lexicon the kiosk goes on
+  // without poses.
+  void start_motion(const KioskOptions& options) {
+    if (!lexicon) return;
+    try {
+      rig = std::make_unique<realizer::motion::Rig>(
+          realizer::motion::Rig::load(realizer::motion::Rig::profile_path(options.character)));
+    } catch (const std::exception& e) {
+      warnings.push_back(std::string(e.what()) + " (no realizer.pose stream)");
+      return;
+    }
+    realizer::motion::add_default_targets(targets);
+    // Where she walks: her place at the city gate, and a step toward each visitor (not onto them).
+    targets.set("city.gate", {0.0f, 0.0f, 0.0f});
+    targets.set("near.user.left", {0.35f, 0.0f, 0.45f});
+    targets.set("near.user.right", {-0.35f, 0.0f, 0.45f});
+    targets.set("near.user.both", {0.0f, 0.0f, 0.45f});
+    motion = std::make_unique<realizer::motion::MotionEngine>(*rig, *lexicon, targets);
+    if (player) motion->set_channel_source(realizer::speech::mouth_channels(*player));
+  }
+
+  void publish_pose() {
+    if (!motion) return;
+    const TimePoint now = clock.now();
+    const double t = realizer.global_seconds(now);
+    if (t < motion->time()) return;
+    motion->update(t, realizer.active_behaviours());
+    motion->to_character_pose(pose);
+    bus.publish(make_message(pose, "realizer", now, clock));
   }
   ~Stages() {
     for (auto& s : subscriptions) s.unsubscribe();
@@ -60,7 +98,8 @@ struct Kiosk::Stages {
   static dialogue::EngineOptions engine_options(Bus& bus, const KioskOptions& options) {
     dialogue::EngineOptions o;
     o.seed = options.seed;
-    o.bus = &bus;
+    (void)bus;  // the adapter publishes for the engine (BusAdapterOptions::speaks)
+    o.timers_after_speech = true;  // the realizer reports every block's end
     return o;
   }
   static realizer::speech::TimingMode mode_of(const std::string& timing) {
@@ -101,6 +140,10 @@ struct Kiosk::Stages {
   std::unique_ptr<realizer::speech::SpeechPlayer> player;
   std::unique_ptr<realizer::speech::AudioOutput> output;
   std::unique_ptr<dialogue::BusAdapter> adapter;
+  std::unique_ptr<realizer::motion::Rig> rig;
+  realizer::motion::GazeTargets targets;
+  std::unique_ptr<realizer::motion::MotionEngine> motion;
+  CharacterPose pose;
   std::vector<Subscription> subscriptions;
   mutable std::mutex mutex;
   std::vector<SpokenLine> spoken;
@@ -114,6 +157,7 @@ Kiosk::~Kiosk() = default;
 void Kiosk::tick() {
   stages_->adapter->poll();
   stages_->realizer.update();
+  stages_->publish_pose();
 }
 
 void Kiosk::tick_on_frames() {

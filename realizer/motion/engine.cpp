@@ -1,6 +1,7 @@
 #include "dubravka/realizer/motion/engine.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -66,6 +67,18 @@ const StandardPose& MotionEngine::update(double t, const std::vector<ActiveBehav
     else ++it;
   }
   return pose_;
+}
+
+void MotionEngine::to_character_pose(CharacterPose& out) const {
+  rig_.to_character_pose(pose_, time_, out);
+  const glm::vec3 forward = pose_.root_rotation * glm::vec3(0.0f, 0.0f, 1.0f);
+  const float heading = glm::degrees(std::atan2(forward.x, forward.z));
+  const GazeAngles g = gaze_.gaze();  // character space: yaw toward her left (+x at rest), pitch down
+  float yaw = heading + g.yaw;
+  while (yaw > 180.0f) yaw -= 360.0f;
+  while (yaw <= -180.0f) yaw += 360.0f;
+  out.channels.push_back({"gaze.yaw_deg", yaw});
+  out.channels.push_back({"gaze.pitch_deg", -g.pitch});
 }
 
 void add_default_targets(GazeTargets& targets) {

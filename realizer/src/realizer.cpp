@@ -750,7 +750,10 @@ void Realizer::attach(Bus& bus) {
       options));
   add_observer([this, &bus](const Feedback& f) {
     RealizerFeedback payload{f.kind, f.block, f.id, f.xml};
-    bus.publish(make_message(std::move(payload), "realizer", clock_.now(), clock_));
+    // The origin is when the event happens on the realizer's time base (a speech's start: its first
+    // audio sample), not the frame that happened to report it; never in the future.
+    TimePoint now = clock_.now(), planned = epoch_ + from_seconds(f.global_time);
+    bus.publish(make_message(std::move(payload), "realizer", std::min(planned, now), clock_));
   });
 }
 

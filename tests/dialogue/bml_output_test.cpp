@@ -20,7 +20,7 @@ TEST(BmlOutput, GreetingWavesAndLooksAtTheNewcomer) {
   auto& xml = outs[0].bml.xml;
   EXPECT_TRUE(has(xml, R"(<bml xmlns="http://www.bml-initiative.org/bml/bml-1.0" id="bml1" characterId="dubravka" composition="APPEND">)")) << xml;
   EXPECT_TRUE(has(xml, R"(<speech id="speech1"><text>Welcome to <sync id="w2"/>Dubrovnik!</text></speech>)")) << xml;
-  EXPECT_TRUE(has(xml, R"(<gaze id="gaze1" target="user.right" influence="HEAD" start="speech1:start"/>)")) << xml;
+  EXPECT_TRUE(has(xml, R"(<gazeShift id="gaze1" target="user.right" influence="HEAD" start="speech1:start"/>)")) << xml;
   EXPECT_TRUE(has(xml, R"(lexeme="WAVE")")) << xml;
   EXPECT_TRUE(has(xml, R"(<gesture id="beat1" lexeme="BEAT" start="speech1:w2"/>)")) << xml;
   EXPECT_FALSE(has(xml, "NOD")) << xml;
@@ -43,9 +43,9 @@ TEST(BmlOutput, AffirmationNodsAndStressedWordsGetBeats) {
 TEST(BmlOutput, SpeakingToBothAlternatesGazeBySentence) {
   Harness h(kScript);
   auto xml = h.send(EventKind::Speech, "left", "tell both").at(0).bml.xml;
-  EXPECT_TRUE(has(xml, R"(<gaze id="gaze1" target="user.left" influence="HEAD" start="speech1:start"/>)")) << xml;
-  EXPECT_TRUE(has(xml, R"(<gaze id="gaze2" target="user.right" influence="HEAD" start="speech1:w2"/>)")) << xml;
-  EXPECT_TRUE(has(xml, R"(<gaze id="gaze3" target="user.left" influence="HEAD" start="speech1:w4"/>)")) << xml;
+  EXPECT_TRUE(has(xml, R"(<gazeShift id="gaze1" target="user.left" influence="HEAD" start="speech1:start"/>)")) << xml;
+  EXPECT_TRUE(has(xml, R"(<gazeShift id="gaze2" target="user.right" influence="HEAD" start="speech1:w2"/>)")) << xml;
+  EXPECT_TRUE(has(xml, R"(<gazeShift id="gaze3" target="user.left" influence="HEAD" start="speech1:w4"/>)")) << xml;
 }
 
 TEST(BmlOutput, AuthorBmlReplacesTheRules) {

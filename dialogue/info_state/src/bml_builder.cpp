@@ -90,13 +90,15 @@ std::string build_bml(const BmlSpec& spec) {
   }
   std::string start = words.empty() ? "" : " start=\"speech1:start\"";
   if (!author_gaze && (spec.addressee == "left" || spec.addressee == "right")) {
-    out += "<gaze id=\"gaze1\" target=\"" + gaze_target(spec.addressee) + "\" influence=\"HEAD\"" + start + "/>";
+    // A gaze shift, not a gaze: she keeps looking at the addressee for the whole line and after it,
+    // while the visitor answers (a plain gaze returns to straight ahead after a moment).
+    out += "<gazeShift id=\"gaze1\" target=\"" + gaze_target(spec.addressee) + "\" influence=\"HEAD\"" + start + "/>";
   } else if (!author_gaze && both) {
     // Speaking to both: alternate between them sentence by sentence, starting on the left.
-    out += "<gaze id=\"gaze1\" target=\"user.left\" influence=\"HEAD\"" + start + "/>";
+    out += "<gazeShift id=\"gaze1\" target=\"user.left\" influence=\"HEAD\"" + start + "/>";
     int n = 2;
     for (auto s : sentence_starts) {
-      out += "<gaze id=\"gaze" + std::to_string(n) + "\" target=\"" + (n % 2 == 0 ? "user.right" : "user.left") +
+      out += "<gazeShift id=\"gaze" + std::to_string(n) + "\" target=\"" + (n % 2 == 0 ? "user.right" : "user.left") +
              "\" influence=\"HEAD\" start=\"speech1:w" + std::to_string(s) + "\"/>";
       ++n;
     }

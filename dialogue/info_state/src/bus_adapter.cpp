@@ -1,5 +1,7 @@
 #include "dubravka/dialogue/bus_adapter.hpp"
 
+#include <algorithm>
+
 #include <spdlog/spdlog.h>
 
 #include "dubravka/core/behaviour_messages.hpp"
@@ -11,12 +13,15 @@
 namespace dubravka::dialogue {
 
 BusAdapter::BusAdapter(Engine& engine, Bus& bus, Clock& clock, std::string source)
-    : engine_(engine), bus_(bus), clock_(clock), source_(std::move(source)) {
+    : BusAdapter(engine, bus, clock, BusAdapterOptions{std::move(source), false}) {}
+
+BusAdapter::BusAdapter(Engine& engine, Bus& bus, Clock& clock, BusAdapterOptions options)
+    : engine_(engine), bus_(bus), clock_(clock), source_(std::move(options.source)), speaks_(options.speaks) {
   SubscribeOptions inline_delivery;
   inline_delivery.delivery = Delivery::Inline;
   auto handler = [this](const Message& m) { on_message(m); };
   for (const char* pattern : {"input.users", "input.speech.recognized", "input.speech.unrecognized",
-                              "input.speech.collision", "realizer.feedback"}) {
+                              "input.speech.collision", "input.speech.activity", "realizer.feedback"}) {
     subscriptions_.push_back(bus_.subscribe(pattern, handler, inline_delivery));
   }
   std::lock_guard lock(mutex_);
@@ -31,7 +36,8 @@ void BusAdapter::poll() {
   std::lock_guard lock(mutex_);
   if (draining_) return;  // called back from a handler: the timers are looked at again next tick
   draining_ = true;
-  engine_.poll();
+  release_held();
+  speak(engine_.poll());
   publish_grammar_if_changed();
   drain();
   draining_ = false;
@@ -77,17 +83,28 @@ void BusAdapter::dispatch(const Message& m) {
     e.kind = EventKind::Unrecognized;
     e.area = u->area;
     handle(e);
+  } else if (const auto* a = m.get<SpeechActivity>()) {
+    on_activity(a->area, a->speaking);
   } else if (m.get<SpeechCollision>()) {
     e.kind = EventKind::Collision;
     handle(e);
   } else if (const auto* f = m.get<RealizerFeedback>()) {
     // The end of a block is the end of the utterance it carries.
     if (f->kind == "blockProgress" && f->id == f->block + ":end") {
+      agent_speaking_.erase(f->block);
       e.kind = EventKind::Finished;
       e.value = f->block;
       handle(e);
     }
     // A sentence began: "<block>:speech1:w<index>" (the marks the engine's BML puts at sentence starts).
+    if (f->kind == "syncPointProgress" && f->id == f->block + ":speech1:start") {
+      agent_speaking_[f->block] = true;
+      // Said when its first sample plays: the feedback's origin is the speech's planned start.
+      if (auto it = unspoken_.find(f->block); it != unspoken_.end()) {
+        bus_.publish(make_message(std::move(it->second), source_, m.origin, clock_));
+        unspoken_.erase(it);
+      }
+    }
     const std::string mark = f->block + ":speech1:w";
     if (f->kind == "syncPointProgress" && f->id.rfind(mark, 0) == 0) {
       try {
@@ -117,7 +134,10 @@ void BusAdapter::absorb_users(const Message& m) {
       seen.present = u.present;
       seen.away = false;
       e.kind = u.present ? EventKind::Arrive : EventKind::Leave;
-      handle(e);
+      bool greeted = handle(e);
+      // A newcomer she does not speak to at once still gets a glance (thesis 5.3.1).
+      if (speaks_ && u.present && !greeted)
+        send_own_bml("<gaze id=\"glance\" target=\"user." + u.area + "\" influence=\"HEAD\" relax=\"0.9\" end=\"1.4\"/>");
     }
     // Unknown attention (no face seen) leaves the last judgement standing.
     if (u.present && !u.attention.empty()) {
@@ -132,10 +152,62 @@ void BusAdapter::absorb_users(const Message& m) {
   }
 }
 
-void BusAdapter::handle(const InputEvent& e) {
+bool BusAdapter::handle(const InputEvent& e) {
   events_.push_back(e);
-  engine_.handle(e);
+  auto outs = engine_.handle(e);
+  bool said = std::any_of(outs.begin(), outs.end(), [](const Output& o) { return !o.utterance.text.empty(); });
+  speak(std::move(outs));
   publish_grammar_if_changed();
+  return said;
+}
+
+void BusAdapter::speak(std::vector<Output> outs) {
+  if (!speaks_) return;
+  bool visitor_talking = std::any_of(talking_.begin(), talking_.end(), [](const auto& t) { return t.second; });
+  for (Output& out : outs) {
+    if (out.bml.priority == BmlPriority::Interrupt) held_.clear();  // replaced before they began
+    if (visitor_talking && out.bml.priority == BmlPriority::Normal && !out.utterance.text.empty()) {
+      held_.push_back(std::move(out));
+      continue;
+    }
+    send_bml(out);
+  }
+}
+
+void BusAdapter::send_bml(const Output& out) {
+  if (!out.utterance.text.empty()) unspoken_[out.utterance.bml_id] = out.utterance;
+  BmlRequest request = out.bml;
+  // The engine's interruption ends what is being said (the XML's REPLACE) and resumes it itself; the
+  // realizer's interrupt priority would pause the block and play the rest of it again afterwards.
+  if (request.priority == BmlPriority::Interrupt) request.priority = BmlPriority::Normal;
+  bus_.publish(make_message(std::move(request), source_, clock_.now(), clock_));
+}
+
+void BusAdapter::send_own_bml(const std::string& body) {
+  BmlRequest request;
+  request.priority = BmlPriority::Merge;
+  request.xml = "<bml xmlns=\"http://www.bml-initiative.org/bml/bml-1.0\" id=\"dialogue" + std::to_string(++own_blocks_) +
+                "\" characterId=\"dubravka\" composition=\"MERGE\">" + body + "</bml>";
+  bus_.publish(make_message(std::move(request), source_, clock_.now(), clock_));
+}
+
+void BusAdapter::on_activity(const std::string& area, bool speaking) {
+  bool before = std::any_of(talking_.begin(), talking_.end(), [](const auto& t) { return t.second; });
+  talking_[area] = speaking;
+  bool now = std::any_of(talking_.begin(), talking_.end(), [](const auto& t) { return t.second; });
+  if (now != before) engine_.hold_timers(now);
+  // Listening: she looks at whoever starts to speak while she is silent.
+  if (speaks_ && speaking && agent_speaking_.empty() && (area == "left" || area == "right"))
+    send_own_bml("<gazeShift id=\"listen\" target=\"user." + area + "\" influence=\"HEAD\"/>");
+}
+
+// The visitor has finished: the lines that waited are said now (the tick after the speech's end, so a
+// recognition of that speech, which interrupts, comes first).
+void BusAdapter::release_held() {
+  if (held_.empty() || std::any_of(talking_.begin(), talking_.end(), [](const auto& t) { return t.second; })) return;
+  auto lines = std::move(held_);
+  held_.clear();
+  for (const Output& out : lines) send_bml(out);
 }
 
 void BusAdapter::publish_grammar_if_changed() {

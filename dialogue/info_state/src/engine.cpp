@@ -40,6 +40,10 @@ struct PendingTimer {
   std::string name;
   TimePoint due;
   std::uint64_t order = 0;
+  // With EngineOptions::timers_after_speech, a timer waits for the end of what its template says (the
+  // block id; "" while the template still runs) and then starts to run; nullopt once it runs.
+  std::optional<std::string> after_block;
+  Duration length{};
 };
 
 // What one category's template needs while it runs.
@@ -139,11 +143,13 @@ struct Engine::Impl {
       case EventKind::Finished: {
         if (queue.empty()) return false;
         if (e.value.empty()) {
+          start_timers_after(queue.front().bml_id, e.time);
           queue.pop_front();
           return queue.empty();
         }
         auto it = std::find_if(queue.begin(), queue.end(), [&](const Spoken& s) { return s.bml_id == e.value; });
         if (it == queue.end()) return false;  // a block that was replaced: it did not really finish
+        for (auto done = queue.begin(); done != it + 1; ++done) start_timers_after(done->bml_id, e.time);
         queue.erase(queue.begin(), it + 1);
         // Only the end of the last queued block means the agent has stopped talking.
         return queue.empty();
@@ -318,7 +324,9 @@ struct Engine::Impl {
         return "";
       case NodeKind::StartTimer: {
         cancel_timer(n.text);
-        timers.push_back({n.text, now + from_seconds(n.seconds), timer_order++});
+        PendingTimer timer{n.text, now + from_seconds(n.seconds), timer_order++, std::nullopt, from_seconds(n.seconds)};
+        if (options.timers_after_speech) timer.after_block = std::string();
+        timers.push_back(std::move(timer));
         return "";
       }
       case NodeKind::CancelTimer: cancel_timer(n.text); return "";
@@ -333,6 +341,31 @@ struct Engine::Impl {
       }
     }
     return "";
+  }
+
+  // The utterance a timer waited for has ended: its time starts to run now.
+  void start_timers_after(const std::string& bml_id, TimePoint at) {
+    for (PendingTimer& t : timers)
+      if (t.after_block && *t.after_block == bml_id) {
+        t.after_block.reset();
+        t.due = at + t.length;
+      }
+  }
+  // The template that started timers is done: they wait for its utterance `bml_id` to end, or run from
+  // now when it said nothing. Timers waiting for an utterance that was cut off wait for this one instead.
+  void bind_timers(const std::string& bml_id, const std::vector<std::string>& cut_off) {
+    for (PendingTimer& t : timers) {
+      if (!t.after_block) continue;
+      bool mine = t.after_block->empty() ||
+                  std::find(cut_off.begin(), cut_off.end(), *t.after_block) != cut_off.end();
+      if (!mine) continue;
+      if (bml_id.empty()) {
+        t.after_block.reset();
+        t.due = now + t.length;
+      } else {
+        t.after_block = bml_id;
+      }
+    }
   }
 
   void cancel_timer(const std::string& name) {
@@ -397,8 +430,12 @@ struct Engine::Impl {
     resumed_text.reset();
     auto text = squeeze_spaces(eval(t.body, frame));
     if (e.kind == EventKind::Speech) reset_after_speech();
-    if (text.empty() && t.author_bml.empty()) return;  // effects only: nothing is cut off
+    if (text.empty() && t.author_bml.empty()) {  // effects only: nothing is cut off
+      bind_timers("", {});
+      return;
+    }
     auto priority = t.priority.value_or(default_priority(e, !text.empty()));
+    std::vector<std::string> cut_off;
     if (priority == BmlPriority::Interrupt && !queue.empty()) {
       // Keep what was cut off for d:resume, unless an older interruption still waits or the
       // template moved to another state (then it no longer belongs to the conversation).
@@ -407,6 +444,7 @@ struct Engine::Impl {
         interrupted->text = interrupted->rest();
         vars["Interrupted"] = "true";
       }
+      for (const Spoken& s : queue) cut_off.push_back(s.bml_id);
       queue.clear();
     }
 
@@ -422,6 +460,7 @@ struct Engine::Impl {
     out.bml.xml = build_bml({out.utterance.bml_id, text, addressee, priority, t.author_bml});
     if (!text.empty()) {
       queue.push_back({out.utterance.bml_id, resumed_text.value_or(text), text, 0});
+      bind_timers(out.utterance.bml_id, cut_off);
       last_text = text;
       that = normalise_input(last_sentence(text));
     }
@@ -429,14 +468,31 @@ struct Engine::Impl {
       options.bus->publish(make_message(out.utterance, "dialogue.info_state", out.time, clock));
       options.bus->publish(make_message(out.bml, "dialogue.info_state", out.time, clock));
     }
+    if (text.empty()) bind_timers("", cut_off);
     outs.push_back(std::move(out));
   }
 
+  // While a visitor speaks the timers stand still: a silence is not counted while someone talks.
+  void hold_timers(bool hold, TimePoint at) {
+    if (hold == held_since.has_value()) return;
+    if (hold) {
+      held_since = at;
+      return;
+    }
+    Duration held = at > *held_since ? at - *held_since : Duration{};
+    for (PendingTimer& t : timers)
+      if (!t.after_block) t.due += held;
+    held_since.reset();
+  }
+
   void fire_timers(TimePoint until, std::vector<Output>& outs) {
+    if (held_since) return;
     while (true) {
       auto due = std::min_element(timers.begin(), timers.end(), [](const PendingTimer& a, const PendingTimer& b) {
+        if (a.after_block.has_value() != b.after_block.has_value()) return !a.after_block.has_value();
         return a.due != b.due ? a.due < b.due : a.order < b.order;
       });
+      if (due != timers.end() && due->after_block) return;  // all waiting for an utterance to end
       if (due == timers.end() || due->due > until) return;
       InputEvent e;
       e.kind = EventKind::Timer;
@@ -466,6 +522,7 @@ struct Engine::Impl {
   std::set<std::string> assigned;     // variables the running template set
   std::vector<PendingTimer> timers;
   std::uint64_t timer_order = 0;
+  std::optional<TimePoint> held_since;  // timers held while a visitor speaks
   int bml_count = 0;
   TimePoint now{};
   std::vector<std::string> warnings;
@@ -494,6 +551,8 @@ void Engine::progress(const std::string& bml_id, std::size_t word_index) {
   for (Spoken& s : impl_->queue)
     if (s.bml_id == bml_id) s.reached = std::max(s.reached, word_index);
 }
+
+void Engine::hold_timers(bool hold) { impl_->hold_timers(hold, impl_->clock.now()); }
 
 const std::string& Engine::state() const { return impl_->state; }
 std::optional<std::string> Engine::variable(const std::string& name) const { return impl_->lookup(name); }

@@ -18,11 +18,30 @@
 
 namespace dubravka::dialogue {
 
+struct BusAdapterOptions {
+  std::string source = "dialogue";
+  // false: `engine` was made with EngineOptions::bus = &bus and publishes its own outputs (at once).
+  // true: the engine has no bus and the adapter speaks for it, as a kiosk needs (see speaks below).
+  bool speaks = false;
+};
+
+// When the adapter speaks:
+// - output.bml goes out at once, except that while a visitor speaks (input.speech.activity) a line
+//   of normal priority waits for the end of the visitor's speech: she does not start talking over
+//   a visitor; the script's interrupt priority takes the turn at once.
+// - An interruption replaces what is being said (BML REPLACE): the engine resumes it from the
+//   sentence that was cut off, so the realizer does not resume the paused block a second time.
+// - dialogue.utterance is published when the line's speech starts, with that time as its origin (the
+//   realizer's planned time of the first audio sample); a line that never plays is never published,
+//   and a block without words is no utterance.
+// - Gaze while listening: when a visitor starts speaking while she is silent she turns to them, and a
+//   newcomer she does not greet at once gets a glance.
+// - The script's timers stand still while a visitor speaks (Engine::hold_timers).
 class BusAdapter {
  public:
-  // `engine` must have been made with EngineOptions::bus = &bus so its outputs are published. The
-  // adapter publishes dialogue.grammar at once (the first state) and whenever the state changes.
+  // The adapter publishes dialogue.grammar at once (the first state) and whenever the state changes.
   BusAdapter(Engine& engine, Bus& bus, Clock& clock, std::string source = "dialogue");
+  BusAdapter(Engine& engine, Bus& bus, Clock& clock, BusAdapterOptions options);
   ~BusAdapter();
   BusAdapter(const BusAdapter&) = delete;
   BusAdapter& operator=(const BusAdapter&) = delete;
@@ -36,9 +55,14 @@ class BusAdapter {
   void on_message(const Message& m);
   void dispatch(const Message& m);
   void drain();
-  void handle(const InputEvent& e);
+  bool handle(const InputEvent& e);  // true when the agent says something
   void publish_grammar_if_changed();
   void absorb_users(const Message& m);
+  void speak(std::vector<Output> outs);
+  void send_bml(const Output& out);
+  void send_own_bml(const std::string& body);
+  void on_activity(const std::string& area, bool speaking);
+  void release_held();
 
   struct Seen {
     bool present = false;
@@ -60,6 +84,12 @@ class BusAdapter {
   bool grammar_sent_ = false;
   std::vector<InputEvent> events_;
   std::vector<Subscription> subscriptions_;
+  bool speaks_ = false;
+  std::map<std::string, Utterance> unspoken_;  // by block id: lines whose speech has not started
+  std::vector<Output> held_;                   // lines waiting for a visitor to finish speaking
+  std::map<std::string, bool> talking_;        // visitors' voice activity by area
+  std::map<std::string, bool> agent_speaking_; // blocks whose speech has started and not ended
+  int own_blocks_ = 0;
 };
 
 }  // namespace dubravka::dialogue

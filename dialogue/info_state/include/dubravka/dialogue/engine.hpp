@@ -37,6 +37,10 @@ struct EngineOptions {
   std::uint32_t seed = 1;  // for <random>: the same seed gives the same choices
   int srai_depth_limit = 16;
   Bus* bus = nullptr;      // when given, every output is also published (dialogue.utterance, output.bml)
+  // A timer started by a template that speaks runs from the end of that utterance (the Finished event
+  // of its block) rather than from when it was decided: "no answer within 20 s" counts from the end of
+  // the agent's question. Needs a realizer reporting block ends (the kiosk); off for a bare engine.
+  bool timers_after_speech = false;
 };
 
 class Engine {
@@ -56,6 +60,11 @@ class Engine {
   // (its syncPointProgress for the mark "w<index>" that every sentence start carries). An interrupted
   // utterance is resumed from the sentence that was cut off, not from its beginning.
   void progress(const std::string& bml_id, std::size_t word_index);
+
+  // While a visitor speaks, the script's timers stand still (true); they go on from where they were
+  // when the speech ends (false). A timer started by a template that speaks runs from the end of that
+  // utterance with EngineOptions::timers_after_speech.
+  void hold_timers(bool hold);
 
   const std::string& state() const;
   std::optional<std::string> variable(const std::string& name) const;

@@ -37,7 +37,9 @@ class MotionEngine {
   const StandardPose& update(double t, const std::vector<ActiveBehaviour>& active);
   const StandardPose& pose() const { return pose_; }
   double time() const { return time_; }
-  void to_character_pose(CharacterPose& out) const { rig_.to_character_pose(pose_, time_, out); }
+  // The rig's pose plus the channels "gaze.yaw_deg" and "gaze.pitch_deg": where the eyes look in world
+  // coordinates (yaw 0 = +z, positive toward +x; pitch positive up), for measuring gaze from the stream.
+  void to_character_pose(CharacterPose& out) const;
 
   void set_emotion(Emotion e) { idle_.set_emotion(e); }
   void set_channel_source(ChannelSource source) { face_.set_source(std::move(source)); }
