@@ -137,8 +137,9 @@ TEST_F(ConversationTest, AnInterruptedTourStopIsResumedOnceFromTheSentenceThatWa
   run_until(now() + 60);
   for (const Message& m : seen_) {
     const auto* f = m.get<RealizerFeedback>();
-    if (f && f->block == block && f->kind == "syncPointProgress")
+    if (f && f->block == block && f->kind == "syncPointProgress") {
       EXPECT_LE(seconds(m.origin), asked + 1e-6) << "the interrupted block went on: " << f->id;
+    }
   }
   EXPECT_EQ(lines_with("saying"), 1);
   auto resumed = line("saying");
