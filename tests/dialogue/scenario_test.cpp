@@ -85,7 +85,7 @@ TEST(DubrovnikSituations, WelcomeApproachesAsksAndStartsTheTourUnanswered) {
   EXPECT_TRUE(says(outs[0], "Step a little closer"));
   EXPECT_EQ(outs[1].utterance.addressee, "left");
   EXPECT_TRUE(says(outs[1], "Is this your first time in Dubrovnik?"));
-  EXPECT_TRUE(bml_has(outs[1], R"(<locomotion id="approach" target="user.left" manner="WALK"/>)")) << outs[1].bml.xml;
+  EXPECT_TRUE(bml_has(outs[1], R"(<locomotion id="approach" target="near.user.left" manner="WALK"/>)")) << outs[1].bml.xml;
   EXPECT_TRUE(bml_has(outs[1], "WAVE"));
   EXPECT_EQ(outs[2].trigger, "timer answer");  // nobody answered within 20 s
   EXPECT_TRUE(says(outs[3], "Pile Gate"));     // the first stop
