@@ -226,6 +226,8 @@ TEST_F(ConversationTest, HerGazeIsOnTheAddresseeWhileSheSpeaksToOne) {
   const SpeakingGaze g = speaking_gaze(seen_);
   EXPECT_GE(g.utterances, 3);
   EXPECT_GE(g.share(), 0.7) << g.on_addressee_s << " of " << g.speaking_s << " s";
+  RecordProperty("gaze_share", std::to_string(g.share()));
+  RecordProperty("speaking_s", std::to_string(g.speaking_s));
 }
 
 TEST_F(ConversationTest, WhileSilentSheLooksAtAVisitorWhoSpeaks) {
