@@ -14,6 +14,7 @@ dubravka_module(dubravka_face_orientation
     src/face_tracker.cpp
     src/ground_truth.cpp
     src/head_pose.cpp
+    src/camera_fusion.cpp
     src/pipeline.cpp
     src/user_fusion.cpp
   PUBLIC_DEPS dubravka_core dubravka_motion_detector dubravka_opencv

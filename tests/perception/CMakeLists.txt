@@ -11,5 +11,8 @@ dubravka_test(perception_tests GL_DRIVER  # the rendered-visitor tests
     pipeline_test.cpp
     rendered_faces.cpp
     rendered_pose_test.cpp
-  DEPS dubravka_face_orientation dubravka_camera dubravka_motion_detector dubravka_render)
+    long_stand_test.cpp
+    camera_fusion_test.cpp
+    two_cameras_test.cpp
+  DEPS dubravka_face_orientation dubravka_camera dubravka_motion_detector dubravka_render dubravka_kiosk)
 add_dependencies(perception_tests dubravka)

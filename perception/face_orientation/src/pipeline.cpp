@@ -47,6 +47,8 @@ PipelineOutput PerceptionPipeline::process(const cv::Mat& bgr, TimePoint time) {
     for (const auto& m : last_motion_)
       if (m.present) occupied.push_back(m.area);
     out.faces = faces_->process(bgr, time, occupied);
+    // A tracked face is somebody alive: the motion detector never takes her into its background.
+    for (const auto& f : out.faces) motion_.keep_alive(f.area, time);
   }
   const auto t2 = steady::now();
   // While the picture is black the faces are unknown, not gone: fusion holds what it had.

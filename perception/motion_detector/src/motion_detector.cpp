@@ -51,6 +51,14 @@ void MotionDetector::relearn() {
   previous_.release();
 }
 
+void MotionDetector::keep_alive(const std::string& area, TimePoint time) {
+  for (std::size_t i = 0; i < areas_.size(); ++i) {
+    if (areas_[i].name != area) continue;
+    state_[i].life_last = time;
+    state_[i].life_valid = true;
+  }
+}
+
 std::vector<MotionArea> MotionDetector::to_messages(const std::vector<AreaMotion>& results) const {
   std::vector<MotionArea> out;
   out.reserve(results.size());
@@ -136,6 +144,14 @@ std::vector<AreaMotion> MotionDetector::process(const cv::Mat& bgr, TimePoint ti
   cv::Mat bgdiff, fg;
   cv::absdiff(f, background_, bgdiff);
   cv::compare(bgdiff, threshold, fg, cv::CMP_GT);
+  // Signs of life before the opening takes out thin lines: a visitor standing for minutes still sways
+  // and turns her head by a pixel or two; a bag put down does not.
+  for (auto& s : state_) {
+    if (cv::countNonZero(moving(s.rect)) >= config_.life_pixels) {
+      s.life_last = time;
+      s.life_valid = true;
+    }
+  }
   static const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3));
   cv::morphologyEx(fg, fg, cv::MORPH_OPEN, kernel);
   cv::morphologyEx(moving, moving, cv::MORPH_OPEN, kernel);
@@ -202,20 +218,29 @@ std::vector<AreaMotion> MotionDetector::process(const cv::Mat& bgr, TimePoint ti
     out[i].present = s.present;
   }
 
-  // Learn the background quickly where nothing is, and not at all under what is there: a blend of
-  // a visitor into the background would leave a ghost when they go. What stays in the foreground
-  // longer than absorb_time becomes background at once (a bag put down, a moved chair).
+  // Learn the background quickly where nothing is, and not at all under what is there nor anywhere in
+  // an occupied area: a visitor standing still for minutes would otherwise seep into the background
+  // (pixels that come within the threshold are learnt, and then all of her) and leave a ghost when she
+  // goes. An occupied area keeps the background it had while empty, up to the global gain.
   cv::Mat grown;
   cv::dilate(fg, grown, kernel, cv::Point(-1, -1), 2);
   cv::Mat free_mask;
   cv::bitwise_not(grown, free_mask);
-  cv::accumulateWeighted(f, background_, config_.background_rate, free_mask);
+  cv::Mat learn = free_mask.clone();
+  for (const auto& s : state_)
+    if (s.present) learn(s.rect).setTo(0);
+  cv::accumulateWeighted(f, background_, config_.background_rate, learn);
+  // What stays in the foreground longer than absorb_time becomes background at once (a bag put down, a
+  // moved chair), but only where no area it lies in showed a sign of life meanwhile: a visitor is never
+  // absorbed, however long she stands.
   const double dt = 1.0 / std::max(1.0, fps_estimate_);
   if (fg_age_.size() != f.size()) fg_age_ = cv::Mat::zeros(f.size(), CV_32F);
   cv::add(fg_age_, cv::Scalar(dt), fg_age_, grown);
   fg_age_.setTo(0, free_mask);
   cv::Mat settled;
   cv::compare(fg_age_, to_seconds(config_.absorb_time), settled, cv::CMP_GT);
+  for (const auto& s : state_)
+    if (s.life_valid && time - s.life_last < config_.absorb_time) settled(s.rect).setTo(0);
   if (cv::countNonZero(settled) > 0) {
     f.copyTo(background_, settled);
     fg_age_.setTo(0, settled);

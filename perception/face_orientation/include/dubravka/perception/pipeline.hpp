@@ -56,6 +56,7 @@ class PerceptionPipeline {
   PipelineTimes times() const;
   Users users() const { return fusion_.state(); }
   const MotionDetector& motion() const { return motion_; }
+  MotionDetector& motion() { return motion_; }  // e.g. keep_alive from a face tracker of one's own
   const FaceTracker* faces() const { return faces_.get(); }
 
  private:

@@ -33,8 +33,9 @@ struct MotionConfig {
   Duration arrive_after = std::chrono::milliseconds(200);   // evidence held this long: arrival
   Duration depart_after = std::chrono::milliseconds(250);   // no evidence this long: departure
   Duration warmup = std::chrono::milliseconds(300);         // learn the background before any event
-  double background_rate = 0.05;        // per frame, where nothing is there
-  Duration absorb_time = std::chrono::seconds(60);          // what stays in the foreground this long becomes background
+  double background_rate = 0.05;        // per frame, where nothing is there (never inside an occupied area)
+  Duration absorb_time = std::chrono::seconds(60);          // a still object this long in the foreground becomes background
+  int life_pixels = 2;                  // moving pixels in an area (before the opening) that show somebody is alive there
   double black_level = 10.0;            // mean grey under which a frame carries no picture
   double light_jump = 0.35;             // a gain change larger than this share: lights switched, relearn
 };
@@ -65,6 +66,8 @@ class MotionDetector {
   const cv::Mat& foreground() const { return foreground_; }
   // Forget the background (the next frame starts a new one) but keep who is present.
   void relearn();
+  // Somebody is seen alive in `area` (a tracked face): what is there is not absorbed into the background.
+  void keep_alive(const std::string& area, TimePoint time);
 
  private:
   struct AreaState {
@@ -75,6 +78,8 @@ class MotionDetector {
     TimePoint evidence_since{};
     bool quiet_since_valid = false;
     TimePoint quiet_since{};
+    bool life_valid = false;
+    TimePoint life_last{};     // the last motion (or face) in the area
   };
 
   std::string camera_;
