@@ -147,11 +147,13 @@ TEST(TwoCameras, AVisitorSeenByBothIsOneUserAndACameraThatStopsLeavesTheOtherWor
   for (const auto& u : users) {
     EXPECT_EQ(u.source, "users") << "only the fused users reach the bus";
     EXPECT_LE(u.users.count, 2);
-    ASSERT_EQ(u.users.users.size(), 2u);
     if (u.users.event == "arrival") ++arrivals[u.users.area];
     if (u.users.event == "departure") ++departures[u.users.area];
-    if (u.t > kRight.stand + 0.5) {
-      EXPECT_TRUE(u.users.users[1].present) << "the right visitor is seen all along, at " << u.t << " s";
+    EXPECT_EQ(u.users.users.size(), 2u) << "both areas in every message";
+    for (const auto& one : u.users.users) {
+      if (one.area == "right" && u.t > kRight.stand + 0.5) {
+        EXPECT_TRUE(one.present) << "the right visitor is seen all along, at " << u.t << " s";
+      }
     }
   }
   EXPECT_EQ(arrivals["right"], 1) << "seen by both cameras, she is one user";
