@@ -49,6 +49,12 @@ dubravka_test(app_tests
   DEPS dubravka_core dubravka_app)
 add_dependencies(app_tests dubravka)
 
+# The kiosk's session checks and timeline page (the browser test runs headless Chromium; skipped without it).
+dubravka_test(kiosk_timeline_tests
+  SOURCES kiosk/session_check_test.cpp kiosk/timeline_test.cpp kiosk/timeline_browser_test.cpp
+  DEPS dubravka_core dubravka_kiosk dubravka_opencv)
+add_dependencies(kiosk_timeline_tests dubravka)
+
 # Each module's own suite lives in tests/<module>/ with its own CMakeLists.txt (using dubravka_test).
 foreach(module dialogue realizer perception asr render)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt AND NOT module IN_LIST DUBRAVKA_STUB_TESTS)

@@ -9,6 +9,7 @@
 #include "dubravka/kiosk/kiosk.hpp"
 #include "dubravka/kiosk/kiosk_inputs.hpp"
 #include "dubravka/kiosk/session_check.hpp"
+#include "dubravka/kiosk/timeline.hpp"
 #include "dubravka/core/paths.hpp"
 #include "dubravka/core/event_log.hpp"
 #include "dubravka/core/local_bus.hpp"
@@ -23,6 +24,7 @@ using kiosk::KioskInputOptions;
 using kiosk::KioskInputStats;
 using kiosk::KioskOptions;
 using kiosk::SessionCheck;
+using kiosk::TimelineRecorder;
 using kiosk::print_check;
 namespace {
 
@@ -76,8 +78,11 @@ int run_replay(const ReplayArgs& args) {
       std::cerr << "dubravka replay: --check: session " << session.name << " has no expected.json\n";
       return 2;
     }
-    check = std::make_unique<SessionCheck>(bus, session.start);
   }
+  // The timeline shows the verdicts too, so it checks whenever the session has expectations.
+  if (session.expected && (args.check || !args.timeline.empty())) check = std::make_unique<SessionCheck>(bus, session.start);
+  std::unique_ptr<TimelineRecorder> timeline;
+  if (!args.timeline.empty()) timeline = std::make_unique<TimelineRecorder>(bus, session.start);
   // The stages after the inputs: dialogue and realizer, ticking on the session's camera frames.
   std::unique_ptr<Kiosk> kiosk;
   if (!args.no_dialogue) {
@@ -154,10 +159,22 @@ int run_replay(const ReplayArgs& args) {
     }
   }
   int unmet = 0;
-  if (check) {
+  std::vector<kiosk::CheckResult> results;
+  if (check) results = check->check(*session.expected);
+  if (check && args.check) {
     out << "check against " << session.expected->file.filename().string() << ":\n";
-    unmet = print_check(check->check(*session.expected), out);
+    unmet = print_check(results, out);
     out << (unmet == 0 ? "all expectations met\n" : std::to_string(unmet) + " expectation(s) not met\n");
+  }
+  if (timeline) {
+    kiosk::TimelinePage page{session.name, to_seconds(session.duration), results};
+    std::string error;
+    if (timeline->write(args.timeline, page, &error)) {
+      out << "timeline: " << args.timeline << "\n";
+    } else {
+      std::cerr << "dubravka replay: " << error << "\n";
+      status = 1;
+    }
   }
   print_problems(stats.problems);
   return stats.problems.empty() && bus_stats.total_dropped() == 0 && unmet == 0 && status == 0 ? 0 : 1;
@@ -184,6 +201,7 @@ void add_replay_command(CLI::App& root, int& exit_code) {
   cmd->add_option("--audio-out", args->audio_out, "Write the agent's voice to FILE.wav (realizer time base, from the session start)");
   cmd->add_option("--voice", args->voice, "espeak-ng voice of the agent")->capture_default_str();
   cmd->add_option("--timing", args->timing, "Speech timing: exact, predicted, predicted+corrected, estimated")->capture_default_str();
+  cmd->add_option("--timeline", args->timeline, "Write the session timeline (one self-contained HTML page) to FILE");
   cmd->add_flag("--check", args->check, "Compare what happened with the session's expected.json (exit 1 when not met)");
   cmd->callback([args, &exit_code] { exit_code = run_replay(*args); });
 }

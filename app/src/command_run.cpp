@@ -45,7 +45,19 @@ struct RunArgs {
   bool transcript = true;
   std::string voice = "en+f3";
   std::string audio_out;             // replay: the agent's voice as a WAV
+  std::string timeline;              // replay: the timeline page (default: beside the log)
 };
+
+// build/kiosk-events.jsonl -> build/kiosk-timeline.html (any other log: kiosk-timeline.html beside it).
+std::string timeline_beside(const std::string& log) {
+  const std::filesystem::path p(log);
+  std::string name = p.filename().string();
+  const std::string suffix = "-events.jsonl";
+  name = name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0
+             ? name.substr(0, name.size() - suffix.size()) + "-timeline.html"
+             : "kiosk-timeline.html";
+  return (p.parent_path() / name).string();
+}
 
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop = true; }  // C++ linkage: stays local to this file
@@ -191,6 +203,7 @@ int run_kiosk(const RunArgs& args) {
   replay.log = args.log;
   replay.voice = args.voice;
   replay.audio_out = args.audio_out;
+  replay.timeline = !args.timeline.empty() ? args.timeline : args.log.empty() ? "" : timeline_beside(args.log);
   replay.check = true;
   return run_replay(replay);
 }
@@ -212,6 +225,7 @@ void add_run_command(CLI::App& root, int& exit_code) {
   cmd->add_option("--log", args->log, "Write the bus traffic as JSON lines to FILE");
   cmd->add_option("--voice", args->voice, "espeak-ng voice of the agent")->capture_default_str();
   cmd->add_option("--audio-out", args->audio_out, "Replay: write the agent's voice to FILE.wav");
+  cmd->add_option("--timeline", args->timeline, "Replay: write the session timeline page to FILE (default: beside --log, e.g. build/kiosk-timeline.html)");
   cmd->callback([args, &exit_code] { exit_code = run_kiosk(*args); });
 }
 

@@ -19,6 +19,7 @@ struct ReplayArgs {
   bool no_asr = false;
   bool check = false;
   std::string audio_out;   // the agent's voice as a WAV on the session's time base
+  std::string timeline;    // the session timeline page (HTML) to write
   std::string voice = "en+f3";
   std::string timing = "exact";
 };

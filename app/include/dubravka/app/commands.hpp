@@ -16,5 +16,6 @@ void add_replay_command(CLI::App& root, int& exit_code);
 void add_run_command(CLI::App& root, int& exit_code);
 void add_session_command(CLI::App& root, int& exit_code);
 void add_speech_command(CLI::App& root, int& exit_code);
+void add_timeline_command(CLI::App& root, int& exit_code);
 
 }  // namespace dubravka::app

@@ -6,9 +6,18 @@
 //               at least one reading of the count, from before or inside the window);
 //               "speech" {area}: voice activity starting on that area in the window;
 //               "recognized" {area, text?}: speech recognized from that area (containing text) in it;
+//               "attention" {area, attention}: a users reading in the window gives that user that attention;
 //               "collision": a speech collision in the window.
-//   actions:    "utterance" {addressee?, contains?, state?}: the agent said such a line in the window.
-// Messages are gathered while the session replays (attach before replaying).
+//   actions:    "utterance" {addressee?, text_contains? (or contains), state?}: such a line's first audio
+//               sample (the dialogue.utterance origin) lies in the window;
+//               "no_utterance": no line starts in the window;
+//               "gaze" {target, min_share? 0.7}: share of the window her gaze (realizer.pose) is on target;
+//               "locomotion" {toward: left|right|home}: she walks that way in the window;
+//               "answer_latency" {max_s}: from each end of visitor speech in the window to her next line.
+// docs/recording-format.md gives every rule. Messages are gathered while the session replays (attach
+// before replaying).
+#include <memory>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -21,6 +30,7 @@ struct CheckResult {
   const Expectation* expectation = nullptr;
   bool met = false;
   std::string detail;  // what was seen instead, when not met
+  std::string file;    // the expected.json it comes from
 };
 
 class SessionCheck {
@@ -38,6 +48,9 @@ class SessionCheck {
   std::unique_ptr<Seen> seen_;
   std::vector<Subscription> subscriptions_;
 };
+
+// "arrival left", "gaze left min_share=0.7": an expectation in a few words.
+std::string describe(const Expectation& e);
 
 // "expected.json:12: arrival left 2.0-3.5 s: met" lines; returns the number not met.
 int print_check(const std::vector<CheckResult>& results, std::ostream& out);
