@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 #include "dubravka/core/xml_text.hpp"
 #include "timeline_model.hpp"
@@ -18,7 +19,8 @@ constexpr double kLaneHeight = 22, kGroupGap = 8, kBarInset = 3;
 // orange, both teal), verdicts strong green and red. Dark bars get white text.
 constexpr const char* kStyle = R"(
 body{font:13px/1.35 sans-serif;margin:8px;color:#222;background:#fff}
-h1{font-size:18px;margin:0 0 2px} p.summary{margin:0 0 6px}
+h1{font-size:18px;margin:0 0 2px} p.summary,p.legend{margin:0 0 6px}
+.key{display:inline-block;width:12px;height:12px;margin:0 3px 0 8px;vertical-align:-1px}
 svg text{font:12px sans-serif;dominant-baseline:central} svg .name{fill:#222}
 .band-0{fill:#f6f6f6} .band-1{fill:#ffffff} .group-line{stroke:#999;stroke-width:1}
 .tick{stroke:#ccc;stroke-width:1} .tick-label{fill:#555;font-size:11px;text-anchor:middle}
@@ -32,6 +34,10 @@ svg text{font:12px sans-serif;dominant-baseline:central} svg .name{fill:#222}
 .behaviour rect{fill:#8c564b} .face rect{fill:#e377c2} .walk rect{fill:#5f5f5f}
 .met rect{fill:#1a9641} .unmet rect{fill:#d7191c}
 .collision{stroke:#000;stroke-width:2}
+.key.present-agent{background:#7cc47c} .key.present-other{background:#f2c14e} .key.present-away{background:#b5b5b5}
+.key.present-unknown{background:#a9cbe8} .key.voice{background:#9467bd} .key.words{background:#d8c7ea} .key.unheard{background:#f4a6ad}
+.key.to-left{background:#1f77b4} .key.to-right{background:#ff7f0e} .key.to-both{background:#17a2b8}
+.key.met{background:#1a9641} .key.unmet{background:#d7191c}
 )";
 
 // Fits labels (the page's own check that text fits) and leaves markers a test reads from the DOM:
@@ -51,6 +57,11 @@ constexpr const char* kScript = R"(
   root.setAttribute('data-timeline','ready');
 })();
 )";
+
+const std::pair<const char*, const char*> kLegend[] = {
+    {"present-agent", "attending to her"}, {"present-other", "to the other visitor"}, {"present-away", "away"},
+    {"present-unknown", "present, face not seen"}, {"voice", "voice"}, {"words", "recognized"}, {"unheard", "not understood"},
+    {"to-left", "to left"}, {"to-right", "to right"}, {"to-both", "to both"}, {"met", "met"}, {"unmet", "not met"}};
 
 std::string num(double v) {
   std::ostringstream out;
@@ -101,7 +112,9 @@ std::string timeline_html(const std::vector<TimelineLane>& lanes, const Timeline
       << "<style>" << kStyle << "</style></head>\n<body>\n<h1>" << xml_escape(page.title) << "</h1>\n<p class=\"summary\">"
       << num(duration) << " s";
   if (!page.results.empty()) out << " · " << met << " of " << page.results.size() << " expectations met";
-  out << " · hover a bar for its details</p>\n";
+  out << " · hover a bar for its details</p>\n<p class=\"legend\">";
+  for (const auto& [css, text] : kLegend) out << "<span class=\"key " << css << "\"></span>" << text << " ";
+  out << "</p>\n";
   out << "<svg id=\"timeline\" xmlns=\"http://www.w3.org/2000/svg\" width=\"" << num(width) << "\" height=\"" << num(height)
       << "\" viewBox=\"0 0 " << num(width) << " " << num(height) << "\" data-x0=\"" << num(x0) << "\" data-pps=\"" << pps
       << "\" data-top=\"" << num(kTop) << "\" data-lane-height=\"" << num(kLaneHeight) << "\">\n";
@@ -122,13 +135,19 @@ std::string timeline_html(const std::vector<TimelineLane>& lanes, const Timeline
     out << "<g class=\"lane\" data-lane=\"" << xml_escape(lane.name) << "\" data-y=\"" << num(top) << "\"><g><title>"
         << xml_escape(lane.title) << "</title><text class=\"name\" x=\"6\" y=\"" << num(mid) << "\" data-w=\"" << num(x0 - 12) << "\">"
         << xml_escape(rough_fit(lane.name, x0 - 12)) << "</text></g>\n";
+    // A label stops where the lane's next bar begins (a queued line's bar may run under the next one).
+    std::vector<double> starts;
+    for (const TimelineSpan& s : lane.spans) starts.push_back(s.from);
+    std::sort(starts.begin(), starts.end());
     for (const TimelineSpan& s : lane.spans) {
       const double a = x(s.from), w = std::max(2.0, x(s.to) - a);
+      const auto next = std::upper_bound(starts.begin(), starts.end(), s.from + 1e-9);
+      const double room = next == starts.end() ? w : std::min(w, x(*next) - a);
       out << "<g class=\"span " << s.css << "\"><title>" << xml_escape(s.title) << "</title><rect x=\"" << num(a) << "\" y=\""
           << num(top + kBarInset) << "\" width=\"" << num(w) << "\" height=\"" << num(kLaneHeight - 2 * kBarInset) << "\"/>";
       if (!s.label.empty())
-        out << "<text x=\"" << num(a + 3) << "\" y=\"" << num(mid) << "\" data-w=\"" << num(w - 6) << "\">"
-            << xml_escape(rough_fit(s.label, w - 6)) << "</text>";
+        out << "<text x=\"" << num(a + 3) << "\" y=\"" << num(mid) << "\" data-w=\"" << num(room - 6) << "\">"
+            << xml_escape(rough_fit(s.label, room - 6)) << "</text>";
       out << "</g>\n";
     }
     for (const TimelineMark& m : lane.marks)

@@ -97,11 +97,16 @@ TimelineLane states(const Data& d, double duration) {
 TimelineLane lines(const Data& d) {
   TimelineLane lane{"agent", "agent · says", "the agent's lines, from the first audio sample, coloured by addressee", {}, {}};
   for (const auto& s : d.seen.said) {
-    double end = s.t + 0.06 * static_cast<double>(std::max<std::size_t>(s.u.text.size(), 5));  // about 16 characters a second
-    if (auto e = d.seen.behaviours.speech_end(s.u.bml_id); e && *e > s.t) end = *e;
-    std::string title = "to " + s.u.addressee + ", " + window_text(s.t, end) + " (state " + s.u.state + ", block " + s.u.bml_id + "): " +
-                        (s.u.text.empty() ? "(an empty line)" : s.u.text);
-    lane.spans.push_back({s.t, end, "to-" + (s.u.addressee.empty() ? std::string("none") : s.u.addressee),
+    // The bar runs while she speaks it: from the realizer's speech start when it reports a later one
+    // (a queued line), to its speech end.
+    double start = s.t;
+    if (auto b = d.seen.behaviours.speech_start(s.u.bml_id); b && *b > s.t + 0.05) start = *b;
+    double end = start + 0.06 * static_cast<double>(std::max<std::size_t>(s.u.text.size(), 5));  // about 16 characters a second
+    if (auto e = d.seen.behaviours.speech_end(s.u.bml_id); e && *e > start) end = *e;
+    std::string title = "to " + s.u.addressee + ", " + window_text(start, end) +
+                        " (" + (start > s.t ? "decided at " + seconds_text(s.t) + " s, " : std::string()) + "state " + s.u.state +
+                        ", block " + s.u.bml_id + "): " + (s.u.text.empty() ? "(an empty line)" : s.u.text);
+    lane.spans.push_back({start, end, "to-" + (s.u.addressee.empty() ? std::string("none") : s.u.addressee),
                           "→" + s.u.addressee + ": " + (s.u.text.empty() ? "(empty)" : s.u.text), title});
   }
   return lane;

@@ -110,7 +110,7 @@ TEST_F(TimelineBrowser, LoadsWithoutScriptErrorsAndTheScreenshotShowsEachRow) {
       {"agent · walking (pose)", 2.5, "#5f5f5f"},
       {"seen · arrival left", 1.0, "#1a9641"},    // met
       {"done · utterance left", 7.0, "#d7191c"},  // not met
-      {"agent · says", 15.0, "#ffffff"},          // silence: the lane's background
+      {"agent · says", 15.5, "#ffffff"},          // silence: the lane's background (between ticks)
   };
   for (const Probe& p : probes) {
     const auto lane_at = html.find("data-lane=\"" + std::string(p.lane) + "\"");
