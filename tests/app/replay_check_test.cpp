@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <string>
 #include <unistd.h>
 
@@ -27,7 +28,9 @@ std::string section(const std::string& output, const std::string& from) {
 // `dubravka run` on a machine without a camera (this one) replays the bundled session, checked.
 TEST(ReplayCheck, TheBundledSessionMeetsItsExpectationsTheSameEveryRun) {
   if (std::filesystem::exists("/dev/video0")) GTEST_SKIP() << "a camera is present: dubravka run would go live";
-  const CommandResult first = run("run --speed 0");
+  const auto dir = std::filesystem::temp_directory_path() / ("dubravka_run_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const CommandResult first = run("run --speed 0 --log " + (dir / "kiosk-events.jsonl").string());
   EXPECT_EQ(first.status, 0) << first.output;
   EXPECT_NE(first.output.find("no camera found: replaying the bundled session"), std::string::npos) << first.output;
   EXPECT_NE(first.output.find("240 frames perceived"), std::string::npos) << first.output;
@@ -35,8 +38,20 @@ TEST(ReplayCheck, TheBundledSessionMeetsItsExpectationsTheSameEveryRun) {
   EXPECT_NE(first.output.find("Hello and welcome to Dubrovnik"), std::string::npos) << first.output;
   // A replay runs on the session's clock: the same messages at the same times, so the same transcript
   // and the same verdicts, whichever command runs it.
-  const CommandResult second = run("replay " + kSession.string() + " --check --transcript");
-  EXPECT_EQ(section(second.output, "inputs:"), section(first.output, "inputs:"));
+  const CommandResult second = run("replay " + kSession.string() + " --check --transcript --timeline " + (dir / "replay.html").string());
+  // (leaving out the lines naming the files each wrote)
+  const std::regex files("(event log|timeline): [^\n]*\n");
+  EXPECT_EQ(std::regex_replace(section(second.output, "inputs:"), files, ""), std::regex_replace(section(first.output, "inputs:"), files, ""));
+  // Both drew the session's timeline (run beside its log), with the verdicts: the same page.
+  auto page = [](const std::filesystem::path& p) {
+    std::ifstream in(p);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const std::string from_run = page(dir / "kiosk-timeline.html"), from_replay = page(dir / "replay.html");
+  EXPECT_NE(from_run.find("13 of 13 expectations met"), std::string::npos);
+  EXPECT_NE(from_run.find("data-lane=\"agent · says\""), std::string::npos);
+  EXPECT_EQ(from_run, from_replay);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(ReplayCheck, AMissedExpectationIsNamedAndFails) {
