@@ -78,7 +78,8 @@ class Realizer {
 
   int add_observer(FeedbackObserver observer);
   void remove_observer(int handle);
-  // Takes output.bml requests from the bus and publishes feedback there as realizer.feedback.
+  // Takes output.bml requests from the bus and publishes feedback there as realizer.feedback, each with
+  // the event's planned time as its origin (a speech's start: its first audio sample), at most now.
   void attach(Bus& bus);
 
   // Issue 5 (speech). The spec of a behaviour of an active block (e.g. the words of a speech that has
