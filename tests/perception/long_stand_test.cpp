@@ -81,11 +81,11 @@ class Scene {
     return with_noise(it->second, t, rng);
   }
 
-  // No visitor: a bag is put down in the left area at kStand and stays.
+  // No visitor: a bag is put down in the left area at kStand and picked up 100 s later.
   void put_bag() { bag_ = true; }
   cv::Mat bag_frame(double t) const {
     cv::Mat img = plate_.clone();
-    if (t >= kStand) cv::rectangle(img, cv::Rect(60, 170, 50, 40), cv::Scalar(40, 70, 110), cv::FILLED);
+    if (t >= kStand && t < kStand + 100) cv::rectangle(img, cv::Rect(60, 170, 50, 40), cv::Scalar(40, 70, 110), cv::FILLED);
     return img;
   }
 
@@ -185,8 +185,8 @@ TEST(LongStand, StillVisitorWithATrackedFaceIsSeenLeaving) {
   EXPECT_LE(events[1].t, scene.out_of_picture() + 1.5);
 }
 
-// A bag put down in an area is somebody for a while, then background: no user who never leaves, and
-// nothing afterwards.
+// A bag put down in an area is somebody for a while, then background: no user who never leaves. When it
+// is picked up, the area looks like its empty reference again: no arrival of its ghost.
 TEST(LongStand, ABagPutDownIsTakenIntoTheBackground) {
   Scene scene(true);
   ASSERT_TRUE(scene.usable()) << "needs opencv-doc's building.jpg and the shared visitor characters";

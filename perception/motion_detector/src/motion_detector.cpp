@@ -47,6 +47,7 @@ MotionDetector::MotionDetector(std::string camera, std::vector<UserArea> areas, 
 
 void MotionDetector::relearn() {
   background_.release();
+  reference_.release();
   fg_age_.release();
   previous_.release();
 }
@@ -115,6 +116,7 @@ std::vector<AreaMotion> MotionDetector::process(const cv::Mat& bgr, TimePoint ti
 
   if (background_.empty()) {
     background_ = f.clone();
+    reference_ = f.clone();
     previous_ = f.clone();
     foreground_ = cv::Mat::zeros(f.size(), CV_8U);
     if (!started_valid_) {
@@ -129,6 +131,7 @@ std::vector<AreaMotion> MotionDetector::process(const cv::Mat& bgr, TimePoint ti
   const double gain_bg = median_ratio(f, background_, foreground_);
   const double gain_prev = median_ratio(f, previous_, foreground_);
   background_ *= gain_bg;
+  reference_ *= gain_bg;
   const bool light_jump = std::abs(gain_prev - 1.0) > config_.light_jump || back_from_dark;
 
   cv::Mat diff;
@@ -143,6 +146,18 @@ std::vector<AreaMotion> MotionDetector::process(const cv::Mat& bgr, TimePoint ti
 
   cv::Mat bgdiff, fg;
   cv::absdiff(f, background_, bgdiff);
+  // Where something still was taken into the background and has gone again (the bag picked up), the
+  // picture looks like the empty reference once more: that is the background again, not an arrival.
+  cv::Mat refdiff, apart, back;
+  cv::absdiff(background_, reference_, refdiff);
+  cv::compare(refdiff, threshold, apart, cv::CMP_GT);
+  if (cv::countNonZero(apart) > 0) {
+    cv::absdiff(f, reference_, refdiff);
+    cv::compare(refdiff, threshold, back, cv::CMP_LE);
+    cv::bitwise_and(back, apart, back);
+    reference_.copyTo(background_, back);
+    bgdiff.setTo(0, back);
+  }
   cv::compare(bgdiff, threshold, fg, cv::CMP_GT);
   // Signs of life before the opening takes out thin lines: a visitor standing for minutes still sways
   // and turns her head by a pixel or two; a bag put down does not.
@@ -230,6 +245,13 @@ std::vector<AreaMotion> MotionDetector::process(const cv::Mat& bgr, TimePoint ti
   for (const auto& s : state_)
     if (s.present) learn(s.rect).setTo(0);
   cv::accumulateWeighted(f, background_, config_.background_rate, learn);
+  // The empty reference follows the background where the two agree (slow changes of the scene), not
+  // where a still object was absorbed.
+  cv::Mat agree;
+  cv::absdiff(background_, reference_, refdiff);
+  cv::compare(refdiff, threshold, agree, cv::CMP_LE);
+  cv::bitwise_and(agree, learn, agree);
+  cv::accumulateWeighted(f, reference_, config_.background_rate, agree);
   // What stays in the foreground longer than absorb_time becomes background at once (a bag put down, a
   // moved chair), but only where no area it lies in showed a sign of life meanwhile: a visitor is never
   // absorbed, however long she stands.

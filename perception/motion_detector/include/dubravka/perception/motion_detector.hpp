@@ -90,6 +90,7 @@ class MotionDetector {
   double scale_ = 1.0;
   cv::Mat previous_;    // CV_32F
   cv::Mat background_;  // CV_32F
+  cv::Mat reference_;   // CV_32F: the scene without what was absorbed into the background
   cv::Mat foreground_;  // CV_8U
   cv::Mat fg_age_;      // CV_32F: seconds each pixel has been in the foreground
   TimePoint started_{};
