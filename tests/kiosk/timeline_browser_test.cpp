@@ -77,20 +77,20 @@ cv::Vec3b colour(const std::string& hex) {  // "#rrggbb" -> BGR
 TEST_F(TimelineBrowser, LoadsWithoutScriptErrorsAndTheScreenshotShowsEachRow) {
   const std::string html = demo_page();
   const auto page = write("timeline.html", html);
-  const test::CommandResult dom = browse("--dump-dom", page);
+  // One window size for both runs, so the DOM's measures hold for the screenshot.
+  const auto svg_at = html.find("<svg");
+  const double x0 = std::stod(attribute(html, "data-x0", svg_at)), pps = std::stod(attribute(html, "data-pps", svg_at));
+  const std::string window = "--window-size=" + std::to_string(static_cast<int>(std::stod(attribute(html, "width", svg_at))) + 40) + "," +
+                             std::to_string(static_cast<int>(std::stod(attribute(html, "height", svg_at))) + 160);
+  const test::CommandResult dom = browse(window + " --dump-dom", page);
   ASSERT_EQ(dom.status, 0) << dom.output;
   EXPECT_NE(dom.output.find("data-timeline=\"ready\""), std::string::npos) << "the page's script did not run to its end";
   EXPECT_EQ(dom.output.find("data-errors="), std::string::npos) << "script errors: " << attribute(dom.output, "data-errors");
   EXPECT_EQ(attribute(dom.output, "data-overflow"), "0") << "labels wider than their bars";
   EXPECT_GT(std::stoi(attribute(dom.output, "data-labels")), 30);
   const int left = std::stoi(attribute(dom.output, "data-svg-left")), top = std::stoi(attribute(dom.output, "data-svg-top"));
-
-  const auto svg_at = html.find("<svg");
-  const double x0 = std::stod(attribute(html, "data-x0", svg_at)), pps = std::stod(attribute(html, "data-pps", svg_at));
-  const int width = static_cast<int>(std::stod(attribute(html, "width", svg_at))) + left + 20;
-  const int height = static_cast<int>(std::stod(attribute(html, "height", svg_at))) + top + 20;
   const auto png = dir_ / "timeline.png";
-  const test::CommandResult shot = browse("--window-size=" + std::to_string(width) + "," + std::to_string(height) + " --screenshot=" + png.string(), page);
+  const test::CommandResult shot = browse(window + " --screenshot=" + png.string(), page);
   ASSERT_EQ(shot.status, 0) << shot.output;
   const cv::Mat image = cv::imread(png.string(), cv::IMREAD_COLOR);
   ASSERT_FALSE(image.empty()) << "no screenshot in " << png;
