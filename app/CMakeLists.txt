@@ -17,6 +17,7 @@ dubravka_module(dubravka_app
     src/command_run.cpp
     src/command_session.cpp
     src/command_speech.cpp
+    src/view_options.cpp
   PUBLIC_DEPS dubravka_core dubravka_kiosk CLI11::CLI11
   PRIVATE_DEPS dubravka_camera dubravka_motion_detector dubravka_face_orientation dubravka_asr dubravka_info_state
                dubravka_realizer dubravka_render spdlog::spdlog PkgConfig::SNDFILE)

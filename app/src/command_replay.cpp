@@ -85,7 +85,9 @@ int run_replay(const ReplayArgs& args) {
     kiosk_options.script = args.script.empty() ? project_dir() / "scripts/dubrovnik.aiml" : std::filesystem::path(args.script);
     kiosk_options.voice = args.voice;
     kiosk_options.timing = args.timing;
-    kiosk_options.keep_audio = !args.audio_out.empty();
+    kiosk_options.keep_audio = !args.audio_out.empty() || !args.video_out.empty();
+    if (!args.video_out.empty() || args.window) kiosk_options.pose_fps = args.view.fps;
+    kiosk_options.play_audio = args.window;  // in a window she is heard through the loudspeaker
     try {
       kiosk = std::make_unique<Kiosk>(bus, clock, kiosk_options);
     } catch (const InputError& e) {
@@ -106,11 +108,34 @@ int run_replay(const ReplayArgs& args) {
   count_options.delivery = Delivery::Inline;
   auto counter = bus.subscribe("input.*", [&](const Message&) { ++seen; }, count_options);
 
+  kiosk::ViewOptions view = args.view;
+  view.cameras = session.cameras;
+  std::unique_ptr<kiosk::VideoView> video;
+  if (!args.video_out.empty() && kiosk) {
+    try {
+      video = std::make_unique<kiosk::VideoView>(bus, session.start, args.video_out, view);
+    } catch (const std::exception& e) {
+      std::cerr << "dubravka replay: --out " << args.video_out << ": " << e.what() << "\n";
+      return 2;
+    }
+  }
   ReplayOptions options;
   options.reader.audio_block = std::chrono::milliseconds(args.block_ms);
-  options.speed = args.speed;
+  options.speed = args.window && args.speed == 0 ? 1 : args.speed;  // a window shows it in real time
   options.wall = &wall;
-  ReplayStats stats = replay_session(session, bus, clock, options);
+  ReplayStats stats;
+  auto play = [&] { stats = replay_session(session, bus, clock, options); };
+  if (args.window && kiosk) {
+    try {
+      const kiosk::WindowResult w = kiosk::show_in_window(bus, view, args.fullscreen, play, nullptr, args.screenshot);
+      std::cerr << "window: " << w.frames << " frames drawn in " << w.seconds << " s\n";
+    } catch (const std::exception& e) {
+      std::cerr << "dubravka replay: --window: " << e.what() << "\n";
+      return 2;
+    }
+  } else {
+    play();
+  }
   if (inputs) inputs->finish();
   if (kiosk) kiosk->tick();  // what the last recognition caused
   bus.shutdown();
@@ -153,6 +178,23 @@ int run_replay(const ReplayArgs& args) {
       out << "agent audio: " << audio.duration() << " s in " << args.audio_out << "\n";
     }
   }
+  if (video) {
+    try {
+      int rate = 0;
+      const std::vector<std::int16_t> voice = kiosk->agent_audio(&rate);
+      const kiosk::VideoResult v = video->finish(session.start + session.duration, voice, rate);
+      out << "video: " << v.frames << " frames drawn in " << v.draw_seconds << " s ("
+          << (v.draw_seconds > 0 ? v.frames / v.draw_seconds : 0.0) << " frames/s), " << v.video
+          << (v.muxed ? " with her voice" : "") << "\n";
+      if (!v.muxed) {
+        std::cerr << "dubravka replay: " << v.warning << "\n";
+        status = 1;
+      }
+    } catch (const std::exception& e) {
+      std::cerr << "dubravka replay: --out " << args.video_out << ": " << e.what() << "\n";
+      status = 1;
+    }
+  }
   int unmet = 0;
   if (check) {
     out << "check against " << session.expected->file.filename().string() << ":\n";
@@ -185,6 +227,7 @@ void add_replay_command(CLI::App& root, int& exit_code) {
   cmd->add_option("--voice", args->voice, "espeak-ng voice of the agent")->capture_default_str();
   cmd->add_option("--timing", args->timing, "Speech timing: exact, predicted, predicted+corrected, estimated")->capture_default_str();
   cmd->add_flag("--check", args->check, "Compare what happened with the session's expected.json (exit 1 when not met)");
+  add_view_options(*cmd, *args);
   cmd->callback([args, &exit_code] { exit_code = run_replay(*args); });
 }
 

@@ -1,7 +1,8 @@
 // `dubravka run`: the kiosk. With cameras (given, or any /dev/video* found) it runs live: cameras and
 // microphones -> perception and ASR -> dialogue -> realizer -> loudspeaker, until Ctrl-C or --seconds.
 // Without a camera it replays a recorded session through the same pipeline (the bundled one by
-// default), so the kiosk can be seen working on any machine.
+// default), so the kiosk can be seen working on any machine. With a display Dubravka is drawn in a
+// window; without one a replay is drawn into build/kiosk.mp4 with her voice.
 #include <algorithm>
 #include <atomic>
 #include <csignal>
@@ -14,6 +15,7 @@
 #include "dubravka/app/commands.hpp"
 #include "dubravka/kiosk/kiosk.hpp"
 #include "dubravka/kiosk/kiosk_inputs.hpp"
+#include "dubravka/kiosk/kiosk_view.hpp"
 #include "dubravka/asr/capture.hpp"
 #include "dubravka/asr/portaudio_source.hpp"
 #include "dubravka/core/event_log.hpp"
@@ -45,6 +47,8 @@ struct RunArgs {
   bool transcript = true;
   std::string voice = "en+f3";
   std::string audio_out;             // replay: the agent's voice as a WAV
+  bool headless = false;             // never a window: replays go into a video
+  ReplayArgs drawn;                  // the view: --out, --window, --fullscreen, --inset, --size ...
 };
 
 std::atomic<bool> g_stop{false};
@@ -76,6 +80,13 @@ bool parse_mic(const std::string& spec, std::string& area, asr::PortAudioOptions
   }
   options.device = device.empty() ? "default" : device;
   return true;
+}
+
+bool window_wanted(const RunArgs& args) {
+  if (args.drawn.window) return true;
+  if (args.headless || !args.drawn.video_out.empty()) return false;
+  static const bool display = kiosk::display_available();  // opens a hidden window once
+  return display;
 }
 
 int run_live(const RunArgs& args, std::vector<std::string> camera_specs) {
@@ -136,6 +147,7 @@ int run_live(const RunArgs& args, std::vector<std::string> camera_specs) {
     options.voice = args.voice;
     options.play_audio = !args.no_audio;
     options.audio_device = args.audio_device;
+    if (window_wanted(args)) options.pose_fps = args.drawn.view.fps;
     kiosk = std::make_unique<Kiosk>(bus, clock, options);
   } catch (const InputError& e) {
     std::cerr << "dubravka run: the dialogue script cannot be used:\n";
@@ -154,14 +166,27 @@ int run_live(const RunArgs& args, std::vector<std::string> camera_specs) {
             << " microphone(s); Ctrl-C ends\n";
   const TimePoint start = clock.now();
   std::size_t printed = 0;
-  while (!g_stop && (args.seconds <= 0 || to_seconds(clock.now() - start) < args.seconds)) {
-    kiosk->tick();
-    const auto lines = kiosk->spoken();
-    for (; printed < lines.size(); ++printed)
-      std::cout << "[" << to_seconds(lines[printed].time - start) << " s] to " << lines[printed].utterance.addressee << ": "
-                << lines[printed].utterance.text << std::endl;
-    clock.sleep_until(clock.now() + std::chrono::milliseconds(20));
+  auto pipeline = [&] {
+    while (!g_stop && (args.seconds <= 0 || to_seconds(clock.now() - start) < args.seconds)) {
+      kiosk->tick();
+      const auto lines = kiosk->spoken();
+      for (; printed < lines.size(); ++printed)
+        std::cout << "[" << to_seconds(lines[printed].time - start) << " s] to " << lines[printed].utterance.addressee << ": "
+                  << lines[printed].utterance.text << std::endl;
+      clock.sleep_until(clock.now() + std::chrono::milliseconds(20));
+    }
+  };
+  // With a display she is drawn at its rate on this thread, the pipeline on its own.
+  bool drawn = false;
+  if (window_wanted(args)) {
+    try {
+      kiosk::show_in_window(bus, args.drawn.view, args.drawn.fullscreen, pipeline, [] { g_stop = true; }, args.drawn.screenshot);
+      drawn = true;
+    } catch (const std::exception& e) {
+      std::cerr << "dubravka run: no window (" << e.what() << "): running without a picture\n";
+    }
   }
+  if (!drawn) pipeline();
   for (auto& r : runners) r->stop();
   capture.stop();
   for (auto& r : runners) r->join();
@@ -192,7 +217,17 @@ int run_kiosk(const RunArgs& args) {
   replay.voice = args.voice;
   replay.audio_out = args.audio_out;
   replay.check = true;
-  return run_replay(replay);
+  // Seen and heard: in a window when there is a display, else offscreen into build/kiosk.mp4.
+  replay.video_out = args.drawn.video_out;
+  replay.window = window_wanted(args);
+  replay.fullscreen = args.drawn.fullscreen;
+  replay.screenshot = args.drawn.screenshot;
+  replay.view = args.drawn.view;
+  if (!replay.window && replay.video_out.empty()) replay.video_out = (project_dir() / "build/kiosk.mp4").string();
+  const int status = run_replay(replay);
+  if (!replay.video_out.empty() && std::filesystem::exists(replay.video_out))
+    std::cout << "Dubravka seen and heard: " << replay.video_out << std::endl;
+  return status;
 }
 
 }  // namespace
@@ -212,6 +247,8 @@ void add_run_command(CLI::App& root, int& exit_code) {
   cmd->add_option("--log", args->log, "Write the bus traffic as JSON lines to FILE");
   cmd->add_option("--voice", args->voice, "espeak-ng voice of the agent")->capture_default_str();
   cmd->add_option("--audio-out", args->audio_out, "Replay: write the agent's voice to FILE.wav");
+  cmd->add_flag("--headless", args->headless, "Never open a window: a replay is drawn into --out (default build/kiosk.mp4)");
+  add_view_options(*cmd, args->drawn);
   cmd->callback([args, &exit_code] { exit_code = run_kiosk(*args); });
 }
 

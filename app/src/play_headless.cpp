@@ -1,6 +1,5 @@
 // `dubravka play FILE.bml --headless --out video.mp4`: every frame offscreen (EGL), into OpenCV's
 // VideoWriter; the speech as video.wav alongside, muxed into the mp4 when the ffmpeg program exists.
-#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
@@ -10,33 +9,6 @@
 #include "play_frame_setup.hpp"
 
 namespace dubravka::app {
-namespace {
-
-std::string quoted(const std::filesystem::path& p) {
-  std::string s = "'";
-  for (char c : p.string()) s += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return s + "'";
-}
-
-bool have_program(const char* name) {
-  return std::system((std::string("command -v ") + name + " >/dev/null 2>&1").c_str()) == 0;
-}
-
-// ffmpeg copies the video stream and adds the wav as AAC; on failure the silent mp4 stays.
-bool mux(const std::filesystem::path& video, const std::filesystem::path& wav) {
-  std::filesystem::path muxed = video;
-  muxed.replace_filename(video.stem().string() + ".muxing" + video.extension().string());
-  std::string command = "ffmpeg -y -loglevel error -i " + quoted(video) + " -i " + quoted(wav) +
-                        " -map 0:v -map 1:a -c:v copy -c:a aac " + quoted(muxed);
-  if (std::system(command.c_str()) != 0) {
-    std::filesystem::remove(muxed);
-    return false;
-  }
-  std::filesystem::rename(muxed, video);
-  return true;
-}
-
-}  // namespace
 
 int play_headless(const Realization& r, const PlaybackArgs& a) {
   const char* me = "dubravka play: ";
@@ -84,13 +56,8 @@ int play_headless(const Realization& r, const PlaybackArgs& a) {
   }
   std::cout << "speech alongside: " << wav.string() << " (" << r.audio.duration() << " s)\n";
   if (a.no_mux) return 0;
-  if (!have_program("ffmpeg")) {
-    std::cerr << me << "no ffmpeg program: the mp4 is silent, its sound is " << wav.string() << "\n";
-  } else if (mux(a.out, wav)) {
-    std::cout << "muxed the speech into " << a.out << "\n";
-  } else {
-    std::cerr << me << "ffmpeg could not mux " << wav.string() << " into " << a.out << "; the mp4 stays silent\n";
-  }
+  if (render::mux_audio(a.out, wav, &error)) std::cout << "muxed the speech into " << a.out << "\n";
+  else std::cerr << me << error << "\n";
   return 0;
 }
 

@@ -3,6 +3,10 @@
 // `dubravka run` (which replays the bundled session when no camera is present).
 #include <string>
 
+#include <CLI/CLI.hpp>
+
+#include "dubravka/kiosk/kiosk_view.hpp"
+
 namespace dubravka::app {
 
 struct ReplayArgs {
@@ -21,7 +25,16 @@ struct ReplayArgs {
   std::string audio_out;   // the agent's voice as a WAV on the session's time base
   std::string voice = "en+f3";
   std::string timing = "exact";
+  // Seen: the replay drawn into a video with her voice (--out), or in a window (--window).
+  std::string video_out;
+  bool window = false;
+  bool fullscreen = false;
+  std::string screenshot;  // window: the last frame drawn, as PNG
+  kiosk::ViewOptions view;
 };
+
+// The options that draw the replay (--out, --window, --inset, ...), shared by `replay` and `run`.
+void add_view_options(CLI::App& cmd, ReplayArgs& args);
 
 // Prints what happened; 0 when the replay was clean (and --check met), 1 otherwise, 2 for bad input.
 int run_replay(const ReplayArgs& args);

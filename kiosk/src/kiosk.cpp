@@ -11,6 +11,7 @@
 #include "dubravka/realizer/realizer.hpp"
 #include "dubravka/realizer/speech/speech_engine.hpp"
 #include "dubravka/realizer/speech_timing.hpp"
+#include "pose_stream.hpp"
 
 namespace dubravka::kiosk {
 
@@ -52,6 +53,13 @@ struct Kiosk::Stages {
         },
         now));
     adapter = std::make_unique<dialogue::BusAdapter>(engine, bus, clock);
+    if (options.pose_fps > 0) {
+      try {
+        poses = std::make_unique<PoseStream>(bus, clock, realizer, player.get(), options.character, options.pose_fps);
+      } catch (const std::exception& e) {
+        warnings.push_back(std::string(e.what()) + " (no poses: nothing to draw)");
+      }
+    }
   }
   ~Stages() {
     for (auto& s : subscriptions) s.unsubscribe();
@@ -101,6 +109,7 @@ struct Kiosk::Stages {
   std::unique_ptr<realizer::speech::SpeechPlayer> player;
   std::unique_ptr<realizer::speech::AudioOutput> output;
   std::unique_ptr<dialogue::BusAdapter> adapter;
+  std::unique_ptr<PoseStream> poses;
   std::vector<Subscription> subscriptions;
   mutable std::mutex mutex;
   std::vector<SpokenLine> spoken;
@@ -114,6 +123,7 @@ Kiosk::~Kiosk() = default;
 void Kiosk::tick() {
   stages_->adapter->poll();
   stages_->realizer.update();
+  if (stages_->poses) stages_->poses->advance();
 }
 
 void Kiosk::tick_on_frames() {

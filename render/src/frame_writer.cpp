@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
@@ -99,6 +100,37 @@ void FrameWriter::write(const cv::Mat& bgr) {
 
 void FrameWriter::close() {
   if (impl_ && impl_->video.isOpened()) impl_->video.release();
+}
+
+namespace {
+
+std::string quoted(const std::filesystem::path& p) {
+  std::string s = "'";
+  for (char c : p.string()) s += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return s + "'";
+}
+
+}  // namespace
+
+bool mux_audio(const std::filesystem::path& video, const std::filesystem::path& wav, std::string* error) {
+  auto fail = [&](std::string why) {
+    if (error) *error = std::move(why);
+    return false;
+  };
+  if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0)
+    return fail("no ffmpeg program: " + video.string() + " stays silent, its sound is " + wav.string());
+  std::filesystem::path muxed = video;
+  muxed.replace_filename(video.stem().string() + ".muxing" + video.extension().string());
+  // apad + -shortest: the sound track ends with the pictures, however long the speech was.
+  const std::string command = "ffmpeg -y -nostdin -loglevel error -i " + quoted(video) + " -i " + quoted(wav) +
+                              " -map 0:v -map 1:a -c:v copy -c:a aac -b:a 96k -af apad -shortest " + quoted(muxed);
+  if (std::system(command.c_str()) != 0) {
+    std::error_code ec;
+    std::filesystem::remove(muxed, ec);
+    return fail("ffmpeg could not mux " + wav.string() + " into " + video.string() + "; the video stays silent");
+  }
+  std::filesystem::rename(muxed, video);
+  return true;
 }
 
 }  // namespace dubravka::render

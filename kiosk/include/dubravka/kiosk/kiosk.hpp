@@ -24,6 +24,7 @@ struct KioskOptions {
   bool play_audio = false;
   std::string audio_device;
   bool keep_audio = false;              // mix everything said into one buffer (agent_audio())
+  double pose_fps = 0;                  // > 0: publish realizer.pose at this rate (what the view draws)
 };
 
 // What the agent said, for transcripts and session checks.

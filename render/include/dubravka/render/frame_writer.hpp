@@ -27,4 +27,9 @@ class FrameWriter {
   int frames_ = 0;
 };
 
+// Gives `video` (an mp4 from a FrameWriter) `wav` as its sound track with the ffmpeg program: the video
+// stream is copied, the sound encoded as AAC and padded with silence or cut to the video's length. On
+// failure (no ffmpeg, ffmpeg failed) the video stays as it was and `error` says why.
+bool mux_audio(const std::filesystem::path& video, const std::filesystem::path& wav, std::string* error);
+
 }  // namespace dubravka::render
