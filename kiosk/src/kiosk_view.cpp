@@ -11,9 +11,10 @@
 #include "dubravka/core/message_types.hpp"
 #include "dubravka/core/pose.hpp"
 #include "dubravka/realizer/speech/audio.hpp"
-#include "dubravka/render/frame_writer.hpp"
+#include "dubravka/render/frame_writer.hpp"  // mux_audio
 #include "dubravka/render/offscreen.hpp"
 #include "dubravka/render/quality.hpp"
+#include "view_encoder.hpp"
 #include "view_inset.hpp"
 #include "view_stage.hpp"
 
@@ -61,7 +62,7 @@ struct VideoView::Impl {
     const auto began = std::chrono::steady_clock::now();  // a measurement for the user, not session time
     render::OffscreenRenderer off(size, render::RendererOptions{}, render::offline_quality(options.quality));
     Stage stage(off.renderer(), options, float(size.width) / float(size.height));
-    render::FrameWriter writer(out, options.fps, size);
+    ViewEncoder writer(out, options.fps, size);
     describe = writer.describe();
     const Duration lag = inset ? kInsetLag : Duration::zero();
     std::optional<CharacterPose> current;
