@@ -2,6 +2,9 @@
 // sound track is her voice, at the session's times; two replays give the same pictures; `replay
 // --window` draws her in a window (under xvfb-run).
 #include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <regex>
 
 #include <gtest/gtest.h>
@@ -10,7 +13,6 @@
 #include <opencv2/videoio.hpp>
 
 #include "cli_support.hpp"
-#include "dubravka/realizer/speech/audio.hpp"
 
 namespace dubravka {
 namespace {
@@ -33,6 +35,14 @@ std::vector<cv::Mat> read_video(const std::filesystem::path& file) {
   cv::Mat f;
   while (video.read(f)) frames.push_back(f.clone());
   return frames;
+}
+
+std::vector<std::int16_t> read_samples(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<std::int16_t> samples(bytes.size() / 2);
+  std::memcpy(samples.data(), bytes.data(), samples.size() * 2);
+  return samples;
 }
 
 double rms(const std::vector<std::int16_t>& s, double from_s, double to_s, int rate) {
@@ -84,18 +94,29 @@ TEST(View, ReplayOutIsAVideoWithHerVoice) {
     EXPECT_GT(detail_in_middle(frames[k]), 0.02) << "frame " << k << ": no character in the middle";
 
   // The sound track, decoded: loud in the second after each line starts, as the transcript times it.
-  const auto wav = out_dir() / "replay_track.wav";
-  ASSERT_EQ(run_command("ffmpeg -y -v error -i " + q(video) + " -vn -ac 1 -ar 16000 " + q(wav)).status, 0);
-  std::string error;
-  auto track = realizer::speech::read_wav(wav, &error);
-  ASSERT_TRUE(track) << error;
-  EXPECT_NEAR(track->duration(), 24.0, 0.3);
+  const auto raw = out_dir() / "replay_track.s16";
+  ASSERT_EQ(run_command("ffmpeg -y -v error -i " + q(video) + " -vn -ac 1 -ar 16000 -f s16le " + q(raw)).status, 0);
+  const std::vector<std::int16_t> track = read_samples(raw);
+  const int rate = 16000;
+  EXPECT_NEAR(double(track.size()) / rate, 24.0, 0.3);
   const std::vector<double> said = utterance_times(r.output);
   ASSERT_FALSE(said.empty()) << r.output;
-  for (double t : said)
-    if (t < 23) EXPECT_GT(rms(track->samples, t, t + 1.0, track->sample_rate), 300.0) << "line at " << t << " s";
-  // Before she first speaks the track is silent.
-  EXPECT_LT(rms(track->samples, 0, std::max(0.0, said.front() - 0.1), track->sample_rate), 30.0);
+  // She speaks within a second of her first line's start, and not before it.
+  EXPECT_GT(rms(track, said.front(), said.front() + 1.0, rate), 300.0) << "first line at " << said.front() << " s";
+  EXPECT_LT(rms(track, 0, std::max(0.0, said.front() - 0.1), rate), 30.0);
+  // The sound track is the voice written beside the video, at the same times: their loudness in 100 ms
+  // steps agrees (a shift of a step or more would not).
+  const auto beside = out_dir() / "replay_beside.s16";
+  ASSERT_EQ(run_command("ffmpeg -y -v error -i " + q(out_dir() / "replay.wav") + " -ac 1 -ar 16000 -f s16le " + q(beside)).status, 0);
+  const std::vector<std::int16_t> voice = read_samples(beside);
+  int loud = 0, agree = 0;
+  for (double t = 0; t + 0.1 < 24.0; t += 0.1) {
+    const bool a = rms(track, t, t + 0.1, rate) > 300, b = rms(voice, t, t + 0.1, rate) > 300;
+    loud += a;
+    agree += a == b;
+  }
+  EXPECT_GT(loud, 50) << "less than 5 s of her voice in the track";
+  EXPECT_GE(agree, 235) << "of 239 steps";
 }
 
 TEST(View, TwoReplaysDrawTheSamePictures) {
