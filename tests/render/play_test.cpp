@@ -170,6 +170,20 @@ TEST(Play, WindowQuitsAfterTheGivenSeconds) {
   EXPECT_GE(std::stoi(m[2]), 1);
 }
 
+TEST(Play, HeadlessMp4CarriesTheSpeechAsItsSoundTrack) {
+  if (std::system("command -v ffprobe >/dev/null 2>&1") != 0) GTEST_SKIP() << "no ffmpeg";
+  auto video = test::out_dir() / "play_with_sound.mp4";
+  std::filesystem::create_directories(test::out_dir());
+  std::filesystem::remove(video);
+  auto r = run_command(play() + q(thesis_bml()) + " --headless --out " + q(video) + " --size 160x120 --fps 5 --quality fast");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("muxed the speech into"), std::string::npos) << r.output;
+  auto probe = run_command("ffprobe -v error -show_entries stream=codec_type -of csv=p=0 " + q(video));
+  EXPECT_NE(probe.output.find("video"), std::string::npos) << probe.output;
+  EXPECT_NE(probe.output.find("audio"), std::string::npos) << probe.output;
+  EXPECT_EQ(read_video(video).size(), std::size_t(summary(r.output).frames));  // the pictures are all still there
+}
+
 TEST(Play, BadAndMissingBmlFilesAreClearErrors) {
   auto bad = test::out_dir() / "play_bad.xml";
   std::filesystem::create_directories(test::out_dir());
