@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <unistd.h>
 
@@ -24,11 +25,26 @@ std::string section(const std::string& output, const std::string& from) {
   return at == std::string::npos ? std::string() : output.substr(at);
 }
 
+// The output without the lines about the video (the second run draws none).
+std::string without_view(const std::string& output) {
+  std::istringstream in(output);
+  std::string line, kept;
+  while (std::getline(in, line))
+    if (line.rfind("video: ", 0) != 0 && line.rfind("Dubravka seen and heard: ", 0) != 0) kept += line + "\n";
+  return kept;
+}
+
 // `dubravka run` on a machine without a camera (this one) replays the bundled session, checked.
 TEST(ReplayCheck, TheBundledSessionMeetsItsExpectationsTheSameEveryRun) {
   if (std::filesystem::exists("/dev/video0")) GTEST_SKIP() << "a camera is present: dubravka run would go live";
-  const CommandResult first = run("run --speed 0");
+  // Headless (as on a build machine), she is drawn into the video the last line names.
+  const auto video = std::filesystem::temp_directory_path() / ("dubravka_run_" + std::to_string(::getpid()) + ".mp4");
+  const CommandResult first = run("run --speed 0 --headless --size 160x90 --fps 5 --out " + video.string());
   EXPECT_EQ(first.status, 0) << first.output;
+  EXPECT_NE(first.output.find("Dubravka seen and heard: " + video.string() + "\n"), std::string::npos) << first.output;
+  EXPECT_TRUE(std::filesystem::exists(video));
+  std::filesystem::remove(video);
+  std::filesystem::remove(std::filesystem::path(video).replace_extension(".wav"));
   EXPECT_NE(first.output.find("no camera found: replaying the bundled session"), std::string::npos) << first.output;
   EXPECT_NE(first.output.find("240 frames perceived"), std::string::npos) << first.output;
   EXPECT_NE(first.output.find("all expectations met"), std::string::npos) << first.output;
@@ -36,7 +52,7 @@ TEST(ReplayCheck, TheBundledSessionMeetsItsExpectationsTheSameEveryRun) {
   // A replay runs on the session's clock: the same messages at the same times, so the same transcript
   // and the same verdicts, whichever command runs it.
   const CommandResult second = run("replay " + kSession.string() + " --check --transcript");
-  EXPECT_EQ(section(second.output, "inputs:"), section(first.output, "inputs:"));
+  EXPECT_EQ(section(second.output, "inputs:"), without_view(section(first.output, "inputs:")));
 }
 
 TEST(ReplayCheck, AMissedExpectationIsNamedAndFails) {
