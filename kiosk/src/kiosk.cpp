@@ -7,13 +7,11 @@
 #include "dubravka/dialogue/bus_adapter.hpp"
 #include "dubravka/dialogue/engine.hpp"
 #include "dubravka/dialogue/script.hpp"
-#include "dubravka/core/pose.hpp"
-#include "dubravka/realizer/motion/engine.hpp"
 #include "dubravka/realizer/motion/gesture.hpp"
 #include "dubravka/realizer/realizer.hpp"
 #include "dubravka/realizer/speech/speech_engine.hpp"
-#include "dubravka/realizer/speech/mouth_channels.hpp"
 #include "dubravka/realizer/speech_timing.hpp"
+#include "pose_stream.hpp"
 
 namespace dubravka::kiosk {
 
@@ -57,39 +55,15 @@ struct Kiosk::Stages {
     dialogue::BusAdapterOptions speaking;
     speaking.speaks = true;  // utterances when they play, one resumption per interruption, turn-taking
     adapter = std::make_unique<dialogue::BusAdapter>(engine, bus, clock, speaking);
-    start_motion(options);
-  }
-
-  // The motion engine on the realizer's behaviours: realizer.pose on every tick (gaze, locomotion, face),
-  // what render draws and what the gaze measure reads. Without the rig or lexicon the kiosk goes on
-  // without poses.
-  void start_motion(const KioskOptions& options) {
-    if (!lexicon) return;
-    try {
-      rig = std::make_unique<realizer::motion::Rig>(
-          realizer::motion::Rig::load(realizer::motion::Rig::profile_path(options.character)));
-    } catch (const std::exception& e) {
-      warnings.push_back(std::string(e.what()) + " (no realizer.pose stream)");
-      return;
+    // realizer.pose at a fixed rate whatever draws it (or nothing): what render draws and what the gaze
+    // measure reads. Without the rig the kiosk goes on without poses.
+    if (options.pose_fps > 0) {
+      try {
+        poses = std::make_unique<PoseStream>(bus, clock, realizer, player.get(), options.character, options.pose_fps);
+      } catch (const std::exception& e) {
+        warnings.push_back(std::string(e.what()) + " (no realizer.pose stream: nothing to draw, no gaze measure)");
+      }
     }
-    realizer::motion::add_default_targets(targets);
-    // Where she walks: her place at the city gate, and a step toward each visitor (not onto them).
-    targets.set("city.gate", {0.0f, 0.0f, 0.0f});
-    targets.set("near.user.left", {0.35f, 0.0f, 0.45f});
-    targets.set("near.user.right", {-0.35f, 0.0f, 0.45f});
-    targets.set("near.user.both", {0.0f, 0.0f, 0.45f});
-    motion = std::make_unique<realizer::motion::MotionEngine>(*rig, *lexicon, targets);
-    if (player) motion->set_channel_source(realizer::speech::mouth_channels(*player));
-  }
-
-  void publish_pose() {
-    if (!motion) return;
-    const TimePoint now = clock.now();
-    const double t = realizer.global_seconds(now);
-    if (t < motion->time()) return;
-    motion->update(t, realizer.active_behaviours());
-    motion->to_character_pose(pose);
-    bus.publish(make_message(pose, "realizer", now, clock));
   }
   ~Stages() {
     for (auto& s : subscriptions) s.unsubscribe();
@@ -140,10 +114,7 @@ struct Kiosk::Stages {
   std::unique_ptr<realizer::speech::SpeechPlayer> player;
   std::unique_ptr<realizer::speech::AudioOutput> output;
   std::unique_ptr<dialogue::BusAdapter> adapter;
-  std::unique_ptr<realizer::motion::Rig> rig;
-  realizer::motion::GazeTargets targets;
-  std::unique_ptr<realizer::motion::MotionEngine> motion;
-  CharacterPose pose;
+  std::unique_ptr<PoseStream> poses;
   std::vector<Subscription> subscriptions;
   mutable std::mutex mutex;
   std::vector<SpokenLine> spoken;
@@ -157,7 +128,7 @@ Kiosk::~Kiosk() = default;
 void Kiosk::tick() {
   stages_->adapter->poll();
   stages_->realizer.update();
-  stages_->publish_pose();
+  if (stages_->poses) stages_->poses->advance();
 }
 
 void Kiosk::tick_on_frames() {

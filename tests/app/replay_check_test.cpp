@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <sstream>
 #include <string>
 #include <unistd.h>
 
@@ -25,13 +26,27 @@ std::string section(const std::string& output, const std::string& from) {
   return at == std::string::npos ? std::string() : output.substr(at);
 }
 
+// The output without the lines about the video (the second run draws none).
+std::string without_view(const std::string& output) {
+  std::istringstream in(output);
+  std::string line, kept;
+  while (std::getline(in, line))
+    if (line.rfind("video: ", 0) != 0 && line.rfind("Dubravka seen and heard: ", 0) != 0) kept += line + "\n";
+  return kept;
+}
+
 // `dubravka run` on a machine without a camera (this one) replays the bundled session, checked.
 TEST(ReplayCheck, TheBundledSessionMeetsItsExpectationsTheSameEveryRun) {
   if (std::filesystem::exists("/dev/video0")) GTEST_SKIP() << "a camera is present: dubravka run would go live";
   const auto dir = std::filesystem::temp_directory_path() / ("dubravka_run_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
-  const CommandResult first = run("run --speed 0 --log " + (dir / "kiosk-events.jsonl").string());
+  const CommandResult first = run("run --speed 0 --headless --size 160x90 --fps 5 --out " + (dir / "kiosk.mp4").string() +
+                                   " --log " + (dir / "kiosk-events.jsonl").string());
   EXPECT_EQ(first.status, 0) << first.output;
+  // Headless (as on a build machine), she is drawn into the video the last line names.
+  const auto video = dir / "kiosk.mp4";
+  EXPECT_NE(first.output.find("Dubravka seen and heard: " + video.string() + "\n"), std::string::npos) << first.output;
+  EXPECT_TRUE(std::filesystem::exists(video));
   EXPECT_NE(first.output.find("no camera found: replaying the bundled session"), std::string::npos) << first.output;
   EXPECT_NE(first.output.find("240 frames perceived"), std::string::npos) << first.output;
   EXPECT_NE(first.output.find("all expectations met"), std::string::npos) << first.output;
@@ -41,7 +56,7 @@ TEST(ReplayCheck, TheBundledSessionMeetsItsExpectationsTheSameEveryRun) {
   const CommandResult second = run("replay " + kSession.string() + " --check --transcript --timeline " + (dir / "replay.html").string());
   // (leaving out the lines naming the files each wrote)
   const std::regex files("(event log|timeline): [^\n]*\n");
-  EXPECT_EQ(std::regex_replace(section(second.output, "inputs:"), files, ""), std::regex_replace(section(first.output, "inputs:"), files, ""));
+  EXPECT_EQ(std::regex_replace(section(second.output, "inputs:"), files, ""), std::regex_replace(without_view(section(first.output, "inputs:")), files, ""));
   // Both drew the session's timeline (run beside its log), with the verdicts: the same page.
   auto page = [](const std::filesystem::path& p) {
     std::ifstream in(p);
