@@ -4,6 +4,7 @@ dubravka_module(dubravka_app
     src/command_asr.cpp
     src/command_bml.cpp
     src/command_chat.cpp
+    src/command_eval_dialogue.cpp
     src/command_check.cpp
     src/command_perceive.cpp
     src/command_play.cpp

@@ -22,3 +22,11 @@ endif()
 add_library(dubravka_opencv INTERFACE IMPORTED)
 target_link_libraries(dubravka_opencv INTERFACE ${OpenCV_LIBS})
 target_include_directories(dubravka_opencv SYSTEM INTERFACE ${OpenCV_INCLUDE_DIRS})
+
+# Snowball stemmers (libstemmer-dev) for the dialogue's robust matching; Debian ships no CMake or
+# pkg-config file for it.
+find_path(STEMMER_INCLUDE_DIR libstemmer.h REQUIRED)
+find_library(STEMMER_LIBRARY stemmer REQUIRED)
+add_library(dubravka_stemmer INTERFACE IMPORTED)
+target_link_libraries(dubravka_stemmer INTERFACE ${STEMMER_LIBRARY})
+target_include_directories(dubravka_stemmer SYSTEM INTERFACE ${STEMMER_INCLUDE_DIR})

@@ -6,15 +6,19 @@ dubravka_module(dubravka_info_state
     src/bus_adapter.cpp
     src/condition.cpp
     src/engine.cpp
+    src/evaluation.cpp
+    src/example_checks.cpp
     src/grammar.cpp
     src/graphmaster.cpp
     src/input_event.cpp
     src/line_index.cpp
     src/pattern.cpp
+    src/retrieval.cpp
     src/script_checks.cpp
     src/text_util.cpp
     src/script_parser.cpp
     src/template_parser.cpp
     src/transcript.cpp
+    src/understanding_parser.cpp
   PUBLIC_DEPS dubravka_core
-  PRIVATE_DEPS pugixml::pugixml spdlog::spdlog)
+  PRIVATE_DEPS pugixml::pugixml spdlog::spdlog dubravka_stemmer)

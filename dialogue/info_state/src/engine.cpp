@@ -11,6 +11,7 @@
 #include "grammar.hpp"
 #include "graphmaster.hpp"
 #include "pattern.hpp"
+#include "retrieval.hpp"
 #include "script_model.hpp"
 #include "text_util.hpp"
 
@@ -67,7 +68,7 @@ std::string last_sentence(const std::string& text) {
 
 struct Engine::Impl {
   Impl(std::shared_ptr<const Script> s, Clock& c, EngineOptions o)
-      : script(std::move(s)), clock(c), options(o), rng(o.seed) {
+      : script(std::move(s)), clock(c), options(o), rng(o.seed), retriever(*script) {
     for (auto& [name, decl] : script->variables) vars[name] = decl.initial;
     set_state(script->initial_state);
     speech_order[""] = speech_of(script->global_categories);
@@ -215,6 +216,18 @@ struct Engine::Impl {
     return std::nullopt;
   }
 
+  // Robust matching: when only a broad pattern matched, a confident retrieval answers instead.
+  std::optional<Choice> understand(const std::vector<std::string>& input) {
+    auto choice = choose_speech(input);
+    if (!choice || !retriever.is_broad(*choice->category)) return choice;
+    auto guess = retriever.best(input, state, that, topic_words());
+    confidence = guess ? guess->confidence : 0.0;
+    if (!guess || guess->confidence < script->match_threshold) return choice;
+    auto& c = script->categories[guess->category];
+    if (auto* t = first_valid(c)) return Choice{&c, t, {}};
+    return choice;
+  }
+
   std::optional<Choice> choose_event(const InputEvent& e) const {
     const std::vector<std::size_t>* scopes[2] = {nullptr, &script->global_categories};
     if (auto* st = script->find_state(state)) scopes[0] = &st->categories;
@@ -258,8 +271,9 @@ struct Engine::Impl {
       warn(where, "srai nested deeper than " + std::to_string(options.srai_depth_limit) + " levels; stopped");
       return "";
     }
-    auto choice = choose_speech(normalise_input(text));
+    auto choice = understand(normalise_input(text));
     if (!choice) return "";
+    if (!choice->category->id.empty()) answer_ids.push_back(choice->category->id);
     Frame inner{choice->category, std::move(choice->captures), f.depth + 1};
     return eval(choice->chosen->body, inner);
   }
@@ -385,9 +399,12 @@ struct Engine::Impl {
     now = e.time;
     if (!absorb(e)) return;
     std::optional<Choice> choice;
-    if (e.kind == EventKind::Speech) choice = choose_speech(normalise_input(e.text));
+    confidence.reset();
+    if (e.kind == EventKind::Speech) choice = understand(normalise_input(e.text));
     else choice = choose_event(e);
     if (!choice) return;
+    answer_ids.clear();
+    if (!choice->category->id.empty()) answer_ids.push_back(choice->category->id);
     std::string state_before = state;
     const Template& t = *choice->chosen;
     auto addressee = resolve_addressee(t.addressee, e);
@@ -415,6 +432,8 @@ struct Engine::Impl {
     out.trigger = std::string(to_string(e.kind)) + (e.area.empty() ? "" : " " + e.area) +
                   (e.kind == EventKind::Timer ? " " + e.value : "");
     out.utterance.text = text;
+    out.answer_ids = answer_ids;
+    out.confidence = confidence;
     out.utterance.addressee = addressee;
     out.utterance.state = state_before;
     out.utterance.bml_id = "bml" + std::to_string(++bml_count);
@@ -469,6 +488,9 @@ struct Engine::Impl {
   int bml_count = 0;
   TimePoint now{};
   std::vector<std::string> warnings;
+  Retriever retriever;
+  std::vector<std::string> answer_ids;  // of the running template's categories
+  std::optional<double> confidence;     // of the last retrieval
 };
 
 Engine::Engine(std::shared_ptr<const Script> script, Clock& clock, EngineOptions options) {

@@ -84,6 +84,15 @@ struct Category {
   std::size_t order = 0;             // position in the file, for ties
   bool internal = false;             // d:internal="true": reached by srai only, left out of the ASR grammar
   Position where;
+  // Robust matching (retrieval.hpp): d:id names the answer, d:example gives visitors' phrasings,
+  // d:fallback="true" marks a broad pattern that a confident retrieval may override.
+  std::string id;
+  struct Example {
+    std::string text;
+    Position where;
+  };
+  std::vector<Example> examples;
+  bool fallback = false;
 };
 
 struct StateDecl {
@@ -100,6 +109,9 @@ struct Script {
   std::vector<Category> categories;
   std::map<std::string, std::string> bot;  // <d:bot name value>: read by <bot name>
   std::string initial_state;
+  // <d:synonyms>: each set's phrases (normalised words) stand for its first phrase in retrieval.
+  std::vector<std::vector<std::vector<std::string>>> synonyms;
+  double match_threshold = 0.5;  // <d:match threshold>: least retrieval confidence to answer
 
   const StateDecl* find_state(const std::string& name) const;
 };

@@ -8,6 +8,8 @@
 #include "parser_context.hpp"
 #include "script_checks.hpp"
 #include "text_util.hpp"
+#include "understanding_parser.hpp"
+#include "retrieval.hpp"
 
 namespace dubravka::dialogue {
 
@@ -123,6 +125,8 @@ class DocumentParser {
         // read above
       } else if (cq.space == Space::Extension && cq.local == "state") {
         parse_state(child);
+      } else if (parse_understanding_top(child, ctx_, s_)) {
+        // d:synonyms, d:match
       } else if (cq.space == Space::Extension && cq.local == "global") {
         for (auto g : child.children()) {
           if (!ignorable(g)) parse_group_member(g, "");
@@ -226,6 +230,7 @@ class DocumentParser {
     c.topic = std::move(topic);
     c.that = {"*"};
     if (auto a = ctx_.ext_attribute(el, "internal")) c.internal = a.as_bool();
+    read_understanding_attributes(el, ctx_, c);
     bool has_trigger = false, has_that = false;
     for (auto child : el.children()) {
       if (ignorable(child)) continue;
@@ -249,6 +254,8 @@ class DocumentParser {
         if (c.that.empty()) c.that = {"*"};
       } else if (q.space == Space::Aiml && q.local == "template") {
         c.templates.push_back(parse_template(child, ctx_));
+      } else if (parse_understanding_child(child, ctx_, c)) {
+        // d:example
       } else {
         ctx_.error(child, "unknown element <" + std::string(child.name()) + "> in a category");
       }
@@ -309,6 +316,7 @@ ScriptLoad parse_script(std::string_view text, const std::filesystem::path& file
   }
   parser.parse_root(root);
   check_script(*script, out.problems);
+  if (!has_errors(out.problems)) check_examples(*script, out.problems);
   std::stable_sort(out.problems.begin(), out.problems.end(), [](const ScriptProblem& a, const ScriptProblem& b) {
     return std::pair(a.where.line, a.where.column) < std::pair(b.where.line, b.where.column);
   });

@@ -25,6 +25,10 @@ struct Output {
   BmlRequest bml;
   TimePoint time{};
   std::string trigger;  // what caused it, e.g. "speech left", "timer idle"
+  // The d:id of every category that took part (the matched one, then those reached by srai).
+  std::vector<std::string> answer_ids;
+  // For speech that only a broad pattern matched: the retrieval's confidence (see retrieval.hpp).
+  std::optional<double> confidence;
 };
 
 // What speech recognition should listen for in the current state.

@@ -1,0 +1,209 @@
+#include "retrieval.hpp"
+
+#include <libstemmer.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <set>
+
+#include "pattern.hpp"
+#include "text_util.hpp"
+
+namespace dubravka::dialogue {
+namespace {
+
+// Words that carry no topic in a visitor's question; question words (where, when, how, ...) stay,
+// they tell the entrance from the opening hours.
+const std::set<std::string, std::less<>> kStopWords = {
+    "a", "an", "the", "is", "are", "was", "were", "be", "been", "am", "do", "does", "did", "i", "me", "my",
+    "we", "us", "our", "you", "your", "it", "its", "this", "that", "these", "those", "there", "here", "to",
+    "of", "in", "on", "at", "for", "and", "or", "so", "please", "um", "uh", "er", "erm", "hmm", "can",
+    "could", "would", "will", "may", "might", "should", "shall", "some", "something", "bit", "little",
+    "just", "really", "excuse", "sorry", "ok", "okay", "well", "maybe", "wonder", "any", "also", "very",
+    "s", "yes", "oh", "now", "then", "like", "want", "know", "need", "let", "mind"};
+
+struct StemmerDeleter {
+  void operator()(sb_stemmer* s) const { sb_stemmer_delete(s); }
+};
+
+std::string stem(const std::string& lower) {
+  // One Snowball stemmer per thread: a stemmer keeps state between calls.
+  thread_local std::unique_ptr<sb_stemmer, StemmerDeleter> stemmer(sb_stemmer_new("english", "UTF_8"));
+  if (!stemmer) return lower;
+  auto* out = sb_stemmer_stem(stemmer.get(), reinterpret_cast<const sb_symbol*>(lower.data()),
+                              static_cast<int>(lower.size()));
+  if (!out) return lower;
+  return std::string(reinterpret_cast<const char*>(out), static_cast<std::size_t>(sb_stemmer_length(stemmer.get())));
+}
+
+std::vector<std::string> stemmed(const std::vector<std::string>& words) {
+  std::vector<std::string> out;
+  for (auto& w : words) {
+    if (is_wildcard(w)) continue;
+    auto lower = to_lower(w);
+    if (!kStopWords.count(lower)) out.push_back(stem(lower));
+  }
+  return out;
+}
+
+// Every category that could match now: the current state's and the GlobalState's, whose <that> and
+// <topic> fit the conversation so far.
+bool reachable(const Category& c, const std::string& state, const std::vector<std::string>& that,
+               const std::vector<std::string>& topic) {
+  static const std::vector<std::string> undefined = {"UNDEFINED"};
+  if (c.trigger != EventKind::Speech || (!c.state.empty() && c.state != state)) return false;
+  std::vector<std::string> caps;
+  return match_words(c.that, that.empty() ? undefined : that, caps) &&
+         match_words(c.topic, topic.empty() ? undefined : topic, caps);
+}
+
+// The fixed text of a category that only forwards (<template><srai>TEXT</srai></template>).
+std::optional<std::string> forwarded_text(const Category& c) {
+  if (c.templates.size() != 1 || c.templates[0].conditional || c.templates[0].body.size() != 1) return std::nullopt;
+  auto& n = c.templates[0].body[0];
+  if (n.kind != NodeKind::Srai) return std::nullopt;
+  std::string text;
+  for (auto& child : n.children) {
+    if (child.kind != NodeKind::Text) return std::nullopt;
+    text += child.text;
+  }
+  return text;
+}
+
+}  // namespace
+
+Retriever::Retriever(const Script& script) : s_(script) {
+  for (auto& set : s_.synonyms) {
+    std::vector<std::vector<std::string>> phrases;
+    for (auto& p : set) phrases.push_back(stemmed(p));
+    synonyms_.push_back(std::move(phrases));
+  }
+  auto n = s_.categories.size();
+  destination_.resize(n);
+  terms_.resize(n);
+  candidate_.assign(n, false);
+  // Patterns by scope, to follow fixed-text srai as the Graphmaster would (own state first).
+  std::map<std::pair<std::string, std::vector<std::string>>, std::size_t> by_pattern;
+  for (std::size_t i = 0; i < n; ++i) {
+    auto& c = s_.categories[i];
+    if (c.trigger == EventKind::Speech && c.that == std::vector<std::string>{"*"}) by_pattern.try_emplace({c.state, c.pattern}, i);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t at = i;
+    for (int hop = 0; hop < 16; ++hop) {
+      auto text = forwarded_text(s_.categories[at]);
+      if (!text) break;
+      auto words = normalise_input(*text);
+      auto it = by_pattern.find({s_.categories[at].state, words});
+      if (it == by_pattern.end()) it = by_pattern.find({"", words});
+      if (it == by_pattern.end() || it->second == at) break;
+      at = it->second;
+    }
+    destination_[i] = at;
+    auto& c = s_.categories[i];
+    if (c.trigger != EventKind::Speech) continue;
+    terms_[i] = terms(c.pattern);
+    for (auto& e : c.examples) {
+      auto t = terms(normalise_input(e.text));
+      terms_[i].insert(terms_[i].end(), t.begin(), t.end());
+    }
+    candidate_[i] = !is_broad(c) && (!c.id.empty() || !c.examples.empty());
+  }
+}
+
+bool Retriever::is_broad(const Category& c) const {
+  if (c.trigger != EventKind::Speech) return false;
+  return c.fallback || std::all_of(c.pattern.begin(), c.pattern.end(), [](const std::string& w) { return is_wildcard(w); });
+}
+
+std::size_t Retriever::destination(std::size_t category) const { return destination_.at(category); }
+
+std::vector<std::string> Retriever::terms(const std::vector<std::string>& words) const {
+  auto in = stemmed(words);
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < in.size();) {
+    bool replaced = false;
+    for (auto& set : synonyms_) {
+      for (auto& phrase : set) {
+        if (phrase.empty() || i + phrase.size() > in.size() || !std::equal(phrase.begin(), phrase.end(), in.begin() + static_cast<long>(i))) continue;
+        out.insert(out.end(), set.front().begin(), set.front().end());
+        i += phrase.size();
+        replaced = true;
+        break;
+      }
+      if (replaced) break;
+    }
+    if (!replaced) out.push_back(in[i++]);
+  }
+  return out;
+}
+
+std::optional<Guess> Retriever::best(const std::vector<std::string>& input, const std::string& state,
+                                     const std::vector<std::string>& that, const std::vector<std::string>& topic) const {
+  // One document per reachable answer category: its own words and those of the reachable
+  // categories that lead to it.
+  std::map<std::size_t, std::vector<std::string>> docs;
+  for (std::size_t i = 0; i < s_.categories.size(); ++i) {
+    auto& c = s_.categories[i];
+    if (is_broad(c) || !reachable(c, state, that, topic)) continue;
+    auto d = destination_[i];
+    if (!candidate_[d] || !reachable(s_.categories[d], state, that, topic)) continue;
+    auto& doc = docs[d];
+    doc.insert(doc.end(), terms_[i].begin(), terms_[i].end());
+  }
+  auto query = terms(input);
+  if (docs.empty() || query.empty()) return std::nullopt;
+  std::map<std::string, int> df;
+  double total_length = 0;
+  for (auto& [d, words] : docs) {
+    total_length += static_cast<double>(words.size());
+    for (auto& w : std::set<std::string>(words.begin(), words.end())) ++df[w];
+  }
+  const double n = static_cast<double>(docs.size()), avg = std::max(1.0, total_length / n);
+  auto idf = [&](const std::string& w) {
+    auto it = df.find(w);
+    double k = it == df.end() ? 0 : it->second;
+    return std::log(1 + (n - k + 0.5) / (k + 0.5));
+  };
+  constexpr double k1 = 1.2, b = 0.75;
+  struct Scored {
+    std::size_t d;
+    double score, covered;
+  };
+  std::vector<Scored> scored;
+  double weight = 0;
+  for (auto& q : query) weight += idf(q);
+  for (auto& [d, words] : docs) {
+    double score = 0, covered = 0;
+    for (auto& q : std::set<std::string>(query.begin(), query.end())) {
+      double tf = static_cast<double>(std::count(words.begin(), words.end(), q));
+      if (tf == 0) continue;
+      double qf = static_cast<double>(std::count(query.begin(), query.end(), q));
+      score += qf * idf(q) * tf * (k1 + 1) / (tf + k1 * (1 - b + b * static_cast<double>(words.size()) / avg));
+      covered += qf * idf(q);
+    }
+    if (score > 0) scored.push_back({d, score, covered});
+  }
+  if (scored.empty()) return std::nullopt;
+  // Highest score first; ties go to the earlier category in the file, so the result never varies.
+  std::sort(scored.begin(), scored.end(), [](const Scored& x, const Scored& y) {
+    return x.score != y.score ? x.score > y.score : x.d < y.d;
+  });
+  auto& top = scored.front();
+  // The lead over the best category with another answer (several categories may share a d:id).
+  auto answer = [&](std::size_t d) { return s_.categories[d].id.empty() ? "#" + std::to_string(d) : s_.categories[d].id; };
+  double second = 0;
+  for (auto& x : scored) {
+    if (answer(x.d) != answer(top.d)) {
+      second = x.score;
+      break;
+    }
+  }
+  double coverage = weight > 0 ? top.covered / weight : 0;
+  double lead = (top.score - second) / top.score;
+  return Guess{top.d, coverage * (0.5 + 0.5 * lead), top.score};
+}
+
+}  // namespace dubravka::dialogue

@@ -1,0 +1,60 @@
+#include "understanding_parser.hpp"
+
+#include <charconv>
+#include <sstream>
+
+#include "text_util.hpp"
+
+namespace dubravka::dialogue {
+
+void read_understanding_attributes(const pugi::xml_node& category, ParserContext& ctx, Category& c) {
+  if (auto a = ctx.ext_attribute(category, "id")) {
+    c.id = squeeze_spaces(a.value());
+    if (c.id.empty() || c.id.find(' ') != std::string::npos) ctx.error(category, "d:id needs one word, e.g. d:id=\"walls.length\"");
+  }
+  if (auto a = ctx.ext_attribute(category, "fallback")) c.fallback = a.as_bool();
+}
+
+bool parse_understanding_child(const pugi::xml_node& child, ParserContext& ctx, Category& c) {
+  auto q = ctx.name_of(child);
+  if (q.space != Space::Extension || q.local != "example") return false;
+  auto text = squeeze_spaces(child.text().get());
+  if (normalise_input(text).empty()) {
+    ctx.error(child, "empty <d:example>: write a question a visitor would ask");
+  } else {
+    c.examples.push_back({text, ctx.position(child)});
+  }
+  return true;
+}
+
+bool parse_understanding_top(const pugi::xml_node& el, ParserContext& ctx, Script& s) {
+  auto q = ctx.name_of(el);
+  if (q.space != Space::Extension) return false;
+  if (q.local == "match") {
+    std::string v = el.attribute("threshold").value();
+    double t = -1;
+    auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), t);
+    if (ec != std::errc() || end != v.data() + v.size() || t < 0 || t > 1) {
+      ctx.error(el, "<d:match threshold> needs a number from 0 to 1, not '" + v + "'");
+    } else {
+      s.match_threshold = t;
+    }
+    return true;
+  }
+  if (q.local != "synonyms") return false;
+  // "cable car, cableway, gondola": comma-separated phrases, the first one stands for all.
+  std::vector<std::vector<std::string>> set;
+  std::stringstream in(el.text().get());
+  for (std::string phrase; std::getline(in, phrase, ',');) {
+    auto words = normalise_input(phrase);
+    if (!words.empty()) set.push_back(std::move(words));
+  }
+  if (set.size() < 2) {
+    ctx.error(el, "<d:synonyms> needs at least two comma-separated words or phrases");
+  } else {
+    s.synonyms.push_back(std::move(set));
+  }
+  return true;
+}
+
+}  // namespace dubravka::dialogue
