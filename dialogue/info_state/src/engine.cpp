@@ -219,11 +219,12 @@ struct Engine::Impl {
   // Robust matching: when only a broad pattern matched, a confident retrieval answers instead.
   std::optional<Choice> understand(const std::vector<std::string>& input) {
     auto choice = choose_speech(input);
-    if (!choice || !retriever.is_broad(*choice->category)) return choice;
-    auto guess = retriever.best(input, state, that, topic_words());
-    confidence = guess ? guess->confidence : 0.0;
-    if (!guess || guess->confidence < script->match_threshold) return choice;
-    auto& c = script->categories[guess->category];
+    if (!choice) return choice;
+    auto routing = retriever.reroute(static_cast<std::size_t>(choice->category - script->categories.data()), input,
+                                     state, that, topic_words());
+    if (routing.confidence) confidence = routing.confidence;
+    if (!routing.category) return choice;
+    auto& c = script->categories[*routing.category];
     if (auto* t = first_valid(c)) return Choice{&c, t, {}};
     return choice;
   }

@@ -42,21 +42,24 @@ void check_examples(const Script& script, std::vector<ScriptProblem>& problems) 
         });
       }
       std::optional<std::size_t> routed;
-      std::string why;
-      if (matched && !retriever.is_broad(script.categories[*matched])) {
-        routed = retriever.destination(*matched);
-        why = "its pattern at line " + std::to_string(script.categories[*matched].where.line) + " matches";
-      } else if (auto guess = retriever.best(words, c.state, that, topic)) {
+      std::string why = "no category fits it";
+      if (matched) {
+        auto r = retriever.reroute(*matched, words, c.state, that, topic);
         char conf[32];
-        std::snprintf(conf, sizeof conf, "%.2f", guess->confidence);
-        if (guess->confidence >= script.match_threshold) {
-          routed = guess->category;
+        std::snprintf(conf, sizeof conf, "%.2f", r.confidence.value_or(0));
+        if (!r.confidence) {
+          routed = retriever.destination(*matched);
+          why = "its pattern at line " + std::to_string(script.categories[*matched].where.line) + " matches";
+        } else if (r.category && r.confidence >= script.match_threshold) {
+          routed = retriever.destination(*r.category);
           why = std::string("retrieval, confidence ") + conf;
+        } else if (r.category || !script.categories[*matched].fallback) {
+          why = std::string("retrieval is not confident enough (") + conf + " below the threshold), so it asks again";
         } else {
-          why = std::string("retrieval is not confident enough (") + conf + " below the threshold)";
+          routed = retriever.destination(*matched);
+          why = "the broad pattern at line " + std::to_string(script.categories[*matched].where.line) +
+                " matches and retrieval is not confident (" + conf + ")";
         }
-      } else {
-        why = "no category shares a word with it";
       }
       auto& target = script.categories[own];
       bool same = routed && (*routed == own || (!target.id.empty() && script.categories[*routed].id == target.id));

@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 #include <set>
+#include <mutex>
 
 #include "pattern.hpp"
 #include "text_util.hpp"
@@ -113,6 +114,25 @@ Retriever::Retriever(const Script& script) : s_(script) {
   }
 }
 
+Retriever::Routing Retriever::reroute(std::size_t matched, const std::vector<std::string>& input,
+                                      const std::string& state, const std::vector<std::string>& that,
+                                      const std::vector<std::string>& topic) const {
+  auto& m = s_.categories[matched];
+  if (!is_broad(m)) return {};
+  auto guess = best(input, state, that, topic);
+  Routing r{std::nullopt, guess ? guess->confidence : 0.0};
+  if (guess && guess->confidence >= s_.match_threshold) {
+    r.category = guess->category;
+  } else if (m.fallback && guess && guess->category != destination_[matched] &&
+             (m.id.empty() || s_.categories[guess->category].id != m.id)) {
+    for (std::size_t i = 0; i < s_.categories.size() && !r.category; ++i) {
+      auto& c = s_.categories[i];
+      if (!c.fallback && c.pattern == std::vector<std::string>{"*"} && reachable(c, state, that, topic)) r.category = i;
+    }
+  }
+  return r;
+}
+
 bool Retriever::is_broad(const Category& c) const {
   if (c.trigger != EventKind::Speech) return false;
   return c.fallback || std::all_of(c.pattern.begin(), c.pattern.end(), [](const std::string& w) { return is_wildcard(w); });
@@ -140,51 +160,71 @@ std::vector<std::string> Retriever::terms(const std::vector<std::string>& words)
   return out;
 }
 
-std::optional<Guess> Retriever::best(const std::vector<std::string>& input, const std::string& state,
-                                     const std::vector<std::string>& that, const std::vector<std::string>& topic) const {
+const Retriever::Index& Retriever::index_for(const std::string& state, const std::vector<std::string>& that,
+                                             const std::vector<std::string>& topic) const {
+  auto key = state + "|" + join_words(that) + "|" + join_words(topic);
+  std::lock_guard lock(mutex_);
+  if (indexes_.size() >= 64 && !indexes_.count(key)) indexes_.clear();  // <that> changes with every utterance
+  auto [it, fresh] = indexes_.try_emplace(key);
+  if (!fresh) return it->second;
   // One document per reachable answer category: its own words and those of the reachable
   // categories that lead to it.
   std::map<std::size_t, std::vector<std::string>> docs;
   for (std::size_t i = 0; i < s_.categories.size(); ++i) {
     auto& c = s_.categories[i];
-    if (is_broad(c) || !reachable(c, state, that, topic)) continue;
-    auto d = destination_[i];
+    if (!reachable(c, state, that, topic)) continue;
+    auto d = destination_[i];  // a broad pattern's fixed words still say what it is about
     if (!candidate_[d] || !reachable(s_.categories[d], state, that, topic)) continue;
     auto& doc = docs[d];
     doc.insert(doc.end(), terms_[i].begin(), terms_[i].end());
   }
-  auto query = terms(input);
-  if (docs.empty() || query.empty()) return std::nullopt;
-  std::map<std::string, int> df;
-  double total_length = 0;
+  Index& x = it->second;
+  double total = 0;
   for (auto& [d, words] : docs) {
-    total_length += static_cast<double>(words.size());
-    for (auto& w : std::set<std::string>(words.begin(), words.end())) ++df[w];
+    x.category.push_back(d);
+    auto& tf = x.tf.emplace_back();
+    for (auto& w : words) ++tf[w];
+    for (auto& [w, n] : tf) ++x.df[w];
+    x.length.push_back(static_cast<double>(words.size()));
+    total += static_cast<double>(words.size());
   }
-  const double n = static_cast<double>(docs.size()), avg = std::max(1.0, total_length / n);
+  x.average = docs.empty() ? 1 : std::max(1.0, total / static_cast<double>(docs.size()));
+  return x;
+}
+
+std::optional<Guess> Retriever::best(const std::vector<std::string>& input, const std::string& state,
+                                     const std::vector<std::string>& that, const std::vector<std::string>& topic) const {
+  const Index& x = index_for(state, that, topic);
+  auto query = terms(input);
+  if (x.category.empty() || query.empty()) return std::nullopt;
+  const double n = static_cast<double>(x.category.size()), avg = x.average;
   auto idf = [&](const std::string& w) {
-    auto it = df.find(w);
-    double k = it == df.end() ? 0 : it->second;
+    auto it = x.df.find(w);
+    double k = it == x.df.end() ? 0 : it->second;
     return std::log(1 + (n - k + 0.5) / (k + 0.5));
   };
-  constexpr double k1 = 1.2, b = 0.75;
+  constexpr double k1 = 1.2, b = 0.3;
   struct Scored {
     std::size_t d;
     double score, covered;
   };
   std::vector<Scored> scored;
   double weight = 0;
-  for (auto& q : query) weight += idf(q);
-  for (auto& [d, words] : docs) {
+  // A word no category knows counts half: visitors add words of their own ("great", "everything"),
+  // but a question made mostly of unknown words is still not understood.
+  for (auto& q : query) weight += x.df.count(q) ? idf(q) : 0.5 * idf(q);
+  std::map<std::string, int> qf;
+  for (auto& q : query) ++qf[q];
+  for (std::size_t k = 0; k < x.category.size(); ++k) {
     double score = 0, covered = 0;
-    for (auto& q : std::set<std::string>(query.begin(), query.end())) {
-      double tf = static_cast<double>(std::count(words.begin(), words.end(), q));
-      if (tf == 0) continue;
-      double qf = static_cast<double>(std::count(query.begin(), query.end(), q));
-      score += qf * idf(q) * tf * (k1 + 1) / (tf + k1 * (1 - b + b * static_cast<double>(words.size()) / avg));
-      covered += qf * idf(q);
+    for (auto& [q, count] : qf) {
+      auto f = x.tf[k].find(q);
+      if (f == x.tf[k].end()) continue;
+      double tf = f->second;
+      score += count * idf(q) * tf * (k1 + 1) / (tf + k1 * (1 - b + b * x.length[k] / avg));
+      covered += count * idf(q);
     }
-    if (score > 0) scored.push_back({d, score, covered});
+    if (score > 0) scored.push_back({x.category[k], score, covered});
   }
   if (scored.empty()) return std::nullopt;
   // Highest score first; ties go to the earlier category in the file, so the result never varies.

@@ -5,7 +5,10 @@
 // after Snowball stemming, stop-word removal and the script's <d:synonyms>. Only categories reachable
 // in the current state, topic and that take part, so retrieval respects the dialogue state.
 #include <cstddef>
+#include <map>
+#include <mutex>
 #include <optional>
+#include <unordered_map>
 #include <string>
 #include <vector>
 
@@ -27,6 +30,15 @@ class Retriever {
   // The best answer category for `input` (normalised words) in that context, if any shares a word.
   std::optional<Guess> best(const std::vector<std::string>& input, const std::string& state,
                             const std::vector<std::string>& that, const std::vector<std::string>& topic) const;
+  // What the engine answers when the Graphmaster matched `matched`: a confident retrieval's category;
+  // for a d:fallback pattern that retrieval says belongs elsewhere, the catch-all (asking again
+  // beats a confident wrong answer); else nullopt, the match stands. `confidence` is set for a broad match.
+  struct Routing {
+    std::optional<std::size_t> category;
+    std::optional<double> confidence;
+  };
+  Routing reroute(std::size_t matched, const std::vector<std::string>& input, const std::string& state,
+                  const std::vector<std::string>& that, const std::vector<std::string>& topic) const;
   // A category whose match only says "something was said": retrieval may replace it.
   bool is_broad(const Category& c) const;
   // Where a category's answer comes from: itself, or what its fixed-text srai reaches, followed.
@@ -35,7 +47,20 @@ class Retriever {
   std::vector<std::string> terms(const std::vector<std::string>& words) const;
 
  private:
+  // The BM25 documents of one context (state, that, topic), built when first needed.
+  struct Index {
+    std::vector<std::size_t> category;
+    std::vector<std::unordered_map<std::string, int>> tf;
+    std::vector<double> length;
+    std::unordered_map<std::string, int> df;
+    double average = 1;
+  };
+  const Index& index_for(const std::string& state, const std::vector<std::string>& that,
+                         const std::vector<std::string>& topic) const;
+
   const Script& s_;
+  mutable std::mutex mutex_;
+  mutable std::map<std::string, Index> indexes_;
   std::vector<std::size_t> destination_;          // per category
   std::vector<std::vector<std::string>> terms_;   // per category: its own pattern and example terms
   std::vector<bool> candidate_;                   // per category: an answer category (d:id or examples)

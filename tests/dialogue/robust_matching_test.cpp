@@ -1,0 +1,145 @@
+// Robust matching (issue 18): retrieval over examples, patterns and synonyms when only a broad pattern
+// matches; the state and topic limit it; check warnings for misrouted examples; the corpus typed.
+#include "dubravka/core/diagnostic.hpp"
+#include "dubravka/dialogue/evaluation.hpp"
+#include "test_support.hpp"
+
+namespace dubravka::dialogue::testing {
+namespace {
+
+const std::string kCatchAll = R"(<category d:id="clarify"><pattern>*</pattern><template>pardon?</template></category>)";
+
+TEST(RobustMatching, ExamplesRouteFreePhrasingsToTheirCategory) {
+  Harness h(aiml(kCatchAll + R"(
+    <category d:id="walls.entrance"><pattern>WHERE IS THE ENTRANCE TO THE WALLS</pattern>
+      <d:example>how can I get up on the walls</d:example><template>inside the Pile Gate</template></category>
+    <category d:id="walls.length"><pattern>HOW LONG ARE THE WALLS</pattern><template>two kilometres</template></category>)"));
+  EXPECT_EQ(h.say("could you tell me how I get up on the city walls"), "inside the Pile Gate");
+  EXPECT_EQ(h.say("um the length of the walls how long"), "two kilometres");
+  // Nothing known: the catch-all clarifies instead of guessing.
+  EXPECT_EQ(h.say("where is a good pizza place"), "pardon?");
+}
+
+TEST(RobustMatching, SynonymsAndStemmingJoinDifferentWords) {
+  std::string script = aiml(kCatchAll + R"(
+    <d:synonyms>cable car, gondola</d:synonyms>
+    <category d:id="cablecar.ticket"><pattern>CABLE CAR TICKET</pattern><template>27 euros</template></category>
+    <category d:id="walls.ticket"><pattern>WALLS TICKET</pattern><template>40 euros</template></category>)");
+  Harness h(script);
+  EXPECT_EQ(h.say("a ticket for the gondola please"), "27 euros");
+  EXPECT_EQ(h.say("two tickets for the wall"), "40 euros");
+  // Without the synonym set the gondola is an unknown word.
+  auto pos = script.find("<d:synonyms>");
+  Harness plain(script.substr(0, pos) + script.substr(script.find("</d:synonyms>") + 13));
+  EXPECT_EQ(plain.say("gondola tickets"), "pardon?");
+}
+
+TEST(RobustMatching, OnlyCategoriesOfTheCurrentStateAndTopic) {
+  Harness h(aiml(kCatchAll + R"(
+    <d:state name="Start"><category><pattern>GO</pattern><template><d:goto state="Other"/>gone</template></category>
+      <category d:id="start.only"><pattern>LOCAL FOUNTAIN QUESTION</pattern><template>fountain here</template></category></d:state>
+    <d:state name="Other"><category><pattern>NOTHING</pattern><template>nothing</template></category></d:state>
+    <topic name="WALLS"><category d:id="walls.topic"><pattern>TOWER HEIGHT</pattern><template>tower</template></category></topic>)"));
+  EXPECT_EQ(h.say("tell me about the fountain"), "fountain here");
+  EXPECT_EQ(h.say("how high is the tower"), "pardon?");  // its topic is not current
+  h.say("go");
+  EXPECT_EQ(h.say("tell me about the fountain"), "pardon?");  // its state is not current
+}
+
+TEST(RobustMatching, AConfidentRetrievalOverridesAFallbackPattern) {
+  Harness h(aiml(kCatchAll + R"(
+    <category d:fallback="true"><pattern>* WALLS</pattern><template>two kilometres</template></category>
+    <category d:id="walls.entrance"><pattern>WALLS ENTRANCE</pattern><d:example>where do I go up onto the walls</d:example><template>Pile Gate</template></category>)"));
+  EXPECT_EQ(h.say("where can I go up onto the walls"), "Pile Gate");
+  EXPECT_EQ(h.say("those walls"), "two kilometres");
+}
+
+TEST(RobustMatching, OutputsCarryTheAnswerIdsAndTheConfidence) {
+  Harness h(aiml(kCatchAll + R"(
+    <category d:id="walls.length"><pattern>HOW LONG ARE THE WALLS</pattern><template>two kilometres</template></category>
+    <category><pattern>WALL LENGTH</pattern><template><srai>HOW LONG ARE THE WALLS</srai></template></category>)"));
+  auto direct = h.send(EventKind::Speech, "left", "wall length");
+  ASSERT_EQ(direct.size(), 1u);
+  EXPECT_EQ(direct[0].answer_ids, std::vector<std::string>{"walls.length"});
+  EXPECT_FALSE(direct[0].confidence);
+  auto retrieved = h.send(EventKind::Speech, "left", "the length of the walls");
+  ASSERT_EQ(retrieved.size(), 1u);
+  EXPECT_EQ(retrieved[0].answer_ids, std::vector<std::string>{"walls.length"});
+  ASSERT_TRUE(retrieved[0].confidence);
+  EXPECT_GT(*retrieved[0].confidence, 0.5);
+}
+
+TEST(RobustMatching, CheckWarnsAboutAnExampleRoutedElsewhere) {
+  auto problems = problems_of(aiml(kCatchAll + R"(
+    <category d:id="cablecar.ticket"><pattern>CABLE CAR TICKET</pattern><d:example>where is the cable car</d:example><template>27 euros</template></category>
+    <category d:id="cablecar.station"><pattern>WHERE IS THE CABLE CAR</pattern><template>above the Buža Gate</template></category>)"));
+  EXPECT_NE(problems.find("bad.aiml:3:"), std::string::npos) << problems;
+  EXPECT_NE(problems.find("the example \"where is the cable car\" would not reach 'cablecar.ticket' at line 3: the engine answers it "
+                          "with 'cablecar.station' at line 4"), std::string::npos) << problems;
+  EXPECT_NE(problems.find("warning"), std::string::npos) << problems;
+}
+
+TEST(RobustMatching, BadAdditionsAreErrorsWithTheirLine) {
+  auto problems = problems_of(aiml(R"(
+    <d:match threshold="2"/>
+    <d:synonyms>lonely</d:synonyms>
+    <category d:id="two words"><pattern>HI</pattern><d:example> </d:example><template>hi</template></category>)"));
+  EXPECT_NE(problems.find("bad.aiml:3:"), std::string::npos) << problems;
+  EXPECT_NE(problems.find("threshold> needs a number from 0 to 1"), std::string::npos) << problems;
+  EXPECT_NE(problems.find("bad.aiml:4:"), std::string::npos) << problems;
+  EXPECT_NE(problems.find("d:id needs one word"), std::string::npos) << problems;
+  EXPECT_NE(problems.find("empty <d:example>"), std::string::npos) << problems;
+}
+
+// The tour script on the corpus, typed: every tenth question of each half, deterministic. The
+// figures for the whole corpus come from `dubravka eval-dialogue`.
+TEST(RobustMatching, TheTourAnswersTheCorpusSubset) {
+  auto load = load_script(DUBRAVKA_SCRIPTS_DIR "/dubrovnik.aiml");
+  ASSERT_TRUE(load.usable());
+  for (auto& p : load.problems) ADD_FAILURE() << "dubravka check: " << p.to_string();
+  auto corpus = read_corpus(DUBRAVKA_CORPUS);
+  ASSERT_GE(corpus.size(), 300u);
+  std::vector<CorpusQuestion> subset;
+  for (std::size_t i = 0; i < corpus.size(); i += 5) subset.push_back(corpus[i]);
+  auto eval = evaluate(load.script, subset);
+  for (const char* half : {"author", "heldout"}) {
+    auto in = eval.rates(half, false), out = eval.rates(half, true);
+    ASSERT_GT(in.total, 0);
+    SCOPED_TRACE(half);
+    RecordProperty(std::string(half) + "_appropriate", std::to_string(in.share(in.appropriate)));
+    EXPECT_GE(in.share(in.appropriate), std::string(half) == "author" ? 90 : 70);
+    EXPECT_LE(in.share(in.wrong), std::string(half) == "author" ? 5 : 12);
+    EXPECT_GE(out.share(out.appropriate + out.clarification), 90);
+  }
+}
+
+TEST(RobustMatching, ThankYouGoodbyeGetsAFarewell) {
+  auto load = load_script(DUBRAVKA_SCRIPTS_DIR "/dubrovnik.aiml");
+  ASSERT_TRUE(load.usable());
+  auto j = ask(load.script, {"thank you goodbye", "farewell", "author", 0});
+  EXPECT_EQ(j.verdict, Verdict::Appropriate) << j.reply;
+  EXPECT_NE(j.reply.find("Goodbye"), std::string::npos) << j.reply;
+}
+
+TEST(RobustMatching, CorpusErrorsNameTheLine) {
+  auto dir = std::filesystem::temp_directory_path() / "dubravka_corpus_test";
+  std::filesystem::create_directories(dir);
+  auto file = dir / "bad.tsv";
+  {
+    std::ofstream out(file);
+    out << "question\ttarget\tsplit\nhow long are the walls\twalls.length\tauthor\nno tabs here\nx\ty\tsometimes\n";
+  }
+  try {
+    read_corpus(file);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    ASSERT_EQ(e.diagnostics().size(), 2u);
+    EXPECT_EQ(e.diagnostics()[0].line, 3);
+    EXPECT_EQ(e.diagnostics()[1].line, 4);
+    EXPECT_NE(e.diagnostics()[1].reason.find("'author' or 'heldout'"), std::string::npos);
+  }
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace dubravka::dialogue::testing
