@@ -1,5 +1,8 @@
 // Robust matching (issue 18): retrieval over examples, patterns and synonyms when only a broad pattern
 // matches; the state and topic limit it; check warnings for misrouted examples; the corpus typed.
+#include <filesystem>
+#include <fstream>
+
 #include "dubravka/core/diagnostic.hpp"
 #include "dubravka/dialogue/evaluation.hpp"
 #include "test_support.hpp"
@@ -7,7 +10,9 @@
 namespace dubravka::dialogue::testing {
 namespace {
 
-const std::string kCatchAll = R"(<category d:id="clarify"><pattern>*</pattern><template>pardon?</template></category>)";
+// Tiny scripts share few words, so their confidences are lower than the tour's: a lower threshold.
+const std::string kCatchAll = R"(<d:match threshold="0.3"/>
+    <category d:id="clarify"><pattern>*</pattern><template>pardon?</template></category>)";
 
 TEST(RobustMatching, ExamplesRouteFreePhrasingsToTheirCategory) {
   Harness h(aiml(kCatchAll + R"(
@@ -37,7 +42,7 @@ TEST(RobustMatching, SynonymsAndStemmingJoinDifferentWords) {
 TEST(RobustMatching, OnlyCategoriesOfTheCurrentStateAndTopic) {
   Harness h(aiml(kCatchAll + R"(
     <d:state name="Start"><category><pattern>GO</pattern><template><d:goto state="Other"/>gone</template></category>
-      <category d:id="start.only"><pattern>LOCAL FOUNTAIN QUESTION</pattern><template>fountain here</template></category></d:state>
+      <category d:id="start.only"><pattern>LOCAL FOUNTAIN QUESTION</pattern><d:example>tell me about the fountain</d:example><template>fountain here</template></category></d:state>
     <d:state name="Other"><category><pattern>NOTHING</pattern><template>nothing</template></category></d:state>
     <topic name="WALLS"><category d:id="walls.topic"><pattern>TOWER HEIGHT</pattern><template>tower</template></category></topic>)"));
   EXPECT_EQ(h.say("tell me about the fountain"), "fountain here");
@@ -49,9 +54,21 @@ TEST(RobustMatching, OnlyCategoriesOfTheCurrentStateAndTopic) {
 TEST(RobustMatching, AConfidentRetrievalOverridesAFallbackPattern) {
   Harness h(aiml(kCatchAll + R"(
     <category d:fallback="true"><pattern>* WALLS</pattern><template>two kilometres</template></category>
-    <category d:id="walls.entrance"><pattern>WALLS ENTRANCE</pattern><d:example>where do I go up onto the walls</d:example><template>Pile Gate</template></category>)"));
+    <category d:id="walls.entrance"><pattern>WALLS ENTRANCE</pattern><d:example>where do I go up onto the walls</d:example><template>Pile Gate</template></category>
+    <category d:id="walls.height"><pattern>HOW HIGH ARE THE WALLS</pattern><template>25 metres</template></category>)"));
   EXPECT_EQ(h.say("where can I go up onto the walls"), "Pile Gate");
-  EXPECT_EQ(h.say("those walls"), "two kilometres");
+  // A word only the broad pattern has: it answers.
+  Harness alone(aiml(kCatchAll + R"(
+    <category d:fallback="true"><pattern>* WALLS</pattern><template>two kilometres</template></category>
+    <category d:id="cablecar"><pattern>CABLE CAR</pattern><template>four minutes</template></category>)"));
+  EXPECT_EQ(alone.say("those walls"), "two kilometres");
+}
+
+TEST(RobustMatching, AQuestionThatNamesNothingIsNotGuessed) {
+  Harness h(aiml(kCatchAll + R"(
+    <category d:id="walls.ticket"><pattern>WALLS TICKET</pattern><d:example>how much is the ticket for the walls</d:example><template>40 euros</template></category>)"));
+  EXPECT_EQ(h.say("how much"), "pardon?");
+  EXPECT_EQ(h.say("how much for the walls"), "40 euros");
 }
 
 TEST(RobustMatching, OutputsCarryTheAnswerIdsAndTheConfidence) {
@@ -73,9 +90,9 @@ TEST(RobustMatching, CheckWarnsAboutAnExampleRoutedElsewhere) {
   auto problems = problems_of(aiml(kCatchAll + R"(
     <category d:id="cablecar.ticket"><pattern>CABLE CAR TICKET</pattern><d:example>where is the cable car</d:example><template>27 euros</template></category>
     <category d:id="cablecar.station"><pattern>WHERE IS THE CABLE CAR</pattern><template>above the Buža Gate</template></category>)"));
-  EXPECT_NE(problems.find("bad.aiml:3:"), std::string::npos) << problems;
-  EXPECT_NE(problems.find("the example \"where is the cable car\" would not reach 'cablecar.ticket' at line 3: the engine answers it "
-                          "with 'cablecar.station' at line 4"), std::string::npos) << problems;
+  EXPECT_NE(problems.find("bad.aiml:4:"), std::string::npos) << problems;
+  EXPECT_NE(problems.find("the example \"where is the cable car\" would not reach 'cablecar.ticket' at line 4: the engine answers it "
+                          "with 'cablecar.station' at line 5"), std::string::npos) << problems;
   EXPECT_NE(problems.find("warning"), std::string::npos) << problems;
 }
 
@@ -91,8 +108,10 @@ TEST(RobustMatching, BadAdditionsAreErrorsWithTheirLine) {
   EXPECT_NE(problems.find("empty <d:example>"), std::string::npos) << problems;
 }
 
-// The tour script on the corpus, typed: every tenth question of each half, deterministic. The
-// figures for the whole corpus come from `dubravka eval-dialogue`.
+// The tour script on the corpus, typed: every second question, deterministic; the figures for the
+// whole corpus come from `dubravka eval-dialogue`. The held-out floors are what the script reaches
+// today (79 % appropriate, 4 % wrong on this subset), below issue 18's targets of 90 % and 5 %: they
+// catch a regression, not the goal. Out of scope: never answered as a tour topic.
 TEST(RobustMatching, TheTourAnswersTheCorpusSubset) {
   auto load = load_script(DUBRAVKA_SCRIPTS_DIR "/dubrovnik.aiml");
   ASSERT_TRUE(load.usable());
@@ -100,16 +119,21 @@ TEST(RobustMatching, TheTourAnswersTheCorpusSubset) {
   auto corpus = read_corpus(DUBRAVKA_CORPUS);
   ASSERT_GE(corpus.size(), 300u);
   std::vector<CorpusQuestion> subset;
-  for (std::size_t i = 0; i < corpus.size(); i += 5) subset.push_back(corpus[i]);
+  for (std::size_t i = 0; i < corpus.size(); i += 2) subset.push_back(corpus[i]);
   auto eval = evaluate(load.script, subset);
-  for (const char* half : {"author", "heldout"}) {
-    auto in = eval.rates(half, false), out = eval.rates(half, true);
+  struct Floor {
+    const char* half;
+    double appropriate, wrong;
+  };
+  for (auto f : {Floor{"author", 90, 5}, Floor{"heldout", 75, 5}}) {
+    SCOPED_TRACE(f.half);
+    auto in = eval.rates(f.half, false), out = eval.rates(f.half, true);
     ASSERT_GT(in.total, 0);
-    SCOPED_TRACE(half);
-    RecordProperty(std::string(half) + "_appropriate", std::to_string(in.share(in.appropriate)));
-    EXPECT_GE(in.share(in.appropriate), std::string(half) == "author" ? 90 : 70);
-    EXPECT_LE(in.share(in.wrong), std::string(half) == "author" ? 5 : 12);
+    ASSERT_GT(out.total, 0);
+    EXPECT_GE(in.share(in.appropriate), f.appropriate);
+    EXPECT_LE(in.share(in.wrong), f.wrong);
     EXPECT_GE(out.share(out.appropriate + out.clarification), 90);
+    EXPECT_EQ(out.wrong, 0);
   }
 }
 

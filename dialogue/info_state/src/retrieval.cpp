@@ -25,6 +25,10 @@ const std::set<std::string, std::less<>> kStopWords = {
     "just", "really", "excuse", "sorry", "ok", "okay", "well", "maybe", "wonder", "any", "also", "very",
     "s", "yes", "oh", "now", "then", "like", "want", "know", "need", "let", "mind"};
 
+// Words that ask but name nothing: a question made of them alone ("how much?") is not guessed at.
+const std::set<std::string, std::less<>> kAskingWords = {"how", "what", "where", "when", "who", "whi", "why", "which",
+                                                         "much", "mani", "long", "get", "go", "see"};
+
 struct StemmerDeleter {
   void operator()(sb_stemmer* s) const { sb_stemmer_delete(s); }
 };
@@ -196,7 +200,8 @@ std::optional<Guess> Retriever::best(const std::vector<std::string>& input, cons
                                      const std::vector<std::string>& that, const std::vector<std::string>& topic) const {
   const Index& x = index_for(state, that, topic);
   auto query = terms(input);
-  if (x.category.empty() || query.empty()) return std::nullopt;
+  if (x.category.empty() || std::all_of(query.begin(), query.end(), [](const std::string& q) { return kAskingWords.count(q) > 0; }))
+    return std::nullopt;
   const double n = static_cast<double>(x.category.size()), avg = x.average;
   auto idf = [&](const std::string& w) {
     auto it = x.df.find(w);
