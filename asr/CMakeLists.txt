@@ -27,11 +27,14 @@ dubravka_module(dubravka_asr
     src/capture.cpp
     src/endpointer.cpp
     src/jsgf.cpp
+    src/language_model.cpp
+    src/listener.cpp
     src/pipeline.cpp
     src/portaudio_source.cpp
     src/pronunciation.cpp
     src/recognizer.cpp
     src/session_source.cpp
+    src/speech_likeness.cpp
   PUBLIC_DEPS dubravka_core
   PRIVATE_DEPS spdlog::spdlog PkgConfig::SNDFILE dubravka_pocketsphinx PkgConfig::PORTAUDIO
                PkgConfig::SAMPLERATE PkgConfig::ESPEAK_NG)

@@ -6,6 +6,7 @@ dubravka_module(dubravka_kiosk
     src/kiosk.cpp
     src/kiosk_inputs.cpp
     src/session_check.cpp
+    src/state_recognition.cpp
     src/synthetic_session.cpp
   PUBLIC_DEPS dubravka_core
   PRIVATE_DEPS dubravka_camera dubravka_motion_detector dubravka_face_orientation dubravka_asr dubravka_info_state

@@ -19,6 +19,7 @@
 #include "dubravka/core/local_bus.hpp"
 #include "dubravka/core/media.hpp"
 #include "dubravka/core/session.hpp"
+#include "dubravka/kiosk/state_recognition.hpp"
 
 namespace dubravka::app {
 namespace {
@@ -26,6 +27,8 @@ namespace {
 struct AsrArgs {
   std::string wav, wav2, session, grammar, keywords, device, device2;
   std::string name;
+  std::string script, state;        // the kiosk's recognition in a dialogue state
+  std::vector<std::string> after;   // chat lines run before (context)
   std::string left_area = "left", right_area = "right";
   int end_silence_ms = 500;
   double seconds = 0;
@@ -82,12 +85,29 @@ int run_asr(const AsrArgs& args) {
     std::cerr << "dubravka asr: --wav2 needs --wav\n";
     return 2;
   }
-  if (args.grammar.empty() && args.keywords.empty()) {
-    std::cerr << "dubravka asr: give --grammar FILE.jsgf and/or --keywords FILE\n";
+  if (!args.script.empty() && (args.state.empty() || !args.grammar.empty() || !args.keywords.empty())) {
+    std::cerr << "dubravka asr: --script needs --state NAME, and takes neither --grammar nor --keywords\n";
+    return 2;
+  }
+  if ((!args.state.empty() || !args.after.empty()) && args.script.empty()) {
+    std::cerr << "dubravka asr: --state and --after need --script FILE\n";
+    return 2;
+  }
+  if (args.grammar.empty() && args.keywords.empty() && args.script.empty()) {
+    std::cerr << "dubravka asr: give --grammar FILE.jsgf and/or --keywords FILE, or --script FILE --state NAME\n";
     return 2;
   }
   RecognitionGrammar grammar;
-  grammar.name = args.name;
+  if (!args.script.empty()) {
+    try {
+      grammar = kiosk::state_recognition(args.script, args.state, args.after);
+    } catch (const InputError& e) {
+      std::cerr << "dubravka asr: no recognition for that state:\n";
+      print_diagnostics(e);
+      return 2;
+    }
+  }
+  if (!args.name.empty()) grammar.name = args.name;
   if (!args.grammar.empty()) {
     if (!read_file(args.grammar, grammar.jsgf)) {
       std::cerr << args.grammar << ": cannot read the grammar\n";
@@ -241,6 +261,9 @@ void add_asr_command(CLI::App& root, int& exit_code) {
   cmd->add_flag("--list-devices", args->list_devices, "List the audio input devices and exit");
   cmd->add_option("--grammar", args->grammar, "JSGF grammar: what can be said (e.g. from `dubravka chat` :grammar)");
   cmd->add_option("--keywords", args->keywords, "Keyword list, one phrase per line, optional /threshold/");
+  cmd->add_option("--script", args->script, "A dialogue script: listen as the kiosk does in --state (instead of --grammar)");
+  cmd->add_option("--state", args->state, "The dialogue state whose recognition is used (with --script)");
+  cmd->add_option("--after", args->after, "A chat line run from the script's start first (\"left: yes\"); repeatable; the dialogue must then be in --state");
   cmd->add_option("--name", args->name, "Grammar name echoed in the messages (default: the file's stem)");
   cmd->add_option("--end-silence", args->end_silence_ms, "Silence that ends an utterance, in ms")
       ->check(CLI::Range(50, 5000))

@@ -23,6 +23,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <signal.h>
 #include <unistd.h>
 
@@ -30,6 +31,8 @@
 
 #include "dubravka/asr/audio.hpp"
 #include "dubravka/asr/jsgf.hpp"
+#include "language_model.hpp"
+#include "speech_likeness.hpp"
 #include "dubravka/asr/pronunciation.hpp"
 #include "dubravka/core/diagnostic.hpp"
 
@@ -204,6 +207,8 @@ struct Recognizer::Impl {
   bool has_grammar = false;
   std::vector<Pass> passes;
   std::string kws_search;
+  std::set<std::string> anchors;   // words an accepted language-model hypothesis must contain one of
+  std::vector<CommonWord> general; // common words with a pronunciation (built on first use)
   bool has_lm = false;
   int generation = 0;
   std::vector<std::pair<std::string, std::string>> added;
@@ -375,6 +380,44 @@ bool Recognizer::has_grammar() const { return impl_->has_grammar; }
 const std::string& Recognizer::grammar_name() const { return impl_->grammar_name; }
 std::vector<std::pair<std::string, std::string>> Recognizer::added_words() const { return impl_->added; }
 
+namespace {
+
+// The open-vocabulary pass: a bigram built from the state's sentences and the general model's
+// commonest words (language_model.hpp), as a pocketsphinx n-gram search named `search`.
+void add_language_model(Recognizer::Impl& d, const std::string& search, const std::vector<std::string>& sentences,
+                        const std::filesystem::path& source, std::set<std::string>* anchors) {
+  if (d.general.empty() && d.options.common_words > 0) {
+    for (auto& c : common_words(d.model / "en-us.lm.bin", d.options.common_words)) {
+      char* p = ps_lookup_word(d.ps, c.word.c_str());
+      if (!p) continue;
+      ckd_free(p);
+      d.general.push_back(c);
+    }
+  }
+  std::set<std::string> frequent;
+  for (std::size_t i = 0; i < d.general.size() && i < d.options.lm_anchor_rank; ++i) frequent.insert(d.general[i].word);
+  for (auto& w : sentence_words(sentences)) {
+    d.add_word(w);  // a pattern word: already in the grammar, so it has a pronunciation
+    if (!frequent.count(w)) anchors->insert(w);
+  }
+  const std::string arpa = build_arpa(sentences, d.general, {d.options.lm_script_bigram, d.options.lm_script_unigram});
+  if (const char* dump = std::getenv("DUBRAVKA_ASR_LM_DUMP")) std::ofstream(dump) << arpa;
+  char tmpl[] = "/tmp/dubravka_lm_XXXXXX";
+  const int fd = mkstemp(tmpl);
+  if (fd < 0) throw std::runtime_error("cannot create a temporary language-model file");
+  close(fd);
+  {
+    std::ofstream out(tmpl);
+    out << arpa;
+  }
+  cmd_ln_set_float_r(ps_get_config(d.ps), "-wip", d.options.lm_wip);
+  const int rc = ps_set_lm_file(d.ps, search.c_str(), tmpl);
+  std::filesystem::remove(tmpl);
+  if (rc < 0) throw InputError(Diagnostic{source, 0, 0, "pocketsphinx refused the language model: " + take_errors()});
+}
+
+}  // namespace
+
 void Recognizer::set_grammar(const RecognitionGrammar& grammar) {
   auto& d = *impl_;
   if (grammar.jsgf.empty() && grammar.keywords.empty())
@@ -419,6 +462,7 @@ void Recognizer::set_grammar(const RecognitionGrammar& grammar) {
     }
   };
   std::vector<std::string> created;
+  std::set<std::string> anchors;
   try {
     if (full) {
       auto add_pass = [&](const std::string& label, const JsgfGrammar& g, double factor) {
@@ -433,12 +477,20 @@ void Recognizer::set_grammar(const RecognitionGrammar& grammar) {
         add_pass("closed", *full, 1.0);
       } else {
         if (closed) add_pass("closed", *closed, 1.0);
-        add_pass("bounded", full->bounded(), d.options.open_factor);
+        if (!grammar.sentences.empty()) {
+          const std::string search = "lm" + gen;
+          add_language_model(d, search, grammar.sentences, source, &anchors);
+          created.push_back(search);
+          passes.push_back({search, d.options.lm_factor, "lm", kWordLoopMaxHmms});
+        } else {
+          add_pass("bounded", full->bounded(), d.options.open_factor);
+        }
         if (d.options.unbounded_pass) add_pass("open", *full, d.options.open_factor);
       }
     }
     std::string kws;
-    if (!keywords.empty()) {
+    // With a language model, keywords would only spot its words again in what it rejected.
+    if (!keywords.empty() && (grammar.sentences.empty() || !full)) {
       char tmpl[] = "/tmp/dubravka_kws_XXXXXX";
       const int fd = mkstemp(tmpl);
       if (fd < 0) throw std::runtime_error("cannot create a temporary keyword file");
@@ -473,6 +525,7 @@ void Recognizer::set_grammar(const RecognitionGrammar& grammar) {
     if (!d.kws_search.empty()) ps_unset_search(d.ps, d.kws_search.c_str());
     d.passes = std::move(passes);
     d.kws_search = kws;
+    d.anchors = std::move(anchors);
   } catch (...) {
     for (auto& n : created) ps_unset_search(d.ps, n.c_str());
     throw;
@@ -499,6 +552,12 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
   // Frame f's analysis window (25.6 ms from sample 160 f) is centred on block f + 1.
   auto sounding = [&](int f) { return f + 1 >= 0 && static_cast<std::size_t>(f + 1) < block_db.size() && block_db[static_cast<std::size_t>(f + 1)] >= speech_db; };
   if (!d.has_grammar || samples.size() < 1600 || loudest < -65) {
+    out.cpu_seconds = thread_cpu_seconds() - cpu0;
+    return out;
+  }
+  out.spectral_change_db = measure_speech_likeness(samples).spectral_change_db;
+  if (out.spectral_change_db < d.options.min_spectral_change_db) {
+    out.non_speech = true;
     out.cpu_seconds = thread_cpu_seconds() - cpu0;
     return out;
   }
@@ -584,8 +643,13 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
     // as "bye" with the rest given to noise. Sounds set apart from the words by a pause (a
     // hesitation, a cough) do not count; the likelihood tests above judge them.
     const double speech_left_out = speech_attached_to_words(segs, sounding) * 0.01;
+    bool anchored = true;
+    if (std::string_view(pass.label) == "lm") {
+      anchored = false;
+      for (auto* w : words) anchored = anchored || d.anchors.count(base_word(w->word)) > 0;
+    }
     const bool accept = utt_llr <= max_utt && worst <= max_word && whole_llr <= d.options.max_whole_llr * pass.factor &&
-                        speech_left_out <= d.options.max_speech_left_out;
+                        speech_left_out <= d.options.max_speech_left_out && anchored;
     out.attempts.push_back({pass.label, text, utt_llr, worst, whole_llr, speech_left_out, accept});
     if (out.recognized) continue;  // try_every_pass: scored, but the first accepted one stands
     if (best_rejected.empty() || accept) {

@@ -49,11 +49,13 @@ void from_json(const nlohmann::json& j, SpeechCollision& c) { c.overlap = j.valu
 
 void to_json(nlohmann::json& j, const RecognitionGrammar& g) {
   j = {{"name", g.name}, {"jsgf", g.jsgf}, {"keywords", g.keywords}};
+  if (!g.sentences.empty()) j["sentences"] = g.sentences;
 }
 void from_json(const nlohmann::json& j, RecognitionGrammar& g) {
   j.at("name").get_to(g.name);
   g.jsgf = j.value("jsgf", "");
   g.keywords = j.value("keywords", std::vector<std::string>{});
+  g.sentences = j.value("sentences", std::vector<std::string>{});
 }
 
 // The event log keeps the agent's audio as metadata only, as it does for microphone blocks.

@@ -3,6 +3,7 @@
 dubravka_test(asr_tests
   SOURCES
     speech_corpus.cpp
+    nonspeech.cpp
     jsgf_test.cpp
     endpointer_test.cpp
     recognizer_test.cpp

@@ -147,6 +147,7 @@ void BusAdapter::publish_grammar_if_changed() {
   out.name = grammar_state_;
   out.jsgf = g.jsgf;
   out.keywords = g.keywords;
+  out.sentences = g.sentences;
   bus_.publish(make_message(std::move(out), source_, clock_.now(), clock_));
 }
 

@@ -43,6 +43,19 @@ struct RecognizerOptions {
   // in a word loop it stops strings of short words from covering unrelated speech.
   double sentence_wip = 0.65;
   double word_loop_wip = 1e-3;
+  // Open vocabulary (a grammar with sentences): a bigram from the sentences interpolated with the
+  // commonest words of the general en-us model, searched instead of the bounded word loop.
+  std::size_t common_words = 3000;      // general words in the language model's vocabulary
+  double lm_script_bigram = 0.7;        // the script's bigram share after one of its words
+  double lm_script_unigram = 0.5;       // the script's words' share of the unigram distribution
+  double lm_factor = 1.0;               // thresholds for the language-model pass are multiplied by this
+  double lm_wip = 0.2;                  // its word insertion penalty
+  // An accepted language-model hypothesis holds at least one word of the sentences that is not among
+  // this many commonest words ("walls", "ticket", "goodbye"): "and it was the" answers nothing.
+  std::size_t lm_anchor_rank = 100;
+  // Non-speech: an utterance whose spectral shape changes less than this (dB between loud frames
+  // 20 ms apart) is a tone, a held note or a buzz, and is not decoded; 0 turns the test off.
+  double min_spectral_change_db = 0.0;
   bool dither = true;                   // one bit of fixed-seed noise against digital silence
   bool unbounded_pass = false;          // also try the grammar with its repetitions unbounded
   bool open_decode = false;             // decode rejected speech with the en-us language model for the log
@@ -68,10 +81,12 @@ struct Decoded {
   std::vector<RecognizedWord> words;    // times from the start of the decoded audio
   double confidence = 0.0;              // 0..1
   std::string grammar;                  // the grammar's name
-  std::string pass;                     // "closed", "bounded", "open", "keywords" or "" (rejected)
+  std::string pass;                     // "closed", "bounded", "lm", "open", "keywords" or "" (rejected)
   std::string hypothesis;               // rejected: the best grammar match (or the open decode)
   double utterance_llr = 0.0;           // of the best grammar hypothesis (see RecognizerOptions)
   double worst_word_llr = 0.0;
+  double spectral_change_db = 0.0;      // see RecognizerOptions::min_spectral_change_db
+  bool non_speech = false;              // rejected before decoding as not speech
   std::vector<DecodeAttempt> attempts;  // the grammar passes tried, in order
   double audio_seconds = 0.0;
   double cpu_seconds = 0.0;             // CPU spent decoding (both decoder threads)

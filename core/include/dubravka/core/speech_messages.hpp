@@ -69,6 +69,9 @@ struct RecognitionGrammar {
   std::string name;                   // dialogue state name, echoed in recognition messages
   std::string jsgf;                   // complete JSGF text, "" for none
   std::vector<std::string> keywords;  // lower-case phrases
+  // Open vocabulary: sentences visitors may say in this state, lower case, "*" where any ordinary
+  // English may stand (an AIML wildcard). The recognizer builds a language model from them.
+  std::vector<std::string> sentences;
 };
 void to_json(nlohmann::json& j, const RecognitionGrammar& g);
 void from_json(const nlohmann::json& j, RecognitionGrammar& g);

@@ -1,0 +1,133 @@
+// Only this file and recognizer.cpp include sphinxbase (its `int64` clashes with OpenCV's).
+#include "language_model.hpp"
+
+#include <sphinxbase/logmath.h>
+#include <sphinxbase/ngram_model.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace dubravka::asr {
+namespace {
+
+bool plain_word(const std::string& w) {
+  if (w.empty()) return false;
+  for (char c : w)
+    if (!std::islower(static_cast<unsigned char>(c)) && c != '\'') return false;
+  return std::islower(static_cast<unsigned char>(w[0])) != 0;
+}
+
+std::vector<std::string> tokens(const std::string& sentence) {
+  std::vector<std::string> out;
+  std::istringstream in(sentence);
+  std::string w;
+  while (in >> w) out.push_back(w);
+  return out;
+}
+
+std::string log10_text(double p) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6f", p > 0 ? std::log10(p) : -99.0);
+  return buf;
+}
+
+}  // namespace
+
+const std::vector<CommonWord>& common_words(const std::filesystem::path& general_lm, std::size_t count) {
+  static std::mutex mutex;
+  static std::map<std::pair<std::string, std::size_t>, std::vector<CommonWord>> cache;
+  std::lock_guard lock(mutex);
+  auto key = std::make_pair(general_lm.string(), count);
+  if (auto it = cache.find(key); it != cache.end()) return it->second;
+  logmath_t* lmath = logmath_init(1.0001, 0, 0);
+  ngram_model_t* lm = ngram_model_read(nullptr, general_lm.string().c_str(), NGRAM_AUTO, lmath);
+  if (!lm) {
+    logmath_free(lmath);
+    throw std::runtime_error("cannot read the general language model " + general_lm.string());
+  }
+  std::vector<CommonWord> words;
+  // (Debian's sphinxbase does not export the n-gram iterators: every word id, its unigram probability.)
+  const int32 size = ngram_model_get_counts(lm)[0];
+  for (int32 wid = 0; wid < size; ++wid) {
+    const char* w = ngram_word(lm, wid);
+    int32 used = 0;
+    if (w && plain_word(w)) words.push_back({w, logmath_exp(lmath, ngram_ng_prob(lm, wid, nullptr, 0, &used))});
+  }
+  ngram_model_free(lm);
+  logmath_free(lmath);
+  std::stable_sort(words.begin(), words.end(), [](auto& a, auto& b) { return a.probability > b.probability; });
+  if (words.size() > count) words.resize(count);
+  return cache[key] = std::move(words);
+}
+
+std::vector<std::string> sentence_words(const std::vector<std::string>& sentences) {
+  std::set<std::string> words;
+  for (auto& s : sentences)
+    for (auto& w : tokens(s))
+      if (w != "*") words.insert(w);
+  return {words.begin(), words.end()};
+}
+
+// P(w) = mu Ps(w) + (1 - mu) Pg(w) over the script's words (with </s>) and the common words;
+// after a script word h, P(w | h) = lambda Ps(w | h) + (1 - lambda) P(w) for the words seen after
+// h, and the rest (a wildcard's share included) by backing off to P(w). After any other word: P(w).
+std::string build_arpa(const std::vector<std::string>& sentences, const std::vector<CommonWord>& general,
+                       const LanguageModelWeights& weights) {
+  const std::string kStart = "<s>", kEnd = "</s>", kAny = "*";
+  std::map<std::string, double> script_count;
+  std::map<std::string, std::map<std::string, double>> follow;  // h -> successor -> count ("*" too)
+  double script_total = 0;
+  for (auto& s : sentences) {
+    auto t = tokens(s);
+    if (t.empty()) continue;
+    t.insert(t.begin(), kStart);
+    t.push_back(kEnd);
+    for (std::size_t i = 1; i < t.size(); ++i) {
+      if (t[i] != kAny) script_count[t[i]] += 1, script_total += 1;
+      if (t[i - 1] != kAny) follow[t[i - 1]][t[i]] += 1;
+    }
+  }
+  double general_total = 0;
+  for (auto& g : general) general_total += g.probability;
+  const double mu = script_total > 0 ? (general_total > 0 ? weights.script_unigram : 1.0) : 0.0;
+  std::map<std::string, double> unigram;
+  for (auto& [w, c] : script_count) unigram[w] += mu * c / script_total;
+  for (auto& g : general) unigram[g.word] += (1 - mu) * g.probability / general_total;
+  if (!unigram.count(kEnd)) unigram[kEnd] = 1e-3;  // only general words: sentences still end
+
+  std::map<std::string, double> backoff;
+  std::vector<std::string> bigrams;
+  for (auto& [h, next] : follow) {
+    double total = 0;
+    for (auto& [w, c] : next) total += c;
+    double seen_p = 0, seen_uni = 0;
+    for (auto& [w, c] : next) {
+      if (w == kAny) continue;
+      const double p = weights.script_bigram * c / total + (1 - weights.script_bigram) * unigram[w];
+      seen_p += p;
+      seen_uni += unigram[w];
+      bigrams.push_back(log10_text(p) + " " + h + " " + w);
+    }
+    backoff[h] = seen_uni < 1 ? std::max(1e-9, (1 - seen_p) / (1 - seen_uni)) : 1e-9;
+  }
+  std::ostringstream out;
+  out << "\\data\\\nngram 1=" << unigram.size() + 1 << "\nngram 2=" << bigrams.size() << "\n\n\\1-grams:\n";
+  out << "-99.000000 " << kStart << " " << log10_text(backoff.count(kStart) ? backoff[kStart] : 1.0) << "\n";
+  for (auto& [w, p] : unigram) {
+    out << log10_text(p) << " " << w;
+    if (auto b = backoff.find(w); b != backoff.end()) out << " " << log10_text(b->second);
+    out << "\n";
+  }
+  out << "\n\\2-grams:\n";
+  for (auto& b : bigrams) out << b << "\n";
+  out << "\n\\end\\\n";
+  return out.str();
+}
+
+}  // namespace dubravka::asr

@@ -1,0 +1,95 @@
+#include "speech_likeness.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <complex>
+#include <numbers>
+#include <vector>
+
+namespace dubravka::asr {
+namespace {
+
+constexpr int kFft = 512;
+constexpr int kWindow = 400;  // 25 ms
+constexpr int kHop = 160;     // 10 ms
+constexpr int kBands = 18;    // log-spaced, 150 Hz .. 7 kHz
+constexpr int kLag = 2;       // frames between the compared spectra (20 ms)
+
+void fft(std::vector<std::complex<double>>& a) {
+  const std::size_t n = a.size();
+  for (std::size_t i = 1, j = 0; i < n; ++i) {
+    std::size_t bit = n >> 1;
+    for (; j & bit; bit >>= 1) j ^= bit;
+    j ^= bit;
+    if (i < j) std::swap(a[i], a[j]);
+  }
+  for (std::size_t len = 2; len <= n; len <<= 1) {
+    const double ang = -2 * std::numbers::pi / static_cast<double>(len);
+    const std::complex<double> wl(std::cos(ang), std::sin(ang));
+    for (std::size_t i = 0; i < n; i += len) {
+      std::complex<double> w(1);
+      for (std::size_t k = 0; k < len / 2; ++k, w *= wl) {
+        auto u = a[i + k], v = a[i + k + len / 2] * w;
+        a[i + k] = u + v;
+        a[i + k + len / 2] = u - v;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+SpeechLikeness measure_speech_likeness(std::span<const std::int16_t> samples) {
+  SpeechLikeness out;
+  std::array<int, kBands + 1> edge{};
+  for (int b = 0; b <= kBands; ++b) {
+    const double hz = 150.0 * std::pow(7000.0 / 150.0, static_cast<double>(b) / kBands);
+    edge[static_cast<std::size_t>(b)] = static_cast<int>(std::lround(hz * kFft / 16000.0));
+  }
+  std::vector<std::array<double, kBands>> shape;  // band log energies minus their mean, dB
+  std::vector<double> level;                       // frame level, dB
+  std::vector<std::complex<double>> buf(kFft);
+  for (std::size_t start = 0; start + kWindow <= samples.size(); start += kHop) {
+    std::fill(buf.begin(), buf.end(), 0.0);
+    for (int i = 0; i < kWindow; ++i) {
+      const double hann = 0.5 - 0.5 * std::cos(2 * std::numbers::pi * i / (kWindow - 1));
+      buf[static_cast<std::size_t>(i)] = hann * samples[start + static_cast<std::size_t>(i)];
+    }
+    fft(buf);
+    std::array<double, kBands> s{};
+    double total = 0, mean = 0;
+    for (int b = 0; b < kBands; ++b) {
+      double e = 1.0;  // a floor: one unit of energy per band
+      for (int k = edge[static_cast<std::size_t>(b)]; k < std::max(edge[static_cast<std::size_t>(b) + 1], edge[static_cast<std::size_t>(b)] + 1); ++k)
+        e += std::norm(buf[static_cast<std::size_t>(k)]);
+      total += e;
+      s[static_cast<std::size_t>(b)] = 10 * std::log10(e);
+      mean += s[static_cast<std::size_t>(b)] / kBands;
+    }
+    for (auto& x : s) x -= mean;
+    shape.push_back(s);
+    level.push_back(10 * std::log10(total));
+  }
+  if (level.empty()) return out;
+  std::vector<double> sorted = level;
+  const auto k = static_cast<std::size_t>(0.05 * static_cast<double>(sorted.size() - 1));
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(k), sorted.end(), std::greater<>());
+  const double loud = sorted[k] - 12.0;
+  double change = 0;
+  int pairs = 0;
+  for (std::size_t f = 0; f < level.size(); ++f) {
+    if (level[f] < loud) continue;
+    ++out.loud_frames;
+    if (f < kLag || level[f - kLag] < loud) continue;
+    double d = 0;
+    for (int b = 0; b < kBands; ++b) d += std::pow(shape[f][static_cast<std::size_t>(b)] - shape[f - kLag][static_cast<std::size_t>(b)], 2);
+    change += std::sqrt(d / kBands);
+    ++pairs;
+  }
+  out.loud_seconds = out.loud_frames * 0.01;
+  out.spectral_change_db = pairs > 0 ? change / pairs : 0.0;
+  return out;
+}
+
+}  // namespace dubravka::asr

@@ -1,0 +1,19 @@
+#pragma once
+// Non-speech rejection before decoding: speech changes its spectral shape all the time (every
+// phone has its own), while tones, held musical notes, a buzzing test signal, hum and most machine
+// noise keep one shape under a changing loudness. Claps and door slams are too short to hold speech.
+#include <cstdint>
+#include <span>
+
+namespace dubravka::asr {
+
+struct SpeechLikeness {
+  double spectral_change_db = 0;  // mean change of the spectral shape between loud frames 20 ms apart
+  double loud_seconds = 0;        // time within 12 dB of the utterance's peak level
+  int loud_frames = 0;
+};
+
+// 16 kHz mono; frames of 25 ms every 10 ms.
+SpeechLikeness measure_speech_likeness(std::span<const std::int16_t> samples);
+
+}  // namespace dubravka::asr
