@@ -23,6 +23,12 @@ bool plain_word(const std::string& w) {
   return std::islower(static_cast<unsigned char>(w[0])) != 0;
 }
 
+// A guide does not put these in a visitor's mouth (the general model has them among its commonest).
+bool offensive(const std::string& w) {
+  static const std::set<std::string> words = {"fuck", "fucking", "fucked", "shit", "damn", "bitch", "ass", "hell", "sex", "gay", "kill", "killed"};
+  return words.count(w) > 0;
+}
+
 std::vector<std::string> tokens(const std::string& sentence) {
   std::vector<std::string> out;
   std::istringstream in(sentence);
@@ -57,7 +63,7 @@ const std::vector<CommonWord>& common_words(const std::filesystem::path& general
   for (int32 wid = 0; wid < size; ++wid) {
     const char* w = ngram_word(lm, wid);
     int32 used = 0;
-    if (w && plain_word(w)) words.push_back({w, logmath_exp(lmath, ngram_ng_prob(lm, wid, nullptr, 0, &used))});
+    if (w && plain_word(w) && !offensive(w)) words.push_back({w, logmath_exp(lmath, ngram_ng_prob(lm, wid, nullptr, 0, &used))});
   }
   ngram_model_free(lm);
   logmath_free(lmath);

@@ -207,6 +207,7 @@ struct Recognizer::Impl {
   bool has_grammar = false;
   std::vector<Pass> passes;
   std::string kws_search;
+  bool open_vocabulary = false;    // the grammar in force has sentences (a language-model pass)
   std::set<std::string> anchors;   // words an accepted language-model hypothesis must contain one of
   std::vector<CommonWord> general; // common words with a pronunciation (built on first use)
   bool has_lm = false;
@@ -341,11 +342,14 @@ Recognizer::Recognizer(RecognizerOptions options) : impl_(std::make_unique<Impl>
   // scores would not be comparable. Computing every senone in both gives one reference and makes
   // the phone-loop test a true likelihood ratio (in noise it was off by tens of units a frame).
   // (Computed once per utterance for all searches, see below; -topn 8 gained little for 40 % more.)
+  // -bestpath no: the language-model pass's words keep their forward-search scores (the lattice's best
+  // path gave acoustic scores on another scale, tens of thousands a frame), which the test needs.
   // -maxhmmpf: at most 3000 HMMs a frame (1000 in the word loops, set per pass in run()); capped so,
   // the whole evaluation gives the same figures (two or three more stray words rejected) in less time.
   std::vector<std::string> args = {"-hmm", hmm_s, "-dict", dict_s, "-samprate", "16000", "-allphone_ci", "yes",
                                     "-remove_noise", "yes", "-remove_silence", "no", "-cmn", "current",
-                                    "-compallsen", "yes", "-maxhmmpf", std::to_string(kSentenceMaxHmms)};
+                                    "-compallsen", "yes", "-maxhmmpf", std::to_string(kSentenceMaxHmms),
+                                    "-bestpath", "no"};
   if (const char* env = std::getenv("DUBRAVKA_PS_ARGS")) {
     std::istringstream in(env);
     std::string a;
@@ -411,7 +415,9 @@ void add_language_model(Recognizer::Impl& d, const std::string& search, const st
     out << arpa;
   }
   cmd_ln_set_float_r(ps_get_config(d.ps), "-wip", d.options.lm_wip);
+  cmd_ln_set_float_r(ps_get_config(d.ps), "-lw", d.options.lm_weight);
   const int rc = ps_set_lm_file(d.ps, search.c_str(), tmpl);
+  cmd_ln_set_float_r(ps_get_config(d.ps), "-lw", 6.5);  // the grammars' default
   std::filesystem::remove(tmpl);
   if (rc < 0) throw InputError(Diagnostic{source, 0, 0, "pocketsphinx refused the language model: " + take_errors()});
 }
@@ -526,6 +532,7 @@ void Recognizer::set_grammar(const RecognitionGrammar& grammar) {
     d.passes = std::move(passes);
     d.kws_search = kws;
     d.anchors = std::move(anchors);
+    d.open_vocabulary = !grammar.sentences.empty() && full && full->has_repetition();
   } catch (...) {
     for (auto& n : created) ps_unset_search(d.ps, n.c_str());
     throw;
@@ -555,8 +562,12 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
     out.cpu_seconds = thread_cpu_seconds() - cpu0;
     return out;
   }
-  out.spectral_change_db = measure_speech_likeness(samples).spectral_change_db;
-  if (out.spectral_change_db < d.options.min_spectral_change_db) {
+  const SpeechLikeness likeness = measure_speech_likeness(samples);
+  out.spectral_change_db = likeness.spectral_change_db;
+  out.voiced_fraction = likeness.voiced_fraction;
+  out.formant_change_db = likeness.formant_change_db;
+  const bool gate = d.options.non_speech_test_always || d.open_vocabulary;
+  if (gate && (out.spectral_change_db < d.options.min_spectral_change_db || out.formant_change_db < d.options.min_formant_change_db || out.voiced_fraction < d.options.min_voiced_fraction)) {
     out.non_speech = true;
     out.cpu_seconds = thread_cpu_seconds() - cpu0;
     return out;

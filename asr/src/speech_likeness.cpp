@@ -15,6 +15,32 @@ constexpr int kWindow = 400;  // 25 ms
 constexpr int kHop = 160;     // 10 ms
 constexpr int kBands = 18;    // log-spaced, 150 Hz .. 7 kHz
 constexpr int kLag = 2;       // frames between the compared spectra (20 ms)
+constexpr double kVoicedCorrelation = 0.6;
+constexpr int kCoarse = 6;           // bands of three fine bands each
+constexpr int kCoarseLag = 5;        // 50 ms: from one phone to the next
+constexpr double kShapeRange = 30.0;  // dB below a frame's strongest band that still count (noise bands do not)
+
+// Normalized autocorrelation peak over pitch lags of 70-400 Hz, on 32 ms from `start`.
+double periodicity(std::span<const std::int16_t> x, std::size_t start) {
+  constexpr std::size_t kLen = 512, kMinLag = 40, kMaxLag = 228;
+  if (start + kLen + kMaxLag > x.size()) return 0;
+  if (start == 0) return 0;
+  // Pre-emphasised: a low hum or a door's thump (50-120 Hz, nearly a sine) is not a voice, whose
+  // harmonics keep their period above it.
+  auto at = [&](std::size_t i) { return x[start + i] - 0.95 * x[start + i - 1]; };
+  double e0 = 0;
+  for (std::size_t i = 0; i < kLen; ++i) e0 += at(i) * at(i);
+  double best = 0;
+  for (std::size_t lag = kMinLag; lag <= kMaxLag; ++lag) {
+    double c = 0, e1 = 0;
+    for (std::size_t i = 0; i < kLen; ++i) {
+      c += at(i) * at(i + lag);
+      e1 += at(i + lag) * at(i + lag);
+    }
+    if (e0 > 0 && e1 > 0) best = std::max(best, c / std::sqrt(e0 * e1));
+  }
+  return best;
+}
 
 void fft(std::vector<std::complex<double>>& a) {
   const std::size_t n = a.size();
@@ -47,6 +73,7 @@ SpeechLikeness measure_speech_likeness(std::span<const std::int16_t> samples) {
     const double hz = 150.0 * std::pow(7000.0 / 150.0, static_cast<double>(b) / kBands);
     edge[static_cast<std::size_t>(b)] = static_cast<int>(std::lround(hz * kFft / 16000.0));
   }
+  std::vector<std::array<double, kCoarse>> coarse;  // the same over wide bands: formants, not harmonics
   std::vector<std::array<double, kBands>> shape;  // band log energies minus their mean, dB
   std::vector<double> level;                       // frame level, dB
   std::vector<std::complex<double>> buf(kFft);
@@ -67,7 +94,13 @@ SpeechLikeness measure_speech_likeness(std::span<const std::int16_t> samples) {
       s[static_cast<std::size_t>(b)] = 10 * std::log10(e);
       mean += s[static_cast<std::size_t>(b)] / kBands;
     }
+    const double top = *std::max_element(s.begin(), s.end());
+    mean = 0;
+    for (auto& x : s) mean += (x = std::max(x, top - kShapeRange)) / kBands;
     for (auto& x : s) x -= mean;
+    std::array<double, kCoarse> c{};
+    for (int b = 0; b < kBands; ++b) c[static_cast<std::size_t>(b * kCoarse / kBands)] += s[static_cast<std::size_t>(b)] * kCoarse / kBands;
+    coarse.push_back(c);
     shape.push_back(s);
     level.push_back(10 * std::log10(total));
   }
@@ -77,10 +110,18 @@ SpeechLikeness measure_speech_likeness(std::span<const std::int16_t> samples) {
   std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(k), sorted.end(), std::greater<>());
   const double loud = sorted[k] - 12.0;
   double change = 0;
-  int pairs = 0;
+  int pairs = 0, voiced = 0, coarse_pairs = 0;
+  double coarse_change = 0;
   for (std::size_t f = 0; f < level.size(); ++f) {
     if (level[f] < loud) continue;
     ++out.loud_frames;
+    if (periodicity(samples, f * kHop) >= kVoicedCorrelation) ++voiced;
+    if (f >= kCoarseLag && level[f - kCoarseLag] >= loud) {
+      double d = 0;
+      for (int b = 0; b < kCoarse; ++b) d += std::pow(coarse[f][static_cast<std::size_t>(b)] - coarse[f - kCoarseLag][static_cast<std::size_t>(b)], 2);
+      coarse_change += std::sqrt(d / kCoarse);
+      ++coarse_pairs;
+    }
     if (f < kLag || level[f - kLag] < loud) continue;
     double d = 0;
     for (int b = 0; b < kBands; ++b) d += std::pow(shape[f][static_cast<std::size_t>(b)] - shape[f - kLag][static_cast<std::size_t>(b)], 2);
@@ -88,7 +129,9 @@ SpeechLikeness measure_speech_likeness(std::span<const std::int16_t> samples) {
     ++pairs;
   }
   out.loud_seconds = out.loud_frames * 0.01;
+  out.voiced_fraction = out.loud_frames > 0 ? static_cast<double>(voiced) / out.loud_frames : 0.0;
   out.spectral_change_db = pairs > 0 ? change / pairs : 0.0;
+  out.formant_change_db = coarse_pairs > 0 ? coarse_change / coarse_pairs : 0.0;
   return out;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 // Non-speech rejection before decoding: speech changes its spectral shape all the time (every
 // phone has its own), while tones, held musical notes, a buzzing test signal, hum and most machine
-// noise keep one shape under a changing loudness. Claps and door slams are too short to hold speech.
+// noise keep one shape under a changing loudness; and speech has voiced frames (a pitch of 70-400
+// Hz in its vowels), which coughs, claps, door slams and hiss do not.
 #include <cstdint>
 #include <span>
 
@@ -9,6 +10,8 @@ namespace dubravka::asr {
 
 struct SpeechLikeness {
   double spectral_change_db = 0;  // mean change of the spectral shape between loud frames 20 ms apart
+  double formant_change_db = 0;   // the same over six wide bands 50 ms apart (formants, not harmonics)
+  double voiced_fraction = 0;     // of the loud frames, those with a pitch of 70-400 Hz
   double loud_seconds = 0;        // time within 12 dB of the utterance's peak level
   int loud_frames = 0;
 };

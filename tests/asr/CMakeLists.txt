@@ -9,5 +9,6 @@ dubravka_test(asr_tests
     recognizer_test.cpp
     pipeline_test.cpp
     cli_test.cpp
-  DEPS dubravka_asr)
+    open_vocabulary_test.cpp
+  DEPS dubravka_asr dubravka_kiosk)
 add_dependencies(asr_tests dubravka)

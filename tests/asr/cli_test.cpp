@@ -148,3 +148,31 @@ TEST(AsrCli, AMissingDeviceIsReportedAndRetried) {
   EXPECT_EQ(msgs[0]["payload"]["state"], "failed");
   EXPECT_NE(r.err.find("retrying"), std::string::npos) << r.err;
 }
+
+TEST(AsrCli, ScriptAndStateListenAsTheKioskDoes) {
+  Files f;
+  const std::string script = std::string(DUBRAVKA_TEST_DATA) + "/../../scripts/dubrovnik.aiml";
+  save_wav(f.path("q.wav"), {16000, pad_in_noise(trim(speak("how long are the walls", {"en-us", 150, 50})), 0.6, 0.8, 30, 7)});
+  auto r = run("--wav " + f.path("q.wav") + " --script " + script + " --state Tour");
+  ASSERT_EQ(r.status, 0) << r.err;
+  int recognized = 0;
+  for (auto& j : lines(r.out))
+    if (j["type"] == "input.speech.recognized") {
+      ++recognized;
+      EXPECT_EQ(j["payload"]["text"], "how long are the walls");
+      EXPECT_EQ(j["payload"]["grammar"], "Tour");
+    }
+  EXPECT_EQ(recognized, 1) << r.out;
+  // with context: the visitor said yes to "first time?", the tour began
+  r = run("--wav " + f.path("q.wav") + " --script " + script + " --state Tour --after \"left: yes\"");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("how long are the walls"), std::string::npos);
+  r = run("--wav " + f.path("q.wav") + " --script " + script + " --state Elsewhere");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("no state 'Elsewhere'"), std::string::npos) << r.err;
+  r = run("--wav " + f.path("q.wav") + " --script " + script + " --state Choice --after \"left: yes\"");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("in state 'Tour', not 'Choice'"), std::string::npos) << r.err;
+  r = run("--wav " + f.path("q.wav") + " --state Tour");
+  EXPECT_EQ(r.status, 2) << "--state needs --script";
+}

@@ -50,12 +50,20 @@ struct RecognizerOptions {
   double lm_script_unigram = 0.5;       // the script's words' share of the unigram distribution
   double lm_factor = 1.0;               // thresholds for the language-model pass are multiplied by this
   double lm_wip = 0.2;                  // its word insertion penalty
+  double lm_weight = 6.5;               // its language weight (pocketsphinx -lw)
   // An accepted language-model hypothesis holds at least one word of the sentences that is not among
   // this many commonest words ("walls", "ticket", "goodbye"): "and it was the" answers nothing.
-  std::size_t lm_anchor_rank = 100;
+  std::size_t lm_anchor_rank = 500;
   // Non-speech: an utterance whose spectral shape changes less than this (dB between loud frames
   // 20 ms apart) is a tone, a held note or a buzz, and is not decoded; 0 turns the test off.
-  double min_spectral_change_db = 0.0;
+  double min_spectral_change_db = 1.8;
+  double min_formant_change_db = 0.0;   // over wide bands 50 ms apart: a buzz with fixed formants
+  double min_voiced_fraction = 0.15;
+  // The two tests above apply to open-vocabulary grammars (with sentences: the kiosk's dialogue
+  // states) unless this is set. On asr_eval's fixed grammars they cost in-grammar 95.3 -> 92.1 % and
+  // answers 83.3 -> 52.8 % (noisy and short utterances): not yet tuned for those.
+  bool non_speech_test_always = false;    // and one with fewer voiced frames (70-400 Hz pitch) of its loud ones
+
   bool dither = true;                   // one bit of fixed-seed noise against digital silence
   bool unbounded_pass = false;          // also try the grammar with its repetitions unbounded
   bool open_decode = false;             // decode rejected speech with the en-us language model for the log
@@ -86,6 +94,8 @@ struct Decoded {
   double utterance_llr = 0.0;           // of the best grammar hypothesis (see RecognizerOptions)
   double worst_word_llr = 0.0;
   double spectral_change_db = 0.0;      // see RecognizerOptions::min_spectral_change_db
+  double voiced_fraction = 0.0;
+  double formant_change_db = 0.0;
   bool non_speech = false;              // rejected before decoding as not speech
   std::vector<DecodeAttempt> attempts;  // the grammar passes tried, in order
   double audio_seconds = 0.0;

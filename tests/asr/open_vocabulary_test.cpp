@@ -1,0 +1,124 @@
+// Issue 18: open-vocabulary recognition where the script has wildcards, non-speech rejection, and
+// the kiosk's recognition for a dialogue state outside the kiosk (kiosk::state_recognition).
+#include <gtest/gtest.h>
+
+#include <set>
+#include <sstream>
+
+#include "dubravka/asr/audio.hpp"
+#include "dubravka/asr/jsgf.hpp"
+#include "dubravka/asr/listener.hpp"
+#include "dubravka/core/diagnostic.hpp"
+#include "dubravka/kiosk/state_recognition.hpp"
+#include "nonspeech.hpp"
+#include "speech_corpus.hpp"
+
+using namespace dubravka;
+using namespace dubravka::asr;
+using namespace dubravka::asr::testing;
+
+namespace {
+
+const std::string kScript = std::string(DUBRAVKA_TEST_DATA) + "/../../scripts/dubrovnik.aiml";
+
+std::set<std::string> words(const std::string& text) {
+  std::istringstream in(text);
+  std::set<std::string> out;
+  std::string w;
+  while (in >> w) out.insert(w);
+  return out;
+}
+
+std::string heard(Listener& listener, const Samples& audio) {
+  std::string text;
+  for (auto& d : listener.listen(audio))
+    if (d.recognized) text += (text.empty() ? "" : " ") + d.text;
+  return text;
+}
+
+Samples question(const std::string& text, const Voice& voice = {"en-us", 150, 50}) {
+  return pad_in_noise(trim(speak(text, voice)), 0.6, 0.8, 30, 7);
+}
+
+}  // namespace
+
+TEST(OpenVocabulary, TheTourStatesGrammarCarriesItsSentences) {
+  auto g = kiosk::state_recognition(kScript, "Tour");
+  EXPECT_EQ(g.name, "Tour");
+  ASSERT_FALSE(g.sentences.empty());
+  std::set<std::string> s(g.sentences.begin(), g.sentences.end());
+  EXPECT_TRUE(s.count("where * cable car")) << "the wildcard of WHERE * CABLE CAR is kept as *";
+  EXPECT_TRUE(s.count("how long are the walls"));
+  EXPECT_FALSE(s.count("*")) << "the catch-all says nothing about what visitors say";
+}
+
+TEST(OpenVocabulary, AWildcardQuestionIsHeardWithWordsTheGrammarDoesNotHave) {
+  const auto g = kiosk::state_recognition(kScript, "Tour");
+  const auto vocabulary = parse_jsgf(g.jsgf, "tour").words();
+  ASSERT_FALSE(vocabulary.count("ticket")) << "the grammar alone cannot produce it";
+  ASSERT_FALSE(vocabulary.count("get"));
+  Listener listener;
+  listener.set_grammar(g);
+  const std::string text = heard(listener, question("where can i get a ticket for the cable car"));
+  auto w = words(text);
+  EXPECT_TRUE(w.count("get")) << text;
+  EXPECT_TRUE(w.count("ticket") || w.count("tickets")) << text;
+  // and with the grammar alone (the bounded word loop), they cannot be heard
+  RecognitionGrammar closed = g;
+  closed.sentences.clear();
+  Listener old;
+  old.set_grammar(closed);
+  auto o = words(heard(old, question("where can i get a ticket for the cable car")));
+  EXPECT_FALSE(o.count("ticket") || o.count("tickets"));
+}
+
+TEST(OpenVocabulary, FixedQuestionsKeepTheirSentenceWithConfidences) {
+  Listener listener;
+  listener.set_grammar(kiosk::state_recognition(kScript, "Tour"));
+  auto result = listener.listen(question("how long are the walls"));
+  ASSERT_EQ(result.size(), 1u);
+  EXPECT_TRUE(result[0].recognized);
+  EXPECT_EQ(result[0].text, "how long are the walls");
+  EXPECT_EQ(result[0].pass, "closed");
+  ASSERT_EQ(result[0].words.size(), 5u);
+  for (auto& w : result[0].words) EXPECT_GT(w.confidence, 0.0);
+}
+
+TEST(NonSpeech, AGeneratedSubsetIsNotRecognized) {
+  Listener listener;
+  listener.set_grammar(kiosk::state_recognition(kScript, "Tour"));
+  int recognized = 0;
+  std::string what;
+  for (auto& s : non_speech_sounds(2)) {  // two of each kind: 14 sounds
+    const std::string text = heard(listener, s.samples);
+    if (!text.empty()) ++recognized, what += s.name + " as '" + text + "'; ";
+  }
+  EXPECT_EQ(recognized, 0) << what;
+}
+
+TEST(NonSpeech, TheSyntheticSessionsVoicedSignalIsNotRecognized) {
+  Listener listener;
+  listener.set_grammar(kiosk::state_recognition(kScript, "Tour"));
+  for (const char* mic : {"mic_left.wav", "mic_right.wav"}) {
+    auto audio = load_wav(std::string(DUBRAVKA_TEST_DATA) + "/../recorded_sessions/synthetic_two_visitors/" + mic);
+    auto results = listener.listen(audio.samples);
+    EXPECT_GE(results.size(), 1u) << mic << ": the endpointer still hears it as sound";
+    for (auto& d : results) EXPECT_FALSE(d.recognized) << mic << ": heard as '" << d.text << "'";
+  }
+}
+
+TEST(StateRecognition, BadStatesAndContextsAreNamed) {
+  try {
+    kiosk::state_recognition(kScript, "Nowhere");
+    FAIL() << "no such state";
+  } catch (const InputError& e) {
+    const std::string m = e.diagnostics().front().to_string();
+    EXPECT_NE(m.find("Nowhere"), std::string::npos) << m;
+    EXPECT_NE(m.find("FirstTime"), std::string::npos) << "the states are listed: " << m;
+  }
+  EXPECT_THROW(kiosk::state_recognition(kScript, "Choice", {"left: yes"}), InputError);  // then in Tour
+  EXPECT_THROW(kiosk::state_recognition(kScript, "Tour", {"left yes"}), InputError);     // not a chat line
+  auto g = kiosk::state_recognition(kScript, "Tour", {"left: yes"});
+  // the tour's first sight opens the walls' topic: "where" questions about them are heard there
+  EXPECT_NE(g.jsgf.find("where <word>+"), std::string::npos);
+}
