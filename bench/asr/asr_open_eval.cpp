@@ -140,7 +140,7 @@ int main(int argc, char** argv) {
       if (verbose) std::cout << s.name << "\tchange " << std::fixed << std::setprecision(2) << change << "\tvoiced " << voiced << "\tformant " << formant << "\t" << (any ? text : "-") << "\n";
     }
     std::cout << "non-speech: " << total - recognized << "/" << total << " produce no recognition ("
-              << std::setprecision(1) << 100.0 * (total - recognized) / std::max(1, total) << " %)\n";
+              << std::fixed << std::setprecision(1) << 100.0 * (total - recognized) / std::max(1, total) << " %)\n";
     for (auto& [k, v] : by_kind) std::cout << "  " << k << ": " << v.second - v.first << "/" << v.second << " rejected\n";
   }
   if (!corpus.empty()) {
