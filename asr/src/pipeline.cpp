@@ -224,6 +224,9 @@ struct AsrPipeline::Impl {
       r.confidence = d.confidence;
       r.grammar = d.grammar;
       publish(std::move(r), u.start);
+    } else if (d.non_speech) {
+      // A cough, a door, a tone: nobody said anything, so the dialogue hears nothing (no "sorry?").
+      spdlog::debug("asr: mic.{}: {:.2f} s of non-speech ignored", w.microphone, duration);
     } else {
       SpeechUnrecognized r;
       r.area = u.area;
