@@ -17,6 +17,7 @@ dubravka_module(dubravka_kiosk
     src/session_check_actions.cpp
     src/behaviour_track.cpp
     src/gaze_on.cpp
+    src/state_recognition.cpp
     src/synthetic_session.cpp
     src/timeline.cpp
     src/timeline_lanes.cpp

@@ -23,6 +23,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <signal.h>
 #include <unistd.h>
 
@@ -30,6 +31,8 @@
 
 #include "dubravka/asr/audio.hpp"
 #include "dubravka/asr/jsgf.hpp"
+#include "language_model.hpp"
+#include "speech_likeness.hpp"
 #include "dubravka/asr/pronunciation.hpp"
 #include "dubravka/core/diagnostic.hpp"
 
@@ -204,6 +207,9 @@ struct Recognizer::Impl {
   bool has_grammar = false;
   std::vector<Pass> passes;
   std::string kws_search;
+  bool open_vocabulary = false;    // the grammar in force has sentences (a language-model pass)
+  std::set<std::string> anchors;   // words an accepted language-model hypothesis must contain one of
+  std::vector<CommonWord> general; // common words with a pronunciation (built on first use)
   bool has_lm = false;
   int generation = 0;
   std::vector<std::pair<std::string, std::string>> added;
@@ -336,11 +342,14 @@ Recognizer::Recognizer(RecognizerOptions options) : impl_(std::make_unique<Impl>
   // scores would not be comparable. Computing every senone in both gives one reference and makes
   // the phone-loop test a true likelihood ratio (in noise it was off by tens of units a frame).
   // (Computed once per utterance for all searches, see below; -topn 8 gained little for 40 % more.)
+  // -bestpath no: the language-model pass's words keep their forward-search scores (the lattice's best
+  // path gave acoustic scores on another scale, tens of thousands a frame), which the test needs.
   // -maxhmmpf: at most 3000 HMMs a frame (1000 in the word loops, set per pass in run()); capped so,
   // the whole evaluation gives the same figures (two or three more stray words rejected) in less time.
   std::vector<std::string> args = {"-hmm", hmm_s, "-dict", dict_s, "-samprate", "16000", "-allphone_ci", "yes",
                                     "-remove_noise", "yes", "-remove_silence", "no", "-cmn", "current",
-                                    "-compallsen", "yes", "-maxhmmpf", std::to_string(kSentenceMaxHmms)};
+                                    "-compallsen", "yes", "-maxhmmpf", std::to_string(kSentenceMaxHmms),
+                                    "-bestpath", "no"};
   if (const char* env = std::getenv("DUBRAVKA_PS_ARGS")) {
     std::istringstream in(env);
     std::string a;
@@ -374,6 +383,46 @@ Recognizer::~Recognizer() = default;
 bool Recognizer::has_grammar() const { return impl_->has_grammar; }
 const std::string& Recognizer::grammar_name() const { return impl_->grammar_name; }
 std::vector<std::pair<std::string, std::string>> Recognizer::added_words() const { return impl_->added; }
+
+namespace {
+
+// The open-vocabulary pass: a bigram built from the state's sentences and the general model's
+// commonest words (language_model.hpp), as a pocketsphinx n-gram search named `search`.
+void add_language_model(Recognizer::Impl& d, const std::string& search, const std::vector<std::string>& sentences,
+                        const std::filesystem::path& source, std::set<std::string>* anchors) {
+  if (d.general.empty() && d.options.common_words > 0) {
+    for (auto& c : common_words(d.model / "en-us.lm.bin", d.options.common_words)) {
+      char* p = ps_lookup_word(d.ps, c.word.c_str());
+      if (!p) continue;
+      ckd_free(p);
+      d.general.push_back(c);
+    }
+  }
+  std::set<std::string> frequent;
+  for (std::size_t i = 0; i < d.general.size() && i < d.options.lm_anchor_rank; ++i) frequent.insert(d.general[i].word);
+  for (auto& w : sentence_words(sentences)) {
+    d.add_word(w);  // a pattern word: already in the grammar, so it has a pronunciation
+    if (!frequent.count(w)) anchors->insert(w);
+  }
+  const std::string arpa = build_arpa(sentences, d.general, {d.options.lm_script_bigram, d.options.lm_script_unigram});
+  if (const char* dump = std::getenv("DUBRAVKA_ASR_LM_DUMP")) std::ofstream(dump) << arpa;
+  char tmpl[] = "/tmp/dubravka_lm_XXXXXX";
+  const int fd = mkstemp(tmpl);
+  if (fd < 0) throw std::runtime_error("cannot create a temporary language-model file");
+  close(fd);
+  {
+    std::ofstream out(tmpl);
+    out << arpa;
+  }
+  cmd_ln_set_float_r(ps_get_config(d.ps), "-wip", d.options.lm_wip);
+  cmd_ln_set_float_r(ps_get_config(d.ps), "-lw", d.options.lm_weight);
+  const int rc = ps_set_lm_file(d.ps, search.c_str(), tmpl);
+  cmd_ln_set_float_r(ps_get_config(d.ps), "-lw", 6.5);  // the grammars' default
+  std::filesystem::remove(tmpl);
+  if (rc < 0) throw InputError(Diagnostic{source, 0, 0, "pocketsphinx refused the language model: " + take_errors()});
+}
+
+}  // namespace
 
 void Recognizer::set_grammar(const RecognitionGrammar& grammar) {
   auto& d = *impl_;
@@ -419,6 +468,7 @@ void Recognizer::set_grammar(const RecognitionGrammar& grammar) {
     }
   };
   std::vector<std::string> created;
+  std::set<std::string> anchors;
   try {
     if (full) {
       auto add_pass = [&](const std::string& label, const JsgfGrammar& g, double factor) {
@@ -433,12 +483,20 @@ void Recognizer::set_grammar(const RecognitionGrammar& grammar) {
         add_pass("closed", *full, 1.0);
       } else {
         if (closed) add_pass("closed", *closed, 1.0);
-        add_pass("bounded", full->bounded(), d.options.open_factor);
+        if (!grammar.sentences.empty()) {
+          const std::string search = "lm" + gen;
+          add_language_model(d, search, grammar.sentences, source, &anchors);
+          created.push_back(search);
+          passes.push_back({search, d.options.lm_factor, "lm", kWordLoopMaxHmms});
+        } else {
+          add_pass("bounded", full->bounded(), d.options.open_factor);
+        }
         if (d.options.unbounded_pass) add_pass("open", *full, d.options.open_factor);
       }
     }
     std::string kws;
-    if (!keywords.empty()) {
+    // With a language model, keywords would only spot its words again in what it rejected.
+    if (!keywords.empty() && (grammar.sentences.empty() || !full)) {
       char tmpl[] = "/tmp/dubravka_kws_XXXXXX";
       const int fd = mkstemp(tmpl);
       if (fd < 0) throw std::runtime_error("cannot create a temporary keyword file");
@@ -473,6 +531,8 @@ void Recognizer::set_grammar(const RecognitionGrammar& grammar) {
     if (!d.kws_search.empty()) ps_unset_search(d.ps, d.kws_search.c_str());
     d.passes = std::move(passes);
     d.kws_search = kws;
+    d.anchors = std::move(anchors);
+    d.open_vocabulary = !grammar.sentences.empty() && full && full->has_repetition();
   } catch (...) {
     for (auto& n : created) ps_unset_search(d.ps, n.c_str());
     throw;
@@ -499,6 +559,16 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
   // Frame f's analysis window (25.6 ms from sample 160 f) is centred on block f + 1.
   auto sounding = [&](int f) { return f + 1 >= 0 && static_cast<std::size_t>(f + 1) < block_db.size() && block_db[static_cast<std::size_t>(f + 1)] >= speech_db; };
   if (!d.has_grammar || samples.size() < 1600 || loudest < -65) {
+    out.cpu_seconds = thread_cpu_seconds() - cpu0;
+    return out;
+  }
+  const SpeechLikeness likeness = measure_speech_likeness(samples);
+  out.spectral_change_db = likeness.spectral_change_db;
+  out.voiced_fraction = likeness.voiced_fraction;
+  out.formant_change_db = likeness.formant_change_db;
+  const bool gate = d.options.non_speech_test_always || d.open_vocabulary;
+  if (gate && (out.spectral_change_db < d.options.min_spectral_change_db || out.formant_change_db < d.options.min_formant_change_db || out.voiced_fraction < d.options.min_voiced_fraction)) {
+    out.non_speech = true;
     out.cpu_seconds = thread_cpu_seconds() - cpu0;
     return out;
   }
@@ -584,8 +654,13 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
     // as "bye" with the rest given to noise. Sounds set apart from the words by a pause (a
     // hesitation, a cough) do not count; the likelihood tests above judge them.
     const double speech_left_out = speech_attached_to_words(segs, sounding) * 0.01;
+    bool anchored = true;
+    if (std::string_view(pass.label) == "lm") {
+      anchored = false;
+      for (auto* w : words) anchored = anchored || d.anchors.count(base_word(w->word)) > 0;
+    }
     const bool accept = utt_llr <= max_utt && worst <= max_word && whole_llr <= d.options.max_whole_llr * pass.factor &&
-                        speech_left_out <= d.options.max_speech_left_out;
+                        speech_left_out <= d.options.max_speech_left_out && anchored;
     out.attempts.push_back({pass.label, text, utt_llr, worst, whole_llr, speech_left_out, accept});
     if (out.recognized) continue;  // try_every_pass: scored, but the first accepted one stands
     if (best_rejected.empty() || accept) {

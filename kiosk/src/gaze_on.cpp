@@ -1,15 +1,8 @@
 #include "gaze_on.hpp"
 
-#include <cmath>
+#include "dubravka/kiosk/gaze_share.hpp"
 
 namespace dubravka::kiosk {
-namespace {
-// The realizer's standard user points (realizer/motion/engine.cpp): 0.9 m to either side, 1.6 m ahead,
-// eye height. Within this many degrees of a user's direction the gaze counts as on that user.
-constexpr double kUserX = 0.9, kUserZ = 1.6;
-constexpr double kYawTolerance = 15.0, kPitchTolerance = 25.0;
-constexpr double kPi = 3.14159265358979323846;
-}  // namespace
 
 std::optional<GazeSample> gaze_of(const CharacterPose& pose) {
   std::optional<double> yaw, pitch;
@@ -21,15 +14,11 @@ std::optional<GazeSample> gaze_of(const CharacterPose& pose) {
   return GazeSample{*yaw, pitch.value_or(0.0)};
 }
 
+// The one rule for "on a user" is gaze_share's (the kiosk's user places, seen from her eyes).
 std::string gaze_user(const GazeSample& gaze, const Vec3& root) {
-  if (std::abs(gaze.pitch_deg) > kPitchTolerance) return "";
-  // Each user's direction from where she stands now (she may have walked toward one).
-  auto yaw_to = [&](double x) { return std::atan2(x - root.x, kUserZ - root.z) * 180.0 / kPi; };
-  const double left = yaw_to(kUserX), right = yaw_to(-kUserX);
-  const double dl = std::abs(gaze.yaw_deg - left), dr = std::abs(gaze.yaw_deg - right);
-  if (dl <= kYawTolerance && dl <= dr) return "left";
-  if (dr <= kYawTolerance) return "right";
-  return "";
+  const UserPlaces places;
+  const Vec3 eye{root.x, root.y + places.eye_height, root.z};
+  return gazed_user(gaze.yaw_deg, gaze.pitch_deg, eye, places);
 }
 
 }  // namespace dubravka::kiosk

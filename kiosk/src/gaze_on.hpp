@@ -1,8 +1,7 @@
 #pragma once
 // Which user the agent's gaze is on, from the pose stream's "gaze.yaw_deg" / "gaze.pitch_deg" channels
-// (world directions; yaw 0 = her rest forward, +z; positive toward +x, her left). A stand-in for the
-// converse branch's kiosk/gaze_share.hpp: the session check and the timeline call only these, so the
-// lead swaps one function when that header is merged.
+// (world directions; yaw 0 = her rest forward, +z; positive toward +x, her left), by the rule of
+// dubravka/kiosk/gaze_share.hpp. The session check and the timeline call only these.
 #include <optional>
 #include <string>
 

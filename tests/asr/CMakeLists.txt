@@ -3,10 +3,12 @@
 dubravka_test(asr_tests
   SOURCES
     speech_corpus.cpp
+    nonspeech.cpp
     jsgf_test.cpp
     endpointer_test.cpp
     recognizer_test.cpp
     pipeline_test.cpp
     cli_test.cpp
-  DEPS dubravka_asr)
+    open_vocabulary_test.cpp
+  DEPS dubravka_asr dubravka_kiosk)
 add_dependencies(asr_tests dubravka)
