@@ -1,13 +1,20 @@
-// `dubravka eval-dialogue [--corpus FILE] [--script FILE] [--half author|heldout|both]`: runs the visitor
-// questions typed through the real engine, each after the greeting, and prints the appropriate /
+// `dubravka eval-dialogue [--corpus FILE] [--script FILE] [--half author|heldout|both] [--spoken]`: runs the
+// visitor questions through the real engine, each after the greeting, and prints the appropriate /
 // clarification / wrong rates per half; the authoring half's misses are listed for the script's
-// author (the held-out half's never are: it only measures).
+// author (the held-out half's never are: it only measures). Typed, the engine gets the question;
+// spoken, each question is said by each espeak-ng voice and heard by the kiosk's recognition for the
+// state the conversation is in (kiosk::StateHearing), and the engine gets what was recognized.
 #include <cstdio>
 #include <iostream>
+#include <map>
+#include <sstream>
 
 #include "dubravka/app/commands.hpp"
 #include "dubravka/core/diagnostic.hpp"
 #include "dubravka/dialogue/evaluation.hpp"
+#include "dubravka/kiosk/state_recognition.hpp"
+#include "dubravka/realizer/speech/audio.hpp"
+#include "dubravka/realizer/speech/tts.hpp"
 
 namespace dubravka::app {
 namespace {
@@ -16,7 +23,52 @@ struct EvalArgs {
   std::string corpus = "tests/data/visitor_questions.tsv";
   std::string script = "scripts/dubrovnik.aiml";
   std::string half = "both";
+  bool spoken = false;
+  std::string voices = "en-us,en+m3,en+f2";  // espeak-ng voices[/rate], e.g. en-gb-x-rp/150
+  bool quiet = false;                        // spoken: no line per question
 };
+
+// A question said by one voice, heard as the kiosk hears it in the conversation's state: 16 kHz with
+// half a second of silence either side (the endpointer needs the pause), one recognizer per state.
+class SpokenHearing {
+ public:
+  SpokenHearing(std::filesystem::path script, realizer::speech::Voice voice, bool quiet)
+      : script_(std::move(script)), voice_(std::move(voice)), quiet_(quiet) {}
+  std::optional<std::string> operator()(const std::string& question, const dialogue::Engine& engine) {
+    const realizer::speech::Synthesis said = realizer::speech::Tts::instance().say(question, voice_);
+    realizer::speech::AudioBuffer audio = realizer::speech::resample({said.sample_rate, said.samples}, 16000);
+    std::vector<std::int16_t> padded(8000, 0);
+    padded.insert(padded.end(), audio.samples.begin(), audio.samples.end());
+    padded.resize(padded.size() + 8000, 0);
+    auto& hearing = by_state_[engine.state()];
+    if (!hearing) hearing = std::make_unique<kiosk::StateHearing>(script_, engine.state());
+    const kiosk::Heard heard = hearing->hear(padded);
+    if (!quiet_) std::printf("heard %-10s \"%s\" -> \"%s\"\n", voice_.name.c_str(), question.c_str(), heard.text.c_str());
+    if (heard.text.empty()) return std::nullopt;
+    return heard.text;
+  }
+
+ private:
+  std::filesystem::path script_;
+  realizer::speech::Voice voice_;
+  bool quiet_;
+  std::map<std::string, std::unique_ptr<kiosk::StateHearing>> by_state_;
+};
+
+std::vector<realizer::speech::Voice> parse_voices(const std::string& list) {
+  std::vector<realizer::speech::Voice> voices;
+  std::istringstream in(list);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    if (item.empty()) continue;
+    realizer::speech::Voice v;
+    const auto slash = item.find('/');
+    v.name = item.substr(0, slash);
+    if (slash != std::string::npos) v.rate = std::stoi(item.substr(slash + 1));
+    voices.push_back(v);
+  }
+  return voices;
+}
 
 void print_rates(const char* half, const char* what, const dialogue::Rates& r, bool out_of_scope) {
   std::printf("%-8s %-13s %4d questions: %s %5.1f %%  clarification %5.1f %%  %s %5.1f %%\n", half, what, r.total,
@@ -42,7 +94,35 @@ int run_eval(const EvalArgs& args) {
   for (auto& q : corpus) {
     if (args.half == "both" || q.split == args.half) asked.push_back(q);
   }
-  auto eval = dialogue::evaluate(load.script, asked, dialogue::hear_typed);
+  dialogue::Evaluation eval;
+  if (!args.spoken) {
+    eval = dialogue::evaluate(load.script, asked, dialogue::hear_typed);
+  } else {
+    std::vector<realizer::speech::Voice> voices;
+    try {
+      voices = parse_voices(args.voices);
+    } catch (const std::exception&) {
+      std::cerr << "dubravka eval-dialogue: --voices '" << args.voices << "': expected VOICE[/RATE],...\n";
+      return 2;
+    }
+    for (const auto& voice : voices) {
+      if (!realizer::speech::Tts::instance().has_voice(voice.name)) {
+        std::cerr << "dubravka eval-dialogue: espeak-ng has no voice '" << voice.name << "'\n";
+        return 2;
+      }
+      auto hearing = std::make_shared<SpokenHearing>(args.script, voice, args.quiet);
+      auto one = dialogue::evaluate(load.script, asked,
+                                    [hearing](const std::string& q, const dialogue::Engine& e) { return (*hearing)(q, e); });
+      for (const char* half : {"author", "heldout"}) {
+        if (args.half != "both" && args.half != half) continue;
+        std::printf("voice %s/%d:\n", voice.name.c_str(), voice.rate);
+        print_rates(half, "in scope", one.rates(half, false), false);
+        print_rates(half, "out of scope", one.rates(half, true), true);
+      }
+      for (auto& j : one.judged) eval.judged.push_back(std::move(j));
+    }
+    std::printf("all voices:\n");
+  }
   for (auto& j : eval.judged) {
     if (j.question.split != "author" || j.verdict == dialogue::Verdict::Appropriate) continue;
     std::string ids;
@@ -64,11 +144,14 @@ int run_eval(const EvalArgs& args) {
 
 void add_eval_dialogue_command(CLI::App& root, int& exit_code) {
   auto args = std::make_shared<EvalArgs>();
-  auto* cmd = root.add_subcommand("eval-dialogue", "Measure how a script answers the visitor-question corpus (typed)");
+  auto* cmd = root.add_subcommand("eval-dialogue", "Measure how a script answers the visitor-question corpus (typed, or --spoken)");
   cmd->add_option("--corpus", args->corpus, "Tab-separated questions, targets and halves")->capture_default_str();
   cmd->add_option("--script", args->script, "The dialogue script")->capture_default_str();
   cmd->add_option("--half", args->half, "Which half to run")->check(CLI::IsMember({"author", "heldout", "both"}))
       ->capture_default_str();
+  cmd->add_flag("--spoken", args->spoken, "Say each question with each voice and recognize it as the kiosk does in that state");
+  cmd->add_option("--voices", args->voices, "Spoken: espeak-ng voices, VOICE[/RATE] comma-separated")->capture_default_str();
+  cmd->add_flag("--quiet", args->quiet, "Spoken: no line per question heard");
   cmd->callback([args, &exit_code] { exit_code = run_eval(*args); });
 }
 
