@@ -45,7 +45,7 @@ dubravka_test(core_tests
   DEPS dubravka_core dubravka_app)
 
 dubravka_test(app_tests
-  SOURCES app/cli_test.cpp app/kiosk_test.cpp app/replay_check_test.cpp
+  SOURCES app/cli_test.cpp app/kiosk_test.cpp app/replay_check_test.cpp app/session_builder_test.cpp
   DEPS dubravka_core dubravka_app)
 add_dependencies(app_tests dubravka)
 

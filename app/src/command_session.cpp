@@ -1,8 +1,9 @@
-// `dubravka session info|check|synth`: look at, validate and make recorded sessions.
+// `dubravka session info|check|synth|build`: look at, validate and make recorded sessions.
 #include <iostream>
 #include <memory>
 
 #include "dubravka/app/commands.hpp"
+#include "dubravka/kiosk/session_builder.hpp"
 #include "dubravka/kiosk/synthetic_session.hpp"
 
 namespace dubravka::app {
@@ -70,6 +71,27 @@ void add_session_command(CLI::App& root, int& exit_code) {
     Session s = write_synthetic_session(*synth_dir, *options);
     std::cout << "wrote " << s.file.string() << "\n";
     exit_code = 0;
+  });
+
+  auto scenario = std::make_shared<std::string>();
+  auto build_dir = std::make_shared<std::string>();
+  CLI::App* build = cmd->add_subcommand("build", "Build a realistic session from a scenario: rendered visitors, voices, expected.json");
+  build->add_option("scenario", *scenario, "Scenario file (docs/recording-format.md, Building a session)")->required();
+  build->add_option("dir", *build_dir, "Output folder (created)")->required();
+  build->callback([scenario, build_dir, &exit_code] {
+    try {
+      Session s = kiosk::build_session(*scenario, *build_dir);
+      std::cout << "wrote " << s.file.string() << " (" << to_seconds(s.duration) << " s, " << s.cameras.size()
+                << " camera(s), " << (s.expected ? s.expected->situations.size() : 0) << " situations, "
+                << (s.expected ? s.expected->actions.size() : 0) << " actions)\n";
+      exit_code = 0;
+    } catch (const InputError& e) {
+      for (const auto& d : e.diagnostics()) std::cerr << "error: " << d.to_string() << "\n";
+      exit_code = 2;
+    } catch (const std::exception& e) {
+      std::cerr << "dubravka session build: " << e.what() << "\n";
+      exit_code = 1;
+    }
   });
 }
 

@@ -1,0 +1,151 @@
+// `dubravka session build`: realistic sessions from scenario files, and the sessions built with it in
+// tests/recorded_sessions/ (every one passes `session check`; replayed through perception and ASR they
+// show the situations their ground truth says).
+#include <gtest/gtest.h>
+
+#include "cli_support.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+using dubravka::test::CommandResult;
+using dubravka::test::run;
+
+const fs::path kData = fs::path(DUBRAVKA_TEST_DATA);
+const fs::path kSessions = kData / "recorded_sessions";
+// Situations the inputs report today (attention and collision wait for perception and ASR work).
+const std::set<std::string> kReachable = {"arrival", "departure", "users", "speech"};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path temp_dir(const std::string& name) {
+  auto d = fs::temp_directory_path() / ("dubravka_builder_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+// The sessions built from a scenario (the synthetic one is a unit-test fixture of its own).
+std::vector<std::string> built_sessions() {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(kSessions))
+    if (fs::exists(e.path() / "scenario.json")) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+}  // namespace
+
+TEST(SessionBuilder, AScenarioBuiltTwiceGivesIdenticalFiles) {
+  const auto scenario = kData / "data" / "scenarios" / "short.json";
+  const auto a = temp_dir("a"), b = temp_dir("b");
+  const CommandResult first = run("session build " + scenario.string() + " " + a.string());
+  ASSERT_EQ(first.status, 0) << first.output;
+  EXPECT_NE(first.output.find("(5 s, 1 camera(s),"), std::string::npos) << first.output;
+  ASSERT_EQ(run("session build " + scenario.string() + " " + b.string()).status, 0);
+  std::set<std::string> files;
+  for (const auto& e : fs::directory_iterator(a)) files.insert(e.path().filename().string());
+  EXPECT_EQ(files, (std::set<std::string>{"session.json", "camera_front.mp4", "mic_left.wav", "mic_right.wav", "expected.json"}));
+  for (const auto& f : files) EXPECT_EQ(slurp(a / f), slurp(b / f)) << f << " differs between two builds";
+
+  // The ground truth: she walks into the left area, speaks there, turns to the other side and back.
+  const auto expected = nlohmann::json::parse(slurp(a / "expected.json"));
+  std::set<std::string> kinds;
+  for (const auto& s : expected["situations"]) kinds.insert(s["what"].get<std::string>() + " " + s.value("area", ""));
+  EXPECT_EQ(kinds, (std::set<std::string>{"arrival left", "users ", "speech left", "attention left"})) << expected.dump(1);
+  for (const auto& s : expected["situations"])
+    if (s["what"] == "arrival") EXPECT_NEAR(s["from_s"].get<double>(), 1.2, 0.4) << "her head crosses into the area about 1.5 s after she starts";
+  // The action's window is anchored at the end of her line and cut at the session's end.
+  ASSERT_EQ(expected["actions"].size(), 1u);
+  const auto& act = expected["actions"][0];
+  EXPECT_EQ(act["text_contains"], "metres");
+  EXPECT_GT(act["from_s"].get<double>(), 3.0);
+  EXPECT_LT(act["from_s"].get<double>(), 4.5);
+  EXPECT_EQ(act["to_s"].get<double>(), 5.0);
+  EXPECT_EQ(run("session check " + a.string()).status, 0);
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(SessionBuilder, ABadScenarioIsNamedWithItsLineAndReason) {
+  const auto dir = temp_dir("bad");
+  fs::create_directories(dir);
+  std::ofstream(dir / "scenario.json") << R"({
+  "format": "dubravka-scenario",
+  "duration_s": 5,
+  "cameras": [{"id": "front", "background": "/nonexistent/plate.jpg", "areas": {"middle": [0, 0, 10, 10]}}],
+  "visitors": [{"id": "x", "character": "Nobody.glb", "area": "left", "enter_s": 1,
+                "lines": [{"at_s": 2, "text": "hi", "rate": 9000}]}],
+  "actions": [{"what": "utterance", "after": "y.line1"}]
+})";
+  const CommandResult r = run("session build " + (dir / "scenario.json").string() + " " + (dir / "out").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  const std::string f = (dir / "scenario.json").string();
+  EXPECT_NE(r.output.find(f + ":4: cameras[0].background: no such image: /nonexistent/plate.jpg"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(f + ":4: cameras[0].areas.middle: area 'middle': must be left or right"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(f + ":5: visitors[0].character: no shared visitor character"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(f + ":6: visitors[0].lines[0].rate: 9000 is outside [80, 450]"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out" / "session.json"));
+  // Not JSON at all: the line and column of the mistake.
+  std::ofstream(dir / "scenario.json") << "{\n  \"format\": \"dubravka-scenario\",\n  \"duration_s\": ,\n}";
+  const CommandResult syntax = run("session build " + (dir / "scenario.json").string() + " " + (dir / "out").string());
+  EXPECT_EQ(syntax.status, 2);
+  EXPECT_NE(syntax.output.find(f + ":3:"), std::string::npos) << syntax.output;
+  fs::remove_all(dir);
+}
+
+TEST(RecordedSessions, TenOrMoreBuiltSessionsEachPassSessionCheck) {
+  const auto names = built_sessions();
+  EXPECT_GE(names.size(), 10u);
+  int heldout = 0;
+  for (const auto& n : names) {
+    const CommandResult r = run("session check " + (kSessions / n).string());
+    EXPECT_EQ(r.status, 0) << n << ":\n" << r.output;
+    EXPECT_EQ(r.output.find("warning"), std::string::npos) << n << ":\n" << r.output;
+    const auto session = nlohmann::json::parse(slurp(kSessions / n / "session.json"));
+    heldout += session.value("heldout", false);
+    const auto expected = nlohmann::json::parse(slurp(kSessions / n / "expected.json"));
+    EXPECT_FALSE(expected["actions"].empty()) << n << ": every session says what the agent should do";
+  }
+  EXPECT_GE(heldout, 2);
+}
+
+// Each built session through perception and ASR alone (no dialogue): the situations its ground truth
+// names are seen. Kinds the inputs cannot report yet are left to the full replay's --check and listed
+// in tests/recorded_sessions/README.md.
+class BuiltSessionInputs : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(BuiltSessionInputs, ShowTheSituationsOfTheGroundTruth) {
+  const fs::path dir = kSessions / GetParam();
+  const CommandResult r = run("replay " + dir.string() + " --no-dialogue --check");
+  ASSERT_NE(r.status, 2) << r.output;
+  const auto expected = nlohmann::json::parse(slurp(dir / "expected.json"));
+  std::istringstream lines(r.output.substr(r.output.find("check against")));
+  std::string line;
+  int situations = 0;
+  while (std::getline(lines, line)) {
+    if (line.rfind("expected.json:", 0) != 0) continue;
+    const std::string what = line.substr(line.find(": ") + 2, line.find(' ', line.find(": ") + 2) - line.find(": ") - 2);
+    if (!kReachable.count(what)) continue;
+    ++situations;
+    EXPECT_NE(line.find(": met"), std::string::npos) << GetParam() << ": " << line;
+  }
+  (void)expected;
+  EXPECT_GT(situations, 0) << r.output;
+}
+
+INSTANTIATE_TEST_SUITE_P(RecordedSessions, BuiltSessionInputs, ::testing::ValuesIn(built_sessions()),
+                         [](const auto& info) { return info.param; });
