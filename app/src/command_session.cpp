@@ -75,12 +75,15 @@ void add_session_command(CLI::App& root, int& exit_code) {
 
   auto scenario = std::make_shared<std::string>();
   auto build_dir = std::make_shared<std::string>();
+  auto build_options = std::make_shared<kiosk::SessionBuildOptions>();
   CLI::App* build = cmd->add_subcommand("build", "Build a realistic session from a scenario: rendered visitors, voices, expected.json");
   build->add_option("scenario", *scenario, "Scenario file (docs/recording-format.md, Building a session)")->required();
   build->add_option("dir", *build_dir, "Output folder (created)")->required();
-  build->callback([scenario, build_dir, &exit_code] {
+  build->add_flag("--keep-videos", build_options->keep_videos,
+                  "Keep the camera videos already in DIR (after changing only lines or sounds)");
+  build->callback([scenario, build_dir, build_options, &exit_code] {
     try {
-      Session s = kiosk::build_session(*scenario, *build_dir);
+      Session s = kiosk::build_session(*scenario, *build_dir, *build_options);
       std::cout << "wrote " << s.file.string() << " (" << to_seconds(s.duration) << " s, " << s.cameras.size()
                 << " camera(s), " << (s.expected ? s.expected->situations.size() : 0) << " situations, "
                 << (s.expected ? s.expected->actions.size() : 0) << " actions)\n";

@@ -6,7 +6,8 @@
 
 namespace dubravka::kiosk {
 
-Session build_session(const std::filesystem::path& scenario_file, const std::filesystem::path& dir) {
+Session build_session(const std::filesystem::path& scenario_file, const std::filesystem::path& dir,
+                      const SessionBuildOptions& options) {
   const scenario::Scenario sc = scenario::load(scenario_file);
   std::filesystem::create_directories(dir);
   Session s;
@@ -34,7 +35,9 @@ Session build_session(const std::filesystem::path& scenario_file, const std::fil
   const auto lines = builder::write_microphones(sc, s.dir);
   const auto presence = builder::presence(sc);
   const auto expected = builder::expectations(sc, presence, lines);
-  builder::write_videos(sc, s.dir);
+  bool have_videos = options.keep_videos;
+  for (const auto& cam : s.cameras) have_videos = have_videos && std::filesystem::exists(cam.file);
+  if (!have_videos) builder::write_videos(sc, s.dir);
   std::ofstream(s.dir / "expected.json") << expected.dump(2) << "\n";
   auto j = session_to_json(s);
   // Where it came from, and whether it may tune anything (held-out sessions only measure).

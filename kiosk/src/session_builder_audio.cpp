@@ -183,7 +183,8 @@ void write_wav(const std::filesystem::path& file, const Track& track) {
   SF_INFO info{};
   info.samplerate = kRate;
   info.channels = 1;
-  info.format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
+  // IMA ADPCM: a quarter of 16-bit PCM's size (the sessions are committed), read by libsndfile like PCM.
+  info.format = SF_FORMAT_WAV | SF_FORMAT_IMA_ADPCM;
   SNDFILE* sf = sf_open(file.c_str(), SFM_WRITE, &info);
   if (!sf) throw std::runtime_error("cannot write " + file.string() + ": " + sf_strerror(nullptr));
   sf_write_short(sf, pcm.data(), static_cast<sf_count_t>(pcm.size()));

@@ -11,9 +11,16 @@
 
 namespace dubravka::kiosk {
 
+struct SessionBuildOptions {
+  // Keep camera videos already in `dir` (they depend only on the cameras and the visitors' walks and
+  // turns): after a change to lines or sounds only, the rebuild skips the slow rendering.
+  bool keep_videos = false;
+};
+
 // Writes session.json, camera_<id>.mp4 per camera, mic_left.wav, mic_right.wav and expected.json into
 // `dir` (created). Throws InputError naming the scenario's file, line and reason for a bad scenario,
 // std::runtime_error when a medium cannot be written.
-Session build_session(const std::filesystem::path& scenario_file, const std::filesystem::path& dir);
+Session build_session(const std::filesystem::path& scenario_file, const std::filesystem::path& dir,
+                      const SessionBuildOptions& options = {});
 
 }  // namespace dubravka::kiosk
