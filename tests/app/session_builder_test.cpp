@@ -67,7 +67,9 @@ TEST(SessionBuilder, AScenarioBuiltTwiceGivesIdenticalFiles) {
   for (const auto& s : expected["situations"]) kinds.insert(s["what"].get<std::string>() + " " + s.value("area", ""));
   EXPECT_EQ(kinds, (std::set<std::string>{"arrival left", "users ", "speech left", "attention left"})) << expected.dump(1);
   for (const auto& s : expected["situations"])
-    if (s["what"] == "arrival") EXPECT_NEAR(s["from_s"].get<double>(), 1.2, 0.4) << "her head crosses into the area about 1.5 s after she starts";
+    if (s["what"] == "arrival") {
+      EXPECT_NEAR(s["from_s"].get<double>(), 1.2, 0.4) << "her head crosses into the area about 1.5 s after she starts";
+    }
   // The action's window is anchored at the end of her line and cut at the session's end.
   ASSERT_EQ(expected["actions"].size(), 1u);
   const auto& act = expected["actions"][0];
