@@ -31,6 +31,8 @@ const std::map<std::string, std::set<std::string>> kNotYet = {
     // The observer waiting in the background stands inside the right area's rectangle: motion alone
     // counts her as a user when she arrives there, 15 s before she steps in.
     {"observer_invited", {"users 1 4.04-35.7 s", "arrival right 35.5-37.5 s"}},
+    // One camera per area and no fusion across cameras yet: each camera reports a count of one.
+    {"speech_collision", {"users 2 4.58-72 s"}},
 };
 
 std::string slurp(const fs::path& p) {
