@@ -1,7 +1,7 @@
 # kiosk: the kiosk's wiring, beside app/'s commands: the input stages (perception per camera, ASR over
 # the microphones), the stages after them (dialogue, realizer with speech), session checks against
-# expected.json, the session timeline page, the synthetic test session, and the view (the pose stream
-# drawn into a video or a window).
+# expected.json, the session timeline page, the synthetic test session, the session builder (scenario ->
+# rendered visitors and voices), and the view (the pose stream drawn into a video or a window).
 dubravka_module(dubravka_kiosk
   SOURCES
     src/gaze_share.cpp
@@ -22,6 +22,11 @@ dubravka_module(dubravka_kiosk
     src/timeline.cpp
     src/timeline_lanes.cpp
     src/timeline_html.cpp
+    src/session_scenario.cpp
+    src/session_builder.cpp
+    src/session_builder_video.cpp
+    src/session_builder_audio.cpp
+    src/session_builder_truth.cpp
   PUBLIC_DEPS dubravka_core
   PRIVATE_DEPS dubravka_camera dubravka_motion_detector dubravka_face_orientation dubravka_asr dubravka_info_state
                dubravka_realizer dubravka_render spdlog::spdlog PkgConfig::SNDFILE pugixml::pugixml)
