@@ -7,9 +7,9 @@
 namespace dubravka::test {
 
 inline void demo_session(MessageStream& s) {
-  s.at(0.0, RecognitionGrammar{"Waiting", "", {}});
+  s.at(0.0, RecognitionGrammar{"Waiting", "", {}, {}});
   s.users(1.0, 1, "arrival", "left", "agent", "");
-  s.at(1.2, RecognitionGrammar{"FirstTime", "", {}});
+  s.at(1.2, RecognitionGrammar{"FirstTime", "", {}, {}});
   s.bml(1.2, R"(<bml id="bml1" characterId="dubravka"><speech id="speech1"><text>Hello and welcome</text></speech>)"
              R"(<gaze id="gaze1" target="user.left" start="speech1:start"/><gesture id="wave1" lexeme="WAVE" start="speech1:start"/>)"
              R"(<locomotion id="approach" target="user.left" manner="WALK"/></bml>)");
@@ -21,7 +21,7 @@ inline void demo_session(MessageStream& s) {
   s.sync(4.5, "bml1", "speech1", "end");
   s.sync(4.5, "bml1", "gaze1", "end");
   s.speech(5.0, 6.0, "right", "how old are the walls");
-  s.at(6.2, RecognitionGrammar{"Tour", "", {}});
+  s.at(6.2, RecognitionGrammar{"Tour", "", {}, {}});
   s.bml(6.2, R"(<bml id="bml2" characterId="dubravka"><speech id="speech1"><text>The walls</text></speech>)"
              R"(<gaze id="gaze1" target="user.right" start="speech1:start"/><head id="nod1" lexeme="NOD"/></bml>)");
   s.line(6.4, "right", "The walls are about seven hundred years old.", "bml2", "Tour");
