@@ -24,15 +24,21 @@ using dubravka::test::run;
 
 const fs::path kData = fs::path(DUBRAVKA_TEST_DATA);
 const fs::path kSessions = kData / "recorded_sessions";
-// Situations the inputs report today (attention and collision wait for perception and ASR work).
-const std::set<std::string> kReachable = {"arrival", "departure", "users", "speech"};
-// Situations perception cannot reach yet, by session and the check's own wording (README.md there).
-const std::map<std::string, std::set<std::string>> kNotYet = {
-    // The observer waiting in the background stands inside the right area's rectangle: motion alone
-    // counts her as a user when she arrives there, 15 s before she steps in.
-    {"observer_invited", {"users 1 4.04-35.7 s", "arrival right 35.5-37.5 s"}},
-    // One camera per area and no fusion across cameras yet: each camera reports a count of one.
-    {"speech_collision", {"users 2 4.58-72 s"}},
+// What the whole kiosk does not do yet on a session, by session and the line of its expected.json
+// (the check's "expected.json:LINE" prefix), with the reason. Everything else each session expects,
+// situations and agent actions, is met: a regression fails the test. The closing notes give the count.
+const std::map<std::string, std::map<std::string, std::string>> kNotYet = {
+    {"attention_history", {{"expected.json:88", "utterance not interested 44-60 s"}, {"expected.json:95", "utterance left seventh century 62.42-65.42 s"}}},
+    {"interruption", {{"expected.json:49", "utterance right 1317 54.69-57.69 s"}, {"expected.json:62", "utterance right As I was saying 57.69-69.69 s"}}},
+    {"leaves_mid_answer", {{"expected.json:80", "utterance left As I was saying 47.78-59.78 s"}}},
+    {"leaving_one_then_other", {{"expected.json:40", "attention left away 38-40 s"}, {"expected.json:53", "attention left agent 40.4-42.4 s"}}},
+    {"observer_invited", {{"expected.json:16", "users 1 4.04-35.7 s"}, {"expected.json:28", "arrival right 35.5-37.5 s"}, {"expected.json:42", "utterance right free place 23-40 s"}, {"expected.json:49", "utterance right join us 36-39 s"}, {"expected.json:56", "locomotion right 36-40 s"}}},
+    {"passer_behind", {{"expected.json:34", "speech right 35.8-36.4 s"}}},
+    {"question_repeat", {{"expected.json:68", "utterance Welcome back 31.79-34.79 s"}, {"expected.json:74", "utterance right repeat 46.35-49.35 s"}, {"expected.json:87", "utterance right two hours 54.84-57.84 s"}, {"expected.json:107", "utterance As I was saying 59.84-69.84 s"}}},
+    {"speech_collision", {{"expected.json:78", "gaze left min_share=0.7 44.65-47.65 s"}, {"expected.json:105", "utterance right fourteenth 61.43-64.43 s"}}},
+    {"tour_two_visitors", {{"expected.json:88", "utterance Welcome back 31.89-34.89 s"}, {"expected.json:94", "utterance Pile Gate 34.89-40.89 s"}, {"expected.json:100", "utterance right footsteps 71.51-74.51 s"}, {"expected.json:120", "utterance left Pile Gate, on the left 109.7-112.7 s"}, {"expected.json:140", "utterance right twenty-seven euros 133.04-136.04 s"}}},
+    {"turned_away_stays", {{"expected.json:50", "utterance left not interested 30-50 s"}, {"expected.json:57", "utterance left carry on 46.1-49.1 s"}, {"expected.json:64", "answer_latency max_s=0.7 45-50 s"}}},
+    {"welcome_second_visitor", {{"expected.json:101", "utterance As I was saying 36.52-46.52 s"}}},
 };
 
 std::string slurp(const fs::path& p) {
@@ -135,32 +141,31 @@ TEST(RecordedSessions, TenOrMoreBuiltSessionsEachPassSessionCheck) {
   EXPECT_GE(heldout, 2);
 }
 
-// Each built session through perception and ASR alone (no dialogue): the situations its ground truth
-// names are seen. Kinds the inputs cannot report yet are left to the full replay's --check and listed
-// in tests/recorded_sessions/README.md.
-class BuiltSessionInputs : public ::testing::TestWithParam<std::string> {};
+// Each built session through the whole kiosk (perception, ASR, dialogue, realizer with her voice and
+// poses), checked against its expected.json: every situation and agent action is met but those listed
+// in kNotYet.
+class BuiltSessionReplay : public ::testing::TestWithParam<std::string> {};
 
-TEST_P(BuiltSessionInputs, ShowTheSituationsOfTheGroundTruth) {
+TEST_P(BuiltSessionReplay, MeetsItsExpectations) {
   const fs::path dir = kSessions / GetParam();
-  const CommandResult r = run("replay " + dir.string() + " --no-dialogue --check");
+  const CommandResult r = run("replay " + dir.string() + " --check");
   ASSERT_NE(r.status, 2) << r.output;
-  std::istringstream lines(r.output.substr(r.output.find("check against")));
+  const auto at = r.output.find("check against");
+  ASSERT_NE(at, std::string::npos) << r.output;
+  std::istringstream lines(r.output.substr(at));
   std::string line;
-  int situations = 0;
+  int checked = 0;
+  const auto known = kNotYet.find(GetParam());
   while (std::getline(lines, line)) {
     if (line.rfind("expected.json:", 0) != 0) continue;
-    const std::string what = line.substr(line.find(": ") + 2, line.find(' ', line.find(": ") + 2) - line.find(": ") - 2);
-    if (!kReachable.count(what)) continue;
-    const std::string verdict = line.substr(line.find(": ") + 2);
-    const auto known = kNotYet.find(GetParam());
-    if (known != kNotYet.end() &&
-        std::any_of(known->second.begin(), known->second.end(), [&](const std::string& k) { return verdict.rfind(k, 0) == 0; }))
-      continue;
-    ++situations;
-    EXPECT_NE(line.find(": met"), std::string::npos) << GetParam() << ": " << line;
+    ++checked;
+    if (line.find(": met") != std::string::npos) continue;
+    const std::string where = line.substr(0, line.find(':', std::string("expected.json:").size()));
+    if (known != kNotYet.end() && known->second.count(where)) continue;
+    ADD_FAILURE() << GetParam() << ": " << line;
   }
-  EXPECT_GT(situations, 0) << r.output;
+  EXPECT_GT(checked, 0) << r.output;
 }
 
-INSTANTIATE_TEST_SUITE_P(RecordedSessions, BuiltSessionInputs, ::testing::ValuesIn(built_sessions()),
+INSTANTIATE_TEST_SUITE_P(RecordedSessions, BuiltSessionReplay, ::testing::ValuesIn(built_sessions()),
                          [](const auto& info) { return info.param; });
