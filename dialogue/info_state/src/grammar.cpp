@@ -32,11 +32,6 @@ Grammar build_grammar(const std::vector<const Category*>& categories) {
     }
     if (!alt.empty()) alternatives.insert(alt);
     if (!sentence.empty() && sentence != "*") sentences.insert(sentence);
-    // The visitors' own phrasings (d:example) teach the language model how questions really run on.
-    for (auto& example : c->examples) {
-      const std::string said = to_lower(join_words(normalise_input(example.text)));
-      if (!said.empty()) sentences.insert(said);
-    }
   }
   Grammar g;
   // Only where a wildcard can hold ordinary English does the recognizer need a language model;
