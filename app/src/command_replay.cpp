@@ -1,11 +1,14 @@
 // `dubravka replay SESSION`: plays a recorded session through the bus on a virtual clock.
+#include <cmath>
 #include <iostream>
 #include <memory>
+#include <mutex>
 
 #include <spdlog/spdlog.h>
 
 #include "dubravka/app/commands.hpp"
 #include "replay.hpp"
+#include "dubravka/kiosk/gaze_share.hpp"
 #include "dubravka/kiosk/kiosk.hpp"
 #include "dubravka/kiosk/kiosk_inputs.hpp"
 #include "dubravka/kiosk/session_check.hpp"
@@ -13,6 +16,7 @@
 #include "dubravka/core/paths.hpp"
 #include "dubravka/core/event_log.hpp"
 #include "dubravka/core/local_bus.hpp"
+#include "dubravka/core/message_types.hpp"
 #include "dubravka/core/session_reader.hpp"
 #include "dubravka/realizer/speech/audio.hpp"
 
@@ -123,6 +127,20 @@ int run_replay(const ReplayArgs& args) {
       return 2;
     }
   }
+  // Where her gaze is while she speaks to one visitor (the pose stream), reported for every session.
+  std::mutex gaze_mutex;
+  std::vector<Message> gaze_messages;
+  std::vector<Subscription> gaze_subscriptions;
+  if (kiosk) {
+    SubscribeOptions inline_options;
+    inline_options.name = "replay gaze";
+    inline_options.delivery = Delivery::Inline;
+    for (auto type : {types::kPose, types::kUtterance, types::kRealizerFeedback})
+      gaze_subscriptions.push_back(bus.subscribe(std::string(type), [&](const Message& m) {
+        std::lock_guard lock(gaze_mutex);
+        gaze_messages.push_back(m);
+      }, inline_options));
+  }
   ReplayOptions options;
   options.reader.audio_block = std::chrono::milliseconds(args.block_ms);
   options.speed = args.window && args.speed == 0 ? 1 : args.speed;  // a window shows it in real time
@@ -168,6 +186,11 @@ int run_replay(const ReplayArgs& args) {
       for (const auto& line : lines)
         out << "  [" << to_seconds(line.time - session.start) << " s] to " << line.utterance.addressee << ": "
             << line.utterance.text << "\n";
+    std::lock_guard lock(gaze_mutex);
+    const kiosk::SpeakingGaze gaze = kiosk::speaking_gaze(gaze_messages);
+    if (gaze.utterances > 0)
+      out << "gaze: on the addressee " << std::round(1000 * gaze.share()) / 10 << " % of "
+          << std::round(10 * gaze.speaking_s) / 10 << " s spoken to one visitor (" << gaze.utterances << " line(s))\n";
   }
   if (log) out << "event log: " << log->written() << " messages in " << args.log << "\n";
   int status = 0;
