@@ -17,7 +17,10 @@ ctest --preset ci
 # recorded clips (the bundled session replays, Pipeline.VisitorsWalkInTurnAwayAndLeave, ...RenderedVisitorsClip,
 # ...BundledSyntheticSession): dlib's upsampled HOG detector under ASan takes 2-3 minutes per clip, which
 # would push the run past CI's 45 minutes. They run in the optimized pass; the same code runs under the
-# sanitizers in the perception, replay and kiosk tests on short inputs.
+# sanitizers in the perception, replay and kiosk tests on short inputs. Also left out there: the recorded
+# sessions' full replays, the long-stand and two-replay video tests, the browser tests, and
+# AsrPipeline.EachUtteranceInRealTime... (paced in real time: unoptimized ASan code with the
+# open-vocabulary search cannot keep up, which says nothing about the code; it runs in the optimized pass).
 echo "== AddressSanitizer + UndefinedBehaviorSanitizer"
 cmake --preset sanitize >/dev/null
 cmake --build --preset sanitize -j"$jobs"
