@@ -4,16 +4,6 @@
 #include <stdexcept>
 
 namespace dubravka::kiosk {
-namespace {
-
-std::string quoted(const std::filesystem::path& p) {
-  std::string s = "'";
-  for (char c : p.string()) s += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return s + "'";
-}
-
-}  // namespace
-
 ViewEncoder::ViewEncoder(const std::filesystem::path& path, double fps, cv::Size size) : path_(path), size_(size) {
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
   std::string ext = path.extension().string();
@@ -23,7 +13,7 @@ ViewEncoder::ViewEncoder(const std::filesystem::path& path, double fps, cv::Size
   }
   const std::string command = "ffmpeg -y -nostdin -loglevel error -f rawvideo -pix_fmt bgr24 -s " +
                               std::to_string(size.width) + "x" + std::to_string(size.height) + " -r " + std::to_string(fps) +
-                              " -i - -c:v libx264 -preset veryfast -crf 23 -pix_fmt yuv420p -movflags +faststart " + quoted(path);
+                              " -i - -c:v libx264 -preset veryfast -crf 23 -pix_fmt yuv420p -movflags +faststart " + render::shell_quoted(path);
   pipe_ = popen(command.c_str(), "w");
   if (!pipe_) throw std::runtime_error("cannot start ffmpeg to write " + path.string());
 }

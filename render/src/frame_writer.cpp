@@ -102,15 +102,11 @@ void FrameWriter::close() {
   if (impl_ && impl_->video.isOpened()) impl_->video.release();
 }
 
-namespace {
-
-std::string quoted(const std::filesystem::path& p) {
+std::string shell_quoted(const std::filesystem::path& p) {
   std::string s = "'";
   for (char c : p.string()) s += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return s + "'";
 }
-
-}  // namespace
 
 bool mux_audio(const std::filesystem::path& video, const std::filesystem::path& wav, std::string* error) {
   auto fail = [&](std::string why) {
@@ -122,8 +118,8 @@ bool mux_audio(const std::filesystem::path& video, const std::filesystem::path& 
   std::filesystem::path muxed = video;
   muxed.replace_filename(video.stem().string() + ".muxing" + video.extension().string());
   // apad + -shortest: the sound track ends with the pictures, however long the speech was.
-  const std::string command = "ffmpeg -y -nostdin -loglevel error -i " + quoted(video) + " -i " + quoted(wav) +
-                              " -map 0:v -map 1:a -c:v copy -c:a aac -b:a 96k -af apad -shortest " + quoted(muxed);
+  const std::string command = "ffmpeg -y -nostdin -loglevel error -i " + shell_quoted(video) + " -i " + shell_quoted(wav) +
+                              " -map 0:v -map 1:a -c:v copy -c:a aac -b:a 96k -af apad -shortest " + shell_quoted(muxed);
   if (std::system(command.c_str()) != 0) {
     std::error_code ec;
     std::filesystem::remove(muxed, ec);

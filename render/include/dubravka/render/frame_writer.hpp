@@ -32,4 +32,7 @@ class FrameWriter {
 // failure (no ffmpeg, ffmpeg failed) the video stays as it was and `error` says why.
 bool mux_audio(const std::filesystem::path& video, const std::filesystem::path& wav, std::string* error);
 
+// `p` in single quotes for a POSIX shell (a quote inside becomes '\''): file names on ffmpeg command lines.
+std::string shell_quoted(const std::filesystem::path& p);
+
 }  // namespace dubravka::render
