@@ -3,6 +3,9 @@
 // welcomed, the right one arrives and asks a question, both are told goodbye; her gaze and walk are in
 // the pose stream. Known times, so a test knows where each bar must be drawn.
 #include "message_stream.hpp"
+#include "dubravka/kiosk/session_check.hpp"
+#include "dubravka/kiosk/timeline.hpp"
+#include "dubravka/core/local_bus.hpp"
 
 namespace dubravka::test {
 
@@ -50,6 +53,17 @@ inline SessionExpectations demo_expected() {
   e.actions.push_back(expect("utterance", 1.0, 2.0, {{"addressee", "left"}, {"text_contains", "welcome"}}, 6));
   e.actions.push_back(expect("utterance", 6.0, 8.0, {{"addressee", "left"}}, 7));
   return e;
+}
+
+// The demo session's timeline page with its verdicts, as a replay would draw it.
+inline std::string demo_page() {
+  LocalBus bus;
+  kiosk::SessionCheck check(bus, kStart);
+  kiosk::TimelineRecorder timeline(bus, kStart);
+  MessageStream stream(bus);
+  demo_session(stream);
+  static const SessionExpectations expected = demo_expected();
+  return timeline.html({"demo", 18.0, check.check(expected)});
 }
 
 }  // namespace dubravka::test

@@ -51,15 +51,7 @@ class TimelineBrowser : public ::testing::Test {
   std::filesystem::path dir_;
 };
 
-std::string demo_page() {
-  LocalBus bus;
-  SessionCheck check(bus, test::kStart);
-  TimelineRecorder timeline(bus, test::kStart);
-  test::MessageStream stream(bus);
-  test::demo_session(stream);
-  static const SessionExpectations expected = test::demo_expected();
-  return timeline.html({"demo", 18.0, check.check(expected)});
-}
+using test::demo_page;
 
 // The value of attribute `name` on the element whose text starts at `from` (the first one after it).
 std::string attribute(const std::string& text, const std::string& name, std::size_t from = 0) {

@@ -15,15 +15,7 @@
 namespace dubravka::kiosk {
 namespace {
 
-std::string demo_page() {
-  LocalBus bus;
-  SessionCheck check(bus, test::kStart);
-  TimelineRecorder timeline(bus, test::kStart);
-  test::MessageStream stream(bus);
-  test::demo_session(stream);
-  static const SessionExpectations expected = test::demo_expected();
-  return timeline.html({"demo", 18.0, check.check(expected)});
-}
+using test::demo_page;
 
 TEST(Timeline, ThePageHasARowForEveryPartAndHoverTextsForEveryBar) {
   const std::string html = demo_page();
