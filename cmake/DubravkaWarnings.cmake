@@ -22,9 +22,18 @@ if(DUBRAVKA_SANITIZE)
   add_compile_options(-fno-omit-frame-pointer)
 endif()
 
+# Precompiled headers: the standard library and nlohmann-json (and GoogleTest in the tests) are parsed
+# once per target instead of once per file, which takes a large share of CI's two builds.
+option(DUBRAVKA_PCH "Precompile the common headers of each target" ON)
+set(DUBRAVKA_PCH_HEADERS <algorithm> <chrono> <cstdint> <filesystem> <functional> <map> <memory> <mutex>
+    <optional> <sstream> <string> <string_view> <unordered_map> <utility> <variant> <vector> <nlohmann/json.hpp>)
+
 function(dubravka_target_defaults target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
   target_compile_features(${target} PUBLIC cxx_std_20)
+  if(DUBRAVKA_PCH)
+    target_precompile_headers(${target} PRIVATE ${DUBRAVKA_PCH_HEADERS} ${ARGN})
+  endif()
 endfunction()
 
 # dubravka_module(<target> [SOURCES ...] [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])

@@ -13,7 +13,7 @@ function(dubravka_test name)
     DUBRAVKA_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}"
     DUBRAVKA_DUBRAVKA_EXE="$<TARGET_FILE:dubravka>")
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
-  dubravka_target_defaults(${name})
+  dubravka_target_defaults(${name} <gtest/gtest.h>)
   if(T_GL_DRIVER)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 ENVIRONMENT "${DUBRAVKA_GL_TEST_ENV}")
   else()
