@@ -9,7 +9,10 @@ namespace {
 
 // The BML command's standard output (its log on standard error is not part of what is checked).
 dubravka::test::CommandResult run(const std::string& args) {
-  return dubravka::test::run_command(std::string(DUBRAVKA_BML_CLI) + " " + args, dubravka::test::Stderr::Discarded);
+  std::string line = DUBRAVKA_BML_CLI;  // appended, not `string + " " + args`: GCC 12 -O2 warns falsely on that
+  line += ' ';
+  line += args;
+  return dubravka::test::run_command(line, dubravka::test::Stderr::Discarded);
 }
 
 std::vector<std::string> lines(const std::string& text) {
