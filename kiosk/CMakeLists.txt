@@ -4,6 +4,8 @@
 # rendered visitors and voices), and the view (the pose stream drawn into a video or a window).
 dubravka_module(dubravka_kiosk
   SOURCES
+    src/config.cpp
+    src/config_check.cpp
     src/gaze_share.cpp
     src/kiosk.cpp
     src/kiosk_view.cpp

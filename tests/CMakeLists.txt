@@ -55,6 +55,13 @@ dubravka_test(kiosk_timeline_tests
   DEPS dubravka_core dubravka_kiosk dubravka_opencv)
 add_dependencies(kiosk_timeline_tests dubravka)
 
+# Running a kiosk for months (issue 19): file-backed devices, configuration, health, recording,
+# script reloading, faults.
+dubravka_test(ops_tests
+  SOURCES ops/ops_support.cpp ops/live_files_test.cpp ops/run_live_test.cpp ops/config_test.cpp
+  DEPS dubravka_core dubravka_camera dubravka_asr dubravka_kiosk dubravka_opencv PkgConfig::SNDFILE)
+add_dependencies(ops_tests dubravka)
+
 # Each module's own suite lives in tests/<module>/ with its own CMakeLists.txt (using dubravka_test).
 foreach(module dialogue realizer perception asr render)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt AND NOT module IN_LIST DUBRAVKA_STUB_TESTS)

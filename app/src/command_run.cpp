@@ -9,13 +9,16 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <tuple>
 
 #include <spdlog/spdlog.h>
 
 #include "dubravka/app/commands.hpp"
+#include "dubravka/kiosk/config.hpp"
 #include "dubravka/kiosk/kiosk.hpp"
 #include "dubravka/kiosk/kiosk_inputs.hpp"
 #include "dubravka/kiosk/kiosk_view.hpp"
+#include "dubravka/asr/audio_source.hpp"
 #include "dubravka/asr/capture.hpp"
 #include "dubravka/asr/portaudio_source.hpp"
 #include "dubravka/core/event_log.hpp"
@@ -49,6 +52,8 @@ struct RunArgs {
   std::string audio_out;             // replay: the agent's voice as a WAV
   std::string timeline;              // replay: the timeline page (default: beside the log)
   bool headless = false;             // never a window: replays go into a video
+  std::string config;                // --config kiosk.json
+  bool check_config = false;         // print what would be opened and exit
   ReplayArgs drawn;                  // the view: --out, --window, --fullscreen, --inset, --size ...
 };
 
@@ -75,22 +80,66 @@ std::vector<std::filesystem::path> video_devices() {
   return found;
 }
 
-// "left=USB Mic:1" -> microphone left, device "USB Mic", channel 1.
-bool parse_mic(const std::string& spec, std::string& area, asr::PortAudioOptions& options, std::string& error) {
+// "left=USB Mic:1" -> microphone left, device "USB Mic", channel 1. "left=file:mic.wav" (or
+// "loop:mic.wav") is a WAV file standing in for the device, delivered in real time.
+bool parse_mic(const std::string& spec, kiosk::MicrophoneConfig& mic, std::string& error) {
   const auto eq = spec.find('=');
   if (eq == std::string::npos || eq == 0) {
-    error = "--mic '" + spec + "': expected AREA=DEVICE[:CHANNEL], e.g. left=default:0";
+    error = "--mic '" + spec + "': expected AREA=DEVICE[:CHANNEL], e.g. left=default:0, or AREA=file:FILE.wav";
     return false;
   }
-  area = spec.substr(0, eq);
+  mic.area = spec.substr(0, eq);
   std::string device = spec.substr(eq + 1);
   const auto colon = device.rfind(':');
+  bool channel_given = false;
   if (colon != std::string::npos && colon + 1 < device.size() &&
       device.find_first_not_of("0123456789", colon + 1) == std::string::npos) {
-    options.channel = std::stoi(device.substr(colon + 1));
+    mic.channel = std::stoi(device.substr(colon + 1));
+    channel_given = true;
     device = device.substr(0, colon);
   }
-  options.device = device.empty() ? "default" : device;
+  for (std::string prefix : {"file:", "loop:"})
+    if (device.rfind(prefix, 0) == 0) {
+      mic.file = device.substr(prefix.size());
+      mic.loop = prefix == "loop:";
+      if (!channel_given) mic.channel = -1;  // a file's channels mixed
+    }
+  mic.device = device.empty() ? "default" : device;
+  return true;
+}
+
+std::unique_ptr<asr::AudioSource> make_mic(const kiosk::MicrophoneConfig& mic, Clock& clock) {
+  const asr::SourceSpec spec{mic.area, mic.area};
+  if (!mic.file.empty()) return std::make_unique<asr::FileDeviceSource>(mic.file, spec, clock, mic.channel, mic.loop);
+  asr::PortAudioOptions options;
+  options.device = mic.device;
+  options.channel = mic.channel;
+  return std::make_unique<asr::PortAudioSource>(spec, options, clock);
+}
+
+// The command-line options as a configuration (the one path a kiosk is set up by). False and `error`
+// for a bad option.
+bool config_from_args(const RunArgs& args, const std::vector<std::string>& camera_specs, kiosk::KioskConfig& config, std::string& error) {
+  for (std::size_t i = 0; i < camera_specs.size(); ++i) {
+    kiosk::CameraConfig c;
+    c.id = i == 0 ? "front" : "camera" + std::to_string(i);
+    c.source = camera_specs[i];
+    config.cameras.push_back(std::move(c));
+  }
+  std::vector<std::string> mic_specs = args.mics;
+  if (mic_specs.empty()) mic_specs = {"left=default:0", "right=default:1"};
+  for (const std::string& m : mic_specs) {
+    kiosk::MicrophoneConfig mic;
+    if (!parse_mic(m, mic, error)) return false;
+    config.microphones.push_back(std::move(mic));
+  }
+  config.loudspeaker = !args.no_audio;
+  config.loudspeaker_device = args.audio_device;
+  config.screen = args.headless ? "none" : args.drawn.fullscreen ? "fullscreen" : "window";
+  config.size = args.drawn.view.size;
+  config.inset = args.drawn.view.inset;
+  config.voice = args.voice;
+  config.script = args.script.empty() ? project_dir() / "scripts/dubrovnik.aiml" : std::filesystem::path(args.script);
   return true;
 }
 
@@ -101,52 +150,68 @@ bool window_wanted(const RunArgs& args) {
   return display;
 }
 
-int run_live(const RunArgs& args, std::vector<std::string> camera_specs) {
+// <folder>/kiosk-20261214T100000Z-events.jsonl: one log per run, named by when it started.
+std::filesystem::path log_in(const std::filesystem::path& folder, TimePoint start) {
+  std::string stamp = format_iso8601(start).substr(0, 19);
+  stamp.erase(std::remove(stamp.begin(), stamp.end(), '-'), stamp.end());
+  stamp.erase(std::remove(stamp.begin(), stamp.end(), ':'), stamp.end());
+  return folder / ("kiosk-" + stamp + "Z-events.jsonl");
+}
+
+int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
   SystemClock clock;
   LocalBus bus;
   std::unique_ptr<EventLogWriter> log;
-  if (!args.log.empty()) {
-    log = std::make_unique<EventLogWriter>(args.log);
+  std::string log_file = args.log;
+  if (log_file.empty() && !config.log_folder.empty()) log_file = log_in(config.log_folder, clock.now()).string();
+  if (!log_file.empty()) {
+    try {
+      log = std::make_unique<EventLogWriter>(log_file);
+    } catch (const InputError& e) {
+      std::cerr << "dubravka run: " << e.diagnostics().front().to_string() << "\n";
+      return 2;
+    }
     log->attach(bus);
   }
   // Cameras: the first is "front" (its user areas are the kiosk's left and right).
   std::vector<CameraSpec> cameras;
   std::vector<std::unique_ptr<perception::CameraRunner>> runners;
-  perception::DeviceOptions device;
-  for (std::size_t i = 0; i < camera_specs.size(); ++i) {
-    const std::string id = i == 0 ? "front" : "camera" + std::to_string(i);
+  for (const kiosk::CameraConfig& c : config.cameras) {
+    perception::DeviceOptions device;
+    device.width = c.width;
+    device.height = c.height;
+    device.fps = c.fps;
     CameraSpec spec;
-    spec.id = id;
-    spec.width = device.width;
-    spec.height = device.height;
-    spec.fps = device.fps;
+    spec.id = c.id;
+    spec.width = c.width;
+    spec.height = c.height;
+    spec.fps = c.fps;
+    // A video file stands in for a camera: delivered at its own rate on the clock, its areas in its size.
+    perception::FileOptions file;
+    file.pace = &clock;
+    if (const auto video = perception::video_file_of(c.source); !video.empty())
+      if (const auto size = perception::video_file_size(video)) std::tie(spec.width, spec.height) = *size;
     try {
-      spec.areas = i == 0 && !args.areas.empty() ? perception::parse_areas(args.areas, device.width, device.height)
-                                                 : perception::default_areas(device.width, device.height);
-      runners.push_back(std::make_unique<perception::CameraRunner>(perception::make_source(camera_specs[i], id, clock, device), bus, clock));
+      const bool first = &c == &config.cameras.front();
+      spec.areas = !c.areas.empty()                   ? c.areas
+                   : first && !args.areas.empty() ? perception::parse_areas(args.areas, spec.width, spec.height)
+                                                  : perception::default_areas(spec.width, spec.height);
+      runners.push_back(std::make_unique<perception::CameraRunner>(perception::make_source(c.source, c.id, clock, device, file), bus, clock));
     } catch (const std::exception& e) {
-      std::cerr << "dubravka run: camera '" << camera_specs[i] << "': " << e.what() << "\n";
+      std::cerr << "dubravka run: camera '" << c.source << "': " << e.what() << "\n";
       return 2;
     }
     cameras.push_back(std::move(spec));
   }
   // Microphones: one per user area.
-  std::vector<std::string> mic_specs = args.mics;
-  if (mic_specs.empty()) mic_specs = {"left=default:0", "right=default:1"};
   std::vector<MicrophoneSpec> mics;
   asr::Capture capture(bus, clock);
-  for (const std::string& m : mic_specs) {
-    std::string area, error;
-    asr::PortAudioOptions options;
-    if (!parse_mic(m, area, options, error)) {
-      std::cerr << "dubravka run: " << error << "\n";
-      return 2;
-    }
+  for (const kiosk::MicrophoneConfig& m : config.microphones) {
     MicrophoneSpec spec;
-    spec.id = area;
-    spec.area = area;
+    spec.id = m.area;
+    spec.area = m.area;
     mics.push_back(spec);
-    capture.add(std::make_unique<asr::PortAudioSource>(asr::SourceSpec{area, area}, options, clock));
+    capture.add(make_mic(m, clock));
   }
   KioskInputOptions input_options;
   input_options.deterministic = false;
@@ -155,10 +220,11 @@ int run_live(const RunArgs& args, std::vector<std::string> camera_specs) {
   try {
     inputs = std::make_unique<KioskInputs>(bus, clock, cameras, mics, input_options);
     KioskOptions options;
-    options.script = args.script.empty() ? project_dir() / "scripts/dubrovnik.aiml" : std::filesystem::path(args.script);
-    options.voice = args.voice;
-    options.play_audio = !args.no_audio;
-    options.audio_device = args.audio_device;
+    options.script = config.script;
+    options.voice = config.voice;
+    options.character = config.character;
+    options.play_audio = config.loudspeaker;
+    options.audio_device = config.loudspeaker_device;
     kiosk = std::make_unique<Kiosk>(bus, clock, options);
   } catch (const InputError& e) {
     std::cerr << "dubravka run: the dialogue script cannot be used:\n";
@@ -173,8 +239,10 @@ int run_live(const RunArgs& args, std::vector<std::string> camera_specs) {
   std::signal(SIGTERM, on_signal);
   for (auto& r : runners) r->start();
   capture.start();
-  std::cerr << "dubravka run: live with " << cameras.size() << " camera(s) and " << mics.size()
-            << " microphone(s); Ctrl-C ends\n";
+  std::cerr << "dubravka run: live with " << cameras.size() << " camera(s) and " << mics.size() << " microphone(s); ";
+  if (args.seconds > 0) std::cerr << "stops after " << args.seconds << " s or ";
+  std::cerr << "Ctrl-C ends\n";
+  if (log) std::cerr << "dubravka run: event log " << log_file << "\n";
   const TimePoint start = clock.now();
   std::size_t printed = 0;
   auto pipeline = [&] {
@@ -189,9 +257,14 @@ int run_live(const RunArgs& args, std::vector<std::string> camera_specs) {
   };
   // With a display she is drawn at its rate on this thread, the pipeline on its own.
   bool drawn = false;
-  if (window_wanted(args)) {
+  if (config.screen != "none" && window_wanted(args)) {
+    kiosk::ViewOptions view = args.drawn.view;
+    view.size = config.size;
+    view.inset = config.inset;
+    view.rig = config.character;
+    view.cameras = cameras;
     try {
-      kiosk::show_in_window(bus, args.drawn.view, args.drawn.fullscreen, pipeline, [] { g_stop = true; }, args.drawn.screenshot);
+      kiosk::show_in_window(bus, view, config.screen == "fullscreen", pipeline, [] { g_stop = true; }, args.drawn.screenshot);
       drawn = true;
     } catch (const std::exception& e) {
       std::cerr << "dubravka run: no window (" << e.what() << "): running without a picture\n";
@@ -209,14 +282,50 @@ int run_live(const RunArgs& args, std::vector<std::string> camera_specs) {
   return 0;
 }
 
+int run_with_config(const RunArgs& args) {
+  if (!args.cameras.empty() || !args.mics.empty() || !args.session.empty()) {
+    std::cerr << "dubravka run: --config names the cameras and microphones; leave out --camera, --mic and --session\n";
+    return 2;
+  }
+  kiosk::KioskConfig config;
+  try {
+    config = kiosk::load_kiosk_config(args.config);
+  } catch (const InputError& e) {
+    std::cerr << "dubravka run: the configuration cannot be used:\n";
+    for (const auto& d : e.diagnostics()) std::cerr << d.to_string() << "\n";
+    return 2;
+  }
+  if (args.check_config) {
+    std::cout << kiosk::describe(config);
+    const auto problems = kiosk::check_machine(config);
+    for (const auto& p : problems) std::cout << "warning: " << p << "\n";
+    std::cout << (problems.empty() ? "configuration ok\n" : "configuration ok; " + std::to_string(problems.size()) + " warning(s) about this machine\n");
+    return 0;
+  }
+  return run_live(args, config);
+}
+
 int run_kiosk(const RunArgs& args) {
+  if (!args.config.empty()) return run_with_config(args);
   std::vector<std::string> cameras = args.cameras;
   if (cameras.empty() && args.session.empty())
     for (const auto& d : video_devices()) {
       cameras.push_back(d.string());
       if (cameras.size() == 2) break;  // the kiosk has two cameras at most
     }
-  if (!cameras.empty() && args.session.empty()) return run_live(args, cameras);
+  if ((!cameras.empty() && args.session.empty()) || args.check_config) {
+    kiosk::KioskConfig config;
+    std::string error;
+    if (!config_from_args(args, cameras, config, error)) {
+      std::cerr << "dubravka run: " << error << "\n";
+      return 2;
+    }
+    if (args.check_config) {
+      std::cout << (cameras.empty() ? "no camera: the bundled session would be replayed\n" : kiosk::describe(config));
+      return 0;
+    }
+    return run_live(args, config);
+  }
   ReplayArgs replay;
   replay.session = args.session.empty() ? (project_dir() / "tests/recorded_sessions/synthetic_two_visitors").string() : args.session;
   if (args.session.empty())
@@ -247,8 +356,8 @@ int run_kiosk(const RunArgs& args) {
 void add_run_command(CLI::App& root, int& exit_code) {
   auto args = std::make_shared<RunArgs>();
   CLI::App* cmd = root.add_subcommand("run", "Run the kiosk: live with cameras and microphones, else replay a recorded session");
-  cmd->add_option("--camera", args->cameras, "Camera (repeatable): /dev/video0, v4l2:/dev/video0, libcamera:, device:0, file:clip.mp4");
-  cmd->add_option("--mic", args->mics, "Microphone per user area (repeatable): AREA=DEVICE[:CHANNEL] (default left=default:0, right=default:1)");
+  cmd->add_option("--camera", args->cameras, "Camera (repeatable): /dev/video0, v4l2:/dev/video0, libcamera:, device:0, file:clip.mp4 (a video file as a camera, at its own rate), loop:clip.mp4 (the same, looping)");
+  cmd->add_option("--mic", args->mics, "Microphone per user area (repeatable): AREA=DEVICE[:CHANNEL] (default left=default:0, right=default:1); AREA=file:F.wav or AREA=loop:F.wav: a WAV file as the microphone, in real time");
   cmd->add_option("--areas", args->areas, "User areas of the first camera (see dubravka perceive --help)");
   cmd->add_option("--session", args->session, "Replay this recorded session instead of using devices");
   cmd->add_option("--seconds", args->seconds, "Live: stop after this many seconds (default: until Ctrl-C)")->check(CLI::NonNegativeNumber);
@@ -261,6 +370,8 @@ void add_run_command(CLI::App& root, int& exit_code) {
   cmd->add_option("--audio-out", args->audio_out, "Replay: write the agent's voice to FILE.wav");
   cmd->add_option("--timeline", args->timeline, "Replay: write the session timeline page to FILE (default: beside --log, e.g. build/kiosk-timeline.html)");
   cmd->add_flag("--headless", args->headless, "Never open a window: a replay is drawn into --out (default build/kiosk.mp4)");
+  cmd->add_option("--config", args->config, "Kiosk configuration file (JSON, see config/kiosk.example.json): devices, screen, script, logs, recording");
+  cmd->add_flag("--check-config", args->check_config, "Check the configuration (or the options), print what would be opened, and exit");
   add_view_options(*cmd, args->drawn);
   cmd->callback([args, &exit_code] { exit_code = run_kiosk(*args); });
 }

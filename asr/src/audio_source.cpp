@@ -43,6 +43,50 @@ void WavSource::close() {
   open_ = false;
 }
 
+FileDeviceSource::FileDeviceSource(std::filesystem::path file, SourceSpec spec, Clock& clock, int channel, bool loop, Duration block)
+    : file_(std::move(file)), spec_(std::move(spec)), clock_(clock), channel_(channel), loop_(loop), block_(block_samples(block)) {}
+
+std::string FileDeviceSource::describe() const {
+  return "audio file " + file_.string() + " as a microphone" + (loop_ ? " (looping)" : "");
+}
+
+void FileDeviceSource::open() {
+  try {
+    audio_ = load_wav(file_, channel_);
+  } catch (const InputError& e) {
+    throw SourceError(e.diagnostics().front().to_string());
+  }
+  if (audio_.samples.empty()) throw SourceError(file_.string() + ": no samples");
+  pos_ = 0;
+  open_ = true;
+  // A reopened device goes on in time from where it stopped: the gap is time without audio.
+  if (paced_from_) served_ = std::max<std::int64_t>(served_, (clock_.now() - *paced_from_).count() * kSampleRate / 1'000'000'000);
+}
+
+std::optional<AudioChunk> FileDeviceSource::read() {
+  if (!open_) throw SourceError(file_.string() + ": not open");
+  if (pos_ >= audio_.samples.size()) {
+    if (!loop_) return std::nullopt;
+    pos_ = 0;
+  }
+  const std::size_t n = std::min(block_, audio_.samples.size() - pos_);
+  if (!paced_from_) paced_from_ = clock_.now();
+  // Delivered once its last sample has been "captured", as a sound card does.
+  if (!clock_.sleep_until(sample_time(*paced_from_, served_ + static_cast<std::int64_t>(n)))) return std::nullopt;
+  AudioChunk c;
+  c.first_sample = served_;
+  c.time = sample_time(*paced_from_, served_);
+  c.samples.assign(audio_.samples.begin() + static_cast<std::ptrdiff_t>(pos_), audio_.samples.begin() + static_cast<std::ptrdiff_t>(pos_ + n));
+  pos_ += n;
+  served_ += static_cast<std::int64_t>(n);
+  return c;
+}
+
+void FileDeviceSource::close() {
+  audio_ = {};
+  open_ = false;
+}
+
 MemorySource::MemorySource(std::vector<std::int16_t> samples, SourceSpec spec, TimePoint start, Duration block, std::int64_t fail_after,
                            bool live)
     : samples_(std::move(samples)), spec_(std::move(spec)), start_(start), block_(block_samples(block)), fail_after_(fail_after), live_(live) {}

@@ -36,7 +36,7 @@ struct Kiosk::Stages {
         out.device = options.audio_device;
         output = std::make_unique<realizer::speech::AudioOutput>(out);
         std::string warning;
-        if (!output->open(&warning)) warnings.push_back(warning + " (the agent goes on silently)");
+        if (!output->open(&warning)) warnings.push_back(warning);  // it says the agent goes on silently
         player->set_output(output.get());
       }
     }

@@ -52,7 +52,8 @@ void CameraRunner::run() {
   const std::string device = "camera." + source_->id();
   bool was_running = false;  // frames flowed before: a later success is a recovery
   bool failed = false;       // the last state announced was a failure
-  int attempt = 0;
+  int attempt = 0;           // failures since the last frame: a device that opens but delivers
+                             // nothing backs off like one that does not open, and is reported once
   while (!stop_) {
     std::string error;
     if (!source_->open(error)) {
@@ -61,28 +62,20 @@ void CameraRunner::run() {
         std::lock_guard lock(stats_mutex_);
         ++stats_.open_failures;
       }
-      spdlog::error("camera {}: {}", source_->id(), error);
-      if (!failed) publish_status(SourceStatus::State::Failed, error);
+      if (!failed) {
+        spdlog::error("camera {}: {}", source_->id(), error);
+        publish_status(SourceStatus::State::Failed, error);
+      }
       failed = true;
       if (!source_->live() && !options_.retry_files) break;
       if (!wait_retry(attempt)) break;
       continue;
     }
-    if (failed && was_running) {
-      spdlog::info("camera {}: {} is back", source_->id(), source_->describe());
-      publish_status(SourceStatus::State::Recovered, source_->describe() + " is back");
-      std::lock_guard lock(stats_mutex_);
-      ++stats_.recoveries;
-    } else if (failed) {
-      publish_status(SourceStatus::State::Recovered, source_->describe() + " opened");
-    } else {
-      publish_status(SourceStatus::State::Started, source_->describe());
-    }
-    failed = false;
-    attempt = 0;
+    if (!was_running && !failed) publish_status(SourceStatus::State::Started, source_->describe());
     int black_run = 0;
     bool black_reported = false;
     bool ended = false;
+    bool broke = false;
     while (!stop_) {
       CapturedFrame frame;
       const auto t0 = std::chrono::steady_clock::now();
@@ -95,13 +88,30 @@ void CameraRunner::run() {
         break;
       }
       if (r.status == ReadStatus::Failed) {
-        spdlog::error("camera {}: {}", source_->id(), r.detail);
-        publish_status(SourceStatus::State::Failed, r.detail);
+        broke = true;
+        if (!failed) {
+          spdlog::error("camera {}: {}", source_->id(), r.detail);
+          publish_status(SourceStatus::State::Failed, r.detail);
+          std::lock_guard lock(stats_mutex_);
+          ++stats_.failures;
+        }
         failed = true;
-        std::lock_guard lock(stats_mutex_);
-        ++stats_.failures;
         break;
       }
+      if (failed) {
+        // The first frame after a failure: the camera is back (announced now, not at the reopening,
+        // so a device that opens but stays dark is not announced as back every retry).
+        if (was_running) {
+          spdlog::info("camera {}: {} is back", source_->id(), source_->describe());
+          publish_status(SourceStatus::State::Recovered, source_->describe() + " is back");
+          std::lock_guard lock(stats_mutex_);
+          ++stats_.recoveries;
+        } else {
+          publish_status(SourceStatus::State::Recovered, source_->describe() + " opened");
+        }
+        failed = false;
+      }
+      attempt = 0;
       was_running = true;
       if (options_.follow) options_.follow->set(frame.time);
       const bool black = is_black_frame(frame.image, options_.black_level);
@@ -131,7 +141,7 @@ void CameraRunner::run() {
     }
     source_->close();
     if (ended) break;
-    if (failed) {
+    if (broke) {
       if (!source_->live() && !options_.retry_files) break;
       ++attempt;
       if (!wait_retry(attempt)) break;

@@ -1,6 +1,7 @@
 // OpenCV VideoCapture sources: video files (stamped from the frame index) and other devices or URLs
 // (stamped by the clock when the frame arrives).
 #include <cmath>
+#include <optional>
 #include <system_error>
 
 #include <opencv2/imgproc.hpp>
@@ -17,7 +18,10 @@ class FileSource final : public FrameSource {
       : id_(std::move(id)), file_(std::move(file)), options_(options) {}
 
   const std::string& id() const override { return id_; }
-  std::string describe() const override { return "video file " + file_.string(); }
+  std::string describe() const override {
+    if (!options_.pace) return "video file " + file_.string();
+    return "video file " + file_.string() + " as a camera" + (options_.loop ? " (looping)" : "");
+  }
   bool live() const override { return false; }
 
   bool open(std::string& error) override {
@@ -50,6 +54,7 @@ class FileSource final : public FrameSource {
       return false;
     }
     position_ = 0;
+    if (options_.pace && !paced_from_) paced_from_ = options_.pace->now();
     return true;
   }
 
@@ -85,7 +90,13 @@ class FileSource final : public FrameSource {
     }
     frame.image = std::move(image);
     frame.index = index_;
-    frame.time = options_.start + from_seconds(static_cast<double>(index_) / fps_);
+    if (options_.pace) {
+      // Like a camera: the frame arrives at its time on the clock (the first open is frame 0).
+      frame.time = *paced_from_ + from_seconds(static_cast<double>(index_) / fps_);
+      if (!options_.pace->sleep_until(frame.time)) return {ReadStatus::End, "stopped"};
+    } else {
+      frame.time = options_.start + from_seconds(static_cast<double>(index_) / fps_);
+    }
     ++index_;
     ++position_;
     return {ReadStatus::Frame, ""};
@@ -106,6 +117,7 @@ class FileSource final : public FrameSource {
   std::int64_t expected_frames_ = 0;
   std::int64_t position_ = 0;  // frames read since the last open
   std::int64_t index_ = 0;     // frames served since construction
+  std::optional<TimePoint> paced_from_;  // pace: the clock's time of frame 0
 };
 
 class CaptureDeviceSource final : public FrameSource {

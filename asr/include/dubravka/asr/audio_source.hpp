@@ -67,6 +67,36 @@ class WavSource final : public AudioSource {
   bool open_ = false;
 };
 
+// A WAV file standing in for a microphone (no sound card, soak tests, fault injection): a live source
+// whose blocks arrive in real time on `clock` (each when its last sample is due, counted from the
+// first open) and are stamped with that clock's time; `loop` starts the file again at its end. A
+// missing or unreadable file fails like an absent device and is retried.
+class FileDeviceSource final : public AudioSource {
+ public:
+  FileDeviceSource(std::filesystem::path file, SourceSpec spec, Clock& clock, int channel = -1, bool loop = false,
+                   Duration block = std::chrono::milliseconds(20));
+  const std::string& microphone() const override { return spec_.microphone; }
+  const std::string& area() const override { return spec_.area; }
+  bool live() const override { return true; }
+  void open() override;
+  std::optional<AudioChunk> read() override;
+  void close() override;
+  std::string describe() const;
+
+ private:
+  std::filesystem::path file_;
+  SourceSpec spec_;
+  Clock& clock_;
+  int channel_;
+  bool loop_;
+  std::size_t block_;
+  PcmAudio audio_;
+  std::size_t pos_ = 0;
+  std::int64_t served_ = 0;  // samples delivered since the first open (the stream goes on across loops)
+  std::optional<TimePoint> paced_from_;
+  bool open_ = false;
+};
+
 // Samples in memory (tests, benchmarks), optionally failing after `fail_after` samples as a device
 // that dies mid-utterance would.
 class MemorySource final : public AudioSource {

@@ -73,6 +73,9 @@ struct FileOptions {
   TimePoint start{};          // the time of frame 0 (frame i is at start + i / fps)
   double fps = 0;             // 0: the container's rate (25 when it does not say)
   bool loop = false;          // start again at the end (demos, soak tests)
+  // A file standing in for a live camera: frame i is delivered when `pace` reaches the time of the
+  // first open + i / fps (read() sleeps on it) and is stamped with that time; `start` is then unused.
+  Clock* pace = nullptr;
 };
 // A video file through OpenCV's VideoCapture (FFMPEG backend). Frames are stamped from their index.
 std::unique_ptr<FrameSource> make_file_source(std::string id, std::filesystem::path file, FileOptions options = {});
@@ -84,9 +87,17 @@ std::unique_ptr<FrameSource> make_capture_device_source(std::string id, std::str
 std::unique_ptr<FrameSource> make_session_source(const Session& session, std::string camera_id, VirtualClock& clock);
 
 // "v4l2:/dev/video0", "libcamera:" or "libcamera:<id>", "device:0" or "device:<url>", "file:<path>",
-// or a plain path (a /dev/video* node is V4L2, anything else a file). Throws std::invalid_argument.
+// or a plain path (a /dev/video* node is V4L2, anything else a file). "device:<video file>" is that
+// file as a live camera (paced on `clock` at its own frame rate) and "loop:<video file>" the same,
+// starting again at its end. Throws std::invalid_argument.
 std::unique_ptr<FrameSource> make_source(const std::string& spec, std::string id, Clock& clock,
                                          DeviceOptions device = {}, FileOptions file = {});
+
+// The video file a spec names when it is one ("file:", "loop:", "device:<file>", a plain path that is
+// not a /dev/video node); empty for devices.
+std::filesystem::path video_file_of(const std::string& spec);
+// The size of a video file's frames (from its first frame); nullopt when it cannot be read.
+std::optional<std::pair<int, int>> video_file_size(const std::filesystem::path& file);
 
 // A frame that carries no picture (lens covered, lights off, no signal): mean brightness under `level`.
 bool is_black_frame(const cv::Mat& bgr, double level = 10.0);

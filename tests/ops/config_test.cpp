@@ -1,0 +1,126 @@
+// The kiosk's configuration file: the example parses, every bad field is named with its line and
+// reason, unknown fields and device numbers are refused, and `dubravka run --check-config` says what
+// would be opened.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "cli_support.hpp"
+#include "dubravka/kiosk/config.hpp"
+#include "ops_support.hpp"
+
+using namespace dubravka;
+using namespace dubravka::kiosk;
+
+namespace {
+
+const std::filesystem::path kConfig = test::kTests / "../config";
+
+std::vector<Diagnostic> problems_of(const std::string& text) {
+  try {
+    parse_kiosk_config(text, "/etc/dubravka/kiosk.json");
+  } catch (const InputError& e) {
+    return e.diagnostics();
+  }
+  return {};
+}
+
+bool has(const std::vector<Diagnostic>& problems, int line, const std::string& part) {
+  for (const auto& d : problems)
+    if (d.line == line && d.reason.find(part) != std::string::npos) return true;
+  return false;
+}
+
+std::string dump(const std::vector<Diagnostic>& problems) {
+  std::string s;
+  for (const auto& d : problems) s += d.to_string() + "\n";
+  return s;
+}
+
+TEST(KioskConfig, TheExampleParsesWithEveryPart) {
+  const KioskConfig c = load_kiosk_config(kConfig / "kiosk.example.json");
+  ASSERT_EQ(c.cameras.size(), 1u);
+  EXPECT_EQ(c.cameras[0].id, "front");
+  EXPECT_EQ(c.cameras[0].source.rfind("v4l2:/dev/v4l/by-id/", 0), 0u);
+  ASSERT_EQ(c.cameras[0].areas.size(), 2u);
+  EXPECT_EQ(c.cameras[0].areas[1].rect, (Rect{320, 0, 320, 480}));
+  ASSERT_EQ(c.microphones.size(), 2u);
+  EXPECT_EQ(c.microphones[1].device, "USB Audio");
+  EXPECT_EQ(c.microphones[1].channel, 1);
+  EXPECT_EQ(c.screen, "fullscreen");
+  EXPECT_EQ(c.loudspeaker_device, "HDA Intel PCH");
+  EXPECT_FALSE(c.record);
+  EXPECT_EQ(c.health_interval_s, 5);
+  // Relative paths are the configuration file's folder's.
+  EXPECT_EQ(c.script.lexically_normal(), (kConfig / "../scripts/dubrovnik.aiml").lexically_normal());
+  EXPECT_TRUE(std::filesystem::exists(c.script));
+}
+
+TEST(KioskConfig, EveryBadFieldIsNamedWithItsLineAndAllAreListed) {
+  const std::string text = R"({
+  "format": "dubravka-kiosk",
+  "version": 1,
+  "cameras": [
+    {"source": "/dev/video0", "fps": 500,
+     "areas": {"middle": [0, 0, 10, 10], "left": [0, 0, 900, 10]}}
+  ],
+  "microphones": [
+    {"area": "left", "device": "2", "chanel": 1},
+    {"area": "left", "file": "a.wav", "device": "USB"}
+  ],
+  "screen": {"mode": "big", "size": "huge"},
+  "loudspeakr": {},
+  "character": "nobody",
+  "health_interval_s": "often"
+})";
+  const auto p = problems_of(text);
+  EXPECT_TRUE(has(p, 5, "changes across reboots")) << dump(p);
+  EXPECT_TRUE(has(p, 5, "outside [1, 240]")) << dump(p);
+  EXPECT_TRUE(has(p, 6, "must be left or right")) << dump(p);
+  EXPECT_TRUE(has(p, 6, "outside the 640x480 frame")) << dump(p);
+  EXPECT_TRUE(has(p, 9, "device number")) << dump(p);
+  EXPECT_TRUE(has(p, 9, "unknown field 'chanel'")) << dump(p);
+  EXPECT_TRUE(has(p, 10, "two microphones serve area 'left'")) << dump(p);
+  EXPECT_TRUE(has(p, 10, "either 'device' or 'file'")) << dump(p);
+  EXPECT_TRUE(has(p, 12, "must be window, fullscreen or none")) << dump(p);
+  EXPECT_TRUE(has(p, 12, "WIDTHxHEIGHT")) << dump(p);
+  EXPECT_TRUE(has(p, 13, "unknown field 'loudspeakr'")) << dump(p);
+  EXPECT_TRUE(has(p, 14, "no rig profile 'nobody'")) << dump(p);
+  EXPECT_TRUE(has(p, 15, "must be a number")) << dump(p);
+  for (const auto& d : p) EXPECT_EQ(d.file, "/etc/dubravka/kiosk.json");
+}
+
+TEST(KioskConfig, SyntaxErrorsGiveLineAndColumn) {
+  const auto p = problems_of("{\n  \"format\": \"dubravka-kiosk\",\n  \"version\": 1\n  \"cameras\": []\n}\n");
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0].line, 4) << dump(p);
+  EXPECT_GT(p[0].column, 0);
+  EXPECT_NE(p[0].reason.find("not valid JSON"), std::string::npos);
+  EXPECT_EQ(problems_of("").size(), 1u);
+  EXPECT_EQ(problems_of("[]").size(), 1u);
+  EXPECT_TRUE(has(problems_of(R"({"format": "dubravka-kiosk", "version": 2, "cameras": [{"source": "file:a.mp4"}]})"), 1, "version 2"));
+  EXPECT_TRUE(has(problems_of(R"({"format": "dubravka-kiosk", "version": 1})"), 1, "no camera and no microphone"));
+}
+
+TEST(KioskConfig, CheckConfigPrintsWhatWouldBeOpenedAndExits) {
+  auto r = test::run("run --config " + (kConfig / "kiosk.files.json").string() + " --check-config");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("camera front: loop:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("looping"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("microphone left: audio file"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("recording: off (nothing is stored)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("configuration ok"), std::string::npos) << r.output;
+  // A device that is not there now is a warning about this machine, not an error in the file.
+  r = test::run("run --config " + (kConfig / "kiosk.example.json").string() + " --check-config");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("is not there now"), std::string::npos) << r.output;
+  // A bad file: exit 2, every problem as file:line: reason.
+  const auto bad = test::ops_dir("config") / "bad.json";
+  std::ofstream(bad) << "{\n  \"format\": \"dubravka-kiosk\",\n  \"version\": 1,\n  \"cameras\": [{\"source\": \"device:0\"}],\n  \"colour\": 1\n}\n";
+  r = test::run("run --config " + bad.string() + " --check-config");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find(bad.string() + ":4: cameras[0].source"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(bad.string() + ":5: colour: unknown field"), std::string::npos) << r.output;
+}
+
+}  // namespace
