@@ -5,6 +5,7 @@ dubravka_module(dubravka_core
     src/clock.cpp
     src/diagnostic.cpp
     src/event_log.cpp
+    src/health_messages.cpp
     src/json_checker.cpp
     src/json_locate.cpp
     src/local_bus.cpp

@@ -7,6 +7,7 @@ dubravka_module(dubravka_kiosk
     src/config.cpp
     src/config_check.cpp
     src/gaze_share.cpp
+    src/health.cpp
     src/kiosk.cpp
     src/kiosk_view.cpp
     src/kiosk_window.cpp

@@ -15,6 +15,7 @@
 
 #include "dubravka/app/commands.hpp"
 #include "dubravka/kiosk/config.hpp"
+#include "dubravka/kiosk/health.hpp"
 #include "dubravka/kiosk/kiosk.hpp"
 #include "dubravka/kiosk/kiosk_inputs.hpp"
 #include "dubravka/kiosk/kiosk_view.hpp"
@@ -235,6 +236,13 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
     return 2;
   }
   for (const std::string& w : kiosk->warnings()) std::cerr << "dubravka run: " << w << "\n";
+  // Health every few seconds on the bus (and so in the event log); a stalled stage is named.
+  kiosk::HealthOptions health_options;
+  health_options.interval = from_seconds(config.health_interval_s);
+  for (const auto& c : cameras) health_options.cameras.push_back(c.id);
+  for (const auto& m : mics) health_options.microphones.push_back(m.id);
+  kiosk::HealthMonitor health(bus, clock, health_options);
+  health.start();
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   for (auto& r : runners) r->start();
@@ -248,6 +256,7 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
   auto pipeline = [&] {
     while (!g_stop && (args.seconds <= 0 || to_seconds(clock.now() - start) < args.seconds)) {
       kiosk->tick();
+      health.heartbeat();
       const auto lines = kiosk->spoken();
       for (; printed < lines.size(); ++printed)
         std::cout << "[" << to_seconds(lines[printed].time - start) << " s] to " << lines[printed].utterance.addressee << ": "
@@ -271,6 +280,7 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
     }
   }
   if (!drawn) pipeline();
+  health.stop();
   for (auto& r : runners) r->stop();
   capture.stop();
   for (auto& r : runners) r->join();

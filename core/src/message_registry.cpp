@@ -1,6 +1,7 @@
 #include "dubravka/core/message_registry.hpp"
 
 #include "dubravka/core/behaviour_messages.hpp"
+#include "dubravka/core/health_messages.hpp"
 #include "dubravka/core/media.hpp"
 #include "dubravka/core/perception_messages.hpp"
 #include "dubravka/core/pose.hpp"
@@ -32,6 +33,8 @@ MessageRegistry MessageRegistry::with_core_types() {
   registry.add<RecognitionGrammar>();
   registry.add<AgentAudio>();
   registry.add<CharacterPose>();
+  registry.add<Health>();
+  registry.add<Fault>();
   return registry;
 }
 

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "cli_support.hpp"
+#include "dubravka/core/health_messages.hpp"
 #include "dubravka/core/media.hpp"
 #include "dubravka/core/perception_messages.hpp"
 #include "ops_support.hpp"
@@ -43,6 +44,16 @@ TEST(RunLive, AVideoFileAsTheCameraIsPlayedAtItsRateAndTheVisitorIsSeen) {
   EXPECT_NEAR(span, (static_cast<double>(frames.size()) - 1) / 10, 0.05);
   EXPECT_TRUE(arrival) << "the visitor who walks in at 3 s was never seen";
   EXPECT_GT(test::count_type(messages, std::string(AudioBlock::kType)), 500);  // 2 x 50 blocks/s
+  // Health every 5 s: the camera at about 10 frames/s, both microphones running.
+  std::vector<Health> health;
+  for (const auto& m : messages)
+    if (const auto* h = m.get<Health>()) health.push_back(*h);
+  ASSERT_GE(health.size(), 1u);
+  ASSERT_EQ(health[0].cameras.size(), 1u);
+  EXPECT_NEAR(health[0].cameras[0].fps, 10, 1.5);
+  ASSERT_EQ(health[0].microphones.size(), 2u);
+  EXPECT_NE(health[0].microphones[0].state.find("running"), std::string::npos) << health[0].microphones[0].state;
+  EXPECT_TRUE(health[0].stalled.empty());
 }
 
 }  // namespace

@@ -22,5 +22,7 @@ inline constexpr std::string_view kUtterance = "dialogue.utterance";
 inline constexpr std::string_view kBml = "output.bml";
 inline constexpr std::string_view kRealizerFeedback = "realizer.feedback";
 inline constexpr std::string_view kPose = "realizer.pose";
+inline constexpr std::string_view kHealth = "kiosk.health";
+inline constexpr std::string_view kFault = "kiosk.fault";
 
 }  // namespace dubravka::types
