@@ -13,7 +13,9 @@ dubravka_module(dubravka_app
     src/play_realization.cpp
     src/play_timeline.cpp
     src/play_window.cpp
+    src/command_record.cpp
     src/command_render.cpp
+    src/live_devices.cpp
     src/command_replay.cpp
     src/command_run.cpp
     src/command_session.cpp

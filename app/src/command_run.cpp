@@ -27,6 +27,7 @@
 #include "dubravka/core/paths.hpp"
 #include "dubravka/perception/camera.hpp"
 #include "dubravka/perception/user_areas.hpp"
+#include "live_devices.hpp"
 #include "replay.hpp"
 
 namespace dubravka::app {
@@ -81,59 +82,10 @@ std::vector<std::filesystem::path> video_devices() {
   return found;
 }
 
-// "left=USB Mic:1" -> microphone left, device "USB Mic", channel 1. "left=file:mic.wav" (or
-// "loop:mic.wav") is a WAV file standing in for the device, delivered in real time.
-bool parse_mic(const std::string& spec, kiosk::MicrophoneConfig& mic, std::string& error) {
-  const auto eq = spec.find('=');
-  if (eq == std::string::npos || eq == 0) {
-    error = "--mic '" + spec + "': expected AREA=DEVICE[:CHANNEL], e.g. left=default:0, or AREA=file:FILE.wav";
-    return false;
-  }
-  mic.area = spec.substr(0, eq);
-  std::string device = spec.substr(eq + 1);
-  const auto colon = device.rfind(':');
-  bool channel_given = false;
-  if (colon != std::string::npos && colon + 1 < device.size() &&
-      device.find_first_not_of("0123456789", colon + 1) == std::string::npos) {
-    mic.channel = std::stoi(device.substr(colon + 1));
-    channel_given = true;
-    device = device.substr(0, colon);
-  }
-  for (std::string prefix : {"file:", "loop:"})
-    if (device.rfind(prefix, 0) == 0) {
-      mic.file = device.substr(prefix.size());
-      mic.loop = prefix == "loop:";
-      if (!channel_given) mic.channel = -1;  // a file's channels mixed
-    }
-  mic.device = device.empty() ? "default" : device;
-  return true;
-}
-
-std::unique_ptr<asr::AudioSource> make_mic(const kiosk::MicrophoneConfig& mic, Clock& clock) {
-  const asr::SourceSpec spec{mic.area, mic.area};
-  if (!mic.file.empty()) return std::make_unique<asr::FileDeviceSource>(mic.file, spec, clock, mic.channel, mic.loop);
-  asr::PortAudioOptions options;
-  options.device = mic.device;
-  options.channel = mic.channel;
-  return std::make_unique<asr::PortAudioSource>(spec, options, clock);
-}
-
 // The command-line options as a configuration (the one path a kiosk is set up by). False and `error`
 // for a bad option.
 bool config_from_args(const RunArgs& args, const std::vector<std::string>& camera_specs, kiosk::KioskConfig& config, std::string& error) {
-  for (std::size_t i = 0; i < camera_specs.size(); ++i) {
-    kiosk::CameraConfig c;
-    c.id = i == 0 ? "front" : "camera" + std::to_string(i);
-    c.source = camera_specs[i];
-    config.cameras.push_back(std::move(c));
-  }
-  std::vector<std::string> mic_specs = args.mics;
-  if (mic_specs.empty()) mic_specs = {"left=default:0", "right=default:1"};
-  for (const std::string& m : mic_specs) {
-    kiosk::MicrophoneConfig mic;
-    if (!parse_mic(m, mic, error)) return false;
-    config.microphones.push_back(std::move(mic));
-  }
+  if (!devices_from_args({camera_specs, args.mics, args.areas}, config, error)) return false;
   config.loudspeaker = !args.no_audio;
   config.loudspeaker_device = args.audio_device;
   config.screen = args.headless ? "none" : args.drawn.fullscreen ? "fullscreen" : "window";
@@ -174,46 +126,16 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
     }
     log->attach(bus);
   }
-  // Cameras: the first is "front" (its user areas are the kiosk's left and right).
-  std::vector<CameraSpec> cameras;
-  std::vector<std::unique_ptr<perception::CameraRunner>> runners;
-  for (const kiosk::CameraConfig& c : config.cameras) {
-    perception::DeviceOptions device;
-    device.width = c.width;
-    device.height = c.height;
-    device.fps = c.fps;
-    CameraSpec spec;
-    spec.id = c.id;
-    spec.width = c.width;
-    spec.height = c.height;
-    spec.fps = c.fps;
-    // A video file stands in for a camera: delivered at its own rate on the clock, its areas in its size.
-    perception::FileOptions file;
-    file.pace = &clock;
-    if (const auto video = perception::video_file_of(c.source); !video.empty())
-      if (const auto size = perception::video_file_size(video)) std::tie(spec.width, spec.height) = *size;
-    try {
-      const bool first = &c == &config.cameras.front();
-      spec.areas = !c.areas.empty()                   ? c.areas
-                   : first && !args.areas.empty() ? perception::parse_areas(args.areas, spec.width, spec.height)
-                                                  : perception::default_areas(spec.width, spec.height);
-      runners.push_back(std::make_unique<perception::CameraRunner>(perception::make_source(c.source, c.id, clock, device, file), bus, clock));
-    } catch (const std::exception& e) {
-      std::cerr << "dubravka run: camera '" << c.source << "': " << e.what() << "\n";
-      return 2;
-    }
-    cameras.push_back(std::move(spec));
+  // Cameras (the first is "front": its user areas are the kiosk's left and right) and microphones.
+  std::unique_ptr<LiveDevices> devices;
+  try {
+    devices = std::make_unique<LiveDevices>(config, bus, clock);
+  } catch (const std::exception& e) {
+    std::cerr << "dubravka run: " << e.what() << "\n";
+    return 2;
   }
-  // Microphones: one per user area.
-  std::vector<MicrophoneSpec> mics;
-  asr::Capture capture(bus, clock);
-  for (const kiosk::MicrophoneConfig& m : config.microphones) {
-    MicrophoneSpec spec;
-    spec.id = m.area;
-    spec.area = m.area;
-    mics.push_back(spec);
-    capture.add(make_mic(m, clock));
-  }
+  const std::vector<CameraSpec>& cameras = devices->cameras();
+  const std::vector<MicrophoneSpec>& mics = devices->microphones();
   KioskInputOptions input_options;
   input_options.deterministic = false;
   std::unique_ptr<KioskInputs> inputs;
@@ -245,8 +167,7 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
   health.start();
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  for (auto& r : runners) r->start();
-  capture.start();
+  devices->start();
   std::cerr << "dubravka run: live with " << cameras.size() << " camera(s) and " << mics.size() << " microphone(s); ";
   if (args.seconds > 0) std::cerr << "stops after " << args.seconds << " s or ";
   std::cerr << "Ctrl-C ends\n";
@@ -281,9 +202,7 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
   }
   if (!drawn) pipeline();
   health.stop();
-  for (auto& r : runners) r->stop();
-  capture.stop();
-  for (auto& r : runners) r->join();
+  devices->stop();
   inputs->finish();
   bus.shutdown();
   if (log) log->close();

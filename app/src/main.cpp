@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   dubravka::app::add_render_command(root, exit_code);
   dubravka::app::add_replay_command(root, exit_code);
   dubravka::app::add_run_command(root, exit_code);
+  dubravka::app::add_record_command(root, exit_code);
   dubravka::app::add_session_command(root, exit_code);
   dubravka::app::add_speech_command(root, exit_code);
   dubravka::app::add_timeline_command(root, exit_code);

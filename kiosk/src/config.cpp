@@ -6,6 +6,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -277,6 +278,16 @@ KioskConfig parse_kiosk_config(std::string_view text, const std::filesystem::pat
     std::string what = e.what();
     if (const auto p = what.find("syntax error"); p != std::string::npos) what = what.substr(p);
     throw InputError(Diagnostic{file, line, column, "not valid JSON: " + what});
+  } catch (const json::exception& e) {
+    // A number too large for a double (found by the fuzzer): the message quotes it, which finds its line.
+    std::string what = e.what();
+    int line = 0, column = 0;
+    if (const auto q = what.find('\''); q != std::string::npos)
+      if (const auto q2 = what.find('\'', q + 1); q2 != std::string::npos)
+        if (const auto at = text.find(what.substr(q + 1, q2 - q - 1)); at != std::string_view::npos)
+          std::tie(line, column) = line_column_at(text, at);
+    if (const auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
+    throw InputError(Diagnostic{file, line, column, "not usable JSON: " + what});
   }
   Reader r(text, file);
   KioskConfig config;

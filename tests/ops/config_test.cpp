@@ -97,6 +97,11 @@ TEST(KioskConfig, SyntaxErrorsGiveLineAndColumn) {
   EXPECT_GT(p[0].column, 0);
   EXPECT_NE(p[0].reason.find("not valid JSON"), std::string::npos);
   EXPECT_EQ(problems_of("").size(), 1u);
+  // Found by the fuzzer: a number beyond a double's range threw past the parser's error handling.
+  const auto huge = problems_of("{\n  \"version\": 1,\n  \"health_interval_s\": 8880.80E249571729\n}");
+  ASSERT_EQ(huge.size(), 1u);
+  EXPECT_EQ(huge[0].line, 3) << dump(huge);
+  EXPECT_NE(huge[0].reason.find("number overflow"), std::string::npos) << dump(huge);
   EXPECT_EQ(problems_of("[]").size(), 1u);
   EXPECT_TRUE(has(problems_of(R"({"format": "dubravka-kiosk", "version": 2, "cameras": [{"source": "file:a.mp4"}]})"), 1, "version 2"));
   EXPECT_TRUE(has(problems_of(R"({"format": "dubravka-kiosk", "version": 1})"), 1, "no camera and no microphone"));

@@ -12,6 +12,7 @@ void add_check_command(CLI::App& root, int& exit_code);
 void add_eval_dialogue_command(CLI::App& root, int& exit_code);
 void add_perceive_command(CLI::App& root, int& exit_code);
 void add_play_command(CLI::App& root, int& exit_code);
+void add_record_command(CLI::App& root, int& exit_code);
 void add_render_command(CLI::App& root, int& exit_code);
 void add_replay_command(CLI::App& root, int& exit_code);
 void add_run_command(CLI::App& root, int& exit_code);

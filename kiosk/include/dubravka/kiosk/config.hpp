@@ -24,6 +24,7 @@ struct CameraConfig {
   int width = 640, height = 480;  // asked of a device; a file's own size is used for files
   double fps = 30;
   std::vector<UserArea> areas;    // empty: the left and right halves
+  std::string areas_spec;         // --areas text instead, read against the camera's real size
   int line = 0;
 };
 
