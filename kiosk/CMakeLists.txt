@@ -16,6 +16,7 @@ dubravka_module(dubravka_kiosk
     src/view_inset.cpp
     src/view_stage.cpp
     src/kiosk_inputs.cpp
+    src/script_watch.cpp
     src/recorder.cpp
     src/session_check.cpp
     src/session_check_actions.cpp

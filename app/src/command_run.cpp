@@ -16,6 +16,7 @@
 #include "dubravka/app/commands.hpp"
 #include "dubravka/kiosk/config.hpp"
 #include "dubravka/kiosk/health.hpp"
+#include "dubravka/kiosk/script_watch.hpp"
 #include "dubravka/kiosk/kiosk.hpp"
 #include "dubravka/kiosk/kiosk_inputs.hpp"
 #include "dubravka/kiosk/kiosk_view.hpp"
@@ -165,6 +166,8 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
   for (const auto& m : mics) health_options.microphones.push_back(m.id);
   kiosk::HealthMonitor health(bus, clock, health_options);
   health.start();
+  // The author edits the script on site: a good one takes over when nobody is mid-sentence.
+  kiosk::ScriptWatcher script_watch(*kiosk, bus, clock, config.script);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   devices->start();
@@ -176,6 +179,7 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
   std::size_t printed = 0;
   auto pipeline = [&] {
     while (!g_stop && (args.seconds <= 0 || to_seconds(clock.now() - start) < args.seconds)) {
+      script_watch.poll();
       kiosk->tick();
       health.heartbeat();
       const auto lines = kiosk->spoken();

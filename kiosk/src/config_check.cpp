@@ -96,7 +96,7 @@ std::string describe(const KioskConfig& config) {
   if (config.screen != "none") out << " on the " << config.monitor << " monitor" << (config.inset ? ", camera inset" : "");
   out << "\n";
   out << "character: " << config.character << ", voice " << config.voice << "\n";
-  out << "script: " << config.script.string() << "\n";
+  out << "script: " << config.script.string() << " (watched: a changed script takes over when nobody is mid-sentence)\n";
   out << "event logs: " << (config.log_folder.empty() ? "none" : config.log_folder.string() + "/kiosk-<start time>-events.jsonl") << "\n";
   out << "recording: ";
   if (config.record) out << "on, into " << config.record_folder.string() << ", " << config.record_max_minutes << " min per recording";

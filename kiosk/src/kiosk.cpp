@@ -1,9 +1,11 @@
 #include "dubravka/kiosk/kiosk.hpp"
 
+#include <map>
 #include <mutex>
 #include <stdexcept>
 
 #include "dubravka/core/message_types.hpp"
+#include "dubravka/core/speech_messages.hpp"
 #include "dubravka/dialogue/bus_adapter.hpp"
 #include "dubravka/dialogue/engine.hpp"
 #include "dubravka/dialogue/script.hpp"
@@ -19,7 +21,8 @@ struct Kiosk::Stages {
   Stages(Bus& bus, Clock& clock, const KioskOptions& options)
       : bus(bus),
         clock(clock),
-        engine(dialogue::require_usable_script(options.script), clock, engine_options(bus, options)),
+        options(options),
+        engine(std::make_unique<dialogue::Engine>(dialogue::require_usable_script(options.script), clock, engine_options(bus, options))),
         speech(speech_timing(options, speech_cache, warnings)),
         realizer(clock, *speech, realizer_options(options)) {
     // The realizer listens first, so BML that the dialogue sends on arrival is realized at once.
@@ -52,9 +55,8 @@ struct Kiosk::Stages {
           }
         },
         now));
-    dialogue::BusAdapterOptions speaking;
-    speaking.speaks = true;  // utterances when they play, one resumption per interruption, turn-taking
-    adapter = std::make_unique<dialogue::BusAdapter>(engine, bus, clock, speaking);
+    adapter = std::make_unique<dialogue::BusAdapter>(*engine, bus, clock, adapter_options());
+    watch_visitor_speech();
     // realizer.pose at a fixed rate whatever draws it (or nothing): what render draws and what the gaze
     // measure reads. Without the rig the kiosk goes on without poses.
     if (options.pose_fps > 0) {
@@ -69,6 +71,11 @@ struct Kiosk::Stages {
     for (auto& s : subscriptions) s.unsubscribe();
   }
 
+  static dialogue::BusAdapterOptions adapter_options() {
+    dialogue::BusAdapterOptions speaking;
+    speaking.speaks = true;  // utterances when they play, one resumption per interruption, turn-taking
+    return speaking;
+  }
   static dialogue::EngineOptions engine_options(Bus& bus, const KioskOptions& options) {
     dialogue::EngineOptions o;
     o.seed = options.seed;
@@ -108,7 +115,15 @@ struct Kiosk::Stages {
   std::vector<std::string> warnings;
   std::shared_ptr<realizer::speech::SpeechCache> speech_cache;
   std::unique_ptr<realizer::motion::GestureLexicon> lexicon;
-  dialogue::Engine engine;
+  KioskOptions options;
+  std::unique_ptr<dialogue::Engine> engine;
+  // Script reloading (script_watch.cpp): the next script, waiting for an idle moment.
+  std::shared_ptr<const dialogue::Script> next_script;
+  std::map<std::string, bool> visitor_speaking;
+  std::filesystem::path next_script_file;
+  std::function<void(const std::filesystem::path&)> script_swapped;
+  void watch_visitor_speech();
+  bool swap_script_when_idle();
   std::unique_ptr<realizer::SpeechTiming> speech;
   realizer::Realizer realizer;
   std::unique_ptr<realizer::speech::SpeechPlayer> player;
@@ -120,12 +135,41 @@ struct Kiosk::Stages {
   std::vector<SpokenLine> spoken;
 };
 
+void Kiosk::Stages::watch_visitor_speech() {
+  SubscribeOptions now;
+  now.name = "kiosk visitor speech";
+  now.delivery = Delivery::Inline;
+  subscriptions.push_back(bus.subscribe(std::string(types::kSpeechActivity), [this](const Message& m) {
+    if (const auto* a = m.get<SpeechActivity>()) {
+      std::lock_guard lock(mutex);
+      visitor_speaking[a->area] = a->speaking;
+    }
+  }, now));
+}
+
+// The staged script takes over once nobody is mid-sentence: the agent silent, no visitor speaking.
+bool Kiosk::Stages::swap_script_when_idle() {
+  {
+    std::lock_guard lock(mutex);
+    for (const auto& [area, speaking] : visitor_speaking)
+      if (speaking) return false;
+  }
+  if (!realizer.idle()) return false;
+  adapter.reset();  // the old engine hears nothing more
+  engine = std::make_unique<dialogue::Engine>(std::move(next_script), clock, engine_options(bus, options));
+  adapter = std::make_unique<dialogue::BusAdapter>(*engine, bus, clock, adapter_options());
+  next_script.reset();
+  if (script_swapped) script_swapped(next_script_file);
+  return true;
+}
+
 Kiosk::Kiosk(Bus& bus, Clock& clock, KioskOptions options)
     : stages_(std::make_unique<Stages>(bus, clock, options)) {}
 
 Kiosk::~Kiosk() = default;
 
 void Kiosk::tick() {
+  if (stages_->next_script) stages_->swap_script_when_idle();
   stages_->adapter->poll();
   stages_->realizer.update();
   if (stages_->poses) stages_->poses->advance();
@@ -158,8 +202,19 @@ std::vector<std::string> Kiosk::warnings() const {
   return all;
 }
 
-std::string Kiosk::dialogue_state() const { return stages_->engine.state(); }
+std::string Kiosk::dialogue_state() const { return stages_->engine->state(); }
 
 bool Kiosk::realizer_idle() const { return stages_->realizer.idle(); }
+
+void Kiosk::stage_script(const std::filesystem::path& file) {
+  stages_->next_script = dialogue::require_usable_script(file);  // throws InputError: nothing changes
+  stages_->next_script_file = file;
+}
+
+bool Kiosk::script_pending() const { return stages_->next_script != nullptr; }
+
+void Kiosk::on_script_swapped(std::function<void(const std::filesystem::path&)> callback) {
+  stages_->script_swapped = std::move(callback);
+}
 
 }  // namespace dubravka::kiosk

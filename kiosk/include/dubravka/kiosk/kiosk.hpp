@@ -3,6 +3,7 @@
 // render. This object owns the stages after the inputs; the command that creates it connects the sources
 // (live devices or a recorded session) and calls tick() as time passes.
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -52,6 +53,14 @@ class Kiosk {
   std::vector<std::string> warnings() const;
   std::string dialogue_state() const;
   bool realizer_idle() const;
+
+  // Script reloading (issue 19, script_watch.cpp): checks `file` and, when usable, lets it take over at
+  // the next idle moment (the agent silent, no visitor speaking), from its first state. Throws
+  // InputError naming every problem; the running script then stays.
+  void stage_script(const std::filesystem::path& file);
+  bool script_pending() const;
+  // Called (on the ticking thread) when a staged script has taken over.
+  void on_script_swapped(std::function<void(const std::filesystem::path&)> callback);
 
   struct Stages;
 
