@@ -57,6 +57,7 @@ struct RunArgs {
   bool headless = false;             // never a window: replays go into a video
   std::string config;                // --config kiosk.json
   bool check_config = false;         // print what would be opened and exit
+  double health_interval = 5;        // seconds between health reports (the configuration's when given)
   ReplayArgs drawn;                  // the view: --out, --window, --fullscreen, --inset, --size ...
 };
 
@@ -93,6 +94,7 @@ bool config_from_args(const RunArgs& args, const std::vector<std::string>& camer
   config.size = args.drawn.view.size;
   config.inset = args.drawn.view.inset;
   config.voice = args.voice;
+  config.health_interval_s = args.health_interval;
   config.script = args.script.empty() ? project_dir() / "scripts/dubrovnik.aiml" : std::filesystem::path(args.script);
   return true;
 }
@@ -304,6 +306,7 @@ void add_run_command(CLI::App& root, int& exit_code) {
   cmd->add_option("--timeline", args->timeline, "Replay: write the session timeline page to FILE (default: beside --log, e.g. build/kiosk-timeline.html)");
   cmd->add_flag("--headless", args->headless, "Never open a window: a replay is drawn into --out (default build/kiosk.mp4)");
   cmd->add_option("--config", args->config, "Kiosk configuration file (JSON, see config/kiosk.example.json): devices, screen, script, logs, recording");
+  cmd->add_option("--health-interval", args->health_interval, "Live: seconds between kiosk.health reports")->check(CLI::Range(0.5, 3600.0))->capture_default_str();
   cmd->add_flag("--check-config", args->check_config, "Check the configuration (or the options), print what would be opened, and exit");
   add_view_options(*cmd, args->drawn);
   cmd->callback([args, &exit_code] { exit_code = run_kiosk(*args); });

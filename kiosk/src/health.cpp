@@ -107,6 +107,9 @@ HealthMonitor::HealthMonitor(Bus& bus, Clock& clock, HealthOptions options)
       case SourceStatus::State::Ended: state = "ended"; break;
       case SourceStatus::State::Failed: state = "failed: " + st->detail; break;
     }
+    // A device that ends while the kiosk runs is worth a line in the journal: it sees or hears less.
+    if (st->state == SourceStatus::State::Ended)
+      spdlog::warn("kiosk: {} ended ({}); the kiosk goes on without it", st->device, st->detail);
     std::lock_guard lock(state_->mutex);
     const TimePoint now = clock_.now();
     if (st->device.rfind("camera.", 0) == 0) {
