@@ -8,6 +8,12 @@ target_link_libraries(bench_session PRIVATE dubravka_core benchmark::benchmark)
 target_compile_definitions(bench_session PRIVATE DUBRAVKA_TEST_DATA="${CMAKE_SOURCE_DIR}/tests")
 dubravka_target_defaults(bench_session)
 
+# The kiosk soak (issue 19): a plain program with --minutes, not a Google Benchmark loop.
+add_executable(bench_soak soak_bench.cpp)
+target_link_libraries(bench_soak PRIVATE dubravka_core dubravka_kiosk CLI11::CLI11)
+target_compile_definitions(bench_soak PRIVATE DUBRAVKA_TEST_DATA="${CMAKE_SOURCE_DIR}/tests")
+dubravka_target_defaults(bench_soak)
+
 foreach(module dialogue realizer perception asr render)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt AND NOT module IN_LIST DUBRAVKA_STUB_TESTS)
     add_subdirectory(${module})

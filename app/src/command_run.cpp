@@ -16,6 +16,7 @@
 #include "dubravka/app/commands.hpp"
 #include "dubravka/kiosk/config.hpp"
 #include "dubravka/kiosk/health.hpp"
+#include "dubravka/kiosk/recorder.hpp"
 #include "dubravka/kiosk/script_watch.hpp"
 #include "dubravka/kiosk/kiosk.hpp"
 #include "dubravka/kiosk/kiosk_inputs.hpp"
@@ -114,6 +115,15 @@ std::filesystem::path log_in(const std::filesystem::path& folder, TimePoint star
   return folder / ("kiosk-" + stamp + "Z-events.jsonl");
 }
 
+// --log FILE takes everything. The log folder of a kiosk that runs for months takes what happened
+// (users, speech, dialogue, behaviour, device states, health and faults), not every frame and audio
+// block (about 15 GB a day): kiosk.health says how the devices were.
+void attach_log(EventLogWriter& log, Bus& bus, bool folder) {
+  if (!folder) return log.attach(bus);
+  for (const char* pattern : {"input.users", "input.speech.*", "input.source.*", "dialogue.*", "output.bml", "realizer.feedback", "kiosk.*"})
+    log.attach(bus, pattern);
+}
+
 int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
   SystemClock clock;
   LocalBus bus;
@@ -127,7 +137,7 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
       std::cerr << "dubravka run: " << e.diagnostics().front().to_string() << "\n";
       return 2;
     }
-    log->attach(bus);
+    attach_log(*log, bus, args.log.empty());
   }
   // Cameras (the first is "front": its user areas are the kiosk's left and right) and microphones.
   std::unique_ptr<LiveDevices> devices;
@@ -139,6 +149,19 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
   }
   const std::vector<CameraSpec>& cameras = devices->cameras();
   const std::vector<MicrophoneSpec>& mics = devices->microphones();
+  // The configuration's recording policy (opt-in): the day's sessions into record_folder/<start time>.
+  std::unique_ptr<kiosk::SessionRecorder> recorder;
+  if (config.record) {
+    kiosk::RecorderOptions options;
+    options.max_duration = from_seconds(60 * config.record_max_minutes);
+    const auto dir = config.record_folder / log_in({}, clock.now()).filename().string().substr(0, 22);
+    try {
+      recorder = std::make_unique<kiosk::SessionRecorder>(bus, clock, dir, cameras, mics, options);
+      std::cerr << "dubravka run: recording into " << dir.string() << "\n";
+    } catch (const std::exception& e) {
+      std::cerr << "dubravka run: not recording: " << e.what() << "\n";
+    }
+  }
   KioskInputOptions input_options;
   input_options.deterministic = false;
   std::unique_ptr<KioskInputs> inputs;
@@ -178,12 +201,25 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
   std::cerr << "Ctrl-C ends\n";
   if (log) std::cerr << "dubravka run: event log " << log_file << "\n";
   const TimePoint start = clock.now();
+  std::string log_day = format_iso8601(start).substr(0, 10);
   std::size_t printed = 0;
   auto pipeline = [&] {
     while (!g_stop && (args.seconds <= 0 || to_seconds(clock.now() - start) < args.seconds)) {
       script_watch.poll();
       kiosk->tick();
       health.heartbeat();
+      // A new event log every day (UTC): old days can be compressed and removed (packaging/).
+      if (log && args.log.empty() && format_iso8601(clock.now()).substr(0, 10) != log_day) {
+        log_day = format_iso8601(clock.now()).substr(0, 10);
+        try {
+          auto next = std::make_unique<EventLogWriter>(log_in(config.log_folder, clock.now()));
+          attach_log(*next, bus, true);
+          log->close();
+          log = std::move(next);
+        } catch (const std::exception& e) {
+          kiosk::report_fault(bus, clock, "event log", true, std::string("cannot start the day's event log: ") + e.what());
+        }
+      }
       const auto lines = kiosk->spoken();
       for (; printed < lines.size(); ++printed)
         std::cout << "[" << to_seconds(lines[printed].time - start) << " s] to " << lines[printed].utterance.addressee << ": "
@@ -209,6 +245,10 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
   if (!drawn) pipeline();
   health.stop();
   devices->stop();
+  if (recorder) {
+    const kiosk::RecordingResult r = recorder->finish();
+    std::cerr << "dubravka run: recorded " << r.seconds << " s into " << r.dir.string() << (r.stopped_early ? " (stopped early: " + r.reason + ")" : "") << "\n";
+  }
   inputs->finish();
   bus.shutdown();
   if (log) log->close();

@@ -1,0 +1,143 @@
+// Soak (issue 19): recorded sessions replayed in a loop through the whole pipeline (perception, ASR,
+// dialogue, realizer with espeak-ng speech, pose stream), as fast as it runs, for --minutes. After
+// every loop: resident memory, open file descriptors, threads, and the answer latency (from the end
+// of a visitor's speech to the agent's next line) per session. The targets: memory growth under 5 MB
+// after the first loop, no growth in answer latency, no descriptor or thread leaked.
+//   bench_soak [--minutes 60] [--session DIR]...
+#include <dirent.h>
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <mutex>
+
+#include <CLI/CLI.hpp>
+
+#include "dubravka/core/local_bus.hpp"
+#include "dubravka/core/message_types.hpp"
+#include "dubravka/core/session_reader.hpp"
+#include "dubravka/core/speech_messages.hpp"
+#include "dubravka/kiosk/health.hpp"
+#include "dubravka/kiosk/kiosk.hpp"
+#include "dubravka/kiosk/kiosk_inputs.hpp"
+
+using namespace dubravka;
+
+namespace {
+
+int count_entries(const char* dir) {
+  int n = 0;
+  if (DIR* d = ::opendir(dir)) {
+    while (const dirent* e = ::readdir(d)) n += e->d_name[0] != '.';
+    ::closedir(d);
+  }
+  return n - (std::string(dir) == "/proc/self/fd" ? 1 : 0);  // opendir's own descriptor
+}
+
+struct LoopResult {
+  double latency_s = 0;  // mean over the turns
+  int turns = 0;
+  int lines = 0;
+};
+
+// One replay of `session` through the kiosk's stages, as `dubravka replay` does.
+LoopResult replay_once(const Session& session, const std::filesystem::path& script) {
+  VirtualClock clock(session.start);
+  LocalBus bus;
+  kiosk::KioskInputs inputs(bus, clock, session.cameras, session.microphones);
+  kiosk::KioskOptions options;
+  options.script = script;
+  kiosk::Kiosk kiosk(bus, clock, options);
+  kiosk.tick_on_frames();
+  std::mutex mutex;
+  std::vector<TimePoint> speech_ends, lines;
+  SubscribeOptions o;
+  o.delivery = Delivery::Inline;
+  auto a = bus.subscribe(std::string(types::kSpeechActivity), [&](const Message& m) {
+    if (const auto* s = m.get<SpeechActivity>(); s && !s->speaking) {
+      std::lock_guard lock(mutex);
+      speech_ends.push_back(m.origin);
+    }
+  }, o);
+  auto u = bus.subscribe(std::string(types::kUtterance), [&](const Message& m) {
+    std::lock_guard lock(mutex);
+    lines.push_back(m.origin);
+  }, o);
+  replay_session(session, bus, clock);
+  inputs.finish();
+  kiosk.tick();
+  bus.shutdown();
+  // Each end of speech answered by the next line (several ends before one line: one turn, from the last).
+  LoopResult r;
+  r.lines = static_cast<int>(lines.size());
+  double sum = 0;
+  std::size_t li = 0;
+  for (std::size_t i = 0; i < speech_ends.size(); ++i) {
+    while (li < lines.size() && lines[li] < speech_ends[i]) ++li;
+    if (li == lines.size()) break;
+    if (i + 1 < speech_ends.size() && speech_ends[i + 1] < lines[li]) continue;
+    const double l = to_seconds(lines[li] - speech_ends[i]);
+    if (l > 10) continue;  // not an answer: the next line came from a timer long after
+    sum += l;
+    ++r.turns;
+  }
+  r.latency_s = r.turns > 0 ? sum / r.turns : 0;
+  return r;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app("Soak: recorded sessions through the whole pipeline in a loop");
+  double minutes = 60;
+  std::vector<std::string> sessions;
+  app.add_option("--minutes", minutes, "How long to run (whole loops)")->capture_default_str();
+  app.add_option("--session", sessions, "Sessions to loop over (default: welcome_second_visitor and the held-out interruption)");
+  CLI11_PARSE(app, argc, argv);
+  const std::filesystem::path tests = DUBRAVKA_TEST_DATA;
+  if (sessions.empty())
+    sessions = {(tests / "recorded_sessions/welcome_second_visitor").string(), (tests / "recorded_sessions/interruption").string()};
+  std::vector<Session> loaded;
+  for (const auto& s : sessions) loaded.push_back(load_session(s));
+  const auto script = tests / "../scripts/dubrovnik.aiml";
+  const auto t0 = std::chrono::steady_clock::now();
+  double rss_first = 0, rss_max_after_first = 0;
+  int fds_first = 0, threads_first = 0, fds_last = 0, threads_last = 0;
+  std::map<std::string, std::vector<double>> latency;
+  std::cout << "loop  minutes  rss_mb  fds  threads  latency_s per session\n";
+  int loop = 0;
+  while (loop == 0 || std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < minutes * 60) {
+    std::string lat;
+    for (const auto& s : loaded) {
+      const LoopResult r = replay_once(s, script);
+      latency[s.name].push_back(r.latency_s);
+      lat += " " + s.name + "=" + std::to_string(r.latency_s).substr(0, 5) + " (" + std::to_string(r.turns) + " turns, " + std::to_string(r.lines) + " lines)";
+    }
+    const double rss = kiosk::resident_mb();
+    fds_last = count_entries("/proc/self/fd");
+    threads_last = count_entries("/proc/self/task");
+    if (loop == 0) {
+      rss_first = rss;
+      fds_first = fds_last;
+      threads_first = threads_last;
+    } else {
+      rss_max_after_first = std::max(rss_max_after_first, rss);
+    }
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 60;
+    std::cout << loop << "  " << elapsed << "  " << rss << "  " << fds_last << "  " << threads_last << " " << lat << std::endl;
+    ++loop;
+  }
+  const double growth = loop > 1 ? rss_max_after_first - rss_first : 0;
+  std::cout << "\nloops: " << loop << "; resident memory after the first loop " << rss_first << " MB, growth after it at most "
+            << growth << " MB (target < 5)\n";
+  std::cout << "file descriptors " << fds_first << " -> " << fds_last << ", threads " << threads_first << " -> " << threads_last << "\n";
+  bool latency_ok = true;
+  for (const auto& [name, v] : latency) {
+    std::cout << "answer latency " << name << ": first loop " << v.front() << " s, last loop " << v.back() << " s\n";
+    latency_ok = latency_ok && v.back() <= v.front() + 0.05;
+  }
+  const bool ok = growth < 5 && fds_last <= fds_first && threads_last <= threads_first && latency_ok;
+  std::cout << (ok ? "soak: all targets met\n" : "soak: a target was missed\n");
+  return ok ? 0 : 1;
+}
