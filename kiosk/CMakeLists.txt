@@ -4,7 +4,10 @@
 # rendered visitors and voices), and the view (the pose stream drawn into a video or a window).
 dubravka_module(dubravka_kiosk
   SOURCES
+    src/config.cpp
+    src/config_check.cpp
     src/gaze_share.cpp
+    src/health.cpp
     src/kiosk.cpp
     src/kiosk_view.cpp
     src/kiosk_window.cpp
@@ -13,6 +16,8 @@ dubravka_module(dubravka_kiosk
     src/view_inset.cpp
     src/view_stage.cpp
     src/kiosk_inputs.cpp
+    src/script_watch.cpp
+    src/recorder.cpp
     src/session_check.cpp
     src/session_check_actions.cpp
     src/behaviour_track.cpp

@@ -9,13 +9,19 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <tuple>
 
 #include <spdlog/spdlog.h>
 
 #include "dubravka/app/commands.hpp"
+#include "dubravka/kiosk/config.hpp"
+#include "dubravka/kiosk/health.hpp"
+#include "dubravka/kiosk/recorder.hpp"
+#include "dubravka/kiosk/script_watch.hpp"
 #include "dubravka/kiosk/kiosk.hpp"
 #include "dubravka/kiosk/kiosk_inputs.hpp"
 #include "dubravka/kiosk/kiosk_view.hpp"
+#include "dubravka/asr/audio_source.hpp"
 #include "dubravka/asr/capture.hpp"
 #include "dubravka/asr/portaudio_source.hpp"
 #include "dubravka/core/event_log.hpp"
@@ -23,6 +29,7 @@
 #include "dubravka/core/paths.hpp"
 #include "dubravka/perception/camera.hpp"
 #include "dubravka/perception/user_areas.hpp"
+#include "live_devices.hpp"
 #include "replay.hpp"
 
 namespace dubravka::app {
@@ -49,6 +56,9 @@ struct RunArgs {
   std::string audio_out;             // replay: the agent's voice as a WAV
   std::string timeline;              // replay: the timeline page (default: beside the log)
   bool headless = false;             // never a window: replays go into a video
+  std::string config;                // --config kiosk.json
+  bool check_config = false;         // print what would be opened and exit
+  double health_interval = 5;        // seconds between health reports (the configuration's when given)
   ReplayArgs drawn;                  // the view: --out, --window, --fullscreen, --inset, --size ...
 };
 
@@ -75,22 +85,18 @@ std::vector<std::filesystem::path> video_devices() {
   return found;
 }
 
-// "left=USB Mic:1" -> microphone left, device "USB Mic", channel 1.
-bool parse_mic(const std::string& spec, std::string& area, asr::PortAudioOptions& options, std::string& error) {
-  const auto eq = spec.find('=');
-  if (eq == std::string::npos || eq == 0) {
-    error = "--mic '" + spec + "': expected AREA=DEVICE[:CHANNEL], e.g. left=default:0";
-    return false;
-  }
-  area = spec.substr(0, eq);
-  std::string device = spec.substr(eq + 1);
-  const auto colon = device.rfind(':');
-  if (colon != std::string::npos && colon + 1 < device.size() &&
-      device.find_first_not_of("0123456789", colon + 1) == std::string::npos) {
-    options.channel = std::stoi(device.substr(colon + 1));
-    device = device.substr(0, colon);
-  }
-  options.device = device.empty() ? "default" : device;
+// The command-line options as a configuration (the one path a kiosk is set up by). False and `error`
+// for a bad option.
+bool config_from_args(const RunArgs& args, const std::vector<std::string>& camera_specs, kiosk::KioskConfig& config, std::string& error) {
+  if (!devices_from_args({camera_specs, args.mics, args.areas}, config, error)) return false;
+  config.loudspeaker = !args.no_audio;
+  config.loudspeaker_device = args.audio_device;
+  config.screen = args.headless ? "none" : args.drawn.fullscreen ? "fullscreen" : "window";
+  config.size = args.drawn.view.size;
+  config.inset = args.drawn.view.inset;
+  config.voice = args.voice;
+  config.health_interval_s = args.health_interval;
+  config.script = args.script.empty() ? project_dir() / "scripts/dubrovnik.aiml" : std::filesystem::path(args.script);
   return true;
 }
 
@@ -101,52 +107,60 @@ bool window_wanted(const RunArgs& args) {
   return display;
 }
 
-int run_live(const RunArgs& args, std::vector<std::string> camera_specs) {
+// <folder>/kiosk-20261214T100000Z-events.jsonl: one log per run, named by when it started.
+std::filesystem::path log_in(const std::filesystem::path& folder, TimePoint start) {
+  std::string stamp = format_iso8601(start).substr(0, 19);
+  stamp.erase(std::remove(stamp.begin(), stamp.end(), '-'), stamp.end());
+  stamp.erase(std::remove(stamp.begin(), stamp.end(), ':'), stamp.end());
+  return folder / ("kiosk-" + stamp + "Z-events.jsonl");
+}
+
+// --log FILE takes everything. The log folder of a kiosk that runs for months takes what happened
+// (users, speech, dialogue, behaviour, device states, health and faults), not every frame and audio
+// block (about 15 GB a day): kiosk.health says how the devices were.
+void attach_log(EventLogWriter& log, Bus& bus, bool folder) {
+  if (!folder) return log.attach(bus);
+  for (const char* pattern : {"input.users", "input.speech.*", "input.source.*", "dialogue.*", "output.bml", "realizer.feedback", "kiosk.*"})
+    log.attach(bus, pattern);
+}
+
+int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
   SystemClock clock;
   LocalBus bus;
   std::unique_ptr<EventLogWriter> log;
-  if (!args.log.empty()) {
-    log = std::make_unique<EventLogWriter>(args.log);
-    log->attach(bus);
-  }
-  // Cameras: the first is "front" (its user areas are the kiosk's left and right).
-  std::vector<CameraSpec> cameras;
-  std::vector<std::unique_ptr<perception::CameraRunner>> runners;
-  perception::DeviceOptions device;
-  for (std::size_t i = 0; i < camera_specs.size(); ++i) {
-    const std::string id = i == 0 ? "front" : "camera" + std::to_string(i);
-    CameraSpec spec;
-    spec.id = id;
-    spec.width = device.width;
-    spec.height = device.height;
-    spec.fps = device.fps;
+  std::string log_file = args.log;
+  if (log_file.empty() && !config.log_folder.empty()) log_file = log_in(config.log_folder, clock.now()).string();
+  if (!log_file.empty()) {
     try {
-      spec.areas = i == 0 && !args.areas.empty() ? perception::parse_areas(args.areas, device.width, device.height)
-                                                 : perception::default_areas(device.width, device.height);
-      runners.push_back(std::make_unique<perception::CameraRunner>(perception::make_source(camera_specs[i], id, clock, device), bus, clock));
-    } catch (const std::exception& e) {
-      std::cerr << "dubravka run: camera '" << camera_specs[i] << "': " << e.what() << "\n";
+      log = std::make_unique<EventLogWriter>(log_file);
+    } catch (const InputError& e) {
+      std::cerr << "dubravka run: " << e.diagnostics().front().to_string() << "\n";
       return 2;
     }
-    cameras.push_back(std::move(spec));
+    attach_log(*log, bus, args.log.empty());
   }
-  // Microphones: one per user area.
-  std::vector<std::string> mic_specs = args.mics;
-  if (mic_specs.empty()) mic_specs = {"left=default:0", "right=default:1"};
-  std::vector<MicrophoneSpec> mics;
-  asr::Capture capture(bus, clock);
-  for (const std::string& m : mic_specs) {
-    std::string area, error;
-    asr::PortAudioOptions options;
-    if (!parse_mic(m, area, options, error)) {
-      std::cerr << "dubravka run: " << error << "\n";
-      return 2;
+  // Cameras (the first is "front": its user areas are the kiosk's left and right) and microphones.
+  std::unique_ptr<LiveDevices> devices;
+  try {
+    devices = std::make_unique<LiveDevices>(config, bus, clock);
+  } catch (const std::exception& e) {
+    std::cerr << "dubravka run: " << e.what() << "\n";
+    return 2;
+  }
+  const std::vector<CameraSpec>& cameras = devices->cameras();
+  const std::vector<MicrophoneSpec>& mics = devices->microphones();
+  // The configuration's recording policy (opt-in): the day's sessions into record_folder/<start time>.
+  std::unique_ptr<kiosk::SessionRecorder> recorder;
+  if (config.record) {
+    kiosk::RecorderOptions options;
+    options.max_duration = from_seconds(60 * config.record_max_minutes);
+    const auto dir = config.record_folder / log_in({}, clock.now()).filename().string().substr(0, 22);
+    try {
+      recorder = std::make_unique<kiosk::SessionRecorder>(bus, clock, dir, cameras, mics, options);
+      std::cerr << "dubravka run: recording into " << dir.string() << "\n";
+    } catch (const std::exception& e) {
+      std::cerr << "dubravka run: not recording: " << e.what() << "\n";
     }
-    MicrophoneSpec spec;
-    spec.id = area;
-    spec.area = area;
-    mics.push_back(spec);
-    capture.add(std::make_unique<asr::PortAudioSource>(asr::SourceSpec{area, area}, options, clock));
   }
   KioskInputOptions input_options;
   input_options.deterministic = false;
@@ -155,10 +169,11 @@ int run_live(const RunArgs& args, std::vector<std::string> camera_specs) {
   try {
     inputs = std::make_unique<KioskInputs>(bus, clock, cameras, mics, input_options);
     KioskOptions options;
-    options.script = args.script.empty() ? project_dir() / "scripts/dubrovnik.aiml" : std::filesystem::path(args.script);
-    options.voice = args.voice;
-    options.play_audio = !args.no_audio;
-    options.audio_device = args.audio_device;
+    options.script = config.script;
+    options.voice = config.voice;
+    options.character = config.character;
+    options.play_audio = config.loudspeaker;
+    options.audio_device = config.loudspeaker_device;
     kiosk = std::make_unique<Kiosk>(bus, clock, options);
   } catch (const InputError& e) {
     std::cerr << "dubravka run: the dialogue script cannot be used:\n";
@@ -169,17 +184,42 @@ int run_live(const RunArgs& args, std::vector<std::string> camera_specs) {
     return 2;
   }
   for (const std::string& w : kiosk->warnings()) std::cerr << "dubravka run: " << w << "\n";
+  // Health every few seconds on the bus (and so in the event log); a stalled stage is named.
+  kiosk::HealthOptions health_options;
+  health_options.interval = from_seconds(config.health_interval_s);
+  for (const auto& c : cameras) health_options.cameras.push_back(c.id);
+  for (const auto& m : mics) health_options.microphones.push_back(m.id);
+  kiosk::HealthMonitor health(bus, clock, health_options);
+  health.start();
+  // The author edits the script on site: a good one takes over when nobody is mid-sentence.
+  kiosk::ScriptWatcher script_watch(*kiosk, bus, clock, config.script);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  for (auto& r : runners) r->start();
-  capture.start();
-  std::cerr << "dubravka run: live with " << cameras.size() << " camera(s) and " << mics.size()
-            << " microphone(s); Ctrl-C ends\n";
+  devices->start();
+  std::cerr << "dubravka run: live with " << cameras.size() << " camera(s) and " << mics.size() << " microphone(s); ";
+  if (args.seconds > 0) std::cerr << "stops after " << args.seconds << " s or ";
+  std::cerr << "Ctrl-C ends\n";
+  if (log) std::cerr << "dubravka run: event log " << log_file << "\n";
   const TimePoint start = clock.now();
+  std::string log_day = format_iso8601(start).substr(0, 10);
   std::size_t printed = 0;
   auto pipeline = [&] {
     while (!g_stop && (args.seconds <= 0 || to_seconds(clock.now() - start) < args.seconds)) {
+      script_watch.poll();
       kiosk->tick();
+      health.heartbeat();
+      // A new event log every day (UTC): old days can be compressed and removed (packaging/).
+      if (log && args.log.empty() && format_iso8601(clock.now()).substr(0, 10) != log_day) {
+        log_day = format_iso8601(clock.now()).substr(0, 10);
+        try {
+          auto next = std::make_unique<EventLogWriter>(log_in(config.log_folder, clock.now()));
+          attach_log(*next, bus, true);
+          log->close();
+          log = std::move(next);
+        } catch (const std::exception& e) {
+          kiosk::report_fault(bus, clock, "event log", true, std::string("cannot start the day's event log: ") + e.what());
+        }
+      }
       const auto lines = kiosk->spoken();
       for (; printed < lines.size(); ++printed)
         std::cout << "[" << to_seconds(lines[printed].time - start) << " s] to " << lines[printed].utterance.addressee << ": "
@@ -189,18 +229,26 @@ int run_live(const RunArgs& args, std::vector<std::string> camera_specs) {
   };
   // With a display she is drawn at its rate on this thread, the pipeline on its own.
   bool drawn = false;
-  if (window_wanted(args)) {
+  if (config.screen != "none" && window_wanted(args)) {
+    kiosk::ViewOptions view = args.drawn.view;
+    view.size = config.size;
+    view.inset = config.inset;
+    view.rig = config.character;
+    view.cameras = cameras;
     try {
-      kiosk::show_in_window(bus, args.drawn.view, args.drawn.fullscreen, pipeline, [] { g_stop = true; }, args.drawn.screenshot);
+      kiosk::show_in_window(bus, view, config.screen == "fullscreen", pipeline, [] { g_stop = true; }, args.drawn.screenshot);
       drawn = true;
     } catch (const std::exception& e) {
       std::cerr << "dubravka run: no window (" << e.what() << "): running without a picture\n";
     }
   }
   if (!drawn) pipeline();
-  for (auto& r : runners) r->stop();
-  capture.stop();
-  for (auto& r : runners) r->join();
+  health.stop();
+  devices->stop();
+  if (recorder) {
+    const kiosk::RecordingResult r = recorder->finish();
+    std::cerr << "dubravka run: recorded " << r.seconds << " s into " << r.dir.string() << (r.stopped_early ? " (stopped early: " + r.reason + ")" : "") << "\n";
+  }
   inputs->finish();
   bus.shutdown();
   if (log) log->close();
@@ -209,14 +257,50 @@ int run_live(const RunArgs& args, std::vector<std::string> camera_specs) {
   return 0;
 }
 
+int run_with_config(const RunArgs& args) {
+  if (!args.cameras.empty() || !args.mics.empty() || !args.session.empty()) {
+    std::cerr << "dubravka run: --config names the cameras and microphones; leave out --camera, --mic and --session\n";
+    return 2;
+  }
+  kiosk::KioskConfig config;
+  try {
+    config = kiosk::load_kiosk_config(args.config);
+  } catch (const InputError& e) {
+    std::cerr << "dubravka run: the configuration cannot be used:\n";
+    for (const auto& d : e.diagnostics()) std::cerr << d.to_string() << "\n";
+    return 2;
+  }
+  if (args.check_config) {
+    std::cout << kiosk::describe(config);
+    const auto problems = kiosk::check_machine(config);
+    for (const auto& p : problems) std::cout << "warning: " << p << "\n";
+    std::cout << (problems.empty() ? "configuration ok\n" : "configuration ok; " + std::to_string(problems.size()) + " warning(s) about this machine\n");
+    return 0;
+  }
+  return run_live(args, config);
+}
+
 int run_kiosk(const RunArgs& args) {
+  if (!args.config.empty()) return run_with_config(args);
   std::vector<std::string> cameras = args.cameras;
   if (cameras.empty() && args.session.empty())
     for (const auto& d : video_devices()) {
       cameras.push_back(d.string());
       if (cameras.size() == 2) break;  // the kiosk has two cameras at most
     }
-  if (!cameras.empty() && args.session.empty()) return run_live(args, cameras);
+  if ((!cameras.empty() && args.session.empty()) || args.check_config) {
+    kiosk::KioskConfig config;
+    std::string error;
+    if (!config_from_args(args, cameras, config, error)) {
+      std::cerr << "dubravka run: " << error << "\n";
+      return 2;
+    }
+    if (args.check_config) {
+      std::cout << (cameras.empty() ? "no camera: the bundled session would be replayed\n" : kiosk::describe(config));
+      return 0;
+    }
+    return run_live(args, config);
+  }
   ReplayArgs replay;
   replay.session = args.session.empty() ? (project_dir() / "tests/recorded_sessions/synthetic_two_visitors").string() : args.session;
   if (args.session.empty())
@@ -247,8 +331,8 @@ int run_kiosk(const RunArgs& args) {
 void add_run_command(CLI::App& root, int& exit_code) {
   auto args = std::make_shared<RunArgs>();
   CLI::App* cmd = root.add_subcommand("run", "Run the kiosk: live with cameras and microphones, else replay a recorded session");
-  cmd->add_option("--camera", args->cameras, "Camera (repeatable): /dev/video0, v4l2:/dev/video0, libcamera:, device:0, file:clip.mp4");
-  cmd->add_option("--mic", args->mics, "Microphone per user area (repeatable): AREA=DEVICE[:CHANNEL] (default left=default:0, right=default:1)");
+  cmd->add_option("--camera", args->cameras, "Camera (repeatable): /dev/video0, v4l2:/dev/video0, libcamera:, device:0, file:clip.mp4 (a video file as a camera, at its own rate), loop:clip.mp4 (the same, looping)");
+  cmd->add_option("--mic", args->mics, "Microphone per user area (repeatable): AREA=DEVICE[:CHANNEL] (default left=default:0, right=default:1); AREA=file:F.wav or AREA=loop:F.wav: a WAV file as the microphone, in real time");
   cmd->add_option("--areas", args->areas, "User areas of the first camera (see dubravka perceive --help)");
   cmd->add_option("--session", args->session, "Replay this recorded session instead of using devices");
   cmd->add_option("--seconds", args->seconds, "Live: stop after this many seconds (default: until Ctrl-C)")->check(CLI::NonNegativeNumber);
@@ -261,6 +345,9 @@ void add_run_command(CLI::App& root, int& exit_code) {
   cmd->add_option("--audio-out", args->audio_out, "Replay: write the agent's voice to FILE.wav");
   cmd->add_option("--timeline", args->timeline, "Replay: write the session timeline page to FILE (default: beside --log, e.g. build/kiosk-timeline.html)");
   cmd->add_flag("--headless", args->headless, "Never open a window: a replay is drawn into --out (default build/kiosk.mp4)");
+  cmd->add_option("--config", args->config, "Kiosk configuration file (JSON, see config/kiosk.example.json): devices, screen, script, logs, recording");
+  cmd->add_option("--health-interval", args->health_interval, "Live: seconds between kiosk.health reports")->check(CLI::Range(0.5, 3600.0))->capture_default_str();
+  cmd->add_flag("--check-config", args->check_config, "Check the configuration (or the options), print what would be opened, and exit");
   add_view_options(*cmd, args->drawn);
   cmd->callback([args, &exit_code] { exit_code = run_kiosk(*args); });
 }
