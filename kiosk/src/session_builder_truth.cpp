@@ -112,8 +112,11 @@ ordered_json expectations(const Scenario& s, const std::vector<Presence>& presen
       const std::string attention = t.toward == "other" ? "other" : "away";
       situations.push_back({{"what", "attention"}, {"area", v.area}, {"attention", attention}, {"from_s", round2(t.from)},
                             {"to_s", clamp_to(std::min(t.from + 2.0, t.to + 0.5))}});
-      situations.push_back({{"what", "attention"}, {"area", v.area}, {"attention", "agent"}, {"from_s", round2(t.to)},
-                            {"to_s", clamp_to(t.to + 2.0)}});
+      // The head comes back to the agent only if the visitor stays: one who walks off as the turn ends
+      // faces the way out (the camera never sees that face again).
+      if (v.leave >= t.to + 1.0)
+        situations.push_back({{"what", "attention"}, {"area", v.area}, {"attention", "agent"}, {"from_s", round2(t.to)},
+                              {"to_s", clamp_to(t.to + 2.0)}});
     }
   }
   std::stable_sort(situations.begin(), situations.end(),

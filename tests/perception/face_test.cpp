@@ -168,6 +168,13 @@ TEST(Attention, ClassifiesAgentOtherAndAway) {
   EXPECT_EQ(classify_attention(50, 0, 0, c), "away");    // nobody there to look at
   EXPECT_EQ(classify_attention(0, 35, 1, c), "away");    // looking up
   EXPECT_EQ(classify_attention(-40, 0, -1, c), "other");
+  // Facing the screen squarely from its side (18 degrees off the line to it, and the pose's own error).
+  EXPECT_EQ(classify_attention(-32, 0, 1, c), "agent");
+  EXPECT_EQ(classify_attention(32, 0, -1, c), "agent");
+  // Once turned to the other visitor, a head that swings back a little still looks at them.
+  EXPECT_EQ(classify_attention(30, 0, 1, c), "agent");
+  EXPECT_EQ(classify_attention(30, 0, 1, c, "other"), "other");
+  EXPECT_EQ(classify_attention(20, 0, 1, c, "other"), "agent");
 }
 
 TEST(FaceTracking, OneIdentityPerVisitorAcrossAClip) {

@@ -41,9 +41,12 @@ ThreadCpuClock::time_point ThreadCpuClock::now() noexcept {
   return time_point(duration(static_cast<rep>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec));
 }
 
-std::string classify_attention(double yaw, double pitch, int other_side, const FaceConfig& c) {
+std::string classify_attention(double yaw, double pitch, int other_side, const FaceConfig& c,
+                               const std::string& previous) {
+  const bool turned_to_other = other_side != 0 && std::abs(pitch) <= 30;
+  if (turned_to_other && previous == "other" && yaw * other_side >= c.other_keep_yaw) return "other";
   if (std::abs(yaw) <= c.agent_yaw && std::abs(pitch) <= c.agent_pitch) return "agent";
-  if (other_side != 0 && yaw * other_side >= c.other_yaw && std::abs(pitch) <= 30) return "other";
+  if (turned_to_other && yaw * other_side >= c.other_yaw) return "other";
   return "away";
 }
 
@@ -159,7 +162,7 @@ void FaceTracker::update_attention(Track& t, const std::vector<std::string>& occ
     }
   }
   const FaceConfig& c = analyzer_.config();
-  t.attention = classify_attention(t.yaw, t.pitch, side, c);
+  t.attention = classify_attention(t.yaw, t.pitch, side, c, t.attention);
   t.frontal = std::abs(t.yaw) <= c.agent_yaw && std::abs(t.pitch) <= c.agent_pitch;
 }
 

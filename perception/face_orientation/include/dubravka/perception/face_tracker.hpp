@@ -25,9 +25,14 @@ struct FaceConfig {
   int search_tracked_every = 6;      // ... and in the areas whose face is tracked only every n-th time
   double horizontal_fov = 60;        // degrees, for the camera model
   cv::Vec3d agent_position{0, 0, 0};  // the agent's screen centre relative to the camera, cm (x right, y down)
-  double agent_yaw = 25;             // |yaw| and |pitch| (relative to the line to the agent) within these:
-  double agent_pitch = 20;           // the visitor looks at the agent
+  // |yaw| and |pitch| (relative to the line to the agent) within these: the visitor looks at the agent.
+  // The agent is a screen, not a point: a visitor 0.5 m to its side facing it squarely (not turning to
+  // its centre) is 18 degrees off the line, and the pose is a few degrees off again (rendered visitors
+  // facing the screen measure 18-34 degrees, turned to each other 37-47).
+  double agent_yaw = 35;
+  double agent_pitch = 20;
   double other_yaw = 35;             // turned at least this far towards the other visitor: looks at them
+  double other_keep_yaw = 25;        // ... and one who does keeps looking while still turned this far
   Duration lose_after = std::chrono::milliseconds(400);  // a track no detector confirms for this long ends
   double smoothing = 0.5;            // weight of the newest pose in the running angles
   double max_reprojection = 0.2;     // mean reprojection error over face width above which a fit is rejected
@@ -124,6 +129,8 @@ class FaceTracker {
 
 // Attention from a bearing-corrected head turn: "agent", "other" or "away". `other_side` is +1 when
 // the other visitor stands to the image's right of this one, -1 to the left, 0 when nobody is there.
-std::string classify_attention(double yaw, double pitch, int other_side, const FaceConfig& config);
+// `previous`: the track's attention so far ("other" holds down to other_keep_yaw, a hysteresis).
+std::string classify_attention(double yaw, double pitch, int other_side, const FaceConfig& config,
+                               const std::string& previous = "");
 
 }  // namespace dubravka::perception
