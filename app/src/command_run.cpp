@@ -218,7 +218,7 @@ int run_kiosk(const RunArgs& args) {
     }
   if (!cameras.empty() && args.session.empty()) return run_live(args, cameras);
   ReplayArgs replay;
-  replay.session = args.session.empty() ? (project_dir() / "tests/recorded_sessions/synthetic_two_visitors").string() : args.session;
+  replay.session = args.session.empty() ? (project_dir() / "tests/recorded_sessions/welcome_second_visitor").string() : args.session;
   if (args.session.empty())
     std::cerr << "dubravka run: no camera found: replaying the bundled session " << replay.session << "\n";
   replay.speed = args.speed;

@@ -18,7 +18,10 @@ namespace {
 using dubravka::test::CommandResult;
 using dubravka::test::run;
 
-const std::filesystem::path kSession = std::filesystem::path(DUBRAVKA_TEST_DATA) / "recorded_sessions" / "synthetic_two_visitors";
+const std::filesystem::path kSessions = std::filesystem::path(DUBRAVKA_TEST_DATA) / "recorded_sessions";
+// The unit-test fixture (a voiced test signal), and the realistic session `run` replays without a camera.
+const std::filesystem::path kSession = kSessions / "synthetic_two_visitors";
+const std::filesystem::path kBundled = kSessions / "welcome_second_visitor";
 
 // The lines after "check against" (the verdicts), and the transcript lines.
 std::string section(const std::string& output, const std::string& from) {
@@ -35,7 +38,8 @@ std::string without_view(const std::string& output) {
   return kept;
 }
 
-// `dubravka run` on a machine without a camera (this one) replays the bundled session, checked.
+// `dubravka run` on a machine without a camera (this one) replays the bundled session, checked: a
+// visitor welcomed, his answer heard, the tour begun, a second visitor welcomed and the story resumed.
 TEST(ReplayCheck, TheBundledSessionMeetsItsExpectationsTheSameEveryRun) {
   if (std::filesystem::exists("/dev/video0")) GTEST_SKIP() << "a camera is present: dubravka run would go live";
   const auto dir = std::filesystem::temp_directory_path() / ("dubravka_run_" + std::to_string(::getpid()));
@@ -48,12 +52,14 @@ TEST(ReplayCheck, TheBundledSessionMeetsItsExpectationsTheSameEveryRun) {
   EXPECT_NE(first.output.find("Dubravka seen and heard: " + video.string() + "\n"), std::string::npos) << first.output;
   EXPECT_TRUE(std::filesystem::exists(video));
   EXPECT_NE(first.output.find("no camera found: replaying the bundled session"), std::string::npos) << first.output;
-  EXPECT_NE(first.output.find("240 frames perceived"), std::string::npos) << first.output;
+  EXPECT_NE(first.output.find("replaying the bundled session " + kBundled.string()), std::string::npos) << first.output;
+  EXPECT_NE(first.output.find("520 frames perceived"), std::string::npos) << first.output;
   EXPECT_NE(first.output.find("all expectations met"), std::string::npos) << first.output;
-  EXPECT_NE(first.output.find("Hello and welcome to Dubrovnik"), std::string::npos) << first.output;
+  for (const char* said : {"Hello and welcome to Dubrovnik", "you are in for a treat", "Please join us", "As I was saying"})
+    EXPECT_NE(first.output.find(said), std::string::npos) << said << "\n" << first.output;
   // A replay runs on the session's clock: the same messages at the same times, so the same transcript
   // and the same verdicts, whichever command runs it.
-  const CommandResult second = run("replay " + kSession.string() + " --check --transcript --timeline " + (dir / "replay.html").string());
+  const CommandResult second = run("replay " + kBundled.string() + " --check --transcript --timeline " + (dir / "replay.html").string());
   // (leaving out the lines naming the files each wrote)
   const std::regex files("(event log|timeline): [^\n]*\n");
   EXPECT_EQ(std::regex_replace(section(second.output, "inputs:"), files, ""), std::regex_replace(without_view(section(first.output, "inputs:")), files, ""));
@@ -63,7 +69,7 @@ TEST(ReplayCheck, TheBundledSessionMeetsItsExpectationsTheSameEveryRun) {
     return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   };
   const std::string from_run = page(dir / "kiosk-timeline.html"), from_replay = page(dir / "replay.html");
-  EXPECT_NE(from_run.find("13 of 13 expectations met"), std::string::npos);
+  EXPECT_NE(from_run.find("16 of 16 expectations met"), std::string::npos);
   EXPECT_NE(from_run.find("data-lane=\"agent · says\""), std::string::npos);
   EXPECT_EQ(from_run, from_replay);
   std::filesystem::remove_all(dir);
