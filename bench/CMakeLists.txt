@@ -8,7 +8,7 @@ target_link_libraries(bench_session PRIVATE dubravka_core benchmark::benchmark)
 target_compile_definitions(bench_session PRIVATE DUBRAVKA_TEST_DATA="${CMAKE_SOURCE_DIR}/tests")
 dubravka_target_defaults(bench_session)
 
-foreach(module dialogue realizer perception asr render)
+foreach(module dialogue realizer perception asr render kiosk)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt AND NOT module IN_LIST DUBRAVKA_STUB_TESTS)
     add_subdirectory(${module})
   endif()
