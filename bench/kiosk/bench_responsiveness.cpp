@@ -3,7 +3,8 @@
 // and for every end of a visitor's line (the session's ground truth: its `speech` situations) the time
 // to the first audio sample of the agent's next line is measured, with where it went: the endpointer
 // (speech end to voice activity's end), recognition (to the recognizer's result), the dialogue and the
-// realizer (to the first sample). Median per session; target under 700 ms, goal 500 ms.
+// realizer (to the first sample). Median per session; target under 700 ms, goal 500 ms. A turn the
+// recognizer says nothing of (taken for non-speech) has no answer and is only counted.
 //
 //   bench_responsiveness [--speed 1] [--csv FILE] [SESSION_DIR...]   (default: every built session)
 #include <algorithm>
@@ -150,7 +151,10 @@ std::vector<Turn> turns_of(const Session& session, const std::vector<Seen>& seen
       if ((s.type == "input.speech.recognized" || s.type == "input.speech.unrecognized") && s.area == t.area && !t.heard &&
           s.t >= t.end - 1.0 && s.t <= until)
         t.heard = s.t;
-      if (s.type == "dialogue.utterance" && !t.answer && s.origin > t.end && s.origin <= until) {
+      // Her answer: the first line once the recognizer has spoken (a line before it, e.g. a timer's, is
+      // not caused by the question); a line the recognizer never spoke of is no answer.
+      if (s.type == "dialogue.utterance" && t.heard && !t.answer && s.origin > t.end && s.origin >= *t.heard - 1e-3 &&
+          s.origin <= until + 5.0) {
         t.answer = s.origin;
         t.said = s.text.substr(0, 48);
       }
