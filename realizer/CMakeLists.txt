@@ -9,8 +9,11 @@ dubravka_module(dubravka_realizer
     src/speech_timing.cpp
     src/behaviour_model.cpp
     src/planner.cpp
+    src/block_conflicts.cpp
     src/feedback.cpp
     src/realizer.cpp
+    src/realizer_control.cpp
+    src/realizer_conflicts.cpp
   PUBLIC_DEPS dubravka_core
   PRIVATE_DEPS pugixml::pugixml)
 

@@ -15,6 +15,7 @@ dubravka_module(dubravka_render
   SOURCES
     src/tinygltf_impl.cpp
     src/model.cpp
+    src/model_prepare.cpp
     src/lod.cpp
     src/scene_target.cpp
     src/ground_footprint.cpp

@@ -489,6 +489,7 @@ PlannedBlock plan_block(BlockSpec block, const SpeechTiming& speech, const Plann
   out.warnings = out.source.warnings;
   BlockPlanner planner(out, speech, options);
   planner.run();
+  resolve_block_conflicts(out);
   return out;
 }
 

@@ -5,19 +5,25 @@
 namespace dubravka::render {
 namespace {
 
+// A shader's compile status or a program's link status: on failure the object is deleted and the
+// driver's log thrown. The GL entry points are passed in (shaders and programs have their own).
+template <typename GetStatus, typename GetLog, typename Delete>
+void check(GLuint object, GLenum status, GetStatus get_status, GetLog get_log, Delete destroy, const std::string& failure) {
+  GLint ok = 0;
+  get_status(object, status, &ok);
+  if (ok) return;
+  char log[4096];
+  get_log(object, sizeof log, nullptr, log);
+  destroy(object);
+  throw std::runtime_error(failure + log);
+}
+
 GLuint compile(GLenum type, const std::string& source, const char* what) {
   GLuint s = glCreateShader(type);
   const char* src = source.c_str();
   glShaderSource(s, 1, &src, nullptr);
   glCompileShader(s);
-  GLint ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[4096];
-    glGetShaderInfoLog(s, sizeof log, nullptr, log);
-    glDeleteShader(s);
-    throw std::runtime_error(std::string("render: the ") + what + " shader does not compile: " + log);
-  }
+  check(s, GL_COMPILE_STATUS, glGetShaderiv, glGetShaderInfoLog, glDeleteShader, std::string("render: the ") + what + " shader does not compile: ");
   return s;
 }
 
@@ -31,14 +37,7 @@ GlProgram::GlProgram(const std::string& vertex, const std::string& fragment, con
   glLinkProgram(p);
   glDeleteShader(v);
   glDeleteShader(f);
-  GLint ok = 0;
-  glGetProgramiv(p, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    char log[4096];
-    glGetProgramInfoLog(p, sizeof log, nullptr, log);
-    glDeleteProgram(p);
-    throw std::runtime_error(std::string("render: the ") + what + " program does not link: " + log);
-  }
+  check(p, GL_LINK_STATUS, glGetProgramiv, glGetProgramInfoLog, glDeleteProgram, std::string("render: the ") + what + " program does not link: ");
   id_ = p;
 }
 

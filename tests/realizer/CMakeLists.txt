@@ -10,6 +10,7 @@ dubravka_test(realizer_tests
     description_test.cpp
     cross_block_test.cpp
     body_conflict_test.cpp
+    block_conflict_test.cpp
     chunking_test.cpp
     interrupt_behaviour_test.cpp
     cli_test.cpp
@@ -20,8 +21,7 @@ add_dependencies(realizer_tests dubravka)
 
 target_compile_definitions(realizer_tests PRIVATE
   DUBRAVKA_SHARED_BML="${DUBRAVKA_SHARED_DIR}/bml"
-  DUBRAVKA_SHARED_SEED="${DUBRAVKA_SHARED_DIR}/seed"
-  DUBRAVKA_BML_CLI="$<TARGET_FILE:dubravka>")
+  DUBRAVKA_SHARED_SEED="${DUBRAVKA_SHARED_DIR}/seed")
 
 # The speech (issue 5) and motion (issue 4) parts have their own suites in subfolders.
 foreach(part speech motion)

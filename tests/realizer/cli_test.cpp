@@ -7,10 +7,7 @@
 namespace dubravka::realizer::test {
 namespace {
 
-// The BML command's standard output (its log on standard error is not part of what is checked).
-dubravka::test::CommandResult run(const std::string& args) {
-  return dubravka::test::run_command(std::string(DUBRAVKA_BML_CLI) + " " + args, dubravka::test::Stderr::Discarded);
-}
+using dubravka::test::run_stdout;
 
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> out;
@@ -26,7 +23,7 @@ std::vector<std::string> lines(const std::string& text) {
 
 TEST(BmlCli, RealizePrintsOneFeedbackElementPerLine) {
   std::string dir = (shared_bml() / "bmlrealizertester/bml-1/asap/appendafter/").string();
-  auto r = run("bml realize " + dir + "testspeech1.xml " + dir + "testspeech2.xml@0.5");
+  auto r = run_stdout("bml realize " + dir + "testspeech1.xml " + dir + "testspeech2.xml@0.5");
   EXPECT_EQ(r.status, 0);
   std::vector<std::string> ls = lines(r.output);
   ASSERT_GE(ls.size(), 8u);
@@ -40,7 +37,7 @@ TEST(BmlCli, RealizePrintsOneFeedbackElementPerLine) {
 
 TEST(BmlCli, RealizeSendsFilesAtTheirTimes) {
   std::string nod = (shared_bml() / "openbmlparser/bmltest/testnod.xml").string();
-  auto r = run("bml realize " + nod + "@2.25");
+  auto r = run_stdout("bml realize " + nod + "@2.25");
   EXPECT_EQ(r.status, 0);
   EXPECT_NE(r.output.find(R"(id="bml1:start" globalTime="2.250")"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find(R"(id="bml1:end" globalTime="2.850")"), std::string::npos) << r.output;
@@ -48,24 +45,24 @@ TEST(BmlCli, RealizeSendsFilesAtTheirTimes) {
 
 TEST(BmlCli, UnreadableFileGivesNonZeroStatusButOthersStillRun) {
   std::string nod = (shared_bml() / "openbmlparser/bmltest/testnod.xml").string();
-  auto r = run("bml realize /nonexistent/x.xml " + nod);
+  auto r = run_stdout("bml realize /nonexistent/x.xml " + nod);
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.output.find("bml1:end"), std::string::npos);
 }
 
 TEST(BmlCli, MalformedFileIsAWarningNotAFailure) {
-  auto r = run("bml realize " + (shared_bml() / "openbmlparser/bmltest/testinvalidxml.xml").string());
+  auto r = run_stdout("bml realize " + (shared_bml() / "openbmlparser/bmltest/testinvalidxml.xml").string());
   EXPECT_EQ(r.status, 0);
   EXPECT_NE(r.output.find(R"(type="PARSING_FAILURE")"), std::string::npos) << r.output;
 }
 
 TEST(BmlCli, PlanPrintsATable) {
-  auto r = run("bml plan " + (shared_bml() / "openbmlparser/bmltest/testoffsetchain.xml").string());
+  auto r = run_stdout("bml plan " + (shared_bml() / "openbmlparser/bmltest/testoffsetchain.xml").string());
   EXPECT_EQ(r.status, 0);
   EXPECT_NE(r.output.find("block"), std::string::npos);
   for (const char* row : {"h1", "h2", "h3", "h4"}) EXPECT_NE(r.output.find(row), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("start=10.000"), std::string::npos) << r.output;
-  EXPECT_EQ(run("bml plan /nonexistent.xml").status, 1);
+  EXPECT_EQ(run_stdout("bml plan /nonexistent.xml").status, 1);
 }
 
 }  // namespace

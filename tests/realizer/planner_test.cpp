@@ -96,9 +96,11 @@ TEST(Planner, GazeTakesLongerForLargerTurns) {
 }
 
 TEST(Planner, LocomotionDurationFromDistance) {
-  Planned p = plan_text(bml(R"(<locomotion id="l" target="3;0;4"/><locomotion id="r" target="3;0;4" manner="RUN"/>)"));
-  EXPECT_NEAR(p.t("l:end"), 5 / 1.2 + 0.5, kMs);
-  EXPECT_NEAR(p.t("r:end"), 5 / 3.0 + 0.5, kMs);
+  // One walk at a time: two in one block would be a conflict (the later one dropped).
+  Planned walk = plan_text(bml(R"(<locomotion id="l" target="3;0;4"/>)"));
+  Planned run = plan_text(bml(R"(<locomotion id="r" target="3;0;4" manner="RUN"/>)"));
+  EXPECT_NEAR(walk.t("l:end"), 5 / 1.2 + 0.5, kMs);
+  EXPECT_NEAR(run.t("r:end"), 5 / 3.0 + 0.5, kMs);
 }
 
 // A provider with fixed word times stands in for a TTS engine (issue 5 plugs espeak-ng in here).

@@ -72,20 +72,3 @@ void save(const std::string& name, const cv::Mat& image) {
 }
 
 }  // namespace dubravka::render::test
-
-// Under LeakSanitizer (the sanitize preset), Mesa, LLVM's JIT, GLFW and Xlib keep process-lifetime
-// allocations that they never free; they are not the project's leaks.
-extern "C" const char* __lsan_default_suppressions() {
-  return "leak:libEGL_mesa\n"
-         "leak:libGLX_mesa\n"
-         "leak:libGLdispatch\n"
-         "leak:libglapi\n"
-         "leak:swrast_dri\n"
-         "leak:libgallium\n"
-         "leak:libLLVM\n"
-         "leak:libdrm\n"
-         "leak:libX11\n"
-         "leak:libxcb\n"
-         "leak:libglfw\n"
-         "leak:libepoxy\n";
-}

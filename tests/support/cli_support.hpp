@@ -29,5 +29,9 @@ inline CommandResult run_command(const std::string& command_line, Stderr stderr_
 
 // `dubravka ARGS`.
 inline CommandResult run(const std::string& args) { return run_command(std::string(DUBRAVKA_DUBRAVKA_EXE) + " " + args); }
+// `dubravka ARGS`, its standard output only (for commands whose output is parsed; the log is not).
+inline CommandResult run_stdout(const std::string& args) {
+  return run_command(std::string(DUBRAVKA_DUBRAVKA_EXE) + " " + args, Stderr::Discarded);
+}
 
 }  // namespace dubravka::test

@@ -111,19 +111,23 @@ void LipSync::loudness(const std::vector<std::int16_t>& samples, int sample_rate
   }
 }
 
+// A phone's viseme, or a diphthong's two visemes one after the other (each half the phone).
+void LipSync::add_phone(const VisemePair& v, double start, double end) {
+  if (v.first == kSil) return;
+  if (v.second >= 0) {
+    double mid = 0.5 * (start + end);
+    add(v.first, start, mid, v.strength);
+    add(v.second, mid, end, v.strength);
+  } else {
+    add(v.first, start, end, v.strength);
+  }
+}
+
 LipSync LipSync::from_synthesis(const Synthesis& s) {
   LipSync l;
   l.duration_ = s.duration();
   for (const SynthPhoneme& p : s.phonemes) {
-    VisemePair v = viseme_of_espeak(p.name);
-    if (v.first == kSil) continue;
-    if (v.second >= 0) {
-      double mid = 0.5 * (p.start + p.end);
-      l.add(v.first, p.start, mid, v.strength);
-      l.add(v.second, mid, p.end, v.strength);
-    } else {
-      l.add(v.first, p.start, p.end, v.strength);
-    }
+    l.add_phone(viseme_of_espeak(p.name), p.start, p.end);
   }
   l.loudness(s.samples, s.sample_rate);
   return l;
@@ -134,15 +138,7 @@ LipSync LipSync::from_phones(const std::vector<TimedPhone>& phones, const std::v
   l.duration_ = sample_rate > 0 ? static_cast<double>(samples.size()) / sample_rate : 0;
   for (const TimedPhone& p : phones) {
     l.duration_ = std::max(l.duration_, p.end);
-    VisemePair v = viseme_of_arpabet(p.name);
-    if (v.first == kSil) continue;
-    if (v.second >= 0) {
-      double mid = 0.5 * (p.start + p.end);
-      l.add(v.first, p.start, mid, v.strength);
-      l.add(v.second, mid, p.end, v.strength);
-    } else {
-      l.add(v.first, p.start, p.end, v.strength);
-    }
+    l.add_phone(viseme_of_arpabet(p.name), p.start, p.end);
   }
   l.loudness(samples, sample_rate);
   return l;

@@ -1,9 +1,9 @@
 // `dubravka bml realize FILE --pose-out poses.jsonl --fps 30 --rig PROFILE`.
 #include <algorithm>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
+#include "cli_support.hpp"
 #include "motion_test_support.hpp"
 
 namespace dubravka::realizer::motion::test {
@@ -13,7 +13,7 @@ std::filesystem::path temp(const std::string& name) {
   return std::filesystem::temp_directory_path() / ("dubravka_motion_" + std::to_string(::getpid()) + "_" + name);
 }
 
-int run(const std::string& args) { return std::system((std::string(DUBRAVKA_DUBRAVKA_EXE) + " " + args + " > /dev/null 2>&1").c_str()); }
+int run(const std::string& args) { return dubravka::test::run(args).status; }
 
 TEST(PoseOut, WritesOneReadablePoseLinePerFrame) {
   for (const char* rig_name : {"dubravka", "robot_expressive"}) {

@@ -10,5 +10,4 @@ dubravka_test(realizer_speech_tests
   DEPS dubravka_realizer dubravka_core)
 add_dependencies(realizer_speech_tests dubravka)
 target_compile_definitions(realizer_speech_tests PRIVATE
-  DUBRAVKA_SHARED_SPEECH="${DUBRAVKA_SHARED_DIR}/assets/speech"
-  DUBRAVKA_SPEECH_CLI="$<TARGET_FILE:dubravka>")
+  DUBRAVKA_SHARED_SPEECH="${DUBRAVKA_SHARED_DIR}/assets/speech")

@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli_support.hpp"
 #include "dubravka/core/face_channels.hpp"
 #include "dubravka/realizer/speech/audio.hpp"
 #include "dubravka/realizer/speech/lipsync.hpp"
@@ -24,22 +25,7 @@ namespace dubravka::realizer::speech {
 namespace {
 namespace fs = std::filesystem;
 
-struct Result {
-  int status = -1;
-  std::string out;
-};
-
-Result run(const std::string& args) {
-  Result r;
-  std::string cmd = std::string(DUBRAVKA_SPEECH_CLI) + " " + args + " 2>/dev/null";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  while (std::size_t n = fread(buf, 1, sizeof buf, p)) r.out.append(buf, n);
-  int s = pclose(p);
-  r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
-  return r;
-}
+using dubravka::test::run_stdout;
 
 fs::path temp(const std::string& name) { return fs::temp_directory_path() / ("dubravka_cli_" + std::to_string(::getpid()) + "_" + name); }
 
@@ -64,12 +50,12 @@ TEST(BmlRealizeAudioOut, WordsInTheWavAreWhereTheFeedbackSaysWithin20ms) {
                         "<gesture id=\"g1\" lexeme=\"BEAT\" stroke=\"s1:w4\"/>"
                         "<speech id=\"s1\"><text>" << text << "</text></speech></bml>";
   const Voice voice{"en-us+f3"};
-  Result r = run("bml realize --audio-out " + wav.string() + " --timing exact --voice " + voice.name + " " + bml.string());
-  ASSERT_EQ(r.status, 0) << r.out;
-  std::map<std::string, double> marks = feedback_times(r.out, "s1");
-  for (std::size_t i = 0; i < words.size(); ++i) ASSERT_TRUE(marks.count("w" + std::to_string(i))) << "w" << i << "\n" << r.out;
-  ASSERT_TRUE(marks.count("start")) << r.out;
-  ASSERT_NE(r.out.find("bml1:g1:stroke"), std::string::npos);
+  auto r = run_stdout("bml realize --audio-out " + wav.string() + " --timing exact --voice " + voice.name + " " + bml.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::map<std::string, double> marks = feedback_times(r.output, "s1");
+  for (std::size_t i = 0; i < words.size(); ++i) ASSERT_TRUE(marks.count("w" + std::to_string(i))) << "w" << i << "\n" << r.output;
+  ASSERT_TRUE(marks.count("start")) << r.output;
+  ASSERT_NE(r.output.find("bml1:g1:stroke"), std::string::npos);
 
   RecordedSpeech heard = load_recorded_speech(wav, words);
   ASSERT_TRUE(heard.ok);
@@ -106,10 +92,10 @@ TEST(BmlRealizeAudioOut, TheWavIsTheSynthesisAndTheFeedbackItsWordEvents) {
   std::ofstream(bml) << "<bml xmlns=\"http://www.bml-initiative.org/bml/bml-1.0\" id=\"bml1\">"
                         "<speech id=\"s1\"><text>" << text << "</text></speech></bml>";
   const Voice voice{"en-us+f3"};
-  Result r = run("bml realize --audio-out " + wav.string() + " --timing exact --voice " + voice.name + " " + bml.string());
-  ASSERT_EQ(r.status, 0) << r.out;
-  std::map<std::string, double> marks = feedback_times(r.out, "s1");
-  ASSERT_TRUE(marks.count("start")) << r.out;
+  auto r = run_stdout("bml realize --audio-out " + wav.string() + " --timing exact --voice " + voice.name + " " + bml.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::map<std::string, double> marks = feedback_times(r.output, "s1");
+  ASSERT_TRUE(marks.count("start")) << r.output;
   std::optional<AudioBuffer> written = read_wav(wav);
   ASSERT_TRUE(written);
   Synthesis own = Tts::instance().say(plain, voice);
@@ -137,10 +123,10 @@ TEST(BmlRealizePoseOut, VisemesFollowThePhonemesAndBilabialsCloseTheMouth) {
   std::ofstream(bml) << "<bml xmlns=\"http://www.bml-initiative.org/bml/bml-1.0\" id=\"bml1\">"
                         "<gesture id=\"g1\" lexeme=\"BEAT\" stroke=\"s1:start\"/>"
                         "<speech id=\"s1\"><text>" << text << "</text></speech></bml>";
-  Result r = run("bml realize --audio-out " + wav.string() + " --pose-out " + poses.string() + " --fps 100 --rig dubravka " + bml.string());
-  ASSERT_EQ(r.status, 0) << r.out;
-  std::map<std::string, double> times = feedback_times(r.out, "s1");
-  ASSERT_TRUE(times.count("start")) << r.out;
+  auto r = run_stdout("bml realize --audio-out " + wav.string() + " --pose-out " + poses.string() + " --fps 100 --rig dubravka " + bml.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::map<std::string, double> times = feedback_times(r.output, "s1");
+  ASSERT_TRUE(times.count("start")) << r.output;
   const double start = times["start"];
   std::vector<std::string> words;
   std::istringstream split(text);
@@ -192,15 +178,15 @@ TEST(BmlRealizePoseOut, VisemesFollowThePhonemesAndBilabialsCloseTheMouth) {
 TEST(BmlRealizeAudioOut, BadTimingModeIsRefused) {
   fs::path bml = temp("bad.xml");
   std::ofstream(bml) << "<bml xmlns=\"http://www.bml-initiative.org/bml/bml-1.0\" id=\"bml1\"><speech id=\"s1\"><text>Hi.</text></speech></bml>";
-  EXPECT_EQ(run("bml realize --timing sometimes " + bml.string()).status, 2);
+  EXPECT_EQ(run_stdout("bml realize --timing sometimes " + bml.string()).status, 2);
   fs::remove(bml);
 }
 
 TEST(SpeechSay, WavAndEventsAsJsonLines) {
   fs::path wav = temp("say.wav");
-  Result r = run("speech say --ssml --out " + wav.string() + " '<speak>Good <mark name=\"here\"/>morning, Dubrovnik.</speak>'");
+  auto r = run_stdout("speech say --ssml --out " + wav.string() + " '<speak>Good <mark name=\"here\"/>morning, Dubrovnik.</speak>'");
   ASSERT_EQ(r.status, 0);
-  std::istringstream lines(r.out);
+  std::istringstream lines(r.output);
   std::map<std::string, int> kinds;
   double mark = -1, morning = -2;
   for (std::string line; std::getline(lines, line);) {
@@ -220,9 +206,9 @@ TEST(SpeechSay, WavAndEventsAsJsonLines) {
 }
 
 TEST(SpeechSay, MissingDeviceIsAWarningAndItStillSucceeds) {
-  Result r = run("speech say --play --device no-such-card 'Nobody hears me.'");
+  auto r = run_stdout("speech say --play --device no-such-card 'Nobody hears me.'");
   EXPECT_EQ(r.status, 0);
-  EXPECT_NE(r.out.find("\"word\""), std::string::npos);
+  EXPECT_NE(r.output.find("\"word\""), std::string::npos);
 }
 
 }  // namespace

@@ -71,6 +71,17 @@ struct PlannerOptions {
   ExternalSyncLookup external;  // empty: references into other blocks are reported and ignored
 };
 
+// Plans the block, then resolves its body-part conflicts (resolve_block_conflicts).
 PlannedBlock plan_block(BlockSpec block, const SpeechTiming& speech, const PlannerOptions& options = {});
+
+// Two behaviours of one block of the same kind (gaze, head, gesture, face, posture and locomotion, speech)
+// that need the same body part at the same time give one IMPOSSIBLE_TO_SCHEDULE warning naming both, and
+// the later one (later start; at the same start, written later) gives way: a gaze, head movement,
+// gesture or facial action is merged (both keep their timing; the motion engine lets the later one take
+// over where they overlap), a speech, locomotion or posture is dropped. A <required> later one that
+// would be dropped takes the part instead and the earlier one is dropped; two required ones fail the
+// block. Behaviours of different kinds that share a part are layered by the motion engine (a nod on a
+// gaze's head turn) and are no conflict.
+void resolve_block_conflicts(PlannedBlock& plan);
 
 }  // namespace dubravka::realizer

@@ -64,6 +64,7 @@ class LipSync {
 
  private:
   void add(int viseme, double start, double end, float weight);
+  void add_phone(const VisemePair& v, double start, double end);
   void loudness(const std::vector<std::int16_t>& samples, int sample_rate);
   std::vector<VisemeTarget> targets_;
   std::vector<float> envelope_;  // 100 Hz, 0..1
