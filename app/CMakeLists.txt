@@ -11,6 +11,7 @@ dubravka_module(dubravka_app
     src/play_frame_setup.cpp
     src/play_headless.cpp
     src/play_realization.cpp
+    src/offline_realization.cpp
     src/play_timeline.cpp
     src/play_window.cpp
     src/command_render.cpp

@@ -16,21 +16,16 @@
 #include "dubravka/realizer/speech/mouth_channels.hpp"
 #include "dubravka/realizer/speech/speech_engine.hpp"
 #include "dubravka/realizer/sync_ref.hpp"
+#include "offline_realization.hpp"
 
 namespace dubravka::app {
 namespace {
 
 using namespace dubravka::realizer;
 
-struct TimedFile {
-  std::string path;
-  double at = 0;  // seconds on the virtual clock
-  std::string text;
-};
-
 // "file.xml@2.5" -> ("file.xml", 2.5); a suffix that is not a number is part of the name.
-TimedFile split_time(const std::string& arg) {
-  TimedFile f{arg, 0, {}};
+TimedBml split_time(const std::string& arg) {
+  TimedBml f{arg, 0, {}};
   std::size_t at = arg.rfind('@');
   if (at != std::string::npos) {
     if (auto seconds = parse_number(std::string_view(arg).substr(at + 1)); seconds && *seconds >= 0) {
@@ -73,9 +68,9 @@ SpeechOutOptions& speech_out() {
 
 int run_realize(const std::vector<std::string>& args, const PoseOutOptions& pose_out) {
   int status = 0;
-  std::vector<TimedFile> files;
+  std::vector<TimedBml> files;
   for (const std::string& arg : args) {
-    TimedFile f = split_time(arg);
+    TimedBml f = split_time(arg);
     if (!read_file(f.path, f.text)) {
       std::cerr << "dubravka bml realize: cannot read " << f.path << "\n";
       status = 1;
@@ -83,7 +78,7 @@ int run_realize(const std::vector<std::string>& args, const PoseOutOptions& pose
     }
     files.push_back(std::move(f));
   }
-  std::stable_sort(files.begin(), files.end(), [](const TimedFile& a, const TimedFile& b) { return a.at < b.at; });
+  std::stable_sort(files.begin(), files.end(), [](const TimedBml& a, const TimedBml& b) { return a.at < b.at; });
 
   VirtualClock clock{TimePoint{}};
   const SpeechOutOptions& speech_options = speech_out();
@@ -102,17 +97,11 @@ int run_realize(const std::vector<std::string>& args, const PoseOutOptions& pose
   std::unique_ptr<SpeechTiming> speech_timing = speech::make_speech_timing(*mode, voice, speech_cache, &speech_warnings);
   for (const std::string& w : speech_warnings) std::cerr << "dubravka bml realize: " << w << "\n";
   const SpeechTiming& speech = *speech_timing;
-  RealizerOptions options;
-  options.epoch = TimePoint{};
   // Gesture durations from the same lexicon the motion engine plays.
-  std::optional<motion::GestureLexicon> lexicon;
-  try {
-    lexicon = motion::GestureLexicon::load(motion::GestureLexicon::default_path());
-    options.planner.defaults.gesture_phases = motion::lexicon_phases(*lexicon);
-  } catch (const std::exception& e) {
-    std::cerr << "dubravka bml realize: " << e.what() << " (gesture durations from the built-in table)\n";
-  }
-  Realizer realizer(clock, speech, options);
+  std::string lexicon_error;
+  std::shared_ptr<const motion::GestureLexicon> lexicon = load_gesture_lexicon(&lexicon_error);
+  if (!lexicon) std::cerr << "dubravka bml realize: " << lexicon_error << " (gesture durations from the built-in table)\n";
+  Realizer realizer(clock, speech, offline_options(lexicon.get()));
   realizer.add_observer([](const Feedback& f) { std::cout << f.xml << "\n"; });
   std::unique_ptr<speech::SpeechPlayer> speaker;
   if (*mode != speech::TimingMode::Estimated || speaks)
@@ -121,42 +110,20 @@ int run_realize(const std::vector<std::string>& args, const PoseOutOptions& pose
   std::unique_ptr<motion::PoseRecorder> poses;
   if (!pose_out.path.empty()) {
     try {
-      poses = std::make_unique<motion::PoseRecorder>(pose_out.rig, pose_out.path, pose_out.fps);
+      if (!lexicon) throw std::runtime_error(lexicon_error);
+      poses = std::make_unique<motion::PoseRecorder>(pose_out.rig, lexicon, pose_out.path, pose_out.fps);
       if (speaker) poses->set_channel_source(speech::mouth_channels(*speaker));
     } catch (const std::exception& e) {
       std::cerr << "dubravka bml realize: " << e.what() << "\n";
       return 1;
     }
   }
-  double busy_until = 0;  // the last event or file time seen, global seconds
-
-  std::size_t next_file = 0;
-  while (true) {
-    std::optional<TimePoint> next = realizer.next_event_time();
-    if (next_file < files.size()) {
-      TimePoint file_time = TimePoint{} + from_seconds(files[next_file].at);
-      if (!next || file_time <= *next) next = file_time;
-    }
-    if (poses) {
-      if (next) busy_until = std::max(busy_until, realizer.global_seconds(*next));
-      TimePoint frame = TimePoint{} + from_seconds(poses->frame_time());
-      if (poses->frame_time() <= busy_until + kPoseTail && (!next || frame <= *next)) next = frame;
-    }
-    if (!next) break;
-    if (*next > clock.now()) clock.set(*next);
-    while (next_file < files.size() && TimePoint{} + from_seconds(files[next_file].at) <= clock.now()) {
-      realizer.submit(files[next_file].text, BmlPriority::Normal, files[next_file].path);
-      ++next_file;
-    }
-    realizer.update();
-    if (poses && TimePoint{} + from_seconds(poses->frame_time()) <= clock.now()) {
-      try {
-        poses->record(realizer.active_behaviours());
-      } catch (const std::exception& e) {
-        std::cerr << "dubravka bml realize: " << e.what() << "\n";
-        return 1;
-      }
-    }
+  try {
+    run_offline(realizer, clock, files, Frames{poses ? pose_out.fps : 0, kPoseTail},
+                [&](double) { poses->record(realizer.active_behaviours()); });
+  } catch (const std::exception& e) {
+    std::cerr << "dubravka bml realize: " << e.what() << "\n";
+    return 1;
   }
   std::cout.flush();
   if (speaker) {

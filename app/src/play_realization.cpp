@@ -1,5 +1,5 @@
-// The run_realize loop of `bml realize` (command_bml.cpp) with the poses kept in memory: clock stops at
-// every realizer event and every frame, the motion engine fed the running behaviours and the lips.
+// `bml realize`'s realization (offline_realization.hpp) with the poses kept in memory: the motion engine
+// fed the running behaviours and the lips at every frame.
 #include "play_realization.hpp"
 
 #include <algorithm>
@@ -16,6 +16,7 @@
 #include "dubravka/realizer/realizer.hpp"
 #include "dubravka/realizer/speech/mouth_channels.hpp"
 #include "dubravka/realizer/speech/speech_engine.hpp"
+#include "offline_realization.hpp"
 
 namespace dubravka::app {
 namespace {
@@ -65,13 +66,14 @@ Realization realize_for_playback(const std::string& bml_file, const PlayOptions&
   out.character_file = character_file(profile);
 
   std::unique_ptr<motion::Rig> rig;
-  std::unique_ptr<motion::GestureLexicon> lexicon;
   try {
     rig = std::make_unique<motion::Rig>(motion::Rig::load(profile));
-    lexicon = std::make_unique<motion::GestureLexicon>(motion::GestureLexicon::load(motion::GestureLexicon::default_path()));
   } catch (const std::exception& e) {
     throw PlayError(e.what());
   }
+  std::string lexicon_error;
+  std::shared_ptr<const motion::GestureLexicon> lexicon = load_gesture_lexicon(&lexicon_error);
+  if (!lexicon) throw PlayError(lexicon_error);
   motion::GazeTargets targets;
   motion::add_default_targets(targets);
   motion::MotionEngine engine(*rig, *lexicon, targets);
@@ -81,9 +83,8 @@ Realization realize_for_playback(const std::string& bml_file, const PlayOptions&
   voice.name = options.voice;
   auto cache = std::make_shared<speech::SpeechCache>();
   std::unique_ptr<SpeechTiming> timing = speech::make_speech_timing(speech::TimingMode::Exact, voice, cache, &out.warnings);
-  RealizerOptions realizer_options;
-  realizer_options.epoch = TimePoint{};
-  Realizer realizer(clock, *timing, realizer_options);
+  // Gesture durations from the lexicon the engine plays, as `bml realize` plans them.
+  Realizer realizer(clock, *timing, offline_options(lexicon.get()));
   realizer.add_observer([&out](const Feedback& f) {
     ++out.feedback_count;
     if (f.kind == "warningFeedback") out.warnings.push_back(f.xml);
@@ -93,24 +94,7 @@ Realization realize_for_playback(const std::string& bml_file, const PlayOptions&
 
   std::map<std::string, std::size_t> span_of;  // "block:id" -> index in out.spans
   const double frame_step = 1.0 / out.fps;
-  double busy_until = 0;
-  bool submitted = false;
-  long frame = 0;
-  while (true) {
-    const double frame_time = double(frame) / out.fps;
-    std::optional<TimePoint> next = realizer.next_event_time();
-    if (!submitted) next = TimePoint{};
-    if (next) busy_until = std::max(busy_until, realizer.global_seconds(*next));
-    TimePoint frame_point = TimePoint{} + from_seconds(frame_time);
-    if (frame_time <= busy_until + options.tail && (!next || frame_point <= *next)) next = frame_point;
-    if (!next) break;
-    if (*next > clock.now()) clock.set(*next);
-    if (!submitted) {
-      realizer.submit(text, BmlPriority::Normal, bml_file);
-      submitted = true;
-    }
-    realizer.update();
-    if (frame_point > clock.now()) continue;
+  run_offline(realizer, clock, {TimedBml{bml_file, 0, text}}, Frames{out.fps, options.tail}, [&](double frame_time) {
     const std::vector<ActiveBehaviour> active = realizer.active_behaviours();
     for (const ActiveBehaviour& b : active) {
       auto [it, added] = span_of.emplace(b.block + ":" + b.id, out.spans.size());
@@ -121,8 +105,7 @@ Realization realize_for_playback(const std::string& bml_file, const PlayOptions&
     CharacterPose pose;
     engine.to_character_pose(pose);
     out.poses.push_back(std::move(pose));
-    ++frame;
-  }
+  });
   for (const std::string& w : speaker.warnings()) out.warnings.push_back(w);
   out.audio = speaker.timeline();
   return out;

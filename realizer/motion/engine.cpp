@@ -89,12 +89,12 @@ void add_default_targets(GazeTargets& targets) {
 }
 
 PoseRecorder::PoseRecorder(const std::string& rig, const std::filesystem::path& out, double fps)
-    : rig_(Rig::load(Rig::profile_path(rig))),
-      lexicon_(GestureLexicon::load(GestureLexicon::default_path())),
-      path_(out.string()),
-      fps_(fps > 0 ? fps : 30.0) {
+    : PoseRecorder(rig, std::make_shared<const GestureLexicon>(GestureLexicon::load(GestureLexicon::default_path())), out, fps) {}
+
+PoseRecorder::PoseRecorder(const std::string& rig, std::shared_ptr<const GestureLexicon> lexicon, const std::filesystem::path& out, double fps)
+    : rig_(Rig::load(Rig::profile_path(rig))), lexicon_(std::move(lexicon)), path_(out.string()), fps_(fps > 0 ? fps : 30.0) {
   add_default_targets(targets_);
-  engine_ = std::make_unique<MotionEngine>(rig_, lexicon_, targets_);
+  engine_ = std::make_unique<MotionEngine>(rig_, *lexicon_, targets_);
   out_.open(out, std::ios::binary | std::ios::trunc);
   if (!out_) throw std::runtime_error(path_ + ": cannot open for writing");
 }

@@ -1,6 +1,7 @@
 #pragma once
 // Reading glTF accessors out of tinygltf's buffers, every index and byte range checked: a bad file is a
 // LoadError naming the file and the element, never a read past a buffer (used by model.cpp and model_prepare.cpp).
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -126,24 +127,7 @@ class Reader {
     if (n != components)
       fail(source_, what + ": accessor " + std::to_string(index) + " has " + std::to_string(n) +
                         " components, expected " + std::to_string(components));
-    int cs = component_size(a.componentType);
-    std::vector<float> out(a.count * n, 0.0f);
-    if (a.bufferView >= 0) {
-      Range r = view_range(a.bufferView, a.byteOffset, a.count, std::size_t(cs) * n, what);
-      for (std::size_t i = 0; i < a.count; ++i)
-        for (int c = 0; c < n; ++c)
-          out[i * n + c] = float(read_component(r.data + i * r.stride + c * cs, a.componentType, a.normalized));
-    } else if (!a.sparse.isSparse) {
-      fail(source_, what + ": accessor " + std::to_string(index) + " has neither a buffer view nor sparse values");
-    }
-    if (a.sparse.isSparse) {
-      std::vector<std::uint32_t> idx;
-      std::vector<float> values;
-      sparse(a, index, what, idx, values);
-      for (std::size_t k = 0; k < idx.size(); ++k)
-        for (int c = 0; c < n; ++c) out[std::size_t(idx[k]) * n + c] = values[k * n + c];
-    }
-    return out;
+    return elements<float>(a, index, what, a.normalized, [](double v) { return float(v); }, [](float v) { return v; });
   }
 
   // The sparse part of an accessor: element indices (checked < count) and their values.
@@ -178,17 +162,23 @@ class Reader {
   std::vector<std::uint32_t> uints(int index, const std::string& what) const {
     const auto& a = accessor(index, what);
     if (a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT) fail(source_, what + ": accessor " + std::to_string(index) + " must hold integers");
-    std::vector<float> unused;
+    return elements<std::uint32_t>(
+        a, index, what, false, [](double v) { return v < 0 ? 0u : std::uint32_t(v); },
+        [](float v) { return std::uint32_t(std::max(0.0f, v)); });
+  }
+
+  // Every element of an accessor: from its buffer view (components read with `normalized` and converted
+  // by `dense`), then its sparse values over them (converted by `sparse_value`).
+  template <typename T, typename Dense, typename Sparse>
+  std::vector<T> elements(const tinygltf::Accessor& a, int index, const std::string& what, bool normalized, Dense dense,
+                          Sparse sparse_value) const {
     int n = component_count(a.type);
     int cs = component_size(a.componentType);
-    std::vector<std::uint32_t> out(a.count * n, 0);
+    std::vector<T> out(a.count * n, T(0));
     if (a.bufferView >= 0) {
       Range r = view_range(a.bufferView, a.byteOffset, a.count, std::size_t(cs) * n, what);
       for (std::size_t i = 0; i < a.count; ++i)
-        for (int c = 0; c < n; ++c) {
-          double v = read_component(r.data + i * r.stride + c * cs, a.componentType, false);
-          out[i * n + c] = v < 0 ? 0u : std::uint32_t(v);
-        }
+        for (int c = 0; c < n; ++c) out[i * n + c] = dense(read_component(r.data + i * r.stride + c * cs, a.componentType, normalized));
     } else if (!a.sparse.isSparse) {
       fail(source_, what + ": accessor " + std::to_string(index) + " has neither a buffer view nor sparse values");
     }
@@ -197,7 +187,7 @@ class Reader {
       std::vector<float> values;
       sparse(a, index, what, idx, values);
       for (std::size_t k = 0; k < idx.size(); ++k)
-        for (int c = 0; c < n; ++c) out[std::size_t(idx[k]) * n + c] = std::uint32_t(std::max(0.0f, values[k * n + c]));
+        for (int c = 0; c < n; ++c) out[std::size_t(idx[k]) * n + c] = sparse_value(values[k * n + c]);
     }
     return out;
   }

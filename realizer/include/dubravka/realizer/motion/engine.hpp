@@ -80,6 +80,8 @@ class PoseRecorder {
   // Throws RigError when the rig profile, its character or the lexicon cannot be read; std::runtime_error
   // when the output cannot be opened.
   PoseRecorder(const std::string& rig, const std::filesystem::path& out, double fps);
+  // With the lexicon the caller already loaded (the one its planner takes gesture durations from).
+  PoseRecorder(const std::string& rig, std::shared_ptr<const GestureLexicon> lexicon, const std::filesystem::path& out, double fps);
   double frame_time() const { return frame_ / fps_; }  // global seconds of the next frame
   void record(const std::vector<ActiveBehaviour>& active);  // writes the next frame and advances
   GazeTargets& targets() { return targets_; }
@@ -89,7 +91,7 @@ class PoseRecorder {
 
  private:
   Rig rig_;
-  GestureLexicon lexicon_;
+  std::shared_ptr<const GestureLexicon> lexicon_;
   GazeTargets targets_;
   std::unique_ptr<MotionEngine> engine_;
   std::ofstream out_;
