@@ -13,6 +13,7 @@
 
 #include "dubravka/app/commands.hpp"
 #include "dubravka/core/face_channels.hpp"
+#include "dubravka/core/paths.hpp"
 #include "dubravka/realizer/speech/audio.hpp"
 #include "dubravka/realizer/speech/corpus.hpp"
 #include "dubravka/realizer/speech/lipsync.hpp"
@@ -61,7 +62,9 @@ struct TrainArgs {
   std::vector<std::string> languages{"en", "hr"};
   std::string out_dir;
   std::size_t max_sentences = 20000;
-  int epochs = 16;
+  std::size_t max_utterances = 4000;
+  std::string script;
+  int epochs = 24;
   int thesis_epochs = 40;
   int hidden1 = TrainOptions{}.hidden1, hidden2 = TrainOptions{}.hidden2;
   std::string cache_dir;
@@ -80,6 +83,14 @@ std::vector<std::string> capped(const std::vector<std::string>& v, std::size_t n
   std::vector<std::string> out;
   for (std::size_t i = 0; i < n; ++i) out.push_back(v[i * v.size() / n]);
   return out;
+}
+
+// The tour's multi-sentence utterances (scripts/dubrovnik.aiml unless `script` names another).
+std::vector<std::string> tour_utterances(const std::string& script) {
+  std::string error;
+  std::vector<std::string> tour = script_utterances(script.empty() ? project_dir() / kTourScript : std::filesystem::path(script), &error);
+  if (!error.empty()) spdlog::warn("{} (no tour utterances)", error);
+  return tour;
 }
 
 int run_train(const TrainArgs& a) {
@@ -104,6 +115,19 @@ int run_train(const TrainArgs& a) {
     bar.finish();
     spdlog::info("{}: {} words measured", lang, words);
 
+    // Whole utterances too (several sentences joined, and the tour's own on the training side of its
+    // split), so that the network learns the pauses between sentences; the baseline keeps the sentences.
+    std::vector<std::string> whole = capped(joined_utterances(train), a.max_utterances);
+    if (lang == "en")
+      for (const std::string& u : tour_utterances(a.script))
+        if (!held_out(u)) whole.push_back(u);
+    std::vector<Utterance> whole_data =
+        measure_all_cached(whole, voice, cache_file(a.cache_dir, voice.name, "train-whole"), progress, &cache_error);
+    bar.finish();
+    spdlog::info("{}: {} whole utterances measured", lang, whole_data.size());
+    std::vector<Utterance> net_data = data;
+    net_data.insert(net_data.end(), whole_data.begin(), whole_data.end());
+
     TimingNetwork net;
     net.voice = voice.name;
     net.rates = rates;
@@ -111,7 +135,7 @@ int run_train(const TrainArgs& a) {
     options.epochs = a.epochs;
     options.hidden1 = a.hidden1;
     options.hidden2 = a.hidden2;
-    net.train(data, options, progress);
+    net.train(net_data, options, progress);
     bar.finish();
     ThesisNetworks thesis;
     thesis.voice = voice.name;
@@ -136,14 +160,23 @@ struct EvalArgs {
   std::vector<std::string> languages{"en", "hr"};
   std::string weights_dir;
   std::size_t max_sentences = 4000;
+  std::size_t max_utterances = 600;
   std::string cache_dir;
+  std::string script;
+  std::size_t worst = 0;
   bool json = false;
 };
 
-void print_table(const std::string& title, const std::vector<std::pair<std::string, TimingEval>>& cols) {
+// A column's heading: "500 ms net" for Table 1, the set's name for whole utterances (interval 0).
+std::string heading(const std::string& name, const TimingEval& e) {
+  if (e.interval <= 0) return name;
+  return std::to_string(static_cast<int>(std::lround(e.interval * 1000))) + " ms " + name;
+}
+
+void print_table(const std::string& title, const std::vector<std::pair<std::string, TimingEval>>& cols, const char* first = "Time interval") {
   std::printf("%s\n", title.c_str());
-  std::printf("%-34s", "Time interval");
-  for (auto& [name, e] : cols) std::printf(" %14s", (std::to_string(static_cast<int>(std::lround(e.interval * 1000))) + " ms " + name).c_str());
+  std::printf("%-34s", first);
+  for (auto& [name, e] : cols) std::printf(" %14s", heading(name, e).c_str());
   std::printf("\n");
   auto row = [&](const char* label, auto f) {
     std::printf("%-34s", label);
@@ -160,6 +193,57 @@ void print_table(const std::string& title, const std::vector<std::pair<std::stri
   row("Smallest deviation", [&](const TimingEval& e) { return ms(e.smallest); });
   row("Average deviation", [&](const TimingEval& e) { return ms(e.mean); });
   std::printf("\n");
+}
+
+nlohmann::json eval_json(const std::string& lang, const Voice& voice, const std::string& model, const TimingEval& e) {
+  return {{"language", lang}, {"voice", voice.name}, {"model", model}, {"interval", e.interval}, {"handled", e.handled},
+          {"within80", e.within80}, {"within40", e.within40}, {"within10", e.within10}, {"largest", e.largest},
+          {"smallest", e.smallest}, {"mean", e.mean}};
+}
+
+// One column of the whole-utterance table: a set of utterances, one model.
+struct WholeColumn {
+  std::string set, model;
+  std::size_t utterances = 0;
+  TimingEval eval;
+  std::vector<WordError> worst;
+  std::vector<std::string> texts;
+};
+
+// The whole-utterance sets of a language, each split like the sentences (held_out()): utterances joined
+// from held-out sentences and from training sentences, and for English the tour's own utterances
+// (scripts/dubrovnik.aiml) split by a hash of the utterance. Measured with espeak-ng (or the cache).
+std::vector<WholeColumn> whole_columns(const EvalArgs& a, const std::string& lang, const Voice& voice, const TimingNetwork& net,
+                                       const ThesisNetworks& thesis, const Corpus& corpus) {
+  std::vector<std::pair<std::string, std::vector<std::string>>> sets;
+  sets.emplace_back("heldout", capped(joined_utterances(corpus.eval), a.max_utterances));
+  if (lang == "en") {
+    std::vector<std::string> tour_heldout, tour_author;
+    for (const std::string& u : tour_utterances(a.script)) (held_out(u) ? tour_heldout : tour_author).push_back(u);
+    sets.emplace_back("tour-heldout", tour_heldout);
+    sets.emplace_back("tour-author", tour_author);
+  }
+  sets.emplace_back("author", capped(joined_utterances(corpus.train), a.max_utterances));
+  std::vector<WholeColumn> out;
+  for (auto& [name, texts] : sets) {
+    if (texts.empty()) continue;
+    std::string cache_error;
+    std::vector<Utterance> data = measure_all_cached(texts, voice, cache_file(a.cache_dir, voice.name, ("whole-" + name).c_str()), {}, &cache_error);
+    if (!cache_error.empty()) spdlog::warn("{} (the measurements are not kept)", cache_error);
+    std::vector<std::string> kept;
+    for (const Utterance& u : data) {
+      std::string t;
+      for (const std::string& w : u.words) t += (t.empty() ? "" : " ") + w;
+      kept.push_back(t);
+    }
+    for (const char* model : {"net", "thesis"}) {
+      WholeColumn c{name, model, data.size(), {}, {}, kept};
+      const DurationModel& m = std::string(model) == "net" ? static_cast<const DurationModel&>(net) : thesis;
+      c.eval = evaluate_whole(m, data, voice.rate, a.worst > 0 ? &c.worst : nullptr, a.worst);
+      out.push_back(std::move(c));
+    }
+  }
+  return out;
 }
 
 int run_eval(const EvalArgs& a) {
@@ -188,16 +272,36 @@ int run_eval(const EvalArgs& a) {
       cols.emplace_back("net", evaluate(net, data, interval, voice.rate));
       cols.emplace_back("thesis", evaluate(thesis, data, interval, voice.rate));
     }
+    std::vector<WholeColumn> whole = whole_columns(a, lang, voice, net, thesis, corpus);
     if (a.json) {
-      for (auto& [name, e] : cols)
-        std::cout << nlohmann::json{{"language", lang}, {"voice", voice.name}, {"model", name}, {"interval", e.interval},
-                                    {"handled", e.handled}, {"within80", e.within80}, {"within40", e.within40}, {"within10", e.within10},
-                                    {"largest", e.largest}, {"smallest", e.smallest}, {"mean", e.mean}}.dump()
-                  << "\n";
+      for (auto& [name, e] : cols) std::cout << eval_json(lang, voice, name, e).dump() << "\n";
+      for (const WholeColumn& c : whole) {
+        nlohmann::json j = eval_json(lang, voice, c.model, c.eval);
+        j["measure"] = "whole";
+        j["set"] = c.set;
+        j["utterances"] = c.utterances;
+        std::cout << j.dump() << "\n";
+      }
     } else {
       print_table("Word timing, " + lang + " (voice " + voice.name + ", " + std::to_string(voice.rate) + " wpm), " +
                       std::to_string(data.size()) + " held-out sentences: our network (net) vs the thesis layout (thesis)",
                   cols);
+      std::vector<std::pair<std::string, TimingEval>> wcols;
+      std::string sets;
+      for (const WholeColumn& c : whole) {
+        wcols.emplace_back(c.set + " " + c.model, c.eval);
+        if (c.model == "net") sets += (sets.empty() ? "" : ", ") + c.set + " " + std::to_string(c.utterances);
+      }
+      if (!wcols.empty())
+        print_table("Whole utterances, " + lang + ": every word's onset from the utterance start (utterances: " + sets + ")", wcols, "Set");
+      for (const WholeColumn& c : whole) {
+        if (c.model != "net" || c.worst.empty()) continue;
+        std::printf("Largest errors, %s net:\n", c.set.c_str());
+        for (const WordError& w : c.worst)
+          std::printf("  %+7.0f ms  %-16s word %zu at %.3f s: %s\n", (w.predicted - w.actual) * 1000, w.word.c_str(), w.index, w.actual,
+                      c.texts[w.utterance].c_str());
+        std::printf("\n");
+      }
     }
   }
   return status;
@@ -314,6 +418,8 @@ void add_speech_command(CLI::App& root, int& exit_code) {
   t->add_option("--max-sentences", train->max_sentences, "Training sentences per language");
   t->add_option("--epochs", train->epochs, "Epochs of our network");
   t->add_option("--thesis-epochs", train->thesis_epochs, "Epochs of the thesis-layout baseline");
+  t->add_option("--max-utterances", train->max_utterances, "Whole utterances (joined training sentences) per language");
+  t->add_option("--script", train->script, "Dialogue script whose utterances (training side of the split) are trained on too (English)");
   t->add_option("--hidden", train->hidden1, "Units in our network's first hidden layer");
   t->add_option("--hidden2", train->hidden2, "Units in our network's second hidden layer");
   t->add_option("--cache", train->cache_dir, "Folder keeping the espeak-ng measurements between runs (<voice>.train.tsv)");
@@ -321,12 +427,15 @@ void add_speech_command(CLI::App& root, int& exit_code) {
   t->callback([train, &exit_code] { exit_code = run_train(*train); });
 
   auto eval = std::make_shared<EvalArgs>();
-  CLI::App* e = cmd->add_subcommand("eval-timing", "Thesis Table 1 on held-out sentences: sync words 500 ms and 1500 ms after the start");
+  CLI::App* e = cmd->add_subcommand("eval-timing", "Thesis Table 1 on held-out sentences (sync words 500 ms and 1500 ms after the start), then every word of whole utterances");
   e->add_option("--lang", eval->languages, "Languages")->delimiter(',');
   e->add_option("--weights", eval->weights_dir, "Folder with the weights (default: assets/timing)");
   e->add_option("--max-sentences", eval->max_sentences, "Held-out sentences per language");
   e->add_option("--cache", eval->cache_dir, "Folder keeping the espeak-ng measurements between runs (<voice>.eval.tsv)");
-  e->add_flag("--json", eval->json, "One JSON object per table column");
+  e->add_option("--max-utterances", eval->max_utterances, "Whole utterances per set joined from the corpus sentences");
+  e->add_option("--script", eval->script, "Dialogue script whose utterances are measured whole (default scripts/dubrovnik.aiml; English)");
+  e->add_option("--worst", eval->worst, "List the N largest whole-utterance errors of our network per set");
+  e->add_flag("--json", eval->json, "One JSON object per table column (whole-utterance columns: \"measure\": \"whole\", \"set\")");
   e->callback([eval, &exit_code] { exit_code = run_eval(*eval); });
 }
 

@@ -1,5 +1,6 @@
 // Planning latency (targets: median under 20 / 100 / 500 us for 5 / 20 / 100 behaviours with
 // cross-references) and scheduler overhead per frame with 10 active blocks.
+#include <algorithm>
 #include <string>
 
 #include <benchmark/benchmark.h>
@@ -43,10 +44,13 @@ void BM_Plan(benchmark::State& state) {
   static const EstimatedSpeechTiming speech;
   ParseResult parsed = parse_bml(make_block(static_cast<int>(state.range(0))));
   const BlockSpec& spec = parsed.blocks.at(0);
-  // The benchmark is only meaningful if every behaviour gets planned.
+  // The benchmark is only meaningful if every behaviour gets planned. Behaviours of one kind overlap in
+  // this block: they are merged (kept, with a warning each), which is part of the work measured.
   PlannedBlock check = plan_block(spec, speech);
-  if (check.behaviours.size() != spec.behaviours.size() || !check.warnings.empty()) {
-    state.SkipWithError((check.warnings.empty() ? std::string("behaviours dropped") : check.warnings[0].text).c_str());
+  auto other = std::find_if(check.warnings.begin(), check.warnings.end(),
+                            [](const Warning& w) { return w.text.find(" merged with ") == std::string::npos; });
+  if (check.behaviours.size() != spec.behaviours.size() || other != check.warnings.end()) {
+    state.SkipWithError((other == check.warnings.end() ? std::string("behaviours dropped") : other->text).c_str());
     return;
   }
   std::size_t planned = 0;

@@ -5,7 +5,10 @@
 #include <cstdint>
 #include <fstream>
 #include <sstream>
+#include <unordered_map>
 #include <unordered_set>
+
+#include <pugixml.hpp>
 
 #include "utf8.hpp"
 
@@ -207,6 +210,92 @@ Corpus load_corpus(const std::string& language) {
     c.warnings.push_back("no " + language + " sentences found in " + where +
                          (language == "hr" ? " (Croatian catalogues come with installed packages)" : " (install the Debian package 'fortunes')"));
   return c;
+}
+
+std::vector<std::string> joined_utterances(const std::vector<std::string>& sentences, std::size_t max_words) {
+  std::vector<std::string> out;
+  std::string current;
+  std::size_t words = 0, count = 0;
+  auto flush = [&] {
+    if (count >= 2) out.push_back(current);
+    current.clear();
+    words = count = 0;
+  };
+  for (const std::string& s : sentences) {
+    std::size_t n = split_blanks(s).size();
+    if (words + n > max_words) flush();
+    if (n > max_words) continue;
+    current += (current.empty() ? "" : " ") + s;
+    words += n;
+    ++count;
+  }
+  flush();
+  return out;
+}
+
+namespace {
+
+bool ends_sentence(const std::string& word) {
+  std::size_t b = word.find_last_not_of("\"')");
+  return b != std::string::npos && std::string_view(".!?").find(word[b]) != std::string_view::npos;
+}
+
+// The fixed text of a template: its text nodes and <bot> names; everything else is not what it says.
+void template_text(const pugi::xml_node& node, const std::unordered_map<std::string, std::string>& bot, std::string& out) {
+  for (const pugi::xml_node& child : node.children()) {
+    if (child.type() == pugi::node_pcdata || child.type() == pugi::node_cdata) {
+      out += child.value();
+    } else if (child.type() == pugi::node_element) {
+      std::string_view name = child.name();
+      if (name == "bot") {
+        auto it = bot.find(child.attribute("name").value());
+        if (it != bot.end()) out += it->second;
+      } else if (name == "uppercase" || name == "lowercase") {
+        template_text(child, bot, out);
+      } else {
+        out += ' ';  // srai, star, get, condition, random, think and the d: elements say nothing fixed
+      }
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> script_utterances(const fs::path& script, std::string* error) {
+  std::vector<std::string> out;
+  pugi::xml_document doc;
+  pugi::xml_parse_result parsed = doc.load_file(script.c_str());
+  if (!parsed) {
+    if (error) *error = script.string() + ": " + parsed.description();
+    return out;
+  }
+  std::unordered_map<std::string, std::string> bot;
+  std::vector<pugi::xml_node> templates;  // in document order
+  std::vector<pugi::xml_node> stack{doc.document_element()};
+  while (!stack.empty()) {
+    pugi::xml_node n = stack.back();
+    stack.pop_back();
+    std::string_view name = n.name();
+    if (name.size() >= 3 && name.substr(name.size() - 3) == "bot" && name.find(':') != std::string_view::npos)
+      bot[n.attribute("name").value()] = n.attribute("value").value();
+    if (name == "template") templates.push_back(n);
+    for (pugi::xml_node c = n.last_child(); c; c = c.previous_sibling())
+      if (c.type() == pugi::node_element) stack.push_back(c);
+  }
+  std::unordered_set<std::string> seen;
+  for (const pugi::xml_node& t : templates) {
+    std::string text;
+    template_text(t, bot, text);
+    std::vector<std::string> words = split_blanks(text);
+    std::string joined;
+    std::size_t sentences = 0;
+    for (const std::string& w : words) {
+      joined += (joined.empty() ? "" : " ") + w;
+      sentences += ends_sentence(w);
+    }
+    if (sentences >= 2 && seen.insert(joined).second) out.push_back(joined);
+  }
+  return out;
 }
 
 }  // namespace dubravka::realizer::speech

@@ -36,4 +36,17 @@ Corpus split_corpus(std::vector<std::string> sentences);
 // "en": fortunes; "hr": the Croatian catalogues.
 Corpus load_corpus(const std::string& language);
 
+// Whole utterances (several sentences, what the agent says in one go) for the whole-utterance measure.
+// Consecutive sentences of `sentences` joined into utterances of two or more sentences and at most
+// `max_words` words (a sentence longer than that on its own is left out). Built from one side of the
+// sentence split only, an utterance never mixes training and held-out sentences.
+std::vector<std::string> joined_utterances(const std::vector<std::string>& sentences, std::size_t max_words = 30);
+
+// The agent's utterances in a dialogue script (AIML, scripts/README.md): the fixed text of every
+// <template>, with <bot name> filled in from <d:bot>, leaving out BML, effects and the parts that depend
+// on the dialogue (srai, star, get, condition, random); only those of two or more sentences, each once.
+// Empty with `error` set when the file cannot be read or is not XML.
+std::vector<std::string> script_utterances(const std::filesystem::path& script, std::string* error = nullptr);
+inline constexpr const char* kTourScript = "scripts/dubrovnik.aiml";  // relative to the project folder
+
 }  // namespace dubravka::realizer::speech

@@ -1,0 +1,115 @@
+// TimingNetwork inference and its weights file.
+#include "dubravka/realizer/speech/word_timing.hpp"
+
+#include "timing_detail.hpp"
+
+namespace dubravka::realizer::speech {
+using namespace timing_detail;
+
+float TimingNetwork::forward(const Features& f, std::vector<float>* a1, std::vector<float>* a2) const {
+  float h1[256];
+  float h2[256];
+  for (int j = 0; j < h1_; ++j) h1[j] = b1_[static_cast<std::size_t>(j)];
+  for (int s = 0; s < f.n_sparse; ++s) {
+    const float* row = &embed_[static_cast<std::size_t>(f.sparse[static_cast<std::size_t>(s)]) * static_cast<std::size_t>(h1_)];
+    for (int j = 0; j < h1_; ++j) h1[j] += row[j];
+  }
+  for (int k = 0; k < kDense; ++k) {
+    float x = f.dense[static_cast<std::size_t>(k)];
+    if (x == 0) continue;
+    const float* row = &dense_[static_cast<std::size_t>(k * h1_)];
+    for (int j = 0; j < h1_; ++j) h1[j] += x * row[j];
+  }
+  for (int j = 0; j < h1_; ++j) h1[j] = relu(h1[j]);
+  for (int j = 0; j < h2_; ++j) h2[j] = b2_[static_cast<std::size_t>(j)];
+  for (int k = 0; k < h1_; ++k) {
+    if (h1[k] == 0) continue;
+    const float* row = &w2_[static_cast<std::size_t>(k * h2_)];
+    for (int j = 0; j < h2_; ++j) h2[j] += h1[k] * row[j];
+  }
+  float y = b3_;
+  for (int j = 0; j < h2_; ++j) {
+    h2[j] = relu(h2[j]);
+    y += h2[j] * w3_[static_cast<std::size_t>(j)];
+  }
+  if (a1) a1->assign(h1, h1 + h1_);
+  if (a2) a2->assign(h2, h2 + h2_);
+  return y;
+}
+
+double TimingNetwork::duration(const std::vector<std::string>& words, std::size_t i) const {
+  if (!trained() || i >= words.size()) return 0;
+  return durations(words, kReferenceRate)[i] / rates.factor(kReferenceRate);
+}
+
+std::vector<double> TimingNetwork::durations(const std::vector<std::string>& words, int rate) const {
+  std::vector<double> out(words.size());
+  if (!trained()) return out;
+  double k = rates.factor(rate);
+  TimingUnits units = timing_units(words, reads_numbers());
+  for (std::size_t s = 0; s < units.sentences.size(); ++s) {
+    Sentence sentence(units.sentences[s]);
+    sentence.first = s == 0;
+    sentence.followed = s + 1 < units.sentences.size();
+    for (std::size_t i = 0; i < units.sentences[s].size(); ++i)
+      out[units.owners[s][i]] += std::max(0.0f, forward(features(sentence, i), nullptr, nullptr)) / kOutScale * k;
+  }
+  return out;
+}
+
+double TimingNetwork::mean_error(const std::vector<Utterance>& data) const {
+  double sum = 0;
+  std::size_t n = 0;
+  for (const Utterance& u : data) {
+    std::vector<double> d = durations(u.words, kReferenceRate);
+    for (std::size_t i = 0; i < u.words.size(); ++i, ++n) sum += std::fabs(d[i] / rates.factor(kReferenceRate) - u.duration(i));
+  }
+  return n ? sum / static_cast<double>(n) : 0;
+}
+
+bool TimingNetwork::save(const std::filesystem::path& file, std::string* error) const {
+  Writer w;
+  if (!open_writer(w, file, kMagicOurs, error)) return false;
+  w.str(voice);
+  w.rates(rates);
+  w.u32(static_cast<std::uint32_t>(h1_));
+  w.u32(static_cast<std::uint32_t>(h2_));
+  w.tensor(embed_), w.tensor(dense_), w.tensor(b1_), w.tensor(w2_), w.tensor(b2_), w.tensor(w3_);
+  w.f32(b3_);
+  w.out.flush();
+  if (!w.out) {
+    if (error) *error = "cannot write " + file.string();
+    return false;
+  }
+  return true;
+}
+
+bool TimingNetwork::load(const std::filesystem::path& file, std::string* error) {
+  Reader r;
+  if (!open_reader(r, file, kMagicOurs, error)) return false;
+  TimingNetwork n;
+  n.voice = r.str();
+  n.rates = r.rates();
+  n.h1_ = static_cast<int>(r.u32());
+  n.h2_ = static_cast<int>(r.u32());
+  if (!r.ok || n.h1_ < 1 || n.h1_ > 256 || n.h2_ < 1 || n.h2_ > 256) {
+    if (error) *error = file.string() + ": damaged weights file";
+    return false;
+  }
+  auto h1 = static_cast<std::size_t>(n.h1_), h2 = static_cast<std::size_t>(n.h2_);
+  n.embed_ = r.tensor(kBuckets * h1);
+  n.dense_ = r.tensor(kDense * h1);
+  n.b1_ = r.tensor(h1);
+  n.w2_ = r.tensor(h1 * h2);
+  n.b2_ = r.tensor(h2);
+  n.w3_ = r.tensor(h2);
+  n.b3_ = r.f32();
+  if (!r.ok) {
+    if (error) *error = file.string() + ": damaged weights file";
+    return false;
+  }
+  *this = std::move(n);
+  return true;
+}
+
+}  // namespace dubravka::realizer::speech

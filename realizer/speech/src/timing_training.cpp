@@ -1,0 +1,201 @@
+// TimingNetwork training: Adam on whole sentences, Huber loss on each word and on every onset.
+#include "dubravka/realizer/speech/word_timing.hpp"
+
+#include <numeric>
+#include <random>
+
+#include "timing_detail.hpp"
+
+namespace dubravka::realizer::speech {
+using namespace timing_detail;
+
+namespace {
+
+// Adam over a flat parameter vector; a step may touch only some entries (the sparse embedding rows).
+// The bias corrections depend on the step number only, so they are computed once per step.
+struct AdamStep {
+  float lr = 0, c1 = 1, c2 = 1;  // c1 = 1 / (1 - b1^t), c2 = 1 / (1 - b2^t)
+  AdamStep(float rate, int t)
+      : lr(rate), c1(1.0f / (1.0f - std::pow(0.9f, static_cast<float>(t)))), c2(1.0f / (1.0f - std::pow(0.999f, static_cast<float>(t)))) {}
+};
+struct Adam {
+  std::vector<float> m, v;
+  void init(std::size_t n) { m.assign(n, 0), v.assign(n, 0); }
+  void step(float* p, float* g, std::size_t i, const AdamStep& s) {
+    m[i] = 0.9f * m[i] + 0.1f * g[i];
+    v[i] = 0.999f * v[i] + 0.001f * g[i] * g[i];
+    p[i] -= s.lr * m[i] * s.c1 / (std::sqrt(v[i] * s.c2) + 1e-8f);
+    g[i] = 0;
+  }
+  void step_all(std::vector<float>& p, std::vector<float>& g, const AdamStep& s) {
+    for (std::size_t i = 0; i < p.size(); ++i) step(p.data(), g.data(), i, s);
+  }
+};
+
+// Derivative of the Huber loss (quadratic up to `delta`, linear beyond).
+float huber_slope(float e, float delta) { return 2 * std::clamp(e, -delta, delta); }
+
+}  // namespace
+
+void TimingNetwork::train(const std::vector<Utterance>& data, const TrainOptions& o, const Progress& progress) {
+  h1_ = std::clamp(o.hidden1, 4, 256);
+  h2_ = std::clamp(o.hidden2, 2, 256);
+  const auto H1 = static_cast<std::size_t>(h1_), H2 = static_cast<std::size_t>(h2_);
+  std::mt19937 rng(o.seed);
+  auto init = [&](std::vector<float>& t, std::size_t n, float sd) {
+    std::normal_distribution<float> g(0, sd);
+    t.resize(n);
+    for (float& v : t) v = g(rng);
+  };
+  init(embed_, kBuckets * H1, 0.05f);
+  init(dense_, kDense * H1, 1.0f / std::sqrt(static_cast<float>(kDense)));
+  b1_.assign(H1, 0.1f);
+  init(w2_, H1 * H2, std::sqrt(2.0f / h1_));
+  b2_.assign(H2, 0.1f);
+  init(w3_, H2, std::sqrt(1.0f / h2_));
+
+  // One utterance: the features of its units (timing_units(): words in their own sentence, numbers read
+  // out), which word each unit belongs to, and the words' durations (in network units).
+  struct Measured {
+    std::vector<Features> f;
+    std::vector<std::size_t> owner;
+    std::vector<float> y;
+  };
+  std::vector<Measured> sentences;
+  double mean = 0;
+  std::size_t n_words = 0, n_units = 0;
+  for (const Utterance& u : data) {
+    if (u.words.empty()) continue;
+    Measured s;
+    TimingUnits units = timing_units(u.words, reads_numbers());
+    for (std::size_t k = 0; k < units.sentences.size(); ++k) {
+      Sentence letters(units.sentences[k]);
+      letters.first = k == 0;
+      letters.followed = k + 1 < units.sentences.size();
+      for (std::size_t i = 0; i < units.sentences[k].size(); ++i) s.f.push_back(features(letters, i)), s.owner.push_back(units.owners[k][i]);
+    }
+    for (std::size_t i = 0; i < u.words.size(); ++i) {
+      s.y.push_back(static_cast<float>(u.duration(i)) * kOutScale);
+      mean += s.y.back();
+    }
+    n_words += s.y.size();
+    n_units += s.f.size();
+    sentences.push_back(std::move(s));
+  }
+  if (sentences.empty()) return;
+  b3_ = static_cast<float>(mean / static_cast<double>(std::max<std::size_t>(n_units, 1))) * 0.5f;
+  const float delta = static_cast<float>(o.huber) * kOutScale;
+  const auto onset_weight = static_cast<float>(o.onset_weight);
+
+  std::vector<float> g_embed(embed_.size()), g_dense(dense_.size()), g_b1(b1_.size()), g_w2(w2_.size()), g_b2(b2_.size()), g_w3(w3_.size());
+  float g_b3 = 0;
+  Adam a_embed, a_dense, a_b1, a_w2, a_b2, a_w3;
+  a_embed.init(embed_.size()), a_dense.init(dense_.size()), a_b1.init(b1_.size()), a_w2.init(w2_.size()), a_b2.init(b2_.size()), a_w3.init(w3_.size());
+  float m_b3 = 0, v_b3 = 0;
+  std::vector<std::uint16_t> touched;
+  std::vector<char> is_touched(kBuckets, 0);
+  std::vector<float> a1, a2, d1(H1), d2(H2);
+  std::vector<std::vector<float>> acts1, acts2;  // per word of the sentence
+  std::vector<float> out, slope;
+  std::vector<std::size_t> order(sentences.size());
+  std::iota(order.begin(), order.end(), 0);
+  constexpr std::size_t kBatchWords = 32;  // a step after at least this many words (whole sentences)
+  const int epochs = std::max(o.epochs, 1);
+  // Progress and the learning-rate schedule count words (the number of steps depends on the shuffle).
+  const std::size_t total_words = n_words * static_cast<std::size_t>(epochs);
+  std::size_t words_done = 0, step = 0;
+  int t = 0;
+
+  // Gradient of one word with output slope `dy` into the accumulators.
+  auto backward = [&](const Features& f, const std::vector<float>& x1, const std::vector<float>& x2, float dy) {
+    g_b3 += dy;
+    for (std::size_t j = 0; j < H2; ++j) {
+      g_w3[j] += dy * x2[j];
+      d2[j] = x2[j] > 0 ? dy * w3_[j] : 0;
+      g_b2[j] += d2[j];
+    }
+    for (std::size_t i = 0; i < H1; ++i) {
+      float acc = 0;
+      const float ai = x1[i];
+      float* gw = &g_w2[i * H2];
+      const float* w = &w2_[i * H2];
+      for (std::size_t j = 0; j < H2; ++j) {
+        gw[j] += ai * d2[j];
+        acc += w[j] * d2[j];
+      }
+      d1[i] = ai > 0 ? acc : 0;
+      g_b1[i] += d1[i];
+    }
+    for (int q = 0; q < f.n_sparse; ++q) {
+      std::uint16_t r = f.sparse[static_cast<std::size_t>(q)];
+      if (!is_touched[r]) is_touched[r] = 1, touched.push_back(r);
+      float* g = &g_embed[r * H1];
+      for (std::size_t i = 0; i < H1; ++i) g[i] += d1[i];
+    }
+    for (std::size_t k = 0; k < static_cast<std::size_t>(kDense); ++k) {
+      float x = f.dense[k];
+      if (x == 0) continue;
+      float* g = &g_dense[k * H1];
+      for (std::size_t i = 0; i < H1; ++i) g[i] += x * d1[i];
+    }
+  };
+  auto apply = [&](std::size_t words_in_batch, int epoch) {
+    ++t;
+    words_done += words_in_batch;
+    double frac = static_cast<double>(words_done) / static_cast<double>(total_words);
+    float lr = static_cast<float>(o.learning_rate * (0.05 + 0.95 * 0.5 * (1 + std::cos(3.14159265358979 * std::min(frac, 1.0)))));
+    // The gradients are sums over the batch's words: scale them to a mean.
+    const float scale = 1.0f / static_cast<float>(words_in_batch);
+    auto scaled = [&](std::vector<float>& g) { for (float& v : g) v *= scale; };
+    scaled(g_dense), scaled(g_b1), scaled(g_w2), scaled(g_b2), scaled(g_w3);
+    g_b3 *= scale;
+    AdamStep s(lr, t);
+    for (std::uint16_t r : touched) {
+      for (std::size_t i = 0; i < H1; ++i) g_embed[r * H1 + i] *= scale, a_embed.step(embed_.data(), g_embed.data(), r * H1 + i, s);
+      is_touched[r] = 0;
+    }
+    touched.clear();
+    a_dense.step_all(dense_, g_dense, s);
+    a_b1.step_all(b1_, g_b1, s);
+    a_w2.step_all(w2_, g_w2, s);
+    a_b2.step_all(b2_, g_b2, s);
+    a_w3.step_all(w3_, g_w3, s);
+    m_b3 = 0.9f * m_b3 + 0.1f * g_b3;
+    v_b3 = 0.999f * v_b3 + 0.001f * g_b3 * g_b3;
+    b3_ -= s.lr * m_b3 * s.c1 / (std::sqrt(v_b3 * s.c2) + 1e-8f);
+    g_b3 = 0;
+    if (progress && (++step % 256 == 0)) progress(words_done, total_words, "training epoch " + std::to_string(epoch + 1));
+  };
+
+  for (int epoch = 0; epoch < epochs; ++epoch) {
+    std::shuffle(order.begin(), order.end(), rng);
+    std::size_t in_batch = 0;
+    for (std::size_t si : order) {
+      const Measured& sen = sentences[si];
+      const std::size_t n = sen.y.size(), units = sen.f.size();
+      acts1.resize(units), acts2.resize(units), slope.resize(units);
+      out.assign(n, 0.0f);
+      // A word's duration is the sum of its units' outputs.
+      for (std::size_t k = 0; k < units; ++k) out[sen.owner[k]] += forward(sen.f[k], &acts1[k], &acts2[k]);
+      // Each word's own error, and the error of every later onset (the running sum up to it), which
+      // each earlier word shares: slope_i = l'(r_i) + w/n * sum over k > i of l'(E_k).
+      float onset_error = 0, later = 0;
+      std::vector<float> own(n), cumulative(n);
+      for (std::size_t i = 0; i < n; ++i) own[i] = huber_slope(out[i] - sen.y[i], delta);
+      for (std::size_t i = 0; i < n; ++i) onset_error += out[i] - sen.y[i], cumulative[i] = huber_slope(onset_error, delta);
+      const float share = onset_weight / static_cast<float>(n);
+      std::vector<float> word_slope(n);
+      for (std::size_t i = n; i-- > 0;) {
+        later += cumulative[i];
+        word_slope[i] = own[i] + share * later;
+      }
+      for (std::size_t k = units; k-- > 0;) backward(sen.f[k], acts1[k], acts2[k], word_slope[sen.owner[k]]);
+      in_batch += n;
+      if (in_batch >= kBatchWords) apply(in_batch, epoch), in_batch = 0;
+    }
+    if (in_batch > 0) apply(in_batch, epoch);
+  }
+  if (progress) progress(total_words, total_words, "training epoch " + std::to_string(epochs));
+}
+
+}  // namespace dubravka::realizer::speech
