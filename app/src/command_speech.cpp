@@ -62,9 +62,7 @@ struct TrainArgs {
   std::vector<std::string> languages{"en", "hr"};
   std::string out_dir;
   std::size_t max_sentences = 20000;
-  std::size_t max_utterances = 4000;
-  std::string script;
-  int epochs = 24;
+  int epochs = 16;
   int thesis_epochs = 40;
   int hidden1 = TrainOptions{}.hidden1, hidden2 = TrainOptions{}.hidden2;
   std::string cache_dir;
@@ -115,19 +113,6 @@ int run_train(const TrainArgs& a) {
     bar.finish();
     spdlog::info("{}: {} words measured", lang, words);
 
-    // Whole utterances too (several sentences joined, and the tour's own on the training side of its
-    // split), so that the network learns the pauses between sentences; the baseline keeps the sentences.
-    std::vector<std::string> whole = capped(joined_utterances(train), a.max_utterances);
-    if (lang == "en")
-      for (const std::string& u : tour_utterances(a.script))
-        if (!held_out(u)) whole.push_back(u);
-    std::vector<Utterance> whole_data =
-        measure_all_cached(whole, voice, cache_file(a.cache_dir, voice.name, "train-whole"), progress, &cache_error);
-    bar.finish();
-    spdlog::info("{}: {} whole utterances measured", lang, whole_data.size());
-    std::vector<Utterance> net_data = data;
-    net_data.insert(net_data.end(), whole_data.begin(), whole_data.end());
-
     TimingNetwork net;
     net.voice = voice.name;
     net.rates = rates;
@@ -135,7 +120,7 @@ int run_train(const TrainArgs& a) {
     options.epochs = a.epochs;
     options.hidden1 = a.hidden1;
     options.hidden2 = a.hidden2;
-    net.train(net_data, options, progress);
+    net.train(data, options, progress);
     bar.finish();
     ThesisNetworks thesis;
     thesis.voice = voice.name;
@@ -418,8 +403,6 @@ void add_speech_command(CLI::App& root, int& exit_code) {
   t->add_option("--max-sentences", train->max_sentences, "Training sentences per language");
   t->add_option("--epochs", train->epochs, "Epochs of our network");
   t->add_option("--thesis-epochs", train->thesis_epochs, "Epochs of the thesis-layout baseline");
-  t->add_option("--max-utterances", train->max_utterances, "Whole utterances (joined training sentences) per language");
-  t->add_option("--script", train->script, "Dialogue script whose utterances (training side of the split) are trained on too (English)");
   t->add_option("--hidden", train->hidden1, "Units in our network's first hidden layer");
   t->add_option("--hidden2", train->hidden2, "Units in our network's second hidden layer");
   t->add_option("--cache", train->cache_dir, "Folder keeping the espeak-ng measurements between runs (<voice>.train.tsv)");

@@ -99,8 +99,6 @@ TimingNetwork::Features TimingNetwork::features(const Sentence& sentence, std::s
   d[37] = !prev.empty() && is_vowel_cp(prev.back());
   d[38] = !cps.empty() && is_vowel_cp(cps.front());
   d[39] = clause_start == 0 && clause_end + 1 == n;  // a sentence of one clause
-  d[40] = sentence.followed && i + 1 == n;           // its pause leads to the next sentence, not to the end
-  d[41] = !sentence.first && i == 0;                 // a sentence after a pause
   return f;
 }
 

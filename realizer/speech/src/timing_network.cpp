@@ -46,14 +46,8 @@ std::vector<double> TimingNetwork::durations(const std::vector<std::string>& wor
   std::vector<double> out(words.size());
   if (!trained()) return out;
   double k = rates.factor(rate);
-  TimingUnits units = timing_units(words, reads_numbers());
-  for (std::size_t s = 0; s < units.sentences.size(); ++s) {
-    Sentence sentence(units.sentences[s]);
-    sentence.first = s == 0;
-    sentence.followed = s + 1 < units.sentences.size();
-    for (std::size_t i = 0; i < units.sentences[s].size(); ++i)
-      out[units.owners[s][i]] += std::max(0.0f, forward(features(sentence, i), nullptr, nullptr)) / kOutScale * k;
-  }
+  Sentence sentence(words);
+  for (std::size_t i = 0; i < words.size(); ++i) out[i] = std::max(0.0f, forward(features(sentence, i), nullptr, nullptr)) / kOutScale * k;
   return out;
 }
 

@@ -54,36 +54,28 @@ void TimingNetwork::train(const std::vector<Utterance>& data, const TrainOptions
   b2_.assign(H2, 0.1f);
   init(w3_, H2, std::sqrt(1.0f / h2_));
 
-  // One utterance: the features of its units (timing_units(): words in their own sentence, numbers read
-  // out), which word each unit belongs to, and the words' durations (in network units).
+  // One sentence: the features and durations (in network units) of its words.
   struct Measured {
     std::vector<Features> f;
-    std::vector<std::size_t> owner;
     std::vector<float> y;
   };
   std::vector<Measured> sentences;
   double mean = 0;
-  std::size_t n_words = 0, n_units = 0;
+  std::size_t n_words = 0;
   for (const Utterance& u : data) {
     if (u.words.empty()) continue;
     Measured s;
-    TimingUnits units = timing_units(u.words, reads_numbers());
-    for (std::size_t k = 0; k < units.sentences.size(); ++k) {
-      Sentence letters(units.sentences[k]);
-      letters.first = k == 0;
-      letters.followed = k + 1 < units.sentences.size();
-      for (std::size_t i = 0; i < units.sentences[k].size(); ++i) s.f.push_back(features(letters, i)), s.owner.push_back(units.owners[k][i]);
-    }
+    Sentence letters(u.words);
     for (std::size_t i = 0; i < u.words.size(); ++i) {
+      s.f.push_back(features(letters, i));
       s.y.push_back(static_cast<float>(u.duration(i)) * kOutScale);
       mean += s.y.back();
     }
     n_words += s.y.size();
-    n_units += s.f.size();
     sentences.push_back(std::move(s));
   }
   if (sentences.empty()) return;
-  b3_ = static_cast<float>(mean / static_cast<double>(std::max<std::size_t>(n_units, 1))) * 0.5f;
+  b3_ = static_cast<float>(mean / static_cast<double>(n_words)) * 0.5f;
   const float delta = static_cast<float>(o.huber) * kOutScale;
   const auto onset_weight = static_cast<float>(o.onset_weight);
 
@@ -172,24 +164,21 @@ void TimingNetwork::train(const std::vector<Utterance>& data, const TrainOptions
     std::size_t in_batch = 0;
     for (std::size_t si : order) {
       const Measured& sen = sentences[si];
-      const std::size_t n = sen.y.size(), units = sen.f.size();
-      acts1.resize(units), acts2.resize(units), slope.resize(units);
-      out.assign(n, 0.0f);
-      // A word's duration is the sum of its units' outputs.
-      for (std::size_t k = 0; k < units; ++k) out[sen.owner[k]] += forward(sen.f[k], &acts1[k], &acts2[k]);
+      const std::size_t n = sen.y.size();
+      acts1.resize(n), acts2.resize(n), out.resize(n), slope.resize(n);
+      for (std::size_t i = 0; i < n; ++i) out[i] = forward(sen.f[i], &acts1[i], &acts2[i]);
       // Each word's own error, and the error of every later onset (the running sum up to it), which
       // each earlier word shares: slope_i = l'(r_i) + w/n * sum over k > i of l'(E_k).
       float onset_error = 0, later = 0;
-      std::vector<float> own(n), cumulative(n);
+      std::vector<float>& own = slope;
       for (std::size_t i = 0; i < n; ++i) own[i] = huber_slope(out[i] - sen.y[i], delta);
+      std::vector<float> cumulative(n);
       for (std::size_t i = 0; i < n; ++i) onset_error += out[i] - sen.y[i], cumulative[i] = huber_slope(onset_error, delta);
       const float share = onset_weight / static_cast<float>(n);
-      std::vector<float> word_slope(n);
       for (std::size_t i = n; i-- > 0;) {
         later += cumulative[i];
-        word_slope[i] = own[i] + share * later;
+        backward(sen.f[i], acts1[i], acts2[i], own[i] + share * later);
       }
-      for (std::size_t k = units; k-- > 0;) backward(sen.f[k], acts1[k], acts2[k], word_slope[sen.owner[k]]);
       in_batch += n;
       if (in_batch >= kBatchWords) apply(in_batch, epoch), in_batch = 0;
     }

@@ -76,11 +76,11 @@ TEST(TimingNetwork, TrainsSavesAndLoads) {
   TimingEval e = evaluate(net, data, 0.5, 175);
   EXPECT_GT(e.handled, 5u);
   // A damaged file is refused with a message.
-  std::ofstream(f, std::ios::binary | std::ios::trunc) << "DBVTNET3garbage";
+  std::ofstream(f, std::ios::binary | std::ios::trunc) << "DBVTNET2garbage";
   EXPECT_FALSE(back.load(f, &error));
   EXPECT_NE(error.find("damaged"), std::string::npos) << error;
   // Weights of the earlier layout are refused with what to do about it.
-  std::ofstream(f, std::ios::binary | std::ios::trunc) << "DBVTNET2garbage";
+  std::ofstream(f, std::ios::binary | std::ios::trunc) << "DBVTNET1garbage";
   EXPECT_FALSE(back.load(f, &error));
   EXPECT_NE(error.find("train-timing"), std::string::npos) << error;
   fs::remove(f);

@@ -77,21 +77,10 @@ struct RateTable {
   double factor(int rate) const;
 };
 
-// An utterance as the network reads it: its sentences (each word's features are those of its place in its
-// own sentence, so a paragraph reads like the single sentences it was trained on), and with
-// `read_numbers` (English voices) every whole number as the words espeak-ng says for it ("1516," ->
-// "one thousand five hundred and sixteen,"): `owners` maps each unit back to its word, whose duration
-// is the sum of its units'.
-struct TimingUnits {
-  std::vector<std::vector<std::string>> sentences;
-  std::vector<std::vector<std::size_t>> owners;
-};
-TimingUnits timing_units(const std::vector<std::string>& words, bool read_numbers);
-
 class TimingNetwork final : public DurationModel {
  public:
   static constexpr int kBuckets = 16384;  // hashed sparse features
-  static constexpr int kDense = 42;       // dense features
+  static constexpr int kDense = 40;       // dense features
   static constexpr int kReferenceRate = 175;
 
   TimingNetwork() = default;
@@ -106,7 +95,6 @@ class TimingNetwork final : public DurationModel {
   bool save(const std::filesystem::path& file, std::string* error = nullptr) const;
   bool load(const std::filesystem::path& file, std::string* error = nullptr);
   bool trained() const { return h1_ > 0; }
-  bool reads_numbers() const { return voice.rfind("en", 0) == 0; }  // timing_units() reads numbers in English
 
   std::string voice;  // the voice it was trained for
   RateTable rates;
@@ -120,8 +108,6 @@ class TimingNetwork final : public DurationModel {
   struct Sentence {
     explicit Sentence(const std::vector<std::string>& words);
     const std::vector<std::string>& words;
-    bool first = true;      // the utterance's first sentence
-    bool followed = false;  // another sentence of the utterance follows (its last word's pause leads to it)
     std::vector<std::vector<std::uint32_t>> letters;  // code points of core_word()
     std::vector<int> punct;                           // punctuation_class()
   };
