@@ -29,5 +29,12 @@ inline CommandResult run_command(const std::string& command_line, Stderr stderr_
 
 // `dubravka ARGS`.
 inline CommandResult run(const std::string& args) { return run_command(std::string(DUBRAVKA_DUBRAVKA_EXE) + " " + args); }
+// `dubravka ARGS`, its standard output only (for commands whose output is parsed; the log is not).
+inline CommandResult run_stdout(const std::string& args) {
+  std::string line = DUBRAVKA_DUBRAVKA_EXE;  // appended, not `string + " " + args`: GCC 12 -O2 warns falsely on that
+  line += ' ';
+  line += args;
+  return run_command(line, Stderr::Discarded);
+}
 
 }  // namespace dubravka::test

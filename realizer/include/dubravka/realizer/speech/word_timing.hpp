@@ -168,6 +168,18 @@ struct TimingEval {
 };
 TimingEval evaluate(const DurationModel& model, const std::vector<Utterance>& data, double interval, int rate);
 
+// One word's onset error in a whole utterance (for the worst-case listing).
+struct WordError {
+  std::string word;
+  std::size_t utterance = 0, index = 0;  // which utterance of the data, which word of it
+  double actual = 0, predicted = 0;      // onsets, seconds from the utterance start
+};
+// Whole utterances: every word but the first (whose onset is 0 on both sides), its predicted onset being
+// the sum of the predicted durations of all the words before it in the utterance, sentence pauses
+// included. `interval` is 0 in the result. With `worst`, the largest errors, largest first.
+TimingEval evaluate_whole(const DurationModel& model, const std::vector<Utterance>& data, int rate,
+                          std::vector<WordError>* worst = nullptr, std::size_t keep = 10);
+
 // The weights for a voice: assets/timing/<voice>.net (ours) and <voice>.thesis.net.
 std::filesystem::path timing_weights_path(const std::string& voice, bool thesis = false);
 
