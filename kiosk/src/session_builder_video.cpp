@@ -7,10 +7,10 @@
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "dubravka/render/visitor.hpp"
 #include "session_builder_parts.hpp"
+#include "view_encoder.hpp"
 
 namespace dubravka::kiosk::builder {
 namespace {
@@ -168,9 +168,10 @@ void write_videos(const Scenario& s, const std::filesystem::path& dir) {
   for (std::size_t k = 0; k < s.cameras.size(); ++k) {
     const auto& c = s.cameras[k];
     const auto file = dir / ("camera_" + c.id + ".mp4");
-    cv::VideoWriter writer(file.string(), cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), s.fps,
-                           cv::Size(s.width, s.height));
-    if (!writer.isOpened()) throw std::runtime_error("cannot write " + file.string() + " (OpenCV FFMPEG backend)");
+    // Not OpenCV's writer: it cannot hand x264 the option without which x264's output depends on
+    // uninitialised memory (view_encoder.cpp), and a scenario built twice must give the same bytes.
+    // "medium": the x264 settings OpenCV's writer had.
+    ViewEncoder writer(file, s.fps, cv::Size(s.width, s.height), "medium");
     const cv::Mat plate = read_plate(c, {s.width, s.height});
     cv::RNG rng(s.seed * 31 + static_cast<unsigned>(k));
     cv::Mat noise(s.height, s.width, CV_16SC3), img16;
@@ -186,6 +187,7 @@ void write_videos(const Scenario& s, const std::filesystem::path& dir) {
       }
       writer.write(img);
     }
+    writer.close();
   }
 }
 

@@ -4,16 +4,21 @@
 #include <stdexcept>
 
 namespace dubravka::kiosk {
-ViewEncoder::ViewEncoder(const std::filesystem::path& path, double fps, cv::Size size) : path_(path), size_(size) {
+ViewEncoder::ViewEncoder(const std::filesystem::path& path, double fps, cv::Size size, const std::string& preset)
+    : path_(path), size_(size) {
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
   std::string ext = path.extension().string();
   if (ext != ".mp4" || std::system("command -v ffmpeg >/dev/null 2>&1") != 0) {
     fallback_ = std::make_unique<render::FrameWriter>(path, fps, size);
     return;
   }
+  // cpu-independent: x264's SIMD macroblock-tree code (AVX-512 at least) reads memory it never wrote, so
+  // without it the bitstream depends on what the heap held, which differs between runs when threads allocate
+  // in another order (a loaded machine). x264's canonical code depends on the frames only.
   const std::string command = "ffmpeg -y -nostdin -loglevel error -f rawvideo -pix_fmt bgr24 -s " +
                               std::to_string(size.width) + "x" + std::to_string(size.height) + " -r " + std::to_string(fps) +
-                              " -i - -c:v libx264 -preset veryfast -crf 23 -pix_fmt yuv420p -movflags +faststart " + render::shell_quoted(path);
+                              " -i - -c:v libx264 -preset " + preset + " -crf 23 -x264-params cpu-independent=1" +
+                              " -pix_fmt yuv420p -movflags +faststart " + render::shell_quoted(path);
   pipe_ = popen(command.c_str(), "w");
   if (!pipe_) throw std::runtime_error("cannot start ffmpeg to write " + path.string());
 }

@@ -21,6 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 using dubravka::test::CommandResult;
 using dubravka::test::run;
+using dubravka::test::run_command;
 
 const fs::path kData = fs::path(DUBRAVKA_TEST_DATA);
 const fs::path kSessions = kData / "recorded_sessions";
@@ -71,11 +72,17 @@ TEST(SessionBuilder, AScenarioBuiltTwiceGivesIdenticalFiles) {
   const CommandResult first = run("session build " + scenario.string() + " " + a.string());
   ASSERT_EQ(first.status, 0) << first.output;
   EXPECT_NE(first.output.find("(5 s, 1 camera(s),"), std::string::npos) << first.output;
-  ASSERT_EQ(run("session build " + scenario.string() + " " + b.string()).status, 0);
+  // The second build starts from other heap contents (glibc fills every fresh allocation with a pattern):
+  // a file that depends on memory nobody wrote (as x264's SIMD macroblock tree did) differs then, not
+  // only when thread timing on a loaded machine happens to change the heap.
+  const CommandResult second = run_command("MALLOC_PERTURB_=165 " + std::string(DUBRAVKA_DUBRAVKA_EXE) + " session build " +
+                                           scenario.string() + " " + b.string());
+  ASSERT_EQ(second.status, 0) << second.output;
   std::set<std::string> files;
   for (const auto& e : fs::directory_iterator(a)) files.insert(e.path().filename().string());
   EXPECT_EQ(files, (std::set<std::string>{"session.json", "camera_front.mp4", "mic_left.wav", "mic_right.wav", "expected.json"}));
-  for (const auto& f : files) EXPECT_EQ(slurp(a / f), slurp(b / f)) << f << " differs between two builds";
+  // Not EXPECT_EQ: that would print both files.
+  for (const auto& f : files) EXPECT_TRUE(slurp(a / f) == slurp(b / f)) << f << " differs between two builds";
 
   // The ground truth: she walks into the left area, speaks there, turns to the other side and back.
   const auto expected = nlohmann::json::parse(slurp(a / "expected.json"));
