@@ -124,6 +124,16 @@ void attach_log(EventLogWriter& log, Bus& bus, bool folder) {
     log.attach(bus, pattern);
 }
 
+// The event log's trouble (disk full, folder read-only) as a kiosk.fault when it starts and when it ends;
+// while it lasts the fault is in the journal only, since the log cannot take it.
+void report_log_state(const EventLogWriter& log, bool& failing, Bus& bus, const Clock& clock) {
+  const EventLogWriter::Status s = log.status();
+  if (s.failing == failing) return;
+  failing = s.failing;
+  kiosk::report_fault(bus, clock, "event log", s.failing,
+                      s.failing ? s.reason : "writing again; " + std::to_string(s.lost) + " messages lost");
+}
+
 int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
   SystemClock clock;
   LocalBus bus;
@@ -137,6 +147,7 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
       std::cerr << "dubravka run: " << e.diagnostics().front().to_string() << "\n";
       return 2;
     }
+    log->keep_going();  // a full or read-only log folder must not stop the kiosk: reported below
     attach_log(*log, bus, args.log.empty());
   }
   // Cameras (the first is "front": its user areas are the kiosk's left and right) and microphones.
@@ -203,6 +214,7 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
   const TimePoint start = clock.now();
   std::string log_day = format_iso8601(start).substr(0, 10);
   std::size_t printed = 0;
+  bool log_failing = false;
   auto pipeline = [&] {
     while (!g_stop && (args.seconds <= 0 || to_seconds(clock.now() - start) < args.seconds)) {
       script_watch.poll();
@@ -213,6 +225,7 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
         log_day = format_iso8601(clock.now()).substr(0, 10);
         try {
           auto next = std::make_unique<EventLogWriter>(log_in(config.log_folder, clock.now()));
+          next->keep_going();
           attach_log(*next, bus, true);
           log->close();
           log = std::move(next);
@@ -220,6 +233,7 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
           kiosk::report_fault(bus, clock, "event log", true, std::string("cannot start the day's event log: ") + e.what());
         }
       }
+      if (log) report_log_state(*log, log_failing, bus, clock);
       const auto lines = kiosk->spoken();
       for (; printed < lines.size(); ++printed)
         std::cout << "[" << to_seconds(lines[printed].time - start) << " s] to " << lines[printed].utterance.addressee << ": "

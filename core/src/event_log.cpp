@@ -2,6 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cerrno>
+#include <cstring>
+
 namespace dubravka {
 
 using nlohmann::json;
@@ -35,10 +38,50 @@ EventLogWriter::~EventLogWriter() {
 void EventLogWriter::write(const Message& message) {
   const std::string line = encode_event_line(message);
   std::lock_guard lock(mutex_);
+  if (status_.failing && !reopen(message.created)) {
+    ++status_.lost;
+    return;
+  }
   if (!out_.is_open()) return;
   out_ << line << '\n';
-  if (!out_) throw InputError(Diagnostic{path_, 0, 0, "write failed (disk full?) after " + std::to_string(written_) + " messages"});
+  if (!out_) {
+    const std::string reason = std::string("write failed (") + std::strerror(errno) + ") after " + std::to_string(written_) + " messages";
+    if (!keep_going_) throw InputError(Diagnostic{path_, 0, 0, reason});
+    status_.failing = true;
+    status_.reason = reason;
+    ++status_.lost;
+    last_try_ = message.created;
+    return;
+  }
   ++written_;
+}
+
+void EventLogWriter::keep_going(Duration retry) {
+  std::lock_guard lock(mutex_);
+  keep_going_ = true;
+  retry_ = retry;
+}
+
+EventLogWriter::Status EventLogWriter::status() const {
+  std::lock_guard lock(mutex_);
+  return status_;
+}
+
+// Called with the mutex held. What the failed stream buffered is gone; what reached the file stays, and a
+// line cut in the middle is skipped by the reader as a bad line.
+bool EventLogWriter::reopen(TimePoint now) {
+  if (now - last_try_ < retry_) return false;
+  last_try_ = now;
+  out_.close();
+  out_.clear();
+  out_.open(path_, std::ios::out | std::ios::app);
+  if (out_) out_ << '\n' << std::flush;  // ends a line cut by the failure, so the next one is whole
+  if (!out_) {
+    status_.reason = std::string("cannot reopen (") + std::strerror(errno) + ")";
+    return false;
+  }
+  status_.failing = false;
+  return true;
 }
 
 void EventLogWriter::attach(Bus& bus, const std::string& pattern) {
@@ -54,7 +97,7 @@ void EventLogWriter::close() {
   std::lock_guard lock(mutex_);
   if (!out_.is_open()) return;
   out_.flush();
-  const bool ok = static_cast<bool>(out_);
+  const bool ok = static_cast<bool>(out_) || keep_going_;  // a tolerant log's losses are in status()
   out_.close();
   if (!ok) throw InputError(Diagnostic{path_, 0, 0, "could not flush the event log"});
 }

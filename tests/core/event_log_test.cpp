@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <sys/mount.h>
+
+#include <fstream>
 #include <sstream>
 
 #include "dubravka/core/behaviour_messages.hpp"
@@ -180,4 +183,53 @@ TEST(EventLog, NumbersTooLargeForAnyTypeAreABadLineNotACrash) {
   EXPECT_TRUE(messages.empty());
   ASSERT_EQ(problems.size(), 1u);
   EXPECT_EQ(problems[0].line, 2);
+}
+
+// A kiosk's log folder fills up: with keep_going() the writer neither throws nor stops the kiosk; the
+// messages it could not write are counted, and once space is back it writes again, appending to the same
+// file, which still reads (the line cut by the failure is skipped as a bad line).
+TEST(EventLog, AFullDiskLosesMessagesWithoutThrowingAndWritingResumesWhenSpaceIsBack) {
+  TempDir dir;
+  const auto mnt = dir / "small";
+  std::filesystem::create_directories(mnt);
+  if (::mount("tmpfs", mnt.c_str(), "tmpfs", 0, "size=256k") != 0) GTEST_SKIP() << "cannot mount a small tmpfs here (not root?)";
+  struct Unmount {
+    std::filesystem::path p;
+    ~Unmount() { ::umount2(p.c_str(), MNT_DETACH); }
+  } unmount{mnt};
+  VirtualClock clock;
+  EventLogWriter writer(mnt / "events.jsonl");
+  writer.keep_going(std::chrono::seconds(1));
+  auto publish = [&](int i) {
+    clock.advance(std::chrono::milliseconds(10));
+    writer.write(make_message(SourceStatus{"mic" + std::to_string(i), SourceStatus::State::Started, std::string(200, 'x')},
+                              "src", clock.now(), clock));
+  };
+  int i = 0;
+  for (; i < 100; ++i) publish(i);
+  EXPECT_FALSE(writer.status().failing);
+  {  // the rest of the disk taken by something else
+    std::ofstream filler(mnt / "filler", std::ios::binary);
+    const std::string block(4096, 'f');
+    while (filler.write(block.data(), static_cast<std::streamsize>(block.size())) && filler.flush()) {}
+  }
+  for (; i < 400 && !writer.status().failing; ++i) publish(i);
+  ASSERT_TRUE(writer.status().failing) << "the full disk was never noticed";
+  EXPECT_NE(writer.status().reason.find("No space left"), std::string::npos) << writer.status().reason;
+  for (int k = 0; k < 50; ++k) publish(i++);  // within the retry interval: lost, no throw
+  EXPECT_TRUE(writer.status().failing);
+  const std::uint64_t lost = writer.status().lost;
+  EXPECT_GE(lost, 50u);
+  std::filesystem::remove(mnt / "filler");
+  clock.advance(std::chrono::seconds(2));
+  for (int k = 0; k < 20; ++k) publish(i++);
+  EXPECT_FALSE(writer.status().failing) << writer.status().reason;
+  EXPECT_EQ(writer.status().lost, lost);
+  writer.close();
+  EventLogReader reader(mnt / "events.jsonl", registry());
+  std::vector<Message> back;
+  while (auto m = reader.next()) back.push_back(std::move(*m));
+  ASSERT_GE(back.size(), 120u);
+  ASSERT_NE(back.back().get<SourceStatus>(), nullptr);
+  EXPECT_EQ(back.back().get<SourceStatus>()->device, "mic" + std::to_string(i - 1)) << "the last message, after the disk had room again";
 }

@@ -29,8 +29,18 @@ class EventLogWriter {
   EventLogWriter(const EventLogWriter&) = delete;
   EventLogWriter& operator=(const EventLogWriter&) = delete;
 
-  // Thread-safe. Throws InputError when the disk refuses the write.
+  // Thread-safe. Throws InputError when the disk refuses the write, unless keep_going() was called.
   void write(const Message& message);
+  // A kiosk must not stop because its log folder filled up or became read-only: from now on a refused
+  // write counts the message as lost instead of throwing, and the file is reopened (appending) at most
+  // once per `retry` of message time until writing works again. status() tells the owner what to report.
+  void keep_going(Duration retry = std::chrono::seconds(1));
+  struct Status {
+    bool failing = false;
+    std::uint64_t lost = 0;   // messages not written since the log was opened
+    std::string reason;       // of the latest failure
+  };
+  Status status() const;
   // Logs every message matching `pattern` from now on; nothing is dropped (the bus waits instead).
   void attach(Bus& bus, const std::string& pattern = "*");
   void close();
@@ -42,6 +52,11 @@ class EventLogWriter {
   std::ofstream out_;
   std::uint64_t written_ = 0;
   std::vector<Subscription> subscriptions_;
+  bool keep_going_ = false;
+  Duration retry_{};
+  TimePoint last_try_{};
+  Status status_;
+  bool reopen(TimePoint now);
 };
 
 struct EventLogReadOptions {
