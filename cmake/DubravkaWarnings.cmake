@@ -22,9 +22,10 @@ if(DUBRAVKA_SANITIZE)
   add_compile_options(-fno-omit-frame-pointer)
 endif()
 
-# Precompiled headers: the standard library and nlohmann-json (and GoogleTest in the tests) are parsed
-# once per target instead of once per file, which takes a large share of CI's two builds.
-option(DUBRAVKA_PCH "Precompile the common headers of each target" ON)
+# Precompiled headers: the standard library and nlohmann-json (and GoogleTest in the tests) parsed once
+# per target instead of once per file (about 16 % less compile CPU). Off by default: with them GCC 12's
+# -O2 inlining changes and it reports false -Warray-bounds on `string + literal + string` in several files.
+option(DUBRAVKA_PCH "Precompile the common headers of each target" OFF)
 set(DUBRAVKA_PCH_HEADERS <algorithm> <chrono> <cstdint> <filesystem> <functional> <map> <memory> <mutex>
     <optional> <sstream> <string> <string_view> <unordered_map> <utility> <variant> <vector> <nlohmann/json.hpp>)
 
