@@ -60,8 +60,8 @@ struct RecognizerOptions {
   double lm_min_hiss_fraction = 0.01;
   double lm_max_hmms = 1000;            // -maxhmmpf while the language model is searched  // max_speech_left_out for the language-model pass
   // A fixed sentence accepted in an open-vocabulary state is refused when the language model's
-  // hypothesis (other words) fits the whole utterance better than it by more than this (per frame).
-  double closed_margin = 0.0;
+  // hypothesis (other words) fits the whole utterance better than it fits, less this margin (per frame):
+  double closed_margin = -9.0;  // i.e. the sentence must fit 9 units a frame better (author half, en-us)
   // Non-speech: an utterance whose spectral shape changes less than this (dB between loud frames
   // 20 ms apart) is a tone, a held note or a buzz, and is not decoded; 0 turns the test off.
   double min_spectral_change_db = 1.8;
