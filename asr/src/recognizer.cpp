@@ -94,7 +94,7 @@ void apply_tuning(RecognizerOptions& o) {
       {"closed_margin", &o.closed_margin}, {"lm_left_out", &o.lm_max_speech_left_out}, {"lm_factor", &o.lm_factor},
       {"lm_weight", &o.lm_weight}, {"lm_wip", &o.lm_wip}, {"min_hiss", &o.min_hiss_fraction},
       {"lm_bigram", &o.lm_script_bigram}, {"lm_unigram", &o.lm_script_unigram}, {"whole", &o.max_whole_llr},
-      {"utt", &o.max_utterance_llr}, {"word", &o.max_word_llr}, {"lm_max_hmms", &o.lm_max_hmms}, {"lm_min_hiss", &o.lm_min_hiss_fraction}};
+      {"utt", &o.max_utterance_llr}, {"word", &o.max_word_llr}, {"lm_max_hmms", &o.lm_max_hmms}, {"lm_min_hiss", &o.lm_min_hiss_fraction}, {"refuse_for_rejected", &o.refuse_for_rejected_lm}};
   while (in >> item) {
     const auto eq = item.find('=');
     if (eq == std::string::npos || !known.count(item.substr(0, eq))) throw ModelError("DUBRAVKA_ASR_TUNE: unknown '" + item + "'");
@@ -559,6 +559,10 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
     if (std::string_view(x.pass->label) == "lm") lm_pass = &x;
   for (auto& x : scored) {
     if (!x.accept || !lm_pass || &x == lm_pass || x.score.text == lm_pass->score.text) continue;
+    // Only a sentence shorter than what the language model heard: a short answer said in other
+    // words ("yes" heard as "yes please") is not a longer question.
+    if (lm_pass->score.words.size() <= x.score.words.size() + 1) continue;
+    if (!lm_pass->accept && !d.options.refuse_for_rejected_lm) continue;  // only for words it would hear
     if (lm_pass->score.whole_llr + d.options.closed_margin < x.score.whole_llr) x.accept = false;
   }
   std::string best_rejected;
