@@ -12,7 +12,6 @@ dubravka_module(dubravka_kiosk
     src/kiosk_view.cpp
     src/kiosk_window.cpp
     src/pose_stream.cpp
-    src/view_encoder.cpp
     src/view_inset.cpp
     src/view_stage.cpp
     src/kiosk_inputs.cpp

@@ -14,7 +14,6 @@
 #include "dubravka/render/frame_writer.hpp"  // mux_audio
 #include "dubravka/render/offscreen.hpp"
 #include "dubravka/render/quality.hpp"
-#include "view_encoder.hpp"
 #include "view_inset.hpp"
 #include "view_stage.hpp"
 
@@ -62,7 +61,7 @@ struct VideoView::Impl {
     const auto began = std::chrono::steady_clock::now();  // a measurement for the user, not session time
     render::OffscreenRenderer off(size, render::RendererOptions{}, render::offline_quality(options.quality));
     Stage stage(off.renderer(), options, float(size.width) / float(size.height));
-    ViewEncoder writer(out, options.fps, size);
+    render::FrameWriter writer(out, options.fps, size, {.preset = "veryfast"});  // a quarter of medium's CPU
     describe = writer.describe();
     const Duration lag = inset ? kInsetLag : Duration::zero();
     std::optional<CharacterPose> current;

@@ -8,9 +8,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "dubravka/render/frame_writer.hpp"
 #include "dubravka/render/visitor.hpp"
 #include "session_builder_parts.hpp"
-#include "view_encoder.hpp"
 
 namespace dubravka::kiosk::builder {
 namespace {
@@ -168,10 +168,8 @@ void write_videos(const Scenario& s, const std::filesystem::path& dir) {
   for (std::size_t k = 0; k < s.cameras.size(); ++k) {
     const auto& c = s.cameras[k];
     const auto file = dir / ("camera_" + c.id + ".mp4");
-    // Not OpenCV's writer: it cannot hand x264 the option without which x264's output depends on
-    // uninitialised memory (view_encoder.cpp), and a scenario built twice must give the same bytes.
-    // "medium": the x264 settings OpenCV's writer had.
-    ViewEncoder writer(file, s.fps, cv::Size(s.width, s.height), "medium");
+    // A scenario built twice gives the same bytes: FrameWriter's ffmpeg path (x264 CPU-independent).
+    render::FrameWriter writer(file, s.fps, cv::Size(s.width, s.height));
     const cv::Mat plate = read_plate(c, {s.width, s.height});
     cv::RNG rng(s.seed * 31 + static_cast<unsigned>(k));
     cv::Mat noise(s.height, s.width, CV_16SC3), img16;

@@ -1,24 +1,56 @@
 #include "dubravka/render/frame_writer.hpp"
 
 #include <cctype>
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <stdexcept>
+
+#include <pthread.h>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
 namespace dubravka::render {
 
+namespace {
+
+// Writes to ffmpeg's pipe with SIGPIPE blocked in this thread (and a pending one taken back): when ffmpeg
+// has died the write fails with EPIPE and is reported, instead of the signal ending the whole kiosk.
+bool write_pipe(FILE* pipe, const void* data, std::size_t size) {
+  sigset_t pipe_only, old;
+  sigemptyset(&pipe_only);
+  sigaddset(&pipe_only, SIGPIPE);
+  pthread_sigmask(SIG_BLOCK, &pipe_only, &old);
+  const bool ok = std::fwrite(data, 1, size, pipe) == size;
+  if (!ok && errno == EPIPE) {
+    const timespec now{};
+    sigtimedwait(&pipe_only, nullptr, &now);
+  }
+  pthread_sigmask(SIG_SETMASK, &old, nullptr);
+  return ok;
+}
+
+}  // namespace
+
+bool have_ffmpeg() {
+  static const bool found = std::system("command -v ffmpeg >/dev/null 2>&1") == 0;
+  return found;
+}
+
 struct FrameWriter::Impl {
   std::filesystem::path path;
   enum Kind { Video, Single, Pattern, Folder } kind = Folder;
   cv::VideoWriter video;
+  FILE* pipe = nullptr;  // ffmpeg's standard input, when it encodes
   std::string codec;
   cv::Size size;
 };
 
-FrameWriter::FrameWriter(const std::filesystem::path& path, double fps, cv::Size size) : impl_(std::make_unique<Impl>()) {
+FrameWriter::FrameWriter(const std::filesystem::path& path, double fps, cv::Size size, FrameWriterOptions options)
+    : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
   impl_->size = size;
   std::string ext = path.extension().string();
@@ -27,6 +59,21 @@ FrameWriter::FrameWriter(const std::filesystem::path& path, double fps, cv::Size
   if (ext == ".mp4" || ext == ".avi" || ext == ".mkv" || ext == ".mov") {
     impl_->kind = Impl::Video;
     if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+    if (ext != ".avi" && have_ffmpeg()) {
+      // cpu-independent: x264's SIMD macroblock-tree code (AVX-512 at least) reads memory it never wrote, so
+      // without it the bitstream depends on what the heap held, which differs between runs. x264's canonical
+      // code depends on the frames only. OpenCV's writer cannot be told so; hence the pipe.
+      const std::string command = "ffmpeg -y -nostdin -loglevel error -f rawvideo -pix_fmt bgr24 -s " +
+                                  std::to_string(size.width) + "x" + std::to_string(size.height) + " -r " +
+                                  std::to_string(fps) + " -i - -c:v libx264 -preset " + options.preset + " -crf " +
+                                  std::to_string(options.crf) + " -x264-params cpu-independent=1" +
+                                  " -pix_fmt yuv420p -movflags +faststart " + shell_quoted(path);
+      impl_->pipe = popen(command.c_str(), "w");
+      if (!impl_->pipe) throw std::runtime_error("cannot start ffmpeg to write " + name);
+      std::setvbuf(impl_->pipe, nullptr, _IONBF, 0);  // every frame goes out in write(), none at pclose
+      impl_->codec = "H.264, ffmpeg";
+      return;
+    }
     for (const char* codec : {"avc1", "mp4v", "MJPG"}) {
       if (ext == ".avi" && std::string(codec) == "avc1") continue;
       impl_->video.open(name, cv::VideoWriter::fourcc(codec[0], codec[1], codec[2], codec[3]), fps, size, true);
@@ -48,7 +95,13 @@ FrameWriter::FrameWriter(const std::filesystem::path& path, double fps, cv::Size
   }
 }
 
-FrameWriter::~FrameWriter() { close(); }
+FrameWriter::~FrameWriter() {
+  try {
+    close();
+  } catch (const std::exception&) {
+    // close() reports it when called; a destructor only cleans up
+  }
+}
 
 bool FrameWriter::is_video() const { return impl_->kind == Impl::Video; }
 
@@ -67,7 +120,14 @@ void FrameWriter::write(const cv::Mat& bgr) {
   std::string file;
   switch (impl_->kind) {
     case Impl::Video:
-      impl_->video.write(bgr);
+      if (impl_->pipe) {
+        if (bgr.type() != CV_8UC3) throw std::runtime_error("frames for " + impl_->path.string() + " must be 8-bit BGR");
+        const cv::Mat frame = bgr.isContinuous() ? bgr : bgr.clone();
+        if (!write_pipe(impl_->pipe, frame.data, frame.total() * 3))
+          throw std::runtime_error("ffmpeg stopped taking frames for " + impl_->path.string());
+      } else {
+        impl_->video.write(bgr);
+      }
       ++frames_;
       return;
     case Impl::Single:
@@ -99,7 +159,13 @@ void FrameWriter::write(const cv::Mat& bgr) {
 }
 
 void FrameWriter::close() {
-  if (impl_ && impl_->video.isOpened()) impl_->video.release();
+  if (!impl_) return;
+  if (impl_->video.isOpened()) impl_->video.release();
+  if (impl_->pipe) {
+    const int status = pclose(impl_->pipe);
+    impl_->pipe = nullptr;
+    if (status != 0) throw std::runtime_error("ffmpeg could not write " + impl_->path.string());
+  }
 }
 
 std::string shell_quoted(const std::filesystem::path& p) {
@@ -113,7 +179,7 @@ bool mux_audio(const std::filesystem::path& video, const std::filesystem::path& 
     if (error) *error = std::move(why);
     return false;
   };
-  if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0)
+  if (!have_ffmpeg())
     return fail("no ffmpeg program: " + video.string() + " stays silent, its sound is " + wav.string());
   std::filesystem::path muxed = video;
   muxed.replace_filename(video.stem().string() + ".muxing" + video.extension().string());

@@ -35,7 +35,7 @@ bool display_available();
 struct VideoResult {
   int frames = 0;
   double draw_seconds = 0;  // wall time spent drawing and encoding on the view's thread
-  std::string video;        // what was written, e.g. "video build/kiosk.mp4 (avc1)"
+  std::string video;        // what was written, e.g. "video build/kiosk.mp4 (H.264, ffmpeg)"
   std::filesystem::path wav;  // the voice beside the video
   bool muxed = false;       // the voice is the video's sound track
   std::string warning;      // why it is not, when it is not

@@ -1,5 +1,7 @@
 #pragma once
-// Where rendered frames go: an mp4 (or .avi/.mkv) through OpenCV's VideoWriter, or PNG files.
+// Where rendered frames go: a video (H.264 through the ffmpeg program when it exists, else OpenCV's
+// VideoWriter) or PNG files.
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -8,18 +10,30 @@
 
 namespace dubravka::render {
 
+struct FrameWriterOptions {
+  // x264's speed preset for the ffmpeg path: "medium" is x264's default, what OpenCV's writer uses;
+  // "veryfast" takes about a quarter of its CPU time at 640x360 (what a machine drawing with llvmpipe needs).
+  std::string preset = "medium";
+  int crf = 23;
+};
+
 class FrameWriter {
  public:
-  // `path` ending in .mp4/.avi/.mkv: a video at `fps` (H.264 when available, else MPEG-4 part 2).
-  // Ending in .png: one image; containing a printf pattern such as "%05d": one PNG per frame. Otherwise a
-  // folder (created) of frame_00000.png, ... Throws std::runtime_error when the output cannot be opened.
-  FrameWriter(const std::filesystem::path& path, double fps, cv::Size size);
+  // `path` ending in .mp4/.mkv/.mov: an H.264 video at `fps`, raw frames piped into ffmpeg with x264 in its
+  // CPU-independent mode, so the same frames always give the same file (frame_writer.cpp says why); without
+  // ffmpeg, and for .avi, OpenCV's VideoWriter (H.264 when available, else MPEG-4 part 2, else MJPEG), which
+  // does not promise that. Ending in .png: one image; containing a printf pattern such as "%05d": one PNG per
+  // frame. Otherwise a folder (created) of frame_00000.png, ... Throws std::runtime_error naming the file
+  // when the output cannot be opened or written.
+  FrameWriter(const std::filesystem::path& path, double fps, cv::Size size, FrameWriterOptions options = {});
   ~FrameWriter();
+  FrameWriter(const FrameWriter&) = delete;
+  FrameWriter& operator=(const FrameWriter&) = delete;
   void write(const cv::Mat& bgr);
-  void close();
+  void close();  // throws when ffmpeg failed to write the video
   int frames() const { return frames_; }
   bool is_video() const;
-  std::string describe() const;  // "video out.mp4 (avc1)" or "PNG frames in dir/"
+  std::string describe() const;  // "video out.mp4 (H.264, ffmpeg)" or "PNG frames in dir/"
 
  private:
   struct Impl;
@@ -34,5 +48,8 @@ bool mux_audio(const std::filesystem::path& video, const std::filesystem::path& 
 
 // `p` in single quotes for a POSIX shell (a quote inside becomes '\''): file names on ffmpeg command lines.
 std::string shell_quoted(const std::filesystem::path& p);
+
+// Whether the ffmpeg program can be run (looked up once).
+bool have_ffmpeg();
 
 }  // namespace dubravka::render
