@@ -68,7 +68,9 @@ void verify_camera(CameraSpec& cam, const SessionLoadOptions& options, std::vect
                                           " frames/s, session.json says " + std::to_string(cam.fps)});
   const auto declared = static_cast<std::int64_t>(video.get(cv::CAP_PROP_FRAME_COUNT));
   std::int64_t frames = 0;
-  if (options.decode_all_frames) {
+  // A stream without an index (the raw MJPEG that `dubravka record` writes) declares no count: only
+  // decoding tells, even when asked to be quick.
+  if (options.decode_all_frames || declared <= 0) {
     cv::Mat frame;
     while (video.read(frame)) {
       if (frame.empty() || frame.cols != cam.width || frame.rows != cam.height) break;

@@ -58,12 +58,15 @@ TEST(Record, AFullDiskStopsTheRecordingAndWhatWasRecordedIsValid) {
   const auto r = test::run("record " + dir.string() + " " + devices_of(kSource, "loop:") + " --seconds 30");
   const auto check = test::run("session check " + dir.string());
   const auto info = test::run("session info " + dir.string());
+  // --quick takes the frame count from the file: raw MJPEG declares none, so it is counted anyway.
+  const auto quick = test::run("replay " + dir.string() + " --quick");
   ::umount(mnt.c_str());
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_NE(r.output.find("stopped early: writing"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("No space left on device"), std::string::npos) << r.output;
   EXPECT_EQ(check.status, 0) << check.output;
   EXPECT_NE(info.output.find("\"frame_count\""), std::string::npos) << info.output;
+  EXPECT_EQ(quick.status, 0) << quick.output;
 }
 
 TEST(Record, ARecordingOfASessionPlayedLiveReplaysToItsSituations) {
