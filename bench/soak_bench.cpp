@@ -5,6 +5,7 @@
 // after the first loop, no growth in answer latency, no descriptor or thread leaked.
 //   bench_soak [--minutes 60] [--session DIR]...
 #include <dirent.h>
+#include <malloc.h>
 
 #include <chrono>
 #include <cmath>
@@ -33,6 +34,13 @@ int count_entries(const char* dir) {
     ::closedir(d);
   }
   return n - (std::string(dir) == "/proc/self/fd" ? 1 : 0);  // opendir's own descriptor
+}
+
+// Bytes the program holds on the heap (glibc's count), in MB: what the resident size contains besides
+// the allocator's free pages, so a growing RSS can be told from a growing heap.
+double heap_in_use_mb() {
+  const struct mallinfo2 m = ::mallinfo2();
+  return static_cast<double>(m.uordblks + m.hblkhd) / (1024.0 * 1024.0);
 }
 
 struct LoopResult {
@@ -105,7 +113,7 @@ int main(int argc, char** argv) {
   double rss_first = 0, rss_max_after_first = 0;
   int fds_first = 0, threads_first = 0, fds_last = 0, threads_last = 0;
   std::map<std::string, std::vector<double>> latency;
-  std::cout << "loop  minutes  rss_mb  fds  threads  latency_s per session\n";
+  std::cout << "loop  minutes  rss_mb  heap_mb  fds  threads  latency_s per session\n";
   int loop = 0;
   while (loop == 0 || std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < minutes * 60) {
     std::string lat;
@@ -125,7 +133,7 @@ int main(int argc, char** argv) {
       rss_max_after_first = std::max(rss_max_after_first, rss);
     }
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 60;
-    std::cout << loop << "  " << elapsed << "  " << rss << "  " << fds_last << "  " << threads_last << " " << lat << std::endl;
+    std::cout << loop << "  " << elapsed << "  " << rss << "  " << heap_in_use_mb() << "  " << fds_last << "  " << threads_last << " " << lat << std::endl;
     ++loop;
   }
   const double growth = loop > 1 ? rss_max_after_first - rss_first : 0;

@@ -94,6 +94,7 @@ int run_replay(const ReplayArgs& args) {
     kiosk_options.script = args.script.empty() ? project_dir() / "scripts/dubrovnik.aiml" : std::filesystem::path(args.script);
     kiosk_options.voice = args.voice;
     kiosk_options.timing = args.timing;
+    kiosk_options.fail_utterances = args.fail_utterances;
     kiosk_options.keep_audio = !args.audio_out.empty() || !args.video_out.empty();
     kiosk_options.play_audio = args.window;  // in a window she is heard through the loudspeaker
     try {
@@ -266,6 +267,9 @@ void add_replay_command(CLI::App& root, int& exit_code) {
   cmd->add_option("--voice", args->voice, "espeak-ng voice of the agent")->capture_default_str();
   cmd->add_option("--timing", args->timing, "Speech timing: exact, predicted, predicted+corrected, estimated")->capture_default_str();
   cmd->add_option("--timeline", args->timeline, "Write the session timeline (one self-contained HTML page) to FILE");
+  cmd->add_option("--fail-utterance", args->fail_utterances,
+                  "Fault drill (repeatable): the speech synthesis of the agent's Nth utterance fails (1: the first); she goes on with the next")
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--check", args->check, "Compare what happened with the session's expected.json (exit 1 when not met)");
   add_view_options(*cmd, *args);
   cmd->callback([args, &exit_code] { exit_code = run_replay(*args); });

@@ -59,6 +59,7 @@ struct RunArgs {
   std::string config;                // --config kiosk.json
   bool check_config = false;         // print what would be opened and exit
   double health_interval = 5;        // seconds between health reports (the configuration's when given)
+  std::vector<int> fail_utterances;  // fault drill: these utterances' speech synthesis fails
   ReplayArgs drawn;                  // the view: --out, --window, --fullscreen, --inset, --size ...
 };
 
@@ -185,6 +186,7 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
     options.character = config.character;
     options.play_audio = config.loudspeaker;
     options.audio_device = config.loudspeaker_device;
+    options.fail_utterances = args.fail_utterances;
     kiosk = std::make_unique<Kiosk>(bus, clock, options);
   } catch (const InputError& e) {
     std::cerr << "dubravka run: the dialogue script cannot be used:\n";
@@ -324,6 +326,7 @@ int run_kiosk(const RunArgs& args) {
   replay.transcript = args.transcript;
   replay.log = args.log;
   replay.voice = args.voice;
+  replay.fail_utterances = args.fail_utterances;
   replay.audio_out = args.audio_out;
   replay.timeline = !args.timeline.empty() ? args.timeline : args.log.empty() ? "" : timeline_beside(args.log);
   replay.check = true;
@@ -362,6 +365,9 @@ void add_run_command(CLI::App& root, int& exit_code) {
   cmd->add_option("--config", args->config, "Kiosk configuration file (JSON, see config/kiosk.example.json): devices, screen, script, logs, recording");
   cmd->add_option("--health-interval", args->health_interval, "Live: seconds between kiosk.health reports")->check(CLI::Range(0.5, 3600.0))->capture_default_str();
   cmd->add_flag("--check-config", args->check_config, "Check the configuration (or the options), print what would be opened, and exit");
+  cmd->add_option("--fail-utterance", args->fail_utterances,
+                  "Fault drill (repeatable): the speech synthesis of the agent's Nth utterance fails (1: the first); she goes on with the next")
+      ->check(CLI::PositiveNumber);
   add_view_options(*cmd, args->drawn);
   cmd->callback([args, &exit_code] { exit_code = run_kiosk(*args); });
 }

@@ -2,6 +2,7 @@
 // Replaying a recorded session through the kiosk's whole pipeline: shared by `dubravka replay` and
 // `dubravka run` (which replays the bundled session when no camera is present).
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -26,6 +27,7 @@ struct ReplayArgs {
   std::string timeline;    // the session timeline page (HTML) to write
   std::string voice = "en+f3";
   std::string timing = "exact";
+  std::vector<int> fail_utterances;  // fault injection: these utterances' speech synthesis fails
   // Seen: the replay drawn into a video with her voice (--out), or in a window (--window).
   std::string video_out;
   bool window = false;

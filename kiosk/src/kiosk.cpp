@@ -9,6 +9,7 @@
 #include "dubravka/dialogue/bus_adapter.hpp"
 #include "dubravka/dialogue/engine.hpp"
 #include "dubravka/dialogue/script.hpp"
+#include "dubravka/kiosk/health.hpp"
 #include "dubravka/realizer/motion/gesture.hpp"
 #include "dubravka/realizer/realizer.hpp"
 #include "dubravka/realizer/speech/speech_engine.hpp"
@@ -31,7 +32,8 @@ struct Kiosk::Stages {
       realizer::speech::Voice voice;
       voice.name = options.voice;
       player = std::make_unique<realizer::speech::SpeechPlayer>(
-          realizer, realizer::speech::SpeechPlayer::Options{voice, mode_of(options.timing), options.keep_audio}, speech_cache);
+          realizer, realizer::speech::SpeechPlayer::Options{voice, mode_of(options.timing), options.keep_audio, options.fail_utterances},
+          speech_cache);
       // The agent's voice on the bus: the ASR uses it to tell the loudspeaker from a visitor.
       player->attach(bus, clock);
       if (options.play_audio) {
@@ -57,6 +59,7 @@ struct Kiosk::Stages {
         now));
     adapter = std::make_unique<dialogue::BusAdapter>(*engine, bus, clock, adapter_options());
     watch_visitor_speech();
+    watch_speech_faults();
     // realizer.pose at a fixed rate whatever draws it (or nothing): what render draws and what the gaze
     // measure reads. Without the rig the kiosk goes on without poses.
     if (options.pose_fps > 0) {
@@ -123,6 +126,8 @@ struct Kiosk::Stages {
   std::filesystem::path next_script_file;
   std::function<void(const std::filesystem::path&)> script_swapped;
   void watch_visitor_speech();
+  void watch_speech_faults();
+  bool speech_failing = false;  // a speech could not be synthesized and she has not been heard since
   bool swap_script_when_idle();
   std::unique_ptr<realizer::SpeechTiming> speech;
   realizer::Realizer realizer;
@@ -144,6 +149,32 @@ void Kiosk::Stages::watch_visitor_speech() {
       std::lock_guard lock(mutex);
       visitor_speaking[a->area] = a->speaking;
     }
+  }, now));
+}
+
+// The realizer says when a speech could not be spoken; her voice on the bus again ends the fault.
+void Kiosk::Stages::watch_speech_faults() {
+  realizer.add_observer([this](const realizer::Feedback& f) {
+    const std::string type = "type=\"" + std::string(realizer::warning::kSpeechFailed) + "\"";
+    if (f.kind != "warningFeedback" || f.xml.find(type) == std::string::npos) return;
+    const auto open = f.xml.find('>'), close = f.xml.rfind("</");
+    const std::string text = open != std::string::npos && close > open ? f.xml.substr(open + 1, close - open - 1) : f.xml;
+    {
+      std::lock_guard lock(mutex);
+      speech_failing = true;
+    }
+    report_fault(bus, clock, "speech", true, f.id + ": " + text + " (the dialogue goes on)");
+  });
+  SubscribeOptions now;
+  now.name = "kiosk speech fault";
+  now.delivery = Delivery::Inline;
+  subscriptions.push_back(bus.subscribe(std::string(AgentAudio::kType), [this](const Message&) {
+    {
+      std::lock_guard lock(mutex);
+      if (!speech_failing) return;
+      speech_failing = false;
+    }
+    report_fault(bus, clock, "speech", false, "she is heard again");
   }, now));
 }
 

@@ -215,6 +215,16 @@ class RetimedSpeech final : public SpeechTiming {
 };
 }  // namespace
 
+void Realizer::report_failure(const std::string& block, const std::string& behaviour, std::string_view type, const std::string& text) {
+  {
+    std::lock_guard lock(mutex_);
+    const Scheduled* b = find_active(block);
+    Warning w{block + ":" + behaviour, std::string(type), text, {}};
+    emit(b, warning_feedback(block, w, global_seconds(clock_.now()), b ? b->character : options_.character));
+  }
+  dispatch();
+}
+
 bool Realizer::retime_speech(const std::string& block, const std::string& behaviour, const SpeechTimes& actual) {
   bool found = false;
   {

@@ -1,15 +1,19 @@
 // Faults injected while a session plays through the live path (`dubravka run` with a video file as the
 // camera and WAV files as the microphones): a camera file that ends early, black frames, a microphone
-// that goes silent, one that delivers only clipping noise. Each time the kiosk carries on with what
-// still works, says what happened in the log and on the bus, and reports recovery when the fault ends.
+// that goes silent, one that delivers only clipping noise; and while a recorded session replays: the
+// TTS failing one utterance. Each time the kiosk carries on with what still works, says what happened
+// in the log and on the bus, and reports recovery when the fault ends.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <random>
 
 #include "cli_support.hpp"
+#include "dubravka/core/behaviour_messages.hpp"
 #include "dubravka/core/health_messages.hpp"
 #include "dubravka/core/media.hpp"
+#include "dubravka/core/speech_messages.hpp"
 #include "ops_support.hpp"
 
 using namespace dubravka;
@@ -136,6 +140,41 @@ TEST(Faults, ACameraFileThatEndsEarlyLeavesTheMicrophonesWorking) {
   int blocks_late = 0;
   for (const auto& m : r.log) blocks_late += m.type == AudioBlock::kType && to_seconds(m.origin - r.log.front().origin) > 6;
   EXPECT_GT(blocks_late, 50);
+}
+
+// The real espeak-ng synthesis of her second line is stopped (--fail-utterance 2): that line is not
+// heard, the realizer says so in its feedback, the kiosk raises a kiosk.fault for "speech" and clears
+// it when her next line is heard; the dialogue goes on (this session has five lines).
+TEST(Faults, TheTtsFailingOneUtteranceIsReportedAndTheNextLinesAreSpoken) {
+  const auto dir = test::ops_dir("fault_tts");
+  const std::string session = (test::kSessions / "welcome_second_visitor").string();
+  const auto r = test::run("replay " + session + " --speed 0 --fail-utterance 2 --log " + (dir / "events.jsonl").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto log = test::read_log(dir / "events.jsonl");
+  std::vector<TimePoint> lines, heard;
+  int failures = 0;
+  std::optional<TimePoint> failed_at, recovered_at;
+  for (const auto& m : log) {
+    if (m.type == Utterance::kType) lines.push_back(m.origin);
+    if (m.type == AgentAudio::kType) heard.push_back(m.origin);
+    if (const auto* f = m.get<RealizerFeedback>(); f && f->xml.find("SPEECH_FAILED") != std::string::npos) ++failures;
+    if (const auto* f = m.get<Fault>(); f && f->stage == "speech") {
+      if (f->active && !failed_at) failed_at = m.origin;
+      if (!f->active && failed_at && !recovered_at) recovered_at = m.origin;
+    }
+  }
+  ASSERT_EQ(lines.size(), 5u) << r.output;
+  // Every line but the second was heard, the second one not: the first heard after the fault is the third.
+  ASSERT_EQ(heard.size(), 4u) << r.output;
+  EXPECT_EQ(failures, 1);
+  ASSERT_TRUE(failed_at) << r.output;
+  ASSERT_TRUE(recovered_at) << r.output;
+  EXPECT_LT(heard[0], *failed_at);
+  EXPECT_GT(heard[1], *failed_at);
+  EXPECT_EQ(*recovered_at, heard[1]);  // cleared when she is heard again
+  EXPECT_NE(r.output.find("kiosk: speech: "), std::string::npos) << r.output;  // in the log (journal)
+  EXPECT_NE(r.output.find("synthesis stopped"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("agent: 5 utterance(s)"), std::string::npos) << r.output;
 }
 
 }  // namespace

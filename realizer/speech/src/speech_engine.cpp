@@ -47,6 +47,7 @@ std::shared_ptr<const Synthesis> SpeechCache::synthesis(const std::vector<std::s
   }
   auto s = std::make_shared<const Synthesis>(Tts::instance().say_words(words, {}, voice));
   for (const std::string& w : s->warnings) spdlog::warn("speech: {}", w);
+  if (!s->error.empty()) return s;  // not kept: the next time tries again
   std::lock_guard lock(mutex_);
   syntheses_.emplace_back(key, s);
   while (syntheses_.size() > capacity_) syntheses_.pop_front();
@@ -188,8 +189,22 @@ void SpeechPlayer::start_speech(const std::string& block, const std::string& beh
   } else {
     Voice voice = options_.voice;
     if (auto v = spec->attributes.find("voice"); v != spec->attributes.end() && !v->second.empty()) voice.name = v->second;
-    s.synthesis = cache_->synthesis(spec->words, voice);
+    const int n = ++tts_utterances_;
+    const auto& fail = options_.fail_utterances;
+    if (std::find(fail.begin(), fail.end(), n) != fail.end())
+      s.synthesis = std::make_shared<const Synthesis>(
+          Tts::instance().say_words(spec->words, {}, voice, [](const std::int16_t*, std::size_t) { return false; }));
+    else
+      s.synthesis = cache_->synthesis(spec->words, voice);
     for (const std::string& w : s.synthesis->warnings) warnings.push_back(block + ":" + behaviour + ": " + w);
+    if (!s.synthesis->error.empty()) {
+      {
+        std::lock_guard lock(mutex_);
+        warnings_.insert(warnings_.end(), warnings.begin(), warnings.end());
+      }
+      realizer_.report_failure(block, behaviour, warning::kSpeechFailed, "speech synthesis failed: " + s.synthesis->error);
+      return;
+    }
     s.lips = LipSync::from_synthesis(*s.synthesis);
     s.times = synthesis_times(*s.synthesis);
   }

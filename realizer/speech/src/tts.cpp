@@ -323,6 +323,7 @@ Synthesis Tts::run(const Piece& piece, const Voice& voice, const AudioChunk& chu
   }
   if (!available()) {
     out.warnings.push_back(init_error_);
+    out.error = init_error_;
     return out;
   }
   Collect collect;
@@ -331,17 +332,26 @@ Synthesis Tts::run(const Piece& piece, const Voice& voice, const AudioChunk& chu
   collect.chunk = &chunk;
   {
     std::lock_guard lock(engine_mutex());
-    if (!apply_voice(voice, out)) return out;
+    if (!apply_voice(voice, out)) {
+      out.error = out.warnings.back();
+      return out;
+    }
     g_collect = &collect;
     unsigned flags = espeakCHARS_UTF8 | (piece.ssml ? espeakSSML : 0);
     espeak_ERROR err = piece.text.empty() ? EE_OK
                                           : espeak_Synth(piece.text.c_str(), piece.text.size() + 1, 0, POS_CHARACTER, 0,
                                                          flags, nullptr, nullptr);
     g_collect = nullptr;
-    if (err != EE_OK) out.warnings.push_back("espeak-ng synthesis failed (error " + std::to_string(static_cast<int>(err)) + ")");
+    if (err != EE_OK) {
+      out.error = "espeak-ng synthesis failed (error " + std::to_string(static_cast<int>(err)) + ")";
+      out.warnings.push_back(out.error);
+    }
     merged_phonemes = count_merged_phonemes(piece.tokens, piece.token_offsets, collect.events);
   }
-  if (collect.stopped) out.warnings.push_back("synthesis stopped by the audio consumer");
+  if (collect.stopped) {
+    out.warnings.push_back("synthesis stopped by the audio consumer");
+    if (out.error.empty()) out.error = out.warnings.back();
+  }
 
   const double sr = out.sample_rate;
   auto when = [&](const espeak_EVENT& e) { return e.sample > 0 ? e.sample / sr : e.audio_position / 1000.0; };

@@ -26,6 +26,9 @@ struct KioskOptions {
   std::string audio_device;
   bool keep_audio = false;              // mix everything said into one buffer (agent_audio())
   double pose_fps = 25;                 // realizer.pose at this rate (what a view draws, what the gaze checks read); 0: none
+  // Fault injection (tests, drills): the speech synthesis of these utterances fails (1 = the first
+  // spoken); the kiosk reports a kiosk.fault for "speech" and clears it when she is heard again.
+  std::vector<int> fail_utterances;
 };
 
 // What the agent said, for transcripts and session checks.

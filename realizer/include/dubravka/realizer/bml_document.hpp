@@ -33,6 +33,8 @@ inline constexpr std::string_view kBehaviourTypeNotSupported = "BEHAVIOR_TYPE_NO
 inline constexpr std::string_view kCustomBehaviourNotSupported = "CUSTOM_BEHAVIOUR_NOT_SUPPORTED";
 inline constexpr std::string_view kCustomAttributeNotSupported = "CUSTOM_ATTRIBUTE_NOT_SUPPORTED";
 inline constexpr std::string_view kCannotCreateBehaviour = "CANNOT_CREATE_BEHAVIOR";
+// Not in BML 1.0: a speech that started but could not be spoken (its synthesis failed).
+inline constexpr std::string_view kSpeechFailed = "SPEECH_FAILED";
 }  // namespace warning
 
 struct Warning {

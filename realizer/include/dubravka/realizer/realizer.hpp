@@ -89,6 +89,9 @@ class Realizer {
   // with them, and every sync point not yet reported moves to its new time (at the earliest now);
   // what has been reported stays. A predictionFeedback tells the new times. False: no such speech.
   bool retime_speech(const std::string& block, const std::string& behaviour, const SpeechTimes& actual);
+  // A behaviour of a running block could not be carried out (its speech could not be synthesized): a
+  // warningFeedback of `type` for block:behaviour goes out now. The block itself runs on as planned.
+  void report_failure(const std::string& block, const std::string& behaviour, std::string_view type, const std::string& text);
 
   std::optional<BlockState> state(const std::string& block) const;
   std::vector<ActiveBehaviour> active_behaviours() const;

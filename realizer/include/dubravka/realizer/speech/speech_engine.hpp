@@ -102,8 +102,13 @@ class SpeechPlayer {
     Voice voice;
     TimingMode mode = TimingMode::Exact;
     bool keep_timeline = false;  // mix every utterance into one buffer on the realizer's time base (for WAV output)
+    // Fault injection (operations tests, drills): the synthesis of these utterances (1 = the first TTS
+    // speech started) is stopped by its audio consumer at the first audio, as a dying sound path would.
+    std::vector<int> fail_utterances;
   };
   // Watches `realizer` for speech starts. `cache` should be the one the realizer's timing provider uses.
+  // A speech whose synthesis fails is not played: the realizer reports it (warningFeedback of type
+  // SPEECH_FAILED) and the block runs on silently.
   SpeechPlayer(Realizer& realizer, Options options, std::shared_ptr<SpeechCache> cache);
   ~SpeechPlayer();
   SpeechPlayer(const SpeechPlayer&) = delete;
@@ -133,6 +138,7 @@ class SpeechPlayer {
   std::vector<SpokenSpeech> spoken_;
   std::vector<std::string> warnings_;
   AudioBuffer timeline_;
+  int tts_utterances_ = 0;
 };
 
 }  // namespace dubravka::realizer::speech

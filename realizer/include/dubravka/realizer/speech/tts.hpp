@@ -56,6 +56,7 @@ struct Synthesis {
   std::vector<double> sentence_starts;
   std::vector<SynthMark> marks;
   std::vector<std::string> warnings;   // unknown voice, SSML errors, ...
+  std::string error;                   // why nothing (or not all) could be synthesized; empty: it was
   Voice voice;                         // the voice actually used
 
   double duration() const { return sample_rate > 0 ? static_cast<double>(samples.size()) / sample_rate : 0; }
