@@ -44,6 +44,7 @@ void EventLogWriter::write(const Message& message) {
   }
   if (!out_.is_open()) return;
   out_ << line << '\n';
+  if (keep_going_) out_.flush();  // a kiosk's log: a refused write is seen, and counted, at its own message
   if (!out_) {
     const std::string reason = std::string("write failed (") + std::strerror(errno) + ") after " + std::to_string(written_) + " messages";
     if (!keep_going_) throw InputError(Diagnostic{path_, 0, 0, reason});

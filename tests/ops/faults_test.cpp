@@ -1,13 +1,16 @@
 // Faults injected while a session plays through the live path (`dubravka run` with a video file as the
 // camera and WAV files as the microphones): a camera file that ends early, black frames, a microphone
 // that goes silent, one that delivers only clipping noise; and while a recorded session replays: the
-// TTS failing one utterance. Each time the kiosk carries on with what still works, says what happened
+// TTS failing one utterance; and the log folder turning read-only mid-run. Each time the kiosk carries on with what still works, says what happened
 // in the log and on the bus, and reports recovery when the fault ends.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <optional>
 #include <random>
+#include <thread>
+
+#include <unistd.h>
 
 #include "cli_support.hpp"
 #include "dubravka/core/behaviour_messages.hpp"
@@ -175,6 +178,73 @@ TEST(Faults, TheTtsFailingOneUtteranceIsReportedAndTheNextLinesAreSpoken) {
   EXPECT_NE(r.output.find("kiosk: speech: "), std::string::npos) << r.output;  // in the log (journal)
   EXPECT_NE(r.output.find("synthesis stopped"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("agent: 5 utterance(s)"), std::string::npos) << r.output;
+}
+
+// The log folder is an ext4 disk (a loop-mounted image) that the kernel turns read-only mid-run, as it
+// does on a disk error (errors=remount-ro; ext4's trigger_fs_error is that error). Permissions cannot
+// stand in for it: the kiosk's file is open, and root ignores them. The kiosk carries on, counts what
+// it could not write, says so in the journal, and writes again once a repaired disk is mounted there.
+struct LoopDisk {
+  std::filesystem::path dir, mount;
+  int mounts = 0;
+  static int sh(const std::string& command) { return test::run_command(command).status; }
+  ~LoopDisk() {
+    for (; mounts > 0; --mounts) sh("umount -l " + mount.string());
+  }
+};
+
+TEST(Faults, TheLogFolderTurningReadOnlyLosesCountedMessagesAndWritingResumes) {
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root to loop-mount an ext4 image";
+  const auto dir = test::ops_dir("fault_log_ro");
+  LoopDisk disk{dir, dir / "logs"};
+  std::filesystem::create_directories(disk.mount);
+  const std::string img = (dir / "disk.img").string(), mnt = disk.mount.string();
+  ASSERT_EQ(LoopDisk::sh("truncate -s 64M " + img + " && mkfs.ext4 -q -F " + img), 0);
+  if (LoopDisk::sh("mount -o loop,errors=remount-ro " + img + " " + mnt) != 0) GTEST_SKIP() << "cannot loop-mount here";
+  disk.mounts = 1;
+  const auto source = test::run_command("findmnt -n -o SOURCE --target " + mnt).output;
+  const std::string device = std::filesystem::path(source.substr(0, source.find('\n'))).filename().string();
+  const std::filesystem::path trigger = "/sys/fs/ext4/" + device + "/trigger_fs_error";
+  if (!std::filesystem::exists(trigger)) GTEST_SKIP() << "no " << trigger;
+  test::write_video(dir / "cam.avi", 140, 10);
+  test::write_wav16(dir / "mic.wav", mic_audio(14));
+  const auto log = disk.mount / "events.jsonl";
+  test::CommandResult r;
+  std::thread kiosk([&] {
+    r = test::run("run --headless --no-audio --health-interval 1 --seconds 12 --camera device:" + (dir / "cam.avi").string() +
+                  " --mic left=file:" + (dir / "mic.wav").string() + " --mic right=file:" + (dir / "mic.wav").string() + " --log " + log.string());
+  });
+  // Once the log has begun: what is on the disk so far is kept (sync), then the disk error.
+  for (int i = 0; i < 100 && (!std::filesystem::exists(log) || std::filesystem::file_size(log) < 100000); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  EXPECT_EQ(LoopDisk::sh("sync -f " + mnt + " && echo 1 > " + trigger.string()), 0);
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  // The repaired disk (a checked copy of the image) mounted over the folder: the path is writable again.
+  const std::string fixed = (dir / "fixed.img").string();
+  LoopDisk::sh("cp " + img + " " + fixed + "; e2fsck -fy " + fixed);
+  EXPECT_EQ(LoopDisk::sh("mount -o loop " + fixed + " " + mnt), 0);
+  disk.mounts = 2;
+  kiosk.join();
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("kiosk: event log: write failed (Read-only file system)"), std::string::npos) << r.output;
+  const auto messages = test::read_log(log);
+  std::optional<TimePoint> back;
+  std::uint64_t lost = 0;
+  for (const auto& m : messages)
+    if (const auto* f = m.get<Fault>(); f && f->stage == "event log" && !f->active && !back) {
+      back = m.origin;
+      lost = std::stoull(f->detail.substr(f->detail.find("; ") + 2));
+    }
+  ASSERT_TRUE(back) << r.output;  // the end of the fault is in the log (its start could not be)
+  EXPECT_GT(lost, 100u);  // about 3 s of frames and audio blocks
+  int health_after = 0, frames_after = 0;
+  for (const auto& m : messages) {
+    health_after += m.type == Health::kType && m.origin > *back;
+    frames_after += m.type == VideoFrame::kType && m.origin > *back;
+  }
+  EXPECT_GE(health_after, 2);
+  EXPECT_GT(frames_after, 20);
 }
 
 }  // namespace

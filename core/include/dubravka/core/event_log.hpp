@@ -29,7 +29,8 @@ class EventLogWriter {
   EventLogWriter(const EventLogWriter&) = delete;
   EventLogWriter& operator=(const EventLogWriter&) = delete;
 
-  // Thread-safe. Throws InputError when the disk refuses the write, unless keep_going() was called.
+  // Thread-safe. Throws InputError when the disk refuses the write, unless keep_going() was called (then
+  // every line is flushed as it is written, so a refused write is counted at the message it loses).
   void write(const Message& message);
   // A kiosk must not stop because its log folder filled up or became read-only: from now on a refused
   // write counts the message as lost instead of throwing, and the file is reopened (appending) at most
