@@ -3,7 +3,7 @@
 // every loop: resident memory, open file descriptors, threads, and the answer latency (from the end
 // of a visitor's speech to the agent's next line) per session. The targets: memory growth under 5 MB
 // after the first loop, no growth in answer latency, no descriptor or thread leaked.
-//   bench_soak [--minutes 60] [--session DIR]...
+//   bench_soak [--minutes 60 | --loops N] [--session DIR]...
 #include <dirent.h>
 #include <malloc.h>
 
@@ -100,7 +100,9 @@ int main(int argc, char** argv) {
   CLI::App app("Soak: recorded sessions through the whole pipeline in a loop");
   double minutes = 60;
   std::vector<std::string> sessions;
+  int max_loops = 0;
   app.add_option("--minutes", minutes, "How long to run (whole loops)")->capture_default_str();
+  app.add_option("--loops", max_loops, "Stop after this many loops (0: --minutes decides)");
   app.add_option("--session", sessions, "Sessions to loop over (default: welcome_second_visitor and the held-out interruption)");
   CLI11_PARSE(app, argc, argv);
   const std::filesystem::path tests = DUBRAVKA_TEST_DATA;
@@ -115,7 +117,7 @@ int main(int argc, char** argv) {
   std::map<std::string, std::vector<double>> latency;
   std::cout << "loop  minutes  rss_mb  heap_mb  fds  threads  latency_s per session\n";
   int loop = 0;
-  while (loop == 0 || std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < minutes * 60) {
+  while (loop == 0 || (max_loops > 0 ? loop < max_loops : std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < minutes * 60)) {
     std::string lat;
     for (const auto& s : loaded) {
       const LoopResult r = replay_once(s, script);

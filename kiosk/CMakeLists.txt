@@ -13,6 +13,7 @@ dubravka_module(dubravka_kiosk
     src/kiosk_window.cpp
     src/pose_stream.cpp
     src/view_encoder.cpp
+    src/view_health.cpp
     src/view_inset.cpp
     src/view_stage.cpp
     src/kiosk_inputs.cpp

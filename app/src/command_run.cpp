@@ -95,6 +95,7 @@ bool config_from_args(const RunArgs& args, const std::vector<std::string>& camer
   config.screen = args.headless ? "none" : args.drawn.fullscreen ? "fullscreen" : "window";
   config.size = args.drawn.view.size;
   config.inset = args.drawn.view.inset;
+  config.health_overlay = args.drawn.view.health_overlay;
   config.voice = args.voice;
   config.health_interval_s = args.health_interval;
   config.script = args.script.empty() ? project_dir() / "scripts/dubrovnik.aiml" : std::filesystem::path(args.script);
@@ -249,6 +250,7 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
     kiosk::ViewOptions view = args.drawn.view;
     view.size = config.size;
     view.inset = config.inset;
+    view.health_overlay = config.health_overlay || args.drawn.view.health_overlay;
     view.rig = config.character;
     view.cameras = cameras;
     try {

@@ -8,6 +8,7 @@ void add_view_options(CLI::App& cmd, ReplayArgs& a) {
   cmd.add_flag("--window", a.window, "Draw Dubravka in a window at the display's rate (the replay in real time, her voice through the loudspeaker)");
   cmd.add_flag("--fullscreen", a.fullscreen, "Window: fullscreen on the primary monitor (the kiosk)");
   cmd.add_flag("--inset", a.view.inset, "Show the first camera in a corner: user areas, tracked faces (colour: attention), who is speaking");
+  cmd.add_flag("--health-overlay", a.view.health_overlay, "Draw the latest kiosk.health (cameras, microphones, recognizer, realizer, memory, faults) in a small panel, bottom left");
   cmd.add_option("--size", a.view.size, "Video or window size WIDTHxHEIGHT")->capture_default_str();
   cmd.add_option("--fps", a.view.fps, "Video frames per second (frame k shows session time k / fps)")->check(CLI::Range(1.0, 240.0))->capture_default_str();
   cmd.add_option("--quality", a.view.quality, "Drawing quality: fast (half-size scene, no shadow map), full, or auto (window: fast on a software rasteriser)")->check(CLI::IsMember({"auto", "full", "fast"}))->capture_default_str();

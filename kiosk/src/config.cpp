@@ -229,7 +229,7 @@ void parse_top(Reader& r, const json& j, KioskConfig& c) {
   }
   if (const auto it = j.find("screen"); it != j.end()) {
     const Path at = key(top, "screen");
-    if (r.object(*it, at, {"mode", "monitor", "size", "inset"})) {
+    if (r.object(*it, at, {"mode", "monitor", "size", "inset", "health_overlay"})) {
       if (r.string(*it, at, "mode", c.screen) && c.screen != "window" && c.screen != "fullscreen" && c.screen != "none")
         r.error(key(at, "mode"), "'" + c.screen + "': must be window, fullscreen or none");
       if (r.string(*it, at, "monitor", c.monitor) && c.monitor != "primary")
@@ -242,6 +242,7 @@ void parse_top(Reader& r, const json& j, KioskConfig& c) {
           r.error(key(at, "size"), "'" + c.size + "': must be WIDTHxHEIGHT, e.g. 1280x720 (64..7680 x 64..4320)");
       }
       r.boolean(*it, at, "inset", c.inset);
+      r.boolean(*it, at, "health_overlay", c.health_overlay);
     }
   }
   if (r.string(j, top, "character", c.character)) {

@@ -93,7 +93,8 @@ std::string describe(const KioskConfig& config) {
   out << "loudspeaker: " << (config.loudspeaker ? (config.loudspeaker_device.empty() ? "the default output" : "'" + config.loudspeaker_device + "'") : "off") << "\n";
   out << "screen: " << config.screen;
   if (config.screen == "window") out << " " << config.size;
-  if (config.screen != "none") out << " on the " << config.monitor << " monitor" << (config.inset ? ", camera inset" : "");
+  if (config.screen != "none") out << " on the " << config.monitor << " monitor" << (config.inset ? ", camera inset" : "")
+                                 << (config.health_overlay ? ", health overlay" : "");
   out << "\n";
   out << "character: " << config.character << ", voice " << config.voice << "\n";
   out << "script: " << config.script.string() << " (watched: a changed script takes over when nobody is mid-sentence)\n";

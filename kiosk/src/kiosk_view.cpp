@@ -15,6 +15,7 @@
 #include "dubravka/render/offscreen.hpp"
 #include "dubravka/render/quality.hpp"
 #include "view_encoder.hpp"
+#include "view_health.hpp"
 #include "view_inset.hpp"
 #include "view_stage.hpp"
 
@@ -45,6 +46,7 @@ struct VideoView::Impl {
   TimePoint start;
   std::filesystem::path out;
   std::unique_ptr<InsetState> inset;
+  std::unique_ptr<HealthPanel> health;
   Subscription poses_sub;
   std::mutex mutex;
   std::condition_variable changed;
@@ -63,6 +65,8 @@ struct VideoView::Impl {
     render::OffscreenRenderer off(size, render::RendererOptions{}, render::offline_quality(options.quality));
     Stage stage(off.renderer(), options, float(size.width) / float(size.height));
     ViewEncoder writer(out, options.fps, size);
+    std::unique_ptr<render::Overlay> overlay;  // needs the context just made
+    if (health) overlay = std::make_unique<render::Overlay>();
     describe = writer.describe();
     const Duration lag = inset ? kInsetLag : Duration::zero();
     std::optional<CharacterPose> current;
@@ -79,7 +83,11 @@ struct VideoView::Impl {
         }
       }
       if (current) stage.show(*current);
-      cv::Mat frame = off.render();
+      cv::Mat frame = overlay ? off.render([&](unsigned fb, int w, int h) {
+        health->queue(*overlay, w, h, t);
+        overlay->draw(fb, w, h);
+      })
+                              : off.render();
       if (inset) inset->draw(frame, t);
       writer.write(frame);
       ++frames;
@@ -98,6 +106,7 @@ VideoView::VideoView(Bus& bus, TimePoint start, std::filesystem::path out, ViewO
   s.start = start;
   s.out = std::move(out);
   if (s.options.inset) s.inset = std::make_unique<InsetState>(bus, s.options.cameras, s.size.width / 4);
+  if (s.options.health_overlay) s.health = std::make_unique<HealthPanel>(bus);
   s.poses_sub = subscribe_poses(bus, [&s](const Message& m, const CharacterPose& p) {
     {
       std::lock_guard lock(s.mutex);

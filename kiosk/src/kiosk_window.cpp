@@ -16,6 +16,7 @@
 #include "dubravka/kiosk/kiosk_view.hpp"
 #include "dubravka/render/context.hpp"
 #include "dubravka/render/quality.hpp"
+#include "view_health.hpp"
 #include "view_stage.hpp"
 
 namespace dubravka::kiosk {
@@ -54,6 +55,12 @@ WindowResult show_in_window(Bus& bus, const ViewOptions& options, bool fullscree
   const int fw = window.framebuffer_width(), fh = std::max(1, window.framebuffer_height());
   Stage stage(renderer, options, float(fw) / float(fh));
 
+  std::unique_ptr<HealthPanel> health;
+  std::unique_ptr<render::Overlay> overlay;
+  if (options.health_overlay) {
+    health = std::make_unique<HealthPanel>(bus);
+    overlay = std::make_unique<render::Overlay>();
+  }
   std::mutex mutex;
   std::optional<CharacterPose> newest;
   Subscription poses = subscribe_poses(bus, [&](const Message&, const CharacterPose& p) {
@@ -96,6 +103,10 @@ WindowResult show_in_window(Bus& bus, const ViewOptions& options, bool fullscree
     }
     if (pose) stage.show(*pose);
     renderer.render(0, fw, fh);
+    if (health) {
+      health->queue(*overlay, fw, fh);
+      overlay->draw(0, fw, fh);
+    }
     if (!screenshot.empty()) last = window.read();
     window.swap_buffers();
     ++result.frames;

@@ -47,6 +47,7 @@ struct KioskConfig {
   std::string monitor = "primary"; // the window's monitor (only the primary one is supported)
   std::string size = "1280x720";   // the window's size when not fullscreen
   bool inset = false;              // the camera inset in the corner
+  bool health_overlay = false;     // the latest kiosk.health drawn over the picture (bottom left)
   std::string character = "dubravka";  // the rig profile (assets/rigs/<name>.json) moved and drawn
   std::string voice = "en+f3";
   std::filesystem::path script;    // default scripts/dubrovnik.aiml of the project

@@ -1,0 +1,72 @@
+#include "view_health.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace dubravka::kiosk {
+namespace {
+
+std::string fixed(double v, int decimals) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(decimals);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+std::vector<std::string> health_lines(const Health& h) {
+  std::vector<std::string> lines;
+  for (const CameraHealth& c : h.cameras) lines.push_back("camera " + c.id + ": " + fixed(c.fps, 1) + " fps, " + c.state);
+  for (const MicrophoneHealth& m : h.microphones)
+    lines.push_back("mic " + m.id + ": " + fixed(m.level_db, 0) + " dB, " + m.state);
+  lines.push_back("recognizer: " + (h.recognizer.empty() ? std::string("-") : h.recognizer));
+  lines.push_back("realizer: " + std::to_string(h.realizer_queue) + " block(s), poses " + fixed(h.pose_fps, 1) + "/s");
+  lines.push_back("memory: " + fixed(h.rss_mb, 0) + " MB");
+  for (const std::string& s : h.stalled) lines.push_back("stalled: " + s);
+  for (const std::string& f : h.faults) lines.push_back("fault: " + f);
+  return lines;
+}
+
+HealthPanel::HealthPanel(Bus& bus) {
+  SubscribeOptions o;
+  o.name = "kiosk view health";
+  o.delivery = Delivery::Inline;  // a copy under a lock
+  subscription_ = bus.subscribe(std::string(Health::kType), [this](const Message& m) {
+    if (const auto* h = m.get<Health>()) {
+      std::lock_guard lock(mutex_);
+      reports_.emplace_back(m.origin, *h);
+    }
+  }, o);
+}
+
+HealthPanel::~HealthPanel() { subscription_.unsubscribe(); }
+
+void HealthPanel::queue(render::Overlay& overlay, int width, int height, std::optional<TimePoint> t) {
+  {
+    std::lock_guard lock(mutex_);
+    while (!reports_.empty() && (!t || reports_.front().first <= *t)) {
+      shown_ = std::move(reports_.front().second);
+      reports_.pop_front();
+    }
+  }
+  if (!shown_) return;
+  const std::vector<std::string> lines = health_lines(*shown_);
+  // Readable on a 640x360 video and small on a 1080p screen: about 1/45 of the height per line.
+  const float text = std::max(8.0f, std::round(float(height) / 45.0f));
+  const float step = std::round(text * 1.7f), pad = std::round(text * 0.6f);
+  float w = 0;
+  for (const std::string& l : lines) w = std::max(w, overlay.text_width(l, text));
+  w = std::min(w + 2 * pad, float(width) * 0.6f);
+  const float h = float(lines.size()) * step + 2 * pad - (step - text);
+  const float x = pad, y = float(height) - h - pad;
+  overlay.rect(x, y, w, h, {0.0f, 0.0f, 0.0f, 0.65f});
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const bool bad = lines[i].rfind("stalled:", 0) == 0 || lines[i].rfind("fault:", 0) == 0;
+    overlay.text(lines[i], x + pad, y + pad + float(i) * step, text, bad ? glm::vec4{1.0f, 0.45f, 0.4f, 1.0f} : glm::vec4{0.9f, 0.95f, 0.9f, 1.0f});
+  }
+}
+
+}  // namespace dubravka::kiosk
