@@ -50,23 +50,48 @@ void HealthPanel::queue(render::Overlay& overlay, int width, int height, std::op
     while (!reports_.empty() && (!t || reports_.front().first <= *t)) {
       shown_ = std::move(reports_.front().second);
       reports_.pop_front();
+      fitted_for_ = {};
     }
   }
   if (!shown_) return;
-  const std::vector<std::string> lines = health_lines(*shown_);
-  // Readable on a 640x360 video and small on a 1080p screen: about 1/45 of the height per line.
-  const float text = std::max(8.0f, std::round(float(height) / 45.0f));
+  if (fitted_for_ != cv::Size(width, height)) fit(overlay, width, height);
+  overlay.rect(box_.x, box_.y, box_.width, box_.height, {0.0f, 0.0f, 0.0f, 0.65f});
+  for (std::size_t i = 0; i < lines_.size(); ++i) {
+    const bool bad = lines_[i].rfind("stalled:", 0) == 0 || lines_[i].rfind("fault:", 0) == 0;
+    overlay.text(lines_[i], box_.x + pad_, box_.y + pad_ + float(i) * step_, text_,
+                 bad ? glm::vec4{1.0f, 0.45f, 0.4f, 1.0f} : glm::vec4{0.9f, 0.95f, 0.9f, 1.0f});
+  }
+}
+
+// The lines and the panel for this report and frame size (once per report, not every frame).
+void HealthPanel::fit(render::Overlay& overlay, int width, int height) {
+  fitted_for_ = cv::Size(width, height);
+  std::vector<std::string> lines = health_lines(*shown_);
+  // Small: about 1/55 of the height per line (readable on a 640x360 video), at most 60 % of the width;
+  // a longer line is cut with "..." (a fault's full text is in the log).
+  const float text = std::max(8.0f, std::round(float(height) / 55.0f));
   const float step = std::round(text * 1.7f), pad = std::round(text * 0.6f);
+  const float most = float(width) * 0.6f - 2 * pad;
   float w = 0;
-  for (const std::string& l : lines) w = std::max(w, overlay.text_width(l, text));
-  w = std::min(w + 2 * pad, float(width) * 0.6f);
+  for (std::string& l : lines) {
+    if (overlay.text_width(l, text) > most) {
+      while (l.size() > 4 && overlay.text_width(l + "...", text) > most) {
+        // Whole UTF-8 characters only (continuation bytes are 10xxxxxx).
+        while (l.size() > 1 && (static_cast<unsigned char>(l.back()) & 0xC0) == 0x80) l.pop_back();
+        l.pop_back();
+      }
+      l += "...";
+    }
+    w = std::max(w, overlay.text_width(l, text));
+  }
+  w += 2 * pad;
   const float h = float(lines.size()) * step + 2 * pad - (step - text);
   const float x = pad, y = float(height) - h - pad;
-  overlay.rect(x, y, w, h, {0.0f, 0.0f, 0.0f, 0.65f});
-  for (std::size_t i = 0; i < lines.size(); ++i) {
-    const bool bad = lines[i].rfind("stalled:", 0) == 0 || lines[i].rfind("fault:", 0) == 0;
-    overlay.text(lines[i], x + pad, y + pad + float(i) * step, text, bad ? glm::vec4{1.0f, 0.45f, 0.4f, 1.0f} : glm::vec4{0.9f, 0.95f, 0.9f, 1.0f});
-  }
+  lines_ = std::move(lines);
+  box_ = cv::Rect2f(x, y, w, h);
+  text_ = text;
+  step_ = step;
+  pad_ = pad;
 }
 
 }  // namespace dubravka::kiosk

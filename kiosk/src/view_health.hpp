@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/core.hpp>
+
 #include "dubravka/core/bus.hpp"
 #include "dubravka/core/health_messages.hpp"
 #include "dubravka/render/overlay.hpp"
@@ -29,6 +31,11 @@ class HealthPanel {
   std::mutex mutex_;
   std::deque<std::pair<TimePoint, Health>> reports_;
   std::optional<Health> shown_;
+  void fit(render::Overlay& overlay, int width, int height);
+  cv::Size fitted_for_;  // the frame size lines_ and box_ were fitted to ({}: not yet)
+  std::vector<std::string> lines_;
+  cv::Rect2f box_;
+  float text_ = 0, step_ = 0, pad_ = 0;
   Subscription subscription_;
 };
 

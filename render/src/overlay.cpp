@@ -4,6 +4,7 @@
 #include <epoxy/gl.h>
 
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
@@ -63,6 +64,7 @@ struct Label {
   GLuint texture = 0;
   int width = 0, height = 0;  // of the mask, pixels
   int top = 0;                // rows above the cap line (the mask has a margin for descenders)
+  std::uint64_t used = 0;     // the draw it was last queued for
 };
 
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
@@ -83,12 +85,19 @@ struct Overlay::Impl {
   };
   std::vector<QueuedText> texts;
   std::map<std::pair<std::string, int>, Label> labels;
+  std::uint64_t draws = 0;
+  // Labels not drawn for this many draws are dropped: text that changes (a clock, a health report)
+  // would otherwise keep a texture per value for as long as the window is open.
+  static constexpr std::uint64_t kForgetAfter = 600;
 
   const Label& label(const std::string& text, float height) {
     int h = std::max(4, int(std::lround(height)));
     auto key = std::make_pair(text, h);
     auto it = labels.find(key);
-    if (it != labels.end()) return it->second;
+    if (it != labels.end()) {
+      it->second.used = draws;
+      return it->second;
+    }
     int baseline = 0;
     double scale = font_scale(float(h));
     int thickness = h >= 16 ? 2 : 1;
@@ -104,6 +113,7 @@ struct Overlay::Impl {
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, l.width, l.height, 0, GL_RED, GL_UNSIGNED_BYTE, mask.data);
     set_unmipmapped_clamped_sampling(GL_NEAREST);
+    l.used = draws;
     return labels.emplace(key, l).first->second;
   }
 };
@@ -201,6 +211,15 @@ void Overlay::draw(unsigned framebuffer, int width, int height) {
   glDisable(GL_BLEND);
   m.shapes.clear();
   m.texts.clear();
+  if (++m.draws % 64 == 0)
+    for (auto it = m.labels.begin(); it != m.labels.end();) {
+      if (m.draws - it->second.used <= Impl::kForgetAfter) {
+        ++it;
+        continue;
+      }
+      glDeleteTextures(1, &it->second.texture);
+      it = m.labels.erase(it);
+    }
 }
 
 }  // namespace dubravka::render
