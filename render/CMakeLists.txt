@@ -34,6 +34,7 @@ dubravka_module(dubravka_render
     src/quality.cpp
     src/context_egl.cpp
     src/context_glfw.cpp
+    src/monitor_choice.cpp
     src/offscreen.cpp
     src/frame_writer.cpp
     src/image_compare.cpp

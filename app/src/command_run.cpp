@@ -90,12 +90,17 @@ std::vector<std::filesystem::path> video_devices() {
 // for a bad option.
 bool config_from_args(const RunArgs& args, const std::vector<std::string>& camera_specs, kiosk::KioskConfig& config, std::string& error) {
   if (!devices_from_args({camera_specs, args.mics, args.areas}, config, error)) return false;
+  if (!args.drawn.view.monitor.empty() && !kiosk::valid_monitor(args.drawn.view.monitor)) {
+    error = "--monitor '" + args.drawn.view.monitor + "': must be primary, a number from 1 (1: the primary) or a part of the monitor's name";
+    return false;
+  }
   config.loudspeaker = !args.no_audio;
   config.loudspeaker_device = args.audio_device;
   config.screen = args.headless ? "none" : args.drawn.fullscreen ? "fullscreen" : "window";
   config.size = args.drawn.view.size;
   config.inset = args.drawn.view.inset;
   config.health_overlay = args.drawn.view.health_overlay;
+  if (!args.drawn.view.monitor.empty()) config.monitor = args.drawn.view.monitor;
   config.voice = args.voice;
   config.health_interval_s = args.health_interval;
   config.script = args.script.empty() ? project_dir() / "scripts/dubrovnik.aiml" : std::filesystem::path(args.script);
@@ -251,6 +256,7 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
     view.size = config.size;
     view.inset = config.inset;
     view.health_overlay = config.health_overlay || args.drawn.view.health_overlay;
+    view.monitor = args.drawn.view.monitor.empty() ? config.monitor : args.drawn.view.monitor;
     view.rig = config.character;
     view.cameras = cameras;
     try {

@@ -7,6 +7,7 @@ void add_view_options(CLI::App& cmd, ReplayArgs& a) {
   cmd.add_option("--out", a.video_out, "Draw Dubravka offscreen into this mp4, her voice as its sound track (the voice also beside it as .wav)");
   cmd.add_flag("--window", a.window, "Draw Dubravka in a window at the display's rate (the replay in real time, her voice through the loudspeaker)");
   cmd.add_flag("--fullscreen", a.fullscreen, "Window: fullscreen on the primary monitor (the kiosk)");
+  cmd.add_option("--monitor", a.view.monitor, "Fullscreen on this monitor: N (1: the primary) or a part of its name; a missing one: a warning and the primary");
   cmd.add_flag("--inset", a.view.inset, "Show the first camera in a corner: user areas, tracked faces (colour: attention), who is speaking");
   cmd.add_flag("--health-overlay", a.view.health_overlay, "Draw the latest kiosk.health (cameras, microphones, recognizer, realizer, memory, faults) in a small panel, bottom left");
   cmd.add_option("--size", a.view.size, "Video or window size WIDTHxHEIGHT")->capture_default_str();

@@ -232,8 +232,8 @@ void parse_top(Reader& r, const json& j, KioskConfig& c) {
     if (r.object(*it, at, {"mode", "monitor", "size", "inset", "health_overlay"})) {
       if (r.string(*it, at, "mode", c.screen) && c.screen != "window" && c.screen != "fullscreen" && c.screen != "none")
         r.error(key(at, "mode"), "'" + c.screen + "': must be window, fullscreen or none");
-      if (r.string(*it, at, "monitor", c.monitor) && c.monitor != "primary")
-        r.error(key(at, "monitor"), "'" + c.monitor + "': only the primary monitor is supported (the window opens there)");
+      if (r.string(*it, at, "monitor", c.monitor) && !valid_monitor(c.monitor))
+        r.error(key(at, "monitor"), "'" + c.monitor + "': must be primary, a number from 1 (1: the primary) or a part of the monitor's name");
       if (r.string(*it, at, "size", c.size)) {
         int w = 0, h = 0;
         char x = 0, extra = 0;
@@ -269,6 +269,12 @@ void parse_top(Reader& r, const json& j, KioskConfig& c) {
 }
 
 }  // namespace
+
+bool valid_monitor(const std::string& m) {
+  if (m.find_first_not_of(" \t") == std::string::npos) return false;
+  if (m.find_first_not_of("0123456789") == std::string::npos) return m.size() < 6 && std::stoi(m) >= 1;
+  return true;
+}
 
 KioskConfig parse_kiosk_config(std::string_view text, const std::filesystem::path& file) {
   json j;

@@ -93,7 +93,11 @@ std::string describe(const KioskConfig& config) {
   out << "loudspeaker: " << (config.loudspeaker ? (config.loudspeaker_device.empty() ? "the default output" : "'" + config.loudspeaker_device + "'") : "off") << "\n";
   out << "screen: " << config.screen;
   if (config.screen == "window") out << " " << config.size;
-  if (config.screen != "none") out << " on the " << config.monitor << " monitor" << (config.inset ? ", camera inset" : "")
+  const bool numbered = config.monitor.find_first_not_of("0123456789") == std::string::npos;
+  const std::string monitor = config.monitor == "primary" ? "the primary monitor"
+                              : numbered                  ? "monitor " + config.monitor
+                                                          : "monitor '" + config.monitor + "'";
+  if (config.screen != "none") out << " on " << monitor << (config.inset ? ", camera inset" : "")
                                  << (config.health_overlay ? ", health overlay" : "");
   out << "\n";
   out << "character: " << config.character << ", voice " << config.voice << "\n";

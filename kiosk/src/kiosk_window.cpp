@@ -47,8 +47,11 @@ WindowResult show_in_window(Bus& bus, const ViewOptions& options, bool fullscree
   wo.width = size.width;
   wo.height = size.height;
   wo.fullscreen = fullscreen;
+  wo.monitor = options.monitor;
   wo.title = "Dubravka";
   render::Window window(wo);  // throws ContextError: nothing has started yet
+  if (fullscreen && !window.monitor_warning().empty()) std::cerr << "dubravka: warning: " << window.monitor_warning() << "\n";
+  if (fullscreen && !window.monitor().empty()) std::cerr << "dubravka: fullscreen on monitor '" << window.monitor() << "'\n";
   const render::Quality quality = render::window_quality(options.quality);
   std::cerr << "dubravka: drawing at " << render::quality_name(quality) << " quality on " << render::current_renderer_name() << "\n";
   render::Renderer renderer(render::with_quality(render::RendererOptions{}, quality));

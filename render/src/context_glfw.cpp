@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <mutex>
+#include <vector>
 
 #include "dubravka/render/context.hpp"
 #include "dubravka/render/renderer.hpp"
@@ -38,6 +39,7 @@ struct Window::Impl {
   GLFWwindow* window = nullptr;
   std::function<void(int, int)> key_handler;
   std::function<void(int, int, double, double)> mouse_handler;
+  std::string monitor, monitor_warning;
 };
 
 Window::Window(const WindowOptions& options) : impl_(std::make_unique<Impl>()) {
@@ -52,7 +54,13 @@ Window::Window(const WindowOptions& options) : impl_(std::make_unique<Impl>()) {
   GLFWmonitor* monitor = nullptr;
   int width = options.width, height = options.height;
   if (options.fullscreen) {
-    monitor = glfwGetPrimaryMonitor();
+    int count = 0;
+    GLFWmonitor** monitors = glfwGetMonitors(&count);
+    std::vector<std::string> names;
+    for (int i = 0; i < count; ++i) names.emplace_back(glfwGetMonitorName(monitors[i]) ? glfwGetMonitorName(monitors[i]) : "");
+    const int chosen = choose_monitor(names, options.monitor, &impl_->monitor_warning);
+    monitor = chosen >= 0 ? monitors[chosen] : glfwGetPrimaryMonitor();
+    if (chosen >= 0) impl_->monitor = names[static_cast<std::size_t>(chosen)];
     if (monitor) {
       const GLFWvidmode* mode = glfwGetVideoMode(monitor);
       width = mode->width;
@@ -95,6 +103,9 @@ bool Window::should_close() const { return glfwWindowShouldClose(impl_->window);
 void Window::request_close() { glfwSetWindowShouldClose(impl_->window, GLFW_TRUE); }
 void Window::poll_events() { glfwPollEvents(); }
 void Window::swap_buffers() { glfwSwapBuffers(impl_->window); }
+const std::string& Window::monitor() const { return impl_->monitor; }
+const std::string& Window::monitor_warning() const { return impl_->monitor_warning; }
+
 int Window::framebuffer_width() const {
   int w = 0, h = 0;
   glfwGetFramebufferSize(impl_->window, &w, &h);

@@ -44,7 +44,7 @@ struct KioskConfig {
   bool loudspeaker = true;
   std::string loudspeaker_device;  // "" the default output; else a part of its name
   std::string screen = "window";   // window, fullscreen, or none (no picture)
-  std::string monitor = "primary"; // the window's monitor (only the primary one is supported)
+  std::string monitor = "primary"; // fullscreen: primary, N (1: the primary), or a part of its name (GLFW's)
   std::string size = "1280x720";   // the window's size when not fullscreen
   bool inset = false;              // the camera inset in the corner
   bool health_overlay = false;     // the latest kiosk.health drawn over the picture (bottom left)
@@ -63,6 +63,9 @@ struct KioskConfig {
 KioskConfig parse_kiosk_config(std::string_view text, const std::filesystem::path& file);
 // Reads and parses a configuration file. Throws InputError (an unreadable file is one problem).
 KioskConfig load_kiosk_config(const std::filesystem::path& file);
+
+// A monitor as the configuration and --monitor take it: "primary", a number from 1, or a name (not blank).
+bool valid_monitor(const std::string& monitor);
 
 // Problems that concern this machine rather than the file (a camera link that is not there now, a log
 // folder that cannot be written): reported by --check-config; the kiosk still starts and retries.

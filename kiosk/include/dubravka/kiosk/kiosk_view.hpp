@@ -22,6 +22,7 @@ struct ViewOptions {
   std::string framing = "upper";    // full, upper or face
   std::string rig = "dubravka";     // rig profile: its glTF file is the character drawn
   bool inset = false;               // the camera inset in the top right corner
+  std::string monitor;              // fullscreen window: "" or "primary", N (1: the primary), or a part of its name
   bool health_overlay = false;      // the latest kiosk.health as a small panel in the bottom left corner
   std::vector<CameraSpec> cameras;  // user areas for the inset (the first camera is shown)
 };

@@ -7,6 +7,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -58,10 +59,17 @@ struct WindowOptions {
   std::string title = "Dubravka";
   int width = 1280;
   int height = 720;
-  bool fullscreen = false;  // on the primary monitor at its current mode
+  bool fullscreen = false;  // on `monitor` at its current mode
+  std::string monitor;      // fullscreen on: "" or "primary", N (1: the first GLFW lists, the primary), or a part of its name
   bool vsync = true;
   bool visible = true;
 };
+
+// Which of the connected monitors (names as GLFW gives them, the primary first) `wanted` means, as an
+// index into `names`: "" or "primary" the first; "N" the Nth (from 1); else the one whose name is `wanted`,
+// or the first that contains it (case ignored). A monitor that is not there: the primary, with `warning`
+// saying which was asked for and which are there. -1 when there is no monitor at all.
+int choose_monitor(const std::vector<std::string>& names, const std::string& wanted, std::string* warning = nullptr);
 
 class Window {
  public:
@@ -78,6 +86,9 @@ class Window {
   int framebuffer_width() const;
   int framebuffer_height() const;
   cv::Mat read() const;  // the back buffer as BGR (before swap_buffers)
+  // Fullscreen: the monitor it opened on, and why not the one asked for (empty when it was).
+  const std::string& monitor() const;
+  const std::string& monitor_warning() const;
   // key: a GLFW key code; action: GLFW_PRESS / GLFW_RELEASE / GLFW_REPEAT.
   void on_key(std::function<void(int key, int action)> handler);
   // button: GLFW_MOUSE_BUTTON_LEFT...; x, y: the cursor in framebuffer pixels, origin top left.
