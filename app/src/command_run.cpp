@@ -193,6 +193,7 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
     options.play_audio = config.loudspeaker;
     options.audio_device = config.loudspeaker_device;
     options.fail_utterances = args.fail_utterances;
+    options.keep_lines = 100;  // the transcript is printed as it goes and is in the event log
     kiosk = std::make_unique<Kiosk>(bus, clock, options);
   } catch (const InputError& e) {
     std::cerr << "dubravka run: the dialogue script cannot be used:\n";
@@ -242,10 +243,10 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
         }
       }
       if (log) report_log_state(*log, log_failing, bus, clock);
-      const auto lines = kiosk->spoken();
-      for (; printed < lines.size(); ++printed)
-        std::cout << "[" << to_seconds(lines[printed].time - start) << " s] to " << lines[printed].utterance.addressee << ": "
-                  << lines[printed].utterance.text << std::endl;
+      // Only the new lines (a months-long run must not copy its whole transcript every 20 ms).
+      if (kiosk->spoken_count() > printed)
+        for (const auto& line : kiosk->spoken_from(printed, &printed))
+          std::cout << "[" << to_seconds(line.time - start) << " s] to " << line.utterance.addressee << ": " << line.utterance.text << std::endl;
       clock.sleep_until(clock.now() + std::chrono::milliseconds(20));
     }
   };

@@ -1,5 +1,6 @@
 #include "dubravka/kiosk/kiosk.hpp"
 
+#include <deque>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -54,6 +55,10 @@ struct Kiosk::Stages {
           if (const auto* u = m.get<Utterance>()) {
             std::lock_guard lock(mutex);
             spoken.push_back({m.origin, *u});
+            if (this->options.keep_lines > 0 && spoken.size() > this->options.keep_lines) {
+              spoken.pop_front();
+              ++spoken_dropped;
+            }
           }
         },
         now));
@@ -137,7 +142,8 @@ struct Kiosk::Stages {
   std::unique_ptr<PoseStream> poses;
   std::vector<Subscription> subscriptions;
   mutable std::mutex mutex;
-  std::vector<SpokenLine> spoken;
+  std::deque<SpokenLine> spoken;
+  std::size_t spoken_dropped = 0;  // the oldest lines, no longer kept (keep_lines)
 };
 
 void Kiosk::Stages::watch_visitor_speech() {
@@ -216,7 +222,20 @@ void Kiosk::tick_on_frames() {
 
 std::vector<SpokenLine> Kiosk::spoken() const {
   std::lock_guard lock(stages_->mutex);
-  return stages_->spoken;
+  return {stages_->spoken.begin(), stages_->spoken.end()};
+}
+
+std::vector<SpokenLine> Kiosk::spoken_from(std::size_t first, std::size_t* next) const {
+  std::lock_guard lock(stages_->mutex);
+  if (next) *next = stages_->spoken_dropped + stages_->spoken.size();
+  const std::size_t skip = first > stages_->spoken_dropped ? first - stages_->spoken_dropped : 0;
+  if (skip >= stages_->spoken.size()) return {};
+  return {stages_->spoken.begin() + static_cast<std::ptrdiff_t>(skip), stages_->spoken.end()};
+}
+
+std::size_t Kiosk::spoken_count() const {
+  std::lock_guard lock(stages_->mutex);
+  return stages_->spoken_dropped + stages_->spoken.size();
 }
 
 std::vector<std::int16_t> Kiosk::agent_audio(int* sample_rate) const {

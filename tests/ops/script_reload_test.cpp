@@ -141,4 +141,37 @@ TEST_F(ScriptReload, ABrokenScriptIsRefusedWithEveryProblemAndTheOldOneRuns) {
   EXPECT_FALSE(faults_[1].active);
 }
 
+// A kiosk that runs for months keeps the latest lines only (keep_lines); they stay numbered in order.
+TEST(KioskTranscript, KeepsTheLatestLinesNumberedInOrder) {
+  VirtualClock clock(TimePoint(0s));
+  LocalBus bus;
+  KioskOptions options;
+  options.script = test::kTests / "../scripts/dubrovnik.aiml";
+  options.timing = "estimated";
+  options.keep_lines = 2;
+  Kiosk kiosk(bus, clock, options);
+  for (int i = 0; i < 3; ++i) {
+    bus.publish(make_message(visitor(true), "test", clock.now(), clock));
+    for (int k = 0; k < 300 && kiosk.spoken_count() <= std::size_t(i); ++k) {
+      clock.advance(100ms);
+      kiosk.tick();
+    }
+    bus.publish(make_message(visitor(false), "test", clock.now(), clock));
+    for (int k = 0; k < 300; ++k) {
+      clock.advance(100ms);
+      kiosk.tick();
+    }
+  }
+  const std::size_t count = kiosk.spoken_count();
+  ASSERT_GE(count, 3u);
+  EXPECT_EQ(kiosk.spoken().size(), 2u);
+  std::size_t next = 0;
+  const auto all = kiosk.spoken_from(0, &next);  // the first ones are no longer kept
+  EXPECT_EQ(next, count);
+  ASSERT_EQ(all.size(), 2u);
+  EXPECT_EQ(kiosk.spoken_from(count - 1).size(), 1u);
+  EXPECT_EQ(kiosk.spoken_from(count - 1).front().utterance.text, all.back().utterance.text);
+  EXPECT_TRUE(kiosk.spoken_from(count).empty());
+}
+
 }  // namespace

@@ -3,6 +3,7 @@
 // render. This object owns the stages after the inputs; the command that creates it connects the sources
 // (live devices or a recorded session) and calls tick() as time passes.
 #include <filesystem>
+#include <cstddef>
 #include <functional>
 #include <memory>
 #include <string>
@@ -29,6 +30,9 @@ struct KioskOptions {
   // Fault injection (tests, drills): the speech synthesis of these utterances fails (1 = the first
   // spoken); the kiosk reports a kiosk.fault for "speech" and clears it when she is heard again.
   std::vector<int> fail_utterances;
+  // Lines kept for spoken() (0: all, for replays and their transcripts). A kiosk that runs for months
+  // keeps the latest few: every line is in the event log.
+  std::size_t keep_lines = 0;
 };
 
 // What the agent said, for transcripts and session checks.
@@ -50,7 +54,11 @@ class Kiosk {
   // Ticks on every camera frame (a recorded session's or a live camera's time base).
   void tick_on_frames();
 
-  std::vector<SpokenLine> spoken() const;
+  std::vector<SpokenLine> spoken() const;  // the lines kept (all, unless keep_lines)
+  // Lines are numbered from 0 as they are spoken: the ones still kept from number `first` on; `next`
+  // (when given) gets the number the next line will have.
+  std::vector<SpokenLine> spoken_from(std::size_t first, std::size_t* next = nullptr) const;
+  std::size_t spoken_count() const;
   // What the agent said as one buffer on the realizer's time base (keep_audio); empty otherwise.
   std::vector<std::int16_t> agent_audio(int* sample_rate) const;
   std::vector<std::string> warnings() const;
