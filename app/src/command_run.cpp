@@ -59,6 +59,7 @@ struct RunArgs {
   std::string config;                // --config kiosk.json
   bool check_config = false;         // print what would be opened and exit
   double health_interval = 5;        // seconds between health reports (the configuration's when given)
+  std::vector<int> fail_utterances;  // fault drill: these utterances' speech synthesis fails
   ReplayArgs drawn;                  // the view: --out, --window, --fullscreen, --inset, --size ...
 };
 
@@ -89,11 +90,17 @@ std::vector<std::filesystem::path> video_devices() {
 // for a bad option.
 bool config_from_args(const RunArgs& args, const std::vector<std::string>& camera_specs, kiosk::KioskConfig& config, std::string& error) {
   if (!devices_from_args({camera_specs, args.mics, args.areas}, config, error)) return false;
+  if (!args.drawn.view.monitor.empty() && !kiosk::valid_monitor(args.drawn.view.monitor)) {
+    error = "--monitor '" + args.drawn.view.monitor + "': must be primary, a number from 1 (1: the primary) or a part of the monitor's name";
+    return false;
+  }
   config.loudspeaker = !args.no_audio;
   config.loudspeaker_device = args.audio_device;
   config.screen = args.headless ? "none" : args.drawn.fullscreen ? "fullscreen" : "window";
   config.size = args.drawn.view.size;
   config.inset = args.drawn.view.inset;
+  config.health_overlay = args.drawn.view.health_overlay;
+  if (!args.drawn.view.monitor.empty()) config.monitor = args.drawn.view.monitor;
   config.voice = args.voice;
   config.health_interval_s = args.health_interval;
   config.script = args.script.empty() ? project_dir() / "scripts/dubrovnik.aiml" : std::filesystem::path(args.script);
@@ -185,6 +192,8 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
     options.character = config.character;
     options.play_audio = config.loudspeaker;
     options.audio_device = config.loudspeaker_device;
+    options.fail_utterances = args.fail_utterances;
+    options.keep_lines = 100;  // the transcript is printed as it goes and is in the event log
     kiosk = std::make_unique<Kiosk>(bus, clock, options);
   } catch (const InputError& e) {
     std::cerr << "dubravka run: the dialogue script cannot be used:\n";
@@ -234,10 +243,10 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
         }
       }
       if (log) report_log_state(*log, log_failing, bus, clock);
-      const auto lines = kiosk->spoken();
-      for (; printed < lines.size(); ++printed)
-        std::cout << "[" << to_seconds(lines[printed].time - start) << " s] to " << lines[printed].utterance.addressee << ": "
-                  << lines[printed].utterance.text << std::endl;
+      // Only the new lines (a months-long run must not copy its whole transcript every 20 ms).
+      if (kiosk->spoken_count() > printed)
+        for (const auto& line : kiosk->spoken_from(printed, &printed))
+          std::cout << "[" << to_seconds(line.time - start) << " s] to " << line.utterance.addressee << ": " << line.utterance.text << std::endl;
       clock.sleep_until(clock.now() + std::chrono::milliseconds(20));
     }
   };
@@ -247,6 +256,8 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
     kiosk::ViewOptions view = args.drawn.view;
     view.size = config.size;
     view.inset = config.inset;
+    view.health_overlay = config.health_overlay || args.drawn.view.health_overlay;
+    view.monitor = args.drawn.view.monitor.empty() ? config.monitor : args.drawn.view.monitor;
     view.rig = config.character;
     view.cameras = cameras;
     try {
@@ -324,6 +335,7 @@ int run_kiosk(const RunArgs& args) {
   replay.transcript = args.transcript;
   replay.log = args.log;
   replay.voice = args.voice;
+  replay.fail_utterances = args.fail_utterances;
   replay.audio_out = args.audio_out;
   replay.timeline = !args.timeline.empty() ? args.timeline : args.log.empty() ? "" : timeline_beside(args.log);
   replay.check = true;
@@ -362,6 +374,9 @@ void add_run_command(CLI::App& root, int& exit_code) {
   cmd->add_option("--config", args->config, "Kiosk configuration file (JSON, see config/kiosk.example.json): devices, screen, script, logs, recording");
   cmd->add_option("--health-interval", args->health_interval, "Live: seconds between kiosk.health reports")->check(CLI::Range(0.5, 3600.0))->capture_default_str();
   cmd->add_flag("--check-config", args->check_config, "Check the configuration (or the options), print what would be opened, and exit");
+  cmd->add_option("--fail-utterance", args->fail_utterances,
+                  "Fault drill (repeatable): the speech synthesis of the agent's Nth utterance fails (1: the first); she goes on with the next")
+      ->check(CLI::PositiveNumber);
   add_view_options(*cmd, args->drawn);
   cmd->callback([args, &exit_code] { exit_code = run_kiosk(*args); });
 }

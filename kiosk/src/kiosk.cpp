@@ -1,5 +1,6 @@
 #include "dubravka/kiosk/kiosk.hpp"
 
+#include <deque>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -9,6 +10,7 @@
 #include "dubravka/dialogue/bus_adapter.hpp"
 #include "dubravka/dialogue/engine.hpp"
 #include "dubravka/dialogue/script.hpp"
+#include "dubravka/kiosk/health.hpp"
 #include "dubravka/realizer/motion/gesture.hpp"
 #include "dubravka/realizer/realizer.hpp"
 #include "dubravka/realizer/speech/speech_engine.hpp"
@@ -31,7 +33,8 @@ struct Kiosk::Stages {
       realizer::speech::Voice voice;
       voice.name = options.voice;
       player = std::make_unique<realizer::speech::SpeechPlayer>(
-          realizer, realizer::speech::SpeechPlayer::Options{voice, mode_of(options.timing), options.keep_audio}, speech_cache);
+          realizer, realizer::speech::SpeechPlayer::Options{voice, mode_of(options.timing), options.keep_audio, options.fail_utterances},
+          speech_cache);
       // The agent's voice on the bus: the ASR uses it to tell the loudspeaker from a visitor.
       player->attach(bus, clock);
       if (options.play_audio) {
@@ -52,11 +55,16 @@ struct Kiosk::Stages {
           if (const auto* u = m.get<Utterance>()) {
             std::lock_guard lock(mutex);
             spoken.push_back({m.origin, *u});
+            if (this->options.keep_lines > 0 && spoken.size() > this->options.keep_lines) {
+              spoken.pop_front();
+              ++spoken_dropped;
+            }
           }
         },
         now));
     adapter = std::make_unique<dialogue::BusAdapter>(*engine, bus, clock, adapter_options());
     watch_visitor_speech();
+    watch_speech_faults();
     // realizer.pose at a fixed rate whatever draws it (or nothing): what render draws and what the gaze
     // measure reads. Without the rig the kiosk goes on without poses.
     if (options.pose_fps > 0) {
@@ -123,6 +131,8 @@ struct Kiosk::Stages {
   std::filesystem::path next_script_file;
   std::function<void(const std::filesystem::path&)> script_swapped;
   void watch_visitor_speech();
+  void watch_speech_faults();
+  bool speech_failing = false;  // a speech could not be synthesized and she has not been heard since
   bool swap_script_when_idle();
   std::unique_ptr<realizer::SpeechTiming> speech;
   realizer::Realizer realizer;
@@ -132,7 +142,8 @@ struct Kiosk::Stages {
   std::unique_ptr<PoseStream> poses;
   std::vector<Subscription> subscriptions;
   mutable std::mutex mutex;
-  std::vector<SpokenLine> spoken;
+  std::deque<SpokenLine> spoken;
+  std::size_t spoken_dropped = 0;  // the oldest lines, no longer kept (keep_lines)
 };
 
 void Kiosk::Stages::watch_visitor_speech() {
@@ -144,6 +155,32 @@ void Kiosk::Stages::watch_visitor_speech() {
       std::lock_guard lock(mutex);
       visitor_speaking[a->area] = a->speaking;
     }
+  }, now));
+}
+
+// The realizer says when a speech could not be spoken; her voice on the bus again ends the fault.
+void Kiosk::Stages::watch_speech_faults() {
+  realizer.add_observer([this](const realizer::Feedback& f) {
+    const std::string type = "type=\"" + std::string(realizer::warning::kSpeechFailed) + "\"";
+    if (f.kind != "warningFeedback" || f.xml.find(type) == std::string::npos) return;
+    const auto open = f.xml.find('>'), close = f.xml.rfind("</");
+    const std::string text = open != std::string::npos && close > open ? f.xml.substr(open + 1, close - open - 1) : f.xml;
+    {
+      std::lock_guard lock(mutex);
+      speech_failing = true;
+    }
+    report_fault(bus, clock, "speech", true, f.id + ": " + text + " (the dialogue goes on)");
+  });
+  SubscribeOptions now;
+  now.name = "kiosk speech fault";
+  now.delivery = Delivery::Inline;
+  subscriptions.push_back(bus.subscribe(std::string(AgentAudio::kType), [this](const Message&) {
+    {
+      std::lock_guard lock(mutex);
+      if (!speech_failing) return;
+      speech_failing = false;
+    }
+    report_fault(bus, clock, "speech", false, "she is heard again");
   }, now));
 }
 
@@ -185,7 +222,20 @@ void Kiosk::tick_on_frames() {
 
 std::vector<SpokenLine> Kiosk::spoken() const {
   std::lock_guard lock(stages_->mutex);
-  return stages_->spoken;
+  return {stages_->spoken.begin(), stages_->spoken.end()};
+}
+
+std::vector<SpokenLine> Kiosk::spoken_from(std::size_t first, std::size_t* next) const {
+  std::lock_guard lock(stages_->mutex);
+  if (next) *next = stages_->spoken_dropped + stages_->spoken.size();
+  const std::size_t skip = first > stages_->spoken_dropped ? first - stages_->spoken_dropped : 0;
+  if (skip >= stages_->spoken.size()) return {};
+  return {stages_->spoken.begin() + static_cast<std::ptrdiff_t>(skip), stages_->spoken.end()};
+}
+
+std::size_t Kiosk::spoken_count() const {
+  std::lock_guard lock(stages_->mutex);
+  return stages_->spoken_dropped + stages_->spoken.size();
 }
 
 std::vector<std::int16_t> Kiosk::agent_audio(int* sample_rate) const {

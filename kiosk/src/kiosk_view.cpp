@@ -14,6 +14,7 @@
 #include "dubravka/render/frame_writer.hpp"  // mux_audio
 #include "dubravka/render/offscreen.hpp"
 #include "dubravka/render/quality.hpp"
+#include "view_health.hpp"
 #include "view_inset.hpp"
 #include "view_stage.hpp"
 
@@ -44,6 +45,7 @@ struct VideoView::Impl {
   TimePoint start;
   std::filesystem::path out;
   std::unique_ptr<InsetState> inset;
+  std::unique_ptr<HealthPanel> health;
   Subscription poses_sub;
   std::mutex mutex;
   std::condition_variable changed;
@@ -62,6 +64,8 @@ struct VideoView::Impl {
     render::OffscreenRenderer off(size, render::RendererOptions{}, render::offline_quality(options.quality));
     Stage stage(off.renderer(), options, float(size.width) / float(size.height));
     render::FrameWriter writer(out, options.fps, size, {.preset = "veryfast"});  // a quarter of medium's CPU
+    std::unique_ptr<render::Overlay> overlay;  // needs the context just made
+    if (health) overlay = std::make_unique<render::Overlay>();
     describe = writer.describe();
     const Duration lag = inset ? kInsetLag : Duration::zero();
     std::optional<CharacterPose> current;
@@ -78,7 +82,11 @@ struct VideoView::Impl {
         }
       }
       if (current) stage.show(*current);
-      cv::Mat frame = off.render();
+      cv::Mat frame = overlay ? off.render([&](unsigned fb, int w, int h) {
+        health->queue(*overlay, w, h, t);
+        overlay->draw(fb, w, h);
+      })
+                              : off.render();
       if (inset) inset->draw(frame, t);
       writer.write(frame);
       ++frames;
@@ -97,6 +105,7 @@ VideoView::VideoView(Bus& bus, TimePoint start, std::filesystem::path out, ViewO
   s.start = start;
   s.out = std::move(out);
   if (s.options.inset) s.inset = std::make_unique<InsetState>(bus, s.options.cameras, s.size.width / 4);
+  if (s.options.health_overlay) s.health = std::make_unique<HealthPanel>(bus);
   s.poses_sub = subscribe_poses(bus, [&s](const Message& m, const CharacterPose& p) {
     {
       std::lock_guard lock(s.mutex);

@@ -1,15 +1,22 @@
 // Faults injected while a session plays through the live path (`dubravka run` with a video file as the
 // camera and WAV files as the microphones): a camera file that ends early, black frames, a microphone
-// that goes silent, one that delivers only clipping noise. Each time the kiosk carries on with what
-// still works, says what happened in the log and on the bus, and reports recovery when the fault ends.
+// that goes silent, one that delivers only clipping noise; and while a recorded session replays: the
+// TTS failing one utterance; and the log folder turning read-only mid-run. Each time the kiosk carries on with what still works, says what happened
+// in the log and on the bus, and reports recovery when the fault ends.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <random>
+#include <thread>
+
+#include <unistd.h>
 
 #include "cli_support.hpp"
+#include "dubravka/core/behaviour_messages.hpp"
 #include "dubravka/core/health_messages.hpp"
 #include "dubravka/core/media.hpp"
+#include "dubravka/core/speech_messages.hpp"
 #include "ops_support.hpp"
 
 using namespace dubravka;
@@ -136,6 +143,108 @@ TEST(Faults, ACameraFileThatEndsEarlyLeavesTheMicrophonesWorking) {
   int blocks_late = 0;
   for (const auto& m : r.log) blocks_late += m.type == AudioBlock::kType && to_seconds(m.origin - r.log.front().origin) > 6;
   EXPECT_GT(blocks_late, 50);
+}
+
+// The real espeak-ng synthesis of her second line is stopped (--fail-utterance 2): that line is not
+// heard, the realizer says so in its feedback, the kiosk raises a kiosk.fault for "speech" and clears
+// it when her next line is heard; the dialogue goes on (this session has five lines).
+TEST(Faults, TheTtsFailingOneUtteranceIsReportedAndTheNextLinesAreSpoken) {
+  const auto dir = test::ops_dir("fault_tts");
+  const std::string session = (test::kSessions / "welcome_second_visitor").string();
+  const auto r = test::run("replay " + session + " --speed 0 --fail-utterance 2 --log " + (dir / "events.jsonl").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto log = test::read_log(dir / "events.jsonl");
+  std::vector<TimePoint> lines, heard;
+  int failures = 0;
+  std::optional<TimePoint> failed_at, recovered_at;
+  for (const auto& m : log) {
+    if (m.type == Utterance::kType) lines.push_back(m.origin);
+    if (m.type == AgentAudio::kType) heard.push_back(m.origin);
+    if (const auto* f = m.get<RealizerFeedback>(); f && f->xml.find("SPEECH_FAILED") != std::string::npos) ++failures;
+    if (const auto* f = m.get<Fault>(); f && f->stage == "speech") {
+      if (f->active && !failed_at) failed_at = m.origin;
+      if (!f->active && failed_at && !recovered_at) recovered_at = m.origin;
+    }
+  }
+  ASSERT_EQ(lines.size(), 5u) << r.output;
+  // Every line but the second was heard, the second one not: the first heard after the fault is the third.
+  ASSERT_EQ(heard.size(), 4u) << r.output;
+  EXPECT_EQ(failures, 1);
+  ASSERT_TRUE(failed_at) << r.output;
+  ASSERT_TRUE(recovered_at) << r.output;
+  EXPECT_LT(heard[0], *failed_at);
+  EXPECT_GT(heard[1], *failed_at);
+  EXPECT_EQ(*recovered_at, heard[1]);  // cleared when she is heard again
+  EXPECT_NE(r.output.find("kiosk: speech: "), std::string::npos) << r.output;  // in the log (journal)
+  EXPECT_NE(r.output.find("synthesis stopped"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("agent: 5 utterance(s)"), std::string::npos) << r.output;
+}
+
+// The log folder is an ext4 disk (a loop-mounted image) that the kernel turns read-only mid-run, as it
+// does on a disk error (errors=remount-ro; ext4's trigger_fs_error is that error). Permissions cannot
+// stand in for it: the kiosk's file is open, and root ignores them. The kiosk carries on, counts what
+// it could not write, says so in the journal, and writes again once a repaired disk is mounted there.
+struct LoopDisk {
+  std::filesystem::path dir, mount;
+  int mounts = 0;
+  static int sh(const std::string& command) { return test::run_command(command).status; }
+  ~LoopDisk() {
+    for (; mounts > 0; --mounts) sh("umount -l " + mount.string());
+  }
+};
+
+TEST(Faults, TheLogFolderTurningReadOnlyLosesCountedMessagesAndWritingResumes) {
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root to loop-mount an ext4 image";
+  const auto dir = test::ops_dir("fault_log_ro");
+  LoopDisk disk{dir, dir / "logs"};
+  std::filesystem::create_directories(disk.mount);
+  const std::string img = (dir / "disk.img").string(), mnt = disk.mount.string();
+  ASSERT_EQ(LoopDisk::sh("truncate -s 64M " + img + " && mkfs.ext4 -q -F " + img), 0);
+  if (LoopDisk::sh("mount -o loop,errors=remount-ro " + img + " " + mnt) != 0) GTEST_SKIP() << "cannot loop-mount here";
+  disk.mounts = 1;
+  const auto source = test::run_command("findmnt -n -o SOURCE --target " + mnt).output;
+  const std::string device = std::filesystem::path(source.substr(0, source.find('\n'))).filename().string();
+  const std::filesystem::path trigger = "/sys/fs/ext4/" + device + "/trigger_fs_error";
+  if (!std::filesystem::exists(trigger)) GTEST_SKIP() << "no " << trigger;
+  test::write_video(dir / "cam.avi", 140, 10);
+  test::write_wav16(dir / "mic.wav", mic_audio(14));
+  const auto log = disk.mount / "events.jsonl";
+  test::CommandResult r;
+  std::thread kiosk([&] {
+    r = test::run("run --headless --no-audio --health-interval 1 --seconds 12 --camera device:" + (dir / "cam.avi").string() +
+                  " --mic left=file:" + (dir / "mic.wav").string() + " --mic right=file:" + (dir / "mic.wav").string() + " --log " + log.string());
+  });
+  // Once the log has begun: what is on the disk so far is kept (sync), then the disk error.
+  for (int i = 0; i < 100 && (!std::filesystem::exists(log) || std::filesystem::file_size(log) < 100000); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  EXPECT_EQ(LoopDisk::sh("sync -f " + mnt + " && echo 1 > " + trigger.string()), 0);
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  // The repaired disk (a checked copy of the image) mounted over the folder: the path is writable again.
+  const std::string fixed = (dir / "fixed.img").string();
+  LoopDisk::sh("cp " + img + " " + fixed + "; e2fsck -fy " + fixed);
+  EXPECT_EQ(LoopDisk::sh("mount -o loop " + fixed + " " + mnt), 0);
+  disk.mounts = 2;
+  kiosk.join();
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("kiosk: event log: write failed (Read-only file system)"), std::string::npos) << r.output;
+  const auto messages = test::read_log(log);
+  std::optional<TimePoint> back;
+  std::uint64_t lost = 0;
+  for (const auto& m : messages)
+    if (const auto* f = m.get<Fault>(); f && f->stage == "event log" && !f->active && !back) {
+      back = m.origin;
+      lost = std::stoull(f->detail.substr(f->detail.find("; ") + 2));
+    }
+  ASSERT_TRUE(back) << r.output;  // the end of the fault is in the log (its start could not be)
+  EXPECT_GT(lost, 100u);  // about 3 s of frames and audio blocks
+  int health_after = 0, frames_after = 0;
+  for (const auto& m : messages) {
+    health_after += m.type == Health::kType && m.origin > *back;
+    frames_after += m.type == VideoFrame::kType && m.origin > *back;
+  }
+  EXPECT_GE(health_after, 2);
+  EXPECT_GT(frames_after, 20);
 }
 
 }  // namespace
