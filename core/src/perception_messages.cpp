@@ -3,7 +3,7 @@
 namespace dubravka {
 
 void to_json(nlohmann::json& j, const MotionArea& m) {
-  j = {{"camera", m.camera}, {"area", m.area}, {"present", m.present}, {"event", m.event}, {"activity", m.activity}};
+  j = {{"camera", m.camera}, {"area", m.area}, {"present", m.present}, {"event", m.event}, {"activity", m.activity}, {"extent", m.extent}, {"cut", m.cut}};
 }
 void from_json(const nlohmann::json& j, MotionArea& m) {
   m.camera = j.value("camera", "");
@@ -11,6 +11,8 @@ void from_json(const nlohmann::json& j, MotionArea& m) {
   j.at("present").get_to(m.present);
   m.event = j.value("event", "");
   m.activity = j.value("activity", 0.0);
+  m.extent = j.value("extent", 0.0);
+  m.cut = j.value("cut", false);
 }
 
 void to_json(nlohmann::json& j, const FaceOrientation& f) {
@@ -36,13 +38,14 @@ void from_json(const nlohmann::json& j, FaceOrientation& f) {
 }
 
 void to_json(nlohmann::json& j, const UserState& u) {
-  j = {{"area", u.area}, {"present", u.present}, {"attention", u.attention}, {"track", u.track}};
+  j = {{"area", u.area}, {"present", u.present}, {"attention", u.attention}, {"track", u.track}, {"observer", u.observer}};
 }
 void from_json(const nlohmann::json& j, UserState& u) {
   j.at("area").get_to(u.area);
   j.at("present").get_to(u.present);
   u.attention = j.value("attention", "");
   u.track = j.value("track", -1);
+  u.observer = j.value("observer", false);
 }
 void to_json(nlohmann::json& j, const Users& u) {
   j = {{"count", u.count}, {"users", u.users}, {"event", u.event}, {"area", u.area}};

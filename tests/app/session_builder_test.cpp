@@ -33,8 +33,6 @@ const std::map<std::string, std::map<std::string, std::string>> kNotYet = {
     {"attention_history", {{"expected.json:88", "utterance not interested 44-60 s"}, {"expected.json:95", "utterance left seventh century 62.42-65.42 s"}}},
     // Held out: "Excuse me, ..." while she speaks is not heard at all (the ASR's echo gate).
     {"interruption", {{"expected.json:28", "speech right 51.8-53.5 s"}, {"expected.json:49", "utterance right 1317 54.69-57.69 s"}, {"expected.json:56", "answer_latency max_s=0.7 52-58 s"}, {"expected.json:62", "utterance right As I was saying 57.69-69.69 s"}}},
-    // The observer waiting in the background inside the right area's rectangle is counted by motion.
-    {"observer_invited", {{"expected.json:16", "users 1 4.04-35.7 s"}, {"expected.json:28", "arrival right 35.5-37.5 s"}, {"expected.json:42", "utterance right free place 23-40 s"}, {"expected.json:49", "utterance right join us 36-39 s"}, {"expected.json:56", "locomotion right 36-40 s"}}},
     // Recognition: "No, I have been here before" rejected, the question misheard, then rejected; the
     // endpointer ends the repeated question 0.8 s early and she answers over its end.
     {"question_repeat", {{"expected.json:68", "utterance Welcome back 31.79-34.79 s"}, {"expected.json:74", "utterance right repeat 46.35-49.35 s"}, {"expected.json:81", "no_utterance 52-54.5 s"}, {"expected.json:87", "utterance right two hours 54.84-57.84 s"}}},

@@ -187,7 +187,9 @@ TEST(DubrovnikSituations, ObserverIsInvitedOnceToTheFreePlace) {
   auto it = std::find_if(outs.begin(), outs.end(), [](const Output& o) { return says(o, "free place"); });
   ASSERT_NE(it, outs.end());
   EXPECT_EQ(it->utterance.addressee, "right");  // the free area
-  EXPECT_EQ(it->bml.priority, BmlPriority::Normal);
+  // At once, breaking into the tour stop (resumed after): queued behind a stop it came 20 s late, once
+  // the observer had given up or stepped in unasked (tests/recorded_sessions/observer_invited).
+  EXPECT_EQ(it->bml.priority, BmlPriority::Interrupt);
   auto welcome = std::find_if(outs.begin(), outs.end(), [](const Output& o) { return says(o, "Please join us"); });
   ASSERT_NE(welcome, outs.end());
   EXPECT_EQ(welcome->utterance.addressee, "right");

@@ -15,9 +15,9 @@ Users seen(std::vector<UserState> users) {
   return u;
 }
 UserState here(const std::string& area, const std::string& attention = "", int track = -1) {
-  return UserState{area, true, attention, track};
+  return UserState{area, true, attention, track, false};
 }
-UserState gone(const std::string& area) { return UserState{area, false, "", -1}; }
+UserState gone(const std::string& area) { return UserState{area, false, "", -1, false}; }
 
 // "wide" sees both areas, "near" only the right one.
 CameraFusion two() { return CameraFusion({{"wide", {"left", "right"}}, {"near", {"right"}}}); }

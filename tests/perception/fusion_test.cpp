@@ -111,3 +111,47 @@ TEST(UserFusion, FaceWithoutMotionArrivesAfterAWhile) {
   EXPECT_EQ(f.events[0].area, "right");
   EXPECT_EQ(f.events[0].users[1].attention, "agent");
 }
+
+// Thesis 5.6: somebody watching from the background (a whole upright figure, narrow since far back) is
+// no user but an observer, published after a while; stepping in, she becomes a user. A visitor walking
+// in off the picture's side looks narrow while cut, and counts as soon as what is in view is wide.
+TEST(UserFusion, AFigureFarBackIsAnObserverUntilSheStepsIn) {
+  UserFusion fusion{{"left", "right"}};
+  TimePoint t{};
+  std::vector<Users> events;
+  auto frames = [&](int n, MotionArea right) {
+    for (int i = 0; i < n; ++i) {
+      t += 100ms;
+      std::vector<MotionArea> m = {{"cam", "left", false, "", 0, 0, false}, right};
+      for (auto& u : fusion.update(t, m, {})) events.push_back(u);
+    }
+  };
+  frames(3, {"cam", "right", false, "", 0, 0, false});
+  frames(5, {"cam", "right", true, "", 0.02, 0.10, true});   // walking in, cut by the picture's side
+  frames(24, {"cam", "right", true, "", 0, 0.16, false});    // standing far back: 2.9 s in all
+  EXPECT_TRUE(events.empty()) << events.size() << " events, first " << events[0].event;
+  frames(2, {"cam", "right", true, "", 0, 0.16, false});
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].event, "observer");
+  EXPECT_EQ(events[0].count, 0);
+  EXPECT_TRUE(events[0].users[1].observer);
+  EXPECT_FALSE(events[0].users[1].present);
+  frames(3, {"cam", "right", true, "", 0.01, 0.30, false});  // steps in: wide
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_EQ(events[1].event, "arrival");
+  EXPECT_EQ(events[1].count, 1);
+  EXPECT_FALSE(events[1].users[1].observer);
+
+  // A visitor walking in at the kiosk: counted while still cut, once what is in view is wide.
+  UserFusion other{{"left", "right"}};
+  t = {};
+  std::vector<Users> got;
+  for (double w : {0.05, 0.12, 0.22, 0.3}) {
+    t += 100ms;
+    std::vector<MotionArea> m = {{"cam", "left", true, "", 0.05, w, true}, {"cam", "right", false, "", 0, 0, false}};
+    for (auto& u : other.update(t, m, {})) got.push_back(u);
+  }
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].event, "arrival");
+  EXPECT_EQ(got[0].area, "left");
+}

@@ -139,6 +139,14 @@ void BusAdapter::absorb_users(const Message& m) {
       if (speaks_ && u.present && !greeted)
         send_own_bml("<gaze id=\"glance\" target=\"user." + u.area + "\" influence=\"HEAD\" relax=\"0.9\" end=\"1.4\"/>");
     }
+    // Somebody watching from the background (thesis 5.6): the script may invite her to a free place.
+    if (u.observer != seen.observer) {
+      seen.observer = u.observer;
+      if (u.observer) {
+        e.kind = EventKind::Observer;
+        handle(e);
+      }
+    }
     // Unknown attention (no face seen) leaves the last judgement standing.
     if (u.present && !u.attention.empty()) {
       bool away = u.attention != "agent";

@@ -31,8 +31,13 @@ struct Spoken {
     if (reached == 0) return text;
     auto words = split_words(full_text);
     if (reached >= words.size()) return text;
+    // The realizer reports every mark it passes, beats on single words too: back to the sentence's start.
+    auto ends_sentence = [](const std::string& w) { return !w.empty() && (w.back() == '.' || w.back() == '?' || w.back() == '!'); };
+    std::size_t from = reached;
+    while (from > 0 && !ends_sentence(words[from - 1])) --from;
+    if (from == 0) return text;
     std::string out;
-    for (std::size_t i = reached; i < words.size(); ++i) out += (out.empty() ? "" : " ") + words[i];
+    for (std::size_t i = from; i < words.size(); ++i) out += (out.empty() ? "" : " ") + words[i];
     return out;
   }
 };

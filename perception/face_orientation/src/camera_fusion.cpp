@@ -16,7 +16,7 @@ CameraFusion::CameraFusion(std::vector<std::pair<std::string, std::vector<std::s
     auto rank = [](const std::string& n) { return n == "left" ? 0 : n == "right" ? 1 : 2; };
     return rank(a) < rank(b);
   });
-  for (auto& n : names) fused_.push_back(UserState{n, false, "", -1});
+  for (auto& n : names) fused_.push_back(UserState{n, false, "", -1, false});
 }
 
 Users CameraFusion::snapshot(const std::string& event, const std::string& area) const {
@@ -61,7 +61,7 @@ std::vector<Users> CameraFusion::started(const std::string& camera) {
 std::vector<Users> CameraFusion::refresh() {
   std::vector<Users> out;
   for (auto& f : fused_) {
-    bool covered = false, present = false;
+    bool covered = false, present = false, observer = false;
     const UserState* face = nullptr;   // the first camera with a tracked face there
     const UserState* known = nullptr;  // the first with any attention
     for (const auto& c : cameras_) {
@@ -70,13 +70,14 @@ std::vector<Users> CameraFusion::refresh() {
       if (it == c.users.end()) continue;
       covered = true;
       const UserState& u = it->second;
+      observer = observer || u.observer;
       if (!u.present) continue;
       present = true;
       if (!face && u.track >= 0) face = &u;
       if (!known && !u.attention.empty()) known = &u;
     }
     if (!covered) continue;  // nobody working sees it: hold
-    UserState next{f.area, present, "", -1};
+    UserState next{f.area, present, "", -1, observer && !present};
     if (present) {
       const UserState* from = face ? face : known;
       if (from) {
@@ -92,6 +93,9 @@ std::vector<Users> CameraFusion::refresh() {
     } else if (next.attention != f.attention) {
       f = next;
       out.push_back(snapshot("attention", f.area));
+    } else if (next.observer != f.observer) {
+      f = next;
+      out.push_back(snapshot("observer", f.area));
     } else {
       f.track = next.track;
     }

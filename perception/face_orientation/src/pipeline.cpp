@@ -52,6 +52,7 @@ PipelineOutput PerceptionPipeline::process(const cv::Mat& bgr, TimePoint time) {
   }
   const auto t2 = steady::now();
   // While the picture is black the faces are unknown, not gone: fusion holds what it had.
+  fusion_.set_frame_width(bgr.cols);
   if (!motion_.dark()) out.users = fusion_.update(time, out.motion, out.faces);
   const auto t3 = steady::now();
   std::lock_guard lock(times_mutex_);

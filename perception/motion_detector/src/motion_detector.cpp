@@ -40,6 +40,31 @@ double median_abs(const cv::Mat& diff) {
   return *mid;
 }
 
+// How wide the figure standing in an area looks, which says how near it stands (a visitor at the kiosk,
+// or someone watching from farther back): the width of the area's largest blob, as a share of the
+// frame's width, when it is an upright figure (0 for a squat or wide blob: close up, or no person).
+// `cut`: the blob runs off the picture's side (walking in), and the width is that of what is in view.
+struct Figure {
+  double extent = 0;
+  bool cut = false;
+};
+Figure measure_figure(const cv::Mat& fg, const cv::Rect& rect) {
+  const cv::Mat mask = fg(rect);
+  if (cv::countNonZero(mask) == 0) return {};
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  int best = 0;
+  for (int i = 1; i < n; ++i)
+    if (best == 0 || stats.at<int>(i, cv::CC_STAT_AREA) > stats.at<int>(best, cv::CC_STAT_AREA)) best = i;
+  if (best == 0) return {};
+  const int x = rect.x + stats.at<int>(best, cv::CC_STAT_LEFT), w = stats.at<int>(best, cv::CC_STAT_WIDTH);
+  const int h = stats.at<int>(best, cv::CC_STAT_HEIGHT);
+  Figure f;
+  f.cut = x <= 0 || x + w >= fg.cols;
+  if (f.cut || h >= 3 * w / 2) f.extent = static_cast<double>(w) / fg.cols;
+  return f;
+}
+
 }  // namespace
 
 MotionDetector::MotionDetector(std::string camera, std::vector<UserArea> areas, MotionConfig config)
@@ -63,7 +88,7 @@ void MotionDetector::keep_alive(const std::string& area, TimePoint time) {
 std::vector<MotionArea> MotionDetector::to_messages(const std::vector<AreaMotion>& results) const {
   std::vector<MotionArea> out;
   out.reserve(results.size());
-  for (const auto& r : results) out.push_back(MotionArea{camera_, r.area, r.present, r.event, r.activity});
+  for (const auto& r : results) out.push_back(MotionArea{camera_, r.area, r.present, r.event, r.activity, r.extent, r.cut});
   return out;
 }
 
@@ -192,6 +217,9 @@ std::vector<AreaMotion> MotionDetector::process(const cv::Mat& bgr, TimePoint ti
     const double pixels = std::max(1, s.rect.area());
     out[i].occupied = cv::countNonZero(fg(s.rect)) / pixels;
     out[i].activity = cv::countNonZero(moving(s.rect)) / pixels;
+    const Figure figure = measure_figure(fg, s.rect);
+    out[i].extent = figure.extent;
+    out[i].cut = figure.cut;
     if (!s.present) {
       const bool evidence = out[i].occupied >= config_.enter_share || out[i].activity >= config_.enter_activity;
       if (evidence) {

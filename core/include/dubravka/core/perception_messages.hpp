@@ -17,6 +17,9 @@ struct MotionArea {
   bool present = false;    // after hysteresis: someone is in the area
   std::string event;       // "arrival", "departure" or "" (no change on this frame)
   double activity = 0.0;   // share of the area's pixels that moved on this frame, 0..1
+  double extent = 0.0;     // width of an upright figure in the area, share of the frame's width (how near
+                           // it stands); 0 for nothing or a squat or wide blob (close up, or no person)
+  bool cut = false;        // what is there runs off the picture's side (walking in): extent is what is in view
 };
 void to_json(nlohmann::json& j, const MotionArea& m);
 void from_json(const nlohmann::json& j, MotionArea& m);
@@ -44,12 +47,13 @@ struct UserState {
   bool present = false;
   std::string attention;     // "agent", "other", "away", or "" when unknown (present, no face seen)
   int track = -1;            // face track, -1 when no face is tracked
+  bool observer = false;     // not present, but someone stands watching there from farther back
 };
 struct Users {
   static constexpr std::string_view kType = "input.users";
   int count = 0;                 // visitors present in the user areas
   std::vector<UserState> users;  // one entry per user area, left first
-  std::string event;             // what changed: "arrival", "departure", "attention", or ""
+  std::string event;             // what changed: "arrival", "departure", "attention", "observer", or ""
   std::string area;              // the area the event concerns
 };
 void to_json(nlohmann::json& j, const UserState& u);

@@ -67,6 +67,7 @@ class BusAdapter {
   struct Seen {
     bool present = false;
     bool away = false;
+    bool observer = false;  // somebody watching from farther back
   };
 
   Engine& engine_;

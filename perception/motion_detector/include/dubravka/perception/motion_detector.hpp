@@ -46,6 +46,8 @@ struct AreaMotion {
   std::string event;       // "arrival", "departure" or ""
   double activity = 0.0;   // moving share of the area's pixels on this frame
   double occupied = 0.0;   // share that differs from the background (after blob filtering)
+  double extent = 0.0;     // width of the area's upright figure, share of the frame's width (0: none, or wide)
+  bool cut = false;        // the area's largest blob runs off the picture's side (extent: the part in view)
 };
 
 class MotionDetector {
