@@ -11,6 +11,9 @@ namespace {
 
 constexpr double kTwoPi = 6.283185307179586;
 constexpr double kStepTime = 0.5;  // one step; a stride (two steps) lasts 1 s as in the thesis
+constexpr float kSidestepDistance = 1.2f;  // metres: shorter walks are taken facing the visitors
+constexpr float kSidestepTurn = 30.0f;     // degrees the body turns toward such a walk's direction at most
+constexpr double kSettleTime = 0.5;        // seconds to turn back after a walk cut short
 
 glm::vec3 flat(glm::vec3 v) { return {v.x, 0, v.z}; }
 glm::quat heading_rotation(float degrees) { return rot_y(degrees); }
@@ -199,6 +202,7 @@ float LocomotionController::walk_heading(const Walk& w, double t) const {
 
 void LocomotionController::begin(Behaviour& b, double t) {
   (void)t;
+  settle_.reset();
   Walk w;
   w.serial = b.serial;
   w.from = position_;
@@ -216,6 +220,11 @@ void LocomotionController::begin(Behaviour& b, double t) {
   else if (facing == "BACK") face = 180;
   else if (facing != "FRONT") face = static_cast<float>(b.number("facing", 0));
   w.end_heading = face;
+  // A step or two to the side (toward a visitor, between them) is taken still facing them, as a guide
+  // sidesteps; only a longer walk turns the body into its direction (a profile on the screen).
+  const glm::vec3 way = w.to - w.from;
+  if (std::hypot(way.x, way.z) < kSidestepDistance)
+    w.walk_heading = face + std::clamp(wrap180(w.walk_heading - face), -kSidestepTurn, kSidestepTurn);
   w.start = b.start();
   w.end = std::max(b.end(), w.start + 0.1);
   w.ready = std::clamp(b.sync("ready", w.start + 0.25), w.start, w.end);
@@ -246,6 +255,7 @@ void LocomotionController::evaluate(double t, std::vector<Behaviour*>& live, con
     if (!alive && t < w.end) {  // interrupted: stop where we are, feet come home with the next step
       w.to = walk_position(w, t);
       w.end = t;
+      settle_ = Settle{t, walk_heading(w, t), w.end_heading};
     }
     double tc = std::min(t, w.end);
     position_ = walk_position(w, tc);
@@ -278,6 +288,12 @@ void LocomotionController::evaluate(double t, std::vector<Behaviour*>& live, con
       feet_ = w.plant_to;
       walk_.reset();
     }
+  }
+  if (!walk_ && settle_) {
+    const float u = smoothstep01(progress(t, settle_->start, settle_->start + kSettleTime));
+    heading_ = settle_->from + wrap180(settle_->to - settle_->from) * u;
+    feet_ = {foot_home(Side::Left, position_, heading_), foot_home(Side::Right, position_, heading_)};
+    if (u >= 1.0f) settle_.reset();
   }
   // Root: the walk's position, the pelvis shifted over the weight-bearing foot and lowered in the gait.
   glm::quat heading = heading_rotation(heading_);

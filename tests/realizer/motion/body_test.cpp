@@ -37,6 +37,30 @@ TEST(Locomotion, WalksToTheTargetWithoutSlidingFeet) {
   EXPECT_NEAR(glm::angle(last.pose.root_rotation), 0.0f, 0.02f);
 }
 
+// Heading in degrees about +y from the root rotation (0 faces the visitors, +z).
+float heading_of(const Frame& f) {
+  const glm::vec3 fwd = f.pose.root_rotation * glm::vec3(0, 0, 1);
+  return glm::degrees(std::atan2(fwd.x, fwd.z));
+}
+
+// A step to the side (to the other visitor, between both) is taken facing the visitors, not in profile;
+// a walk cut short turns her back to face them where she stopped.
+TEST(Locomotion, ASidestepFacesTheVisitorsAndACutWalkTurnsBack) {
+  Harness h("dubravka");
+  h.submit(bml(R"(<locomotion id="side" target="-0.7;0;0" manner="walk"/>)"));
+  float worst = 0;
+  for (const Frame& f : h.run(3.0, 1.0 / 30)) worst = std::max(worst, std::abs(heading_of(f)));
+  EXPECT_LE(worst, 31.0f) << "she turned into profile for a 0.7 m sidestep";
+
+  Harness cut("dubravka");
+  cut.submit(bml(R"(<locomotion id="far" target="4.0;0;0" manner="walk"/>)", "long"));
+  std::vector<Frame> walking = cut.run(1.5, 1.0 / 30);
+  EXPECT_GT(std::abs(heading_of(walking.back())), 60.0f) << "a long walk turns into its direction";
+  ASSERT_TRUE(cut.realizer().interrupt_block("long"));
+  std::vector<Frame> after = cut.run(3.0, 1.0 / 30);
+  EXPECT_LT(std::abs(heading_of(after.back())), 2.0f) << "she stayed in profile where the walk was cut";
+}
+
 TEST(Posture, LeanForwardAndPostureShiftStays) {
   Harness h("dubravka");
   h.submit(bml("<posture id=\"p1\" lexeme=\"LEAN_FORWARD\"/>"));

@@ -102,6 +102,12 @@ class LocomotionController {
   std::array<glm::vec3, 2> feet_{};
   bool feet_placed_ = false;
   std::optional<Walk> walk_;
+  // After a walk cut short: she turns on the spot to the heading the walk would have ended with.
+  struct Settle {
+    double start = 0;
+    float from = 0, to = 0;
+  };
+  std::optional<Settle> settle_;
 };
 
 }  // namespace dubravka::realizer::motion
