@@ -27,12 +27,15 @@ dubravka_module(dubravka_asr
     src/capture.cpp
     src/endpointer.cpp
     src/jsgf.cpp
+    src/jsgf_parser.cpp
     src/language_model.cpp
     src/listener.cpp
     src/pipeline.cpp
     src/portaudio_source.cpp
+    src/pass_scoring.cpp
     src/pronunciation.cpp
     src/recognizer.cpp
+    src/recognizer_support.cpp
     src/session_source.cpp
     src/speech_likeness.cpp
   PUBLIC_DEPS dubravka_core

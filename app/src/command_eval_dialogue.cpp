@@ -5,6 +5,7 @@
 // spoken, each question is said by each espeak-ng voice and heard by the kiosk's recognition for the
 // state the conversation is in (kiosk::StateHearing), and the engine gets what was recognized.
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -44,6 +45,8 @@ class SpokenHearing {
     if (!hearing) hearing = std::make_unique<kiosk::StateHearing>(script_, engine.state());
     const kiosk::Heard heard = hearing->hear(padded);
     if (!quiet_) std::printf("heard %-10s \"%s\" -> \"%s\"\n", voice_.name.c_str(), question.c_str(), heard.text.c_str());
+    if (!quiet_ && std::getenv("DUBRAVKA_EVAL_DECISIONS"))
+      for (auto& d : heard.decisions) std::printf("    %s\n", d.c_str());
     if (heard.text.empty()) return std::nullopt;
     return heard.text;
   }

@@ -80,6 +80,12 @@ std::vector<std::string> sentence_words(const std::vector<std::string>& sentence
   return {words.begin(), words.end()};
 }
 
+std::string replace_words(const std::string& sentence, const std::set<std::string>& words, const std::string& by) {
+  std::string out;
+  for (auto& w : tokens(sentence)) out += (out.empty() ? "" : " ") + (words.count(w) ? by : w);
+  return out;
+}
+
 // P(w) = mu Ps(w) + (1 - mu) Pg(w) over the script's words (with </s>) and the common words;
 // after a script word h, P(w | h) = lambda Ps(w | h) + (1 - lambda) P(w) for the words seen after
 // h, and the rest (a wildcard's share included) by backing off to P(w). After any other word: P(w).

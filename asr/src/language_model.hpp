@@ -4,6 +4,7 @@
 // interpolated with the unigrams of the commonest words of the general en-us model.
 #include <filesystem>
 #include <map>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -31,5 +32,8 @@ std::string build_arpa(const std::vector<std::string>& sentences, const std::vec
 
 // The words of the sentences (no "*"), for the dictionary.
 std::vector<std::string> sentence_words(const std::vector<std::string>& sentences);
+
+// `sentence` with each of `words` replaced by `by` (single spaces).
+std::string replace_words(const std::string& sentence, const std::set<std::string>& words, const std::string& by);
 
 }  // namespace dubravka::asr

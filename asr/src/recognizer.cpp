@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <map>
 #include <set>
 #include <cmath>
 #include <cstdarg>
@@ -32,11 +33,14 @@
 #include "dubravka/asr/audio.hpp"
 #include "dubravka/asr/jsgf.hpp"
 #include "language_model.hpp"
+#include "pass_scoring.hpp"
+#include "recognizer_support.hpp"
 #include "speech_likeness.hpp"
 #include "dubravka/asr/pronunciation.hpp"
 #include "dubravka/core/diagnostic.hpp"
 
 namespace dubravka::asr {
+using namespace detail;
 namespace {
 
 // sphinxbase reports problems through one process-wide callback; each thread collects its own.
@@ -69,96 +73,6 @@ std::string take_errors() {
   return s;
 }
 
-// Removes the score folders of recognizers whose process is gone (a crash skips the destructor): their
-// names carry the process id. A kiosk that restarts after crashes would otherwise collect them.
-void remove_stale_score_dirs(const std::filesystem::path& dir) {
-  std::error_code ec;
-  const std::string prefix = "dubravka-asr-";
-  for (auto it = std::filesystem::directory_iterator(dir, ec); !ec && it != std::filesystem::directory_iterator(); it.increment(ec)) {
-    const std::string name = it->path().filename().string();
-    if (name.rfind(prefix, 0) != 0) continue;
-    char* end = nullptr;
-    const long pid = std::strtol(name.c_str() + prefix.size(), &end, 10);
-    if (pid <= 0 || end == name.c_str() + prefix.size() || *end != '-') continue;  // not one of ours
-    if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
-      std::error_code rm;
-      std::filesystem::remove_all(it->path(), rm);
-    }
-  }
-}
-
-// A private folder for the phone loop's senone scores: in the temp folder ($TMPDIR), or, should that be
-// missing or read-only (a locked-down kiosk), the user's runtime folder, /tmp, /dev/shm or /var/tmp.
-std::filesystem::path make_score_dir() {
-  std::vector<std::filesystem::path> candidates;
-  std::error_code ec;
-  if (auto tmp = std::filesystem::temp_directory_path(ec); !ec) candidates.push_back(tmp);
-  if (const char* run = std::getenv("XDG_RUNTIME_DIR"); run && *run) candidates.push_back(run);
-  for (const char* p : {"/tmp", "/dev/shm", "/var/tmp"}) candidates.push_back(p);
-  std::string tried;
-  for (const auto& dir : candidates) {
-    std::string name = (dir / ("dubravka-asr-" + std::to_string(::getpid()) + "-XXXXXX")).string();
-    if (mkdtemp(name.data())) {
-      remove_stale_score_dirs(dir);
-      return name;
-    }
-    tried += (tried.empty() ? "" : ", ") + dir.string() + " (" + std::strerror(errno) + ")";
-  }
-  throw ModelError("cannot create a folder for the senone scores in any of " + tried);
-}
-
-double thread_cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + ts.tv_nsec * 1e-9;
-}
-
-bool is_filler(const std::string& w) {
-  return w.empty() || w[0] == '<' || w[0] == '[' || w[0] == '(' || w == "SIL" || w == "+SPN+" || w == "+NSN+";
-}
-
-std::string base_word(std::string w) {
-  if (auto p = w.find('('); p != std::string::npos && !w.empty() && w.back() == ')') w.resize(p);
-  return w;
-}
-
-struct Segment {
-  std::string word;
-  int start = 0, end = 0;  // frames, inclusive
-  double ascr = 0;
-};
-
-// Sounding frames inside fillers reached from a word's edge without crossing a pause (kMaxGap
-// quiet frames in a row).
-template <class Sounding>
-int speech_attached_to_words(const std::vector<Segment>& segs, Sounding sounding) {
-  constexpr int kMaxGap = 8;
-  if (segs.empty()) return 0;
-  const int n = segs.back().end + 1;
-  std::vector<char> word(static_cast<std::size_t>(std::max(n, 0)), 0);
-  for (auto& s : segs)
-    if (!is_filler(s.word))
-      for (int f = std::max(s.start, 0); f <= s.end && f < n; ++f) word[static_cast<std::size_t>(f)] = 1;
-  std::vector<char> counted(word.size(), 0);
-  int total = 0;
-  auto walk = [&](int from, int step) {
-    for (int f = from, quiet = 0; f >= 0 && f < n && !word[static_cast<std::size_t>(f)] && quiet < kMaxGap; f += step) {
-      if (!sounding(f)) {
-        ++quiet;
-        continue;
-      }
-      quiet = 0;
-      if (!counted[static_cast<std::size_t>(f)]) total += counted[static_cast<std::size_t>(f)] = 1;
-    }
-  };
-  for (int f = 0; f < n; ++f) {
-    if (!word[static_cast<std::size_t>(f)]) continue;
-    if (f > 0 && !word[static_cast<std::size_t>(f - 1)]) walk(f - 1, -1);
-    if (f + 1 < n && !word[static_cast<std::size_t>(f + 1)]) walk(f + 1, +1);
-  }
-  return total;
-}
-
 // Most HMMs a frame a search keeps (-maxhmmpf): fixed sentences, and the costlier word loops.
 constexpr int kSentenceMaxHmms = 3000;
 constexpr int kWordLoopMaxHmms = 1000;
@@ -170,29 +84,22 @@ struct Pass {
   int max_hmms = kSentenceMaxHmms;  // -maxhmmpf while this pass is searched
 };
 
-// The value that a `fraction` of `values` reach or exceed (the loudest 5 %: speech's peak level without a click).
-double nth_loudest(std::vector<double> values, double fraction) {
-  if (values.empty()) return -120.0;
-  const auto k = static_cast<std::size_t>(fraction * static_cast<double>(values.size() - 1));
-  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(k), values.end(), std::greater<>());
-  return values[k];
-}
-
-double logistic(double x) { return 1.0 / (1.0 + std::exp(-x)); }
-
-// Digital silence (exact zeros: synthetic speech, padded or edited files) gives frames of zero
-// energy whose log spectra throw the cepstral mean, and with it every frame's scores, far off.
-// One least significant bit of triangular noise fixes that without changing real audio. The seed is
-// fixed so that the same audio always decodes the same way (pocketsphinx's own -dither draws from
-// one process-wide generator: a result would depend on what was decoded before, on any thread).
-std::vector<std::int16_t> dithered(std::span<const std::int16_t> samples) {
-  std::vector<std::int16_t> out(samples.begin(), samples.end());
-  std::minstd_rand rng(12345);
-  for (auto& s : out) {
-    const int noise = static_cast<int>(rng() % 2) - static_cast<int>(rng() % 2);
-    s = static_cast<std::int16_t>(std::clamp(s + noise, -32768, 32767));
+// DUBRAVKA_ASR_TUNE="name=value ..." overrides some thresholds (for measuring; never in a product setting).
+void apply_tuning(RecognizerOptions& o) {
+  const char* env = std::getenv("DUBRAVKA_ASR_TUNE");
+  if (!env) return;
+  std::istringstream in(env);
+  std::string item;
+  const std::map<std::string, double*> known = {
+      {"closed_margin", &o.closed_margin}, {"lm_left_out", &o.lm_max_speech_left_out}, {"lm_factor", &o.lm_factor},
+      {"lm_weight", &o.lm_weight}, {"lm_wip", &o.lm_wip}, {"min_hiss", &o.min_hiss_fraction},
+      {"lm_bigram", &o.lm_script_bigram}, {"lm_unigram", &o.lm_script_unigram}, {"whole", &o.max_whole_llr},
+      {"utt", &o.max_utterance_llr}, {"word", &o.max_word_llr}, {"lm_max_hmms", &o.lm_max_hmms}, {"lm_min_hiss", &o.lm_min_hiss_fraction}, {"refuse_for_rejected", &o.refuse_for_rejected_lm}};
+  while (in >> item) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos || !known.count(item.substr(0, eq))) throw ModelError("DUBRAVKA_ASR_TUNE: unknown '" + item + "'");
+    *known.at(item.substr(0, eq)) = std::stod(item.substr(eq + 1));
   }
-  return out;
 }
 
 }  // namespace
@@ -209,6 +116,7 @@ struct Recognizer::Impl {
   std::string kws_search;
   bool open_vocabulary = false;    // the grammar in force has sentences (a language-model pass)
   std::set<std::string> anchors;   // words an accepted language-model hypothesis must contain one of
+  std::set<std::string> fixed_sentences;  // the sentences without a wildcard: accepted whole
   std::vector<CommonWord> general; // common words with a pronunciation (built on first use)
   bool has_lm = false;
   int generation = 0;
@@ -356,6 +264,7 @@ Recognizer::Recognizer(RecognizerOptions options) : impl_(std::make_unique<Impl>
     while (in >> a) args.push_back(a);
   }
   args.insert(args.end(), options.decoder_args.begin(), options.decoder_args.end());
+  apply_tuning(impl_->options);
   // The phone loop logs its senone scores (a private directory, one file per utterance) and the
   // grammar searches read them instead of computing them again.
   const std::string score_dir = make_score_dir().string();
@@ -400,11 +309,20 @@ void add_language_model(Recognizer::Impl& d, const std::string& search, const st
   }
   std::set<std::string> frequent;
   for (std::size_t i = 0; i < d.general.size() && i < d.options.lm_anchor_rank; ++i) frequent.insert(d.general[i].word);
+  std::set<std::string> unsayable;  // an example's word that no pronunciation could be found for
   for (auto& w : sentence_words(sentences)) {
-    d.add_word(w);  // a pattern word: already in the grammar, so it has a pronunciation
+    try {
+      d.add_word(w);
+    } catch (const InputError&) {
+      unsayable.insert(w);
+      continue;
+    }
     if (!frequent.count(w)) anchors->insert(w);
   }
-  const std::string arpa = build_arpa(sentences, d.general, {d.options.lm_script_bigram, d.options.lm_script_unigram});
+  std::vector<std::string> sayable = sentences;
+  if (!unsayable.empty())
+    for (auto& s : sayable) s = replace_words(s, unsayable, "*");  // it stays a gap of any words
+  const std::string arpa = build_arpa(sayable, d.general, {d.options.lm_script_bigram, d.options.lm_script_unigram});
   if (const char* dump = std::getenv("DUBRAVKA_ASR_LM_DUMP")) std::ofstream(dump) << arpa;
   char tmpl[] = "/tmp/dubravka_lm_XXXXXX";
   const int fd = mkstemp(tmpl);
@@ -487,7 +405,7 @@ void Recognizer::set_grammar(const RecognitionGrammar& grammar) {
           const std::string search = "lm" + gen;
           add_language_model(d, search, grammar.sentences, source, &anchors);
           created.push_back(search);
-          passes.push_back({search, d.options.lm_factor, "lm", kWordLoopMaxHmms});
+          passes.push_back({search, d.options.lm_factor, "lm", static_cast<int>(d.options.lm_max_hmms)});
         } else {
           add_pass("bounded", full->bounded(), d.options.open_factor);
         }
@@ -532,6 +450,9 @@ void Recognizer::set_grammar(const RecognitionGrammar& grammar) {
     d.passes = std::move(passes);
     d.kws_search = kws;
     d.anchors = std::move(anchors);
+    d.fixed_sentences.clear();
+    for (auto& sentence : grammar.sentences)
+      if (sentence.find('*') == std::string::npos) d.fixed_sentences.insert(sentence);
     d.open_vocabulary = !grammar.sentences.empty() && full && full->has_repetition();
   } catch (...) {
     for (auto& n : created) ps_unset_search(d.ps, n.c_str());
@@ -566,8 +487,10 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
   out.spectral_change_db = likeness.spectral_change_db;
   out.voiced_fraction = likeness.voiced_fraction;
   out.formant_change_db = likeness.formant_change_db;
+  out.hiss_fraction = likeness.hiss_fraction;
   const bool gate = d.options.non_speech_test_always || d.open_vocabulary;
-  if (gate && (out.spectral_change_db < d.options.min_spectral_change_db || out.formant_change_db < d.options.min_formant_change_db || out.voiced_fraction < d.options.min_voiced_fraction)) {
+  if (gate && (out.spectral_change_db < d.options.min_spectral_change_db || out.formant_change_db < d.options.min_formant_change_db || out.voiced_fraction < d.options.min_voiced_fraction ||
+               out.hiss_fraction < d.options.min_hiss_fraction)) {
     out.non_speech = true;
     out.cpu_seconds = thread_cpu_seconds() - cpu0;
     return out;
@@ -596,97 +519,84 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
     const double per = s.ascr / (s.end - s.start + 1);
     for (int f = s.start; f <= s.end; ++f) phone_frame[static_cast<std::size_t>(f)] = per;
   }
-  std::string best_rejected;
+  // Every pass is scored first. In an open-vocabulary state both the fixed sentences and the language
+  // model are searched: a fixed sentence fitted onto a longer question ("how old are you" for "how do
+  // i get from the fountain to the sponza palace") is refused when the language model explains the
+  // audio clearly better, which the likelihood tests alone let through (they compare with the phone
+  // loop, which is far better than either).
+  struct Scored {
+    const Pass* pass;
+    std::vector<Segment> segs;
+    PassScore score;
+    bool accept = false;
+  };
+  std::vector<Scored> scored;
+  scored.reserve(d.passes.size());
   for (auto& pass : d.passes) {
     std::string hyp;
-    auto segs = d.run(pass.search, scores.get(), &hyp, pass.max_hmms);
-    std::vector<const Segment*> words;
-    for (auto& s : segs)
-      if (!is_filler(s.word)) words.push_back(&s);
-    if (words.empty()) continue;
-    auto phone_sum = [&](int a, int b) {
-      double t = 0;
-      for (int f = a; f <= b; ++f)
-        if (f >= 0 && static_cast<std::size_t>(f) < phone_frame.size()) t += phone_frame[static_cast<std::size_t>(f)];
-      return t;
-    };
-    const int span_a = words.front()->start, span_b = words.back()->end;
-    double gram = 0;
-    double worst = 0;
-    std::vector<double> word_llr;
-    for (auto& s : segs) {
-      const int len = s.end - s.start + 1;
-      const double llr = (phone_sum(s.start, s.end) - s.ascr) / len;
-      if (s.end >= span_a && s.start <= span_b) gram += s.ascr;
-      if (!is_filler(s.word)) {
-        word_llr.push_back(llr);
-        worst = std::max(worst, llr);
-      } else if (len >= 15 && s.start > span_a && s.end < span_b) {
-        // Silence laid over speech between words. Not at the edges: there the lead-in and tail are
-        // background noise, which the phone loop fits as fricatives better than the silence model
-        // does; speech left to fillers there counts in the whole-utterance test.
-        worst = std::max(worst, llr);
-      }
-    }
-    // Frames of the span: fillers inside it count too (from their first to the last word's end).
-    int first = span_b, last = span_a;
-    for (auto& s : segs)
-      if (s.end >= span_a && s.start <= span_b) {
-        first = std::min(first, s.start);
-        last = std::max(last, s.end);
-      }
-    const double utt_llr = (phone_sum(first, last) - gram) / std::max(1, last - first + 1);
-    // The same over the whole utterance: speech the grammar left to fillers outside its words
-    // ("bye" and a sentence of noise around it) counts against it too.
-    double all = 0;
-    int all_first = segs.front().start, all_last = segs.front().end;
-    for (auto& s : segs) {
-      all += s.ascr;
-      all_first = std::min(all_first, s.start);
-      all_last = std::max(all_last, s.end);
-    }
-    const double whole_llr = (phone_sum(all_first, all_last) - all) / std::max(1, all_last - all_first + 1);
-    const double max_utt = d.options.max_utterance_llr * pass.factor;
-    const double max_word = d.options.max_word_llr * pass.factor;
-    std::string text;
-    for (auto* w : words) text += (text.empty() ? "" : " ") + base_word(w->word);
-    // Speech the grammar left to its fillers although it runs on from a word: a long sentence heard
-    // as "bye" with the rest given to noise. Sounds set apart from the words by a pause (a
-    // hesitation, a cough) do not count; the likelihood tests above judge them.
-    const double speech_left_out = speech_attached_to_words(segs, sounding) * 0.01;
-    bool anchored = true;
-    if (std::string_view(pass.label) == "lm") {
-      anchored = false;
-      for (auto* w : words) anchored = anchored || d.anchors.count(base_word(w->word)) > 0;
-    }
-    const bool accept = utt_llr <= max_utt && worst <= max_word && whole_llr <= d.options.max_whole_llr * pass.factor &&
-                        speech_left_out <= d.options.max_speech_left_out && anchored;
-    out.attempts.push_back({pass.label, text, utt_llr, worst, whole_llr, speech_left_out, accept});
+    Scored x{&pass, d.run(pass.search, scores.get(), &hyp, pass.max_hmms), {}, false};
+    x.score = score_pass(x.segs, phone_frame, sounding);
+    if (x.score.words.empty()) continue;
+    const bool lm = std::string_view(pass.label) == "lm";
+    const PassScore& sc = x.score;
+    // The language model's words must hold an uncommon script word, or be one of the script's
+    // sentences whole ("what can you talk about"), and the sound must have had a fricative or burst
+    // somewhere: a buzz of harmonics (hiss_fraction 0) fits the language model's short words as word
+    // salad, so without one only a fixed sentence can be heard. This keeps the non-speech decision
+    // apart from what the language model holds (more sentences made it fit more noise).
+    bool anchored = !lm || d.fixed_sentences.count(sc.text) > 0;
+    if (lm && !anchored)
+      for (auto* w : sc.words) anchored = anchored || d.anchors.count(base_word(w->word)) > 0;
+    if (lm && out.hiss_fraction < d.options.lm_min_hiss_fraction) anchored = false;
+    const double left_out = lm ? d.options.lm_max_speech_left_out : d.options.max_speech_left_out;
+    x.accept = sc.utterance_llr <= d.options.max_utterance_llr * pass.factor && sc.worst_word_llr <= d.options.max_word_llr * pass.factor &&
+               sc.whole_llr <= d.options.max_whole_llr * pass.factor && sc.speech_left_out <= left_out && anchored;
+    scored.push_back(std::move(x));
+    if (scored.back().accept && !d.open_vocabulary && !d.options.try_every_pass) break;
+  }
+  const Scored* lm_pass = nullptr;
+  for (auto& x : scored)
+    if (std::string_view(x.pass->label) == "lm") lm_pass = &x;
+  for (auto& x : scored) {
+    if (!x.accept || !lm_pass || &x == lm_pass || x.score.text == lm_pass->score.text) continue;
+    // Only a sentence shorter than what the language model heard: a short answer said in other
+    // words ("yes" heard as "yes please") is not a longer question.
+    if (lm_pass->score.words.size() <= x.score.words.size() + 1) continue;
+    if (!lm_pass->accept && !d.options.refuse_for_rejected_lm) continue;  // only for words it would hear
+    if (lm_pass->score.whole_llr + d.options.closed_margin < x.score.whole_llr) x.accept = false;
+  }
+  std::string best_rejected;
+  for (auto& x : scored) {
+    const Pass& pass = *x.pass;
+    const PassScore& sc = x.score;
+    const bool accept = x.accept;
+    out.attempts.push_back({pass.label, sc.text, sc.utterance_llr, sc.worst_word_llr, sc.whole_llr, sc.speech_left_out, accept});
     if (out.recognized) continue;  // try_every_pass: scored, but the first accepted one stands
     if (best_rejected.empty() || accept) {
-      out.utterance_llr = utt_llr;
-      out.worst_word_llr = worst;
+      out.utterance_llr = sc.utterance_llr;
+      out.worst_word_llr = sc.worst_word_llr;
     }
     if (!accept) {
-      if (best_rejected.empty()) best_rejected = text;
+      if (best_rejected.empty()) best_rejected = sc.text;
       continue;
     }
+    const double max_utt = d.options.max_utterance_llr * pass.factor;
+    const double max_word = d.options.max_word_llr * pass.factor;
     out.recognized = true;
     out.pass = pass.label;
-    out.text = text;
-    std::size_t wi = 0;
+    out.text = sc.text;
     double conf_min = 1.0;
-    for (auto* w : words) {
+    for (std::size_t wi = 0; wi < sc.words.size(); ++wi) {
+      const Segment* w = sc.words[wi];
       RecognizedWord rw;
       rw.word = base_word(w->word);
       rw.start = w->start * 0.01;
       rw.end = (w->end + 1) * 0.01;
-      rw.confidence = logistic((max_word - word_llr[wi++]) / (0.15 * max_word));
+      rw.confidence = logistic((max_word - sc.word_llr[wi]) / (0.15 * max_word));
       conf_min = std::min(conf_min, rw.confidence);
       out.words.push_back(rw);
     }
-    out.confidence = std::min(logistic((max_utt - utt_llr) / (0.15 * max_utt)), std::max(conf_min, 0.5));
-    if (!d.options.try_every_pass) break;
+    out.confidence = std::min(logistic((max_utt - sc.utterance_llr) / (0.15 * max_utt)), std::max(conf_min, 0.5));
   }
   if (!out.recognized && !d.kws_search.empty()) {
     std::string hyp;

@@ -76,6 +76,7 @@ SpeechLikeness measure_speech_likeness(std::span<const std::int16_t> samples) {
   std::vector<std::array<double, kCoarse>> coarse;  // the same over wide bands: formants, not harmonics
   std::vector<std::array<double, kBands>> shape;  // band log energies minus their mean, dB
   std::vector<double> level;                       // frame level, dB
+  std::vector<double> tilt;                        // energy above 3 kHz minus energy below it, dB
   std::vector<std::complex<double>> buf(kFft);
   for (std::size_t start = 0; start + kWindow <= samples.size(); start += kHop) {
     std::fill(buf.begin(), buf.end(), 0.0);
@@ -100,6 +101,10 @@ SpeechLikeness measure_speech_likeness(std::span<const std::int16_t> samples) {
     for (auto& x : s) x -= mean;
     std::array<double, kCoarse> c{};
     for (int b = 0; b < kBands; ++b) c[static_cast<std::size_t>(b * kCoarse / kBands)] += s[static_cast<std::size_t>(b)] * kCoarse / kBands;
+    double low = 1.0, high = 1.0;
+    const int split = 3000 * kFft / 16000;
+    for (int k = edge[0]; k < edge[kBands]; ++k) (k < split ? low : high) += std::norm(buf[static_cast<std::size_t>(k)]);
+    tilt.push_back(10 * std::log10(high / low));
     coarse.push_back(c);
     shape.push_back(s);
     level.push_back(10 * std::log10(total));
@@ -109,6 +114,16 @@ SpeechLikeness measure_speech_likeness(std::span<const std::int16_t> samples) {
   const auto k = static_cast<std::size_t>(0.05 * static_cast<double>(sorted.size() - 1));
   std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(k), sorted.end(), std::greater<>());
   const double loud = sorted[k] - 12.0;
+  const auto q = static_cast<std::size_t>(0.9 * static_cast<double>(sorted.size() - 1));
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(q), sorted.end(), std::greater<>());
+  const double background = sorted[q];  // the quietest 10 %: the room before and after the sound
+  int above = 0, hiss = 0;
+  for (std::size_t f = 0; f < level.size(); ++f) {
+    if (level[f] < background + 15.0) continue;
+    ++above;
+    if (tilt[f] >= -6.0) ++hiss;
+  }
+  out.hiss_fraction = above > 0 ? static_cast<double>(hiss) / above : 0.0;
   double change = 0;
   int pairs = 0, voiced = 0, coarse_pairs = 0;
   double coarse_change = 0;

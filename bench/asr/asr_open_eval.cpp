@@ -106,6 +106,7 @@ int main(int argc, char** argv) {
     else if (a == "--voices") voices = std::stoi(next());
     else if (a == "--verbose") verbose = true;
     else if (a == "--no-lm") no_lm = true;  // the grammar alone (bounded word loop), for comparison
+    else if (a == "--min-hiss") ro.min_hiss_fraction = std::stod(next());
     else if (a == "--no-nonspeech-test") ro.min_spectral_change_db = ro.min_voiced_fraction = 0;
     else if (a == "--lm") {  // weight bigram unigram common-words wip
       std::istringstream in(next());
@@ -126,18 +127,19 @@ int main(int argc, char** argv) {
     for (auto& s : non_speech_sounds(per_kind)) {
       bool any = false;
       std::string text;
-      double change = 0, voiced = 0, formant = 0;
+      double change = 0, voiced = 0, formant = 0, hiss = 0;
       for (auto& d : listener.listen(s.samples)) {
         change = std::max(change, d.spectral_change_db);
         voiced = std::max(voiced, d.voiced_fraction);
         formant = std::max(formant, d.formant_change_db);
+        hiss = std::max(hiss, d.hiss_fraction);
         if (d.recognized) any = true, text += (text.empty() ? "" : " | ") + d.text;
       }
       by_kind[s.kind].first += any;
       by_kind[s.kind].second += 1;
       recognized += any;
       ++total;
-      if (verbose) std::cout << s.name << "\tchange " << std::fixed << std::setprecision(2) << change << "\tvoiced " << voiced << "\tformant " << formant << "\t" << (any ? text : "-") << "\n";
+      if (verbose) std::cout << s.name << "\tchange " << std::fixed << std::setprecision(2) << change << "\tvoiced " << voiced << "\tformant " << formant << "\thiss " << hiss << "\t" << (any ? text : "-") << "\n";
     }
     std::cout << "non-speech: " << total - recognized << "/" << total << " produce no recognition ("
               << std::fixed << std::setprecision(1) << 100.0 * (total - recognized) / std::max(1, total) << " %)\n";
@@ -156,12 +158,13 @@ int main(int argc, char** argv) {
       for (int v = 0; v < voices && v < static_cast<int>(all.size()); ++v) {
         const Samples audio = pad_in_noise(trim(speak(q.text, all[static_cast<std::size_t>(v)])), 0.6, 0.8, 30, 7u + static_cast<unsigned>(v));
         std::string heard;
-        double change = 1e9, voiced = 1e9, formant = 1e9;
+        double change = 1e9, voiced = 1e9, formant = 1e9, hiss = 1e9;
         std::string tried;
         for (auto& d : listener.listen(audio)) {
           change = std::min(change, d.spectral_change_db);
           voiced = std::min(voiced, d.voiced_fraction);
           formant = std::min(formant, d.formant_change_db);
+          hiss = std::min(hiss, d.hiss_fraction);
           for (auto& a : d.attempts)
             tried += " [" + a.pass + ": " + a.text + " " + std::to_string(static_cast<int>(a.utterance_llr)) + "/" + std::to_string(static_cast<int>(a.worst_word_llr)) + "/" + std::to_string(static_cast<int>(a.whole_llr)) + (a.accepted ? " ok]" : "]");
           if (d.recognized) heard += (heard.empty() ? "" : " ") + d.text;
@@ -180,7 +183,7 @@ int main(int argc, char** argv) {
           else kept = false;
         }
         t.kept += kept;
-        if (verbose) std::cout << q.half << "\t" << describe(all[static_cast<std::size_t>(v)]) << "\t" << q.text << "\t=> " << heard << "\tchange " << change << "\tvoiced " << voiced << "\tformant " << formant << "\t" << tried << "\n";
+        if (verbose) std::cout << q.half << "\t" << describe(all[static_cast<std::size_t>(v)]) << "\t" << q.text << "\t=> " << heard << "\tchange " << change << "\tvoiced " << voiced << "\tformant " << formant << "\thiss " << hiss << "\t" << tried << "\n";
       }
     }
     for (auto& [half, t] : tally)

@@ -1,5 +1,6 @@
 #include "dubravka/kiosk/state_recognition.hpp"
 
+#include <cstdio>
 #include <set>
 #include <stdexcept>
 #include <variant>
@@ -21,6 +22,21 @@ RecognitionGrammar to_message(const dialogue::Grammar& g, const std::string& sta
   out.jsgf = g.jsgf;
   out.keywords = g.keywords;
   out.sentences = g.sentences;
+  return out;
+}
+
+std::string describe(const asr::Decoded& d) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%.1fs", d.audio_seconds);
+  std::string out = buf;
+  if (d.non_speech) {
+    std::snprintf(buf, sizeof buf, " not speech (spectral change %.2f dB, voiced %.2f)", d.spectral_change_db, d.voiced_fraction);
+    return out + buf;
+  }
+  for (auto& a : d.attempts) {
+    std::snprintf(buf, sizeof buf, "%.1f/%.1f/%.1f %.2fs", a.utterance_llr, a.worst_word_llr, a.whole_llr, a.speech_left_out);
+    out += " | " + a.pass + " '" + a.text + "' " + buf + (a.accepted ? " accepted" : " rejected");
+  }
   return out;
 }
 
@@ -95,6 +111,7 @@ Heard StateHearing::hear(std::span<const std::int16_t> samples_16k) {
   Heard h;
   for (auto& d : impl_->listener.listen(samples_16k)) {
     ++h.utterances;
+    h.decisions.push_back(describe(d));
     if (!d.recognized) continue;
     ++h.recognized;
     h.text += (h.text.empty() ? "" : " ") + d.text;

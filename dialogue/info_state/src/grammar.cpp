@@ -14,8 +14,15 @@ Grammar build_grammar(const std::vector<const Category*>& categories) {
   std::set<std::string> words;
   std::set<std::string> alternatives;  // a set: the same pattern in two states is listed once
   std::set<std::string> sentences;     // the patterns again, "*" for a wildcard, for a language model
+  std::set<std::string> examples;      // the categories' d:example questions, normalised, lower case
   bool wildcards = false;
   for (auto* c : categories) {
+    // Example questions are what visitors say (even to a category reached by srai only): the
+    // language model learns their phrasings, which the patterns alone do not have.
+    for (auto& e : c->examples) {
+      std::string sentence = to_lower(join_words(normalise_input(e.text)));
+      if (!sentence.empty()) examples.insert(std::move(sentence));
+    }
     if (c->internal) continue;  // said by the script to itself (srai), never by a visitor
     std::string alt, sentence;
     for (auto& token : c->pattern) {
@@ -36,7 +43,10 @@ Grammar build_grammar(const std::vector<const Category*>& categories) {
   Grammar g;
   // Only where a wildcard can hold ordinary English does the recognizer need a language model;
   // closed answers (yes/no, names) keep their grammar alone.
-  if (wildcards) g.sentences.assign(sentences.begin(), sentences.end());
+  if (wildcards) {
+    sentences.insert(examples.begin(), examples.end());
+    g.sentences.assign(sentences.begin(), sentences.end());
+  }
   g.keywords.assign(words.begin(), words.end());
   g.jsgf = "#JSGF V1.0;\ngrammar dubravka;\n";
   // A wildcard stands for any of the script's own words: the recognizer cannot listen for more.

@@ -54,11 +54,23 @@ struct RecognizerOptions {
   // An accepted language-model hypothesis holds at least one word of the sentences that is not among
   // this many commonest words ("walls", "ticket", "goodbye"): "and it was the" answers nothing.
   std::size_t lm_anchor_rank = 500;
+  double lm_max_speech_left_out = 0.25;  // 0.5 made question_repeat's "please repeat" utterance heard
+  // A language-model hypothesis needs this SpeechLikeness::hiss_fraction: generated buzzes and door
+  // thumps have none, nearly every spoken question some (16 of 384 author-half items had none).
+  double lm_min_hiss_fraction = 0.01;
+  double lm_max_hmms = 1000;            // -maxhmmpf while the language model is searched  // max_speech_left_out for the language-model pass
+  // A fixed sentence accepted in an open-vocabulary state is refused when the language model's
+  // hypothesis (other words) fits the whole utterance better than it fits, less this margin (per frame):
+  double refuse_for_rejected_lm = 0;  // non-zero: refuse it even when the language model's hypothesis fails its own tests
+  // Off (1e9) by default: at -9 (chosen on the author half, en-us) held-out wrong fell 13.8 -> 4.6 %, but
+  // recorded sessions lost expectations (asr/README.md); DUBRAVKA_ASR_TUNE="closed_margin=-9 refuse_for_rejected=1".
+  double closed_margin = 1e9;
   // Non-speech: an utterance whose spectral shape changes less than this (dB between loud frames
   // 20 ms apart) is a tone, a held note or a buzz, and is not decoded; 0 turns the test off.
   double min_spectral_change_db = 1.8;
   double min_formant_change_db = 0.0;   // over wide bands 50 ms apart: a buzz with fixed formants
   double min_voiced_fraction = 0.15;
+  double min_hiss_fraction = 0.0;       // SpeechLikeness::hiss_fraction: a buzz of harmonics has none
   // The two tests above apply to open-vocabulary grammars (with sentences: the kiosk's dialogue
   // states) unless this is set. On asr_eval's fixed grammars they cost in-grammar 95.3 -> 92.1 % and
   // answers 83.3 -> 52.8 % (noisy and short utterances): not yet tuned for those.
@@ -96,6 +108,7 @@ struct Decoded {
   double spectral_change_db = 0.0;      // see RecognizerOptions::min_spectral_change_db
   double voiced_fraction = 0.0;
   double formant_change_db = 0.0;
+  double hiss_fraction = 0.0;
   bool non_speech = false;              // rejected before decoding as not speech
   std::vector<DecodeAttempt> attempts;  // the grammar passes tried, in order
   double audio_seconds = 0.0;

@@ -25,6 +25,9 @@ struct Heard {
   std::vector<RecognizedWord> words;  // with per-word confidences
   int utterances = 0;                 // found by the endpointer
   int recognized = 0;
+  // Per utterance, how it was decided: each pass tried ("lm 'where is it' 41.2/97.0/35.3 0.10 s
+  // rejected"), or "not speech": for tools that look at failures.
+  std::vector<std::string> decisions;
 };
 
 // Loads the recognizer once for one state; hears any number of recordings, each endpointed and

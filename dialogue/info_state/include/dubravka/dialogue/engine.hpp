@@ -35,7 +35,8 @@ struct Output {
 struct Grammar {
   std::vector<std::string> keywords;  // every fixed word of the patterns that can match, sorted
   std::string jsgf;                   // the same patterns as a JSGF grammar
-  std::vector<std::string> sentences; // language-model text when a pattern has wildcards ("*" = any words)
+  std::vector<std::string> sentences; // language-model text when a pattern has wildcards ("*" = any words):
+                                      // the patterns and the live categories' example questions
 };
 
 struct EngineOptions {
