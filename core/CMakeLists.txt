@@ -4,6 +4,7 @@ dubravka_module(dubravka_core
     src/behaviour_messages.cpp
     src/clock.cpp
     src/diagnostic.cpp
+    src/espeak_engine.cpp
     src/event_log.cpp
     src/health_messages.cpp
     src/json_checker.cpp

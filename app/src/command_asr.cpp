@@ -6,6 +6,7 @@
 #include <iostream>
 #include <mutex>
 #include <sstream>
+#include <stdexcept>
 
 #include <spdlog/spdlog.h>
 
@@ -37,6 +38,7 @@ struct AsrArgs {
   bool decode_collisions = false;
   bool stats = false;
   bool list_devices = false;
+  std::vector<std::string> asr_options;  // NAME=VALUE thresholds (asr::set_recognizer_option)
 };
 
 volatile std::sig_atomic_t interrupted = 0;
@@ -189,6 +191,14 @@ int run_asr(const AsrArgs& args) {
   asr::AsrOptions options;
   options.endpoint.end_silence = args.end_silence_ms / 1000.0;
   options.recognizer.open_decode = args.open_decode;
+  for (auto& item : args.asr_options) {
+    try {
+      asr::set_recognizer_option(options.recognizer, item);
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "dubravka asr: --asr-option: " << e.what() << "\n";
+      return 2;
+    }
+  }
   options.decode_collisions = args.decode_collisions;
   std::unique_ptr<asr::AsrPipeline> pipeline;
   try {
@@ -274,6 +284,7 @@ void add_asr_command(CLI::App& root, int& exit_code) {
   cmd->add_flag("--realtime", args->realtime, "Read the files at the pace a microphone would deliver them");
   cmd->add_flag("--open-decode", args->open_decode, "Decode rejected speech with the general language model (the hypothesis field)");
   cmd->add_flag("--decode-collisions", args->decode_collisions, "Also decode utterances that collided");
+  cmd->add_option("--asr-option", args->asr_options, "A recognizer threshold NAME=VALUE (asr/README.md lists them); repeatable");
   cmd->add_flag("--stats", args->stats, "Print counts and the real-time factor on standard error");
   cmd->callback([args, &exit_code] { exit_code = run_asr(*args); });
 }

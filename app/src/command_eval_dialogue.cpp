@@ -5,7 +5,6 @@
 // spoken, each question is said by each espeak-ng voice and heard by the kiosk's recognition for the
 // state the conversation is in (kiosk::StateHearing), and the engine gets what was recognized.
 #include <cstdio>
-#include <cstdlib>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -13,6 +12,7 @@
 #include "dubravka/app/commands.hpp"
 #include "dubravka/core/diagnostic.hpp"
 #include "dubravka/dialogue/evaluation.hpp"
+#include "dubravka/asr/recognizer.hpp"
 #include "dubravka/kiosk/state_recognition.hpp"
 #include "dubravka/realizer/speech/audio.hpp"
 #include "dubravka/realizer/speech/tts.hpp"
@@ -27,14 +27,17 @@ struct EvalArgs {
   bool spoken = false;
   std::string voices = "en-us,en+m3,en+f2";  // espeak-ng voices[/rate], e.g. en-gb-x-rp/150
   bool quiet = false;                        // spoken: no line per question
+  bool decisions = false;                    // spoken: each recognition pass's scores under its line
+  std::vector<std::string> asr_options;      // NAME=VALUE (asr::set_recognizer_option)
+  asr::RecognizerOptions recognizer;         // the defaults with asr_options applied
 };
 
 // A question said by one voice, heard as the kiosk hears it in the conversation's state: 16 kHz with
 // half a second of silence either side (the endpointer needs the pause), one recognizer per state.
 class SpokenHearing {
  public:
-  SpokenHearing(std::filesystem::path script, realizer::speech::Voice voice, bool quiet)
-      : script_(std::move(script)), voice_(std::move(voice)), quiet_(quiet) {}
+  SpokenHearing(std::filesystem::path script, realizer::speech::Voice voice, const EvalArgs& args)
+      : script_(std::move(script)), voice_(std::move(voice)), quiet_(args.quiet), decisions_(args.decisions), recognizer_(args.recognizer) {}
   std::optional<std::string> operator()(const std::string& question, const dialogue::Engine& engine) {
     const realizer::speech::Synthesis said = realizer::speech::Tts::instance().say(question, voice_);
     realizer::speech::AudioBuffer audio = realizer::speech::resample({said.sample_rate, said.samples}, 16000);
@@ -42,10 +45,10 @@ class SpokenHearing {
     padded.insert(padded.end(), audio.samples.begin(), audio.samples.end());
     padded.resize(padded.size() + 8000, 0);
     auto& hearing = by_state_[engine.state()];
-    if (!hearing) hearing = std::make_unique<kiosk::StateHearing>(script_, engine.state());
+    if (!hearing) hearing = std::make_unique<kiosk::StateHearing>(script_, engine.state(), std::vector<std::string>{}, recognizer_);
     const kiosk::Heard heard = hearing->hear(padded);
     if (!quiet_) std::printf("heard %-10s \"%s\" -> \"%s\"\n", voice_.name.c_str(), question.c_str(), heard.text.c_str());
-    if (!quiet_ && std::getenv("DUBRAVKA_EVAL_DECISIONS"))
+    if (!quiet_ && decisions_)
       for (auto& d : heard.decisions) std::printf("    %s\n", d.c_str());
     if (heard.text.empty()) return std::nullopt;
     return heard.text;
@@ -55,6 +58,8 @@ class SpokenHearing {
   std::filesystem::path script_;
   realizer::speech::Voice voice_;
   bool quiet_;
+  bool decisions_;
+  asr::RecognizerOptions recognizer_;
   std::map<std::string, std::unique_ptr<kiosk::StateHearing>> by_state_;
 };
 
@@ -79,7 +84,15 @@ void print_rates(const char* half, const char* what, const dialogue::Rates& r, b
               out_of_scope ? "answered as a topic" : "wrong", r.share(r.wrong));
 }
 
-int run_eval(const EvalArgs& args) {
+int run_eval(EvalArgs& args) {
+  for (auto& item : args.asr_options) {
+    try {
+      asr::set_recognizer_option(args.recognizer, item);
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "dubravka eval-dialogue: --asr-option: " << e.what() << "\n";
+      return 2;
+    }
+  }
   auto load = dialogue::load_script(args.script);
   if (!load.usable()) {
     for (const auto& p : load.problems) std::cerr << p.to_string() << "\n";
@@ -113,7 +126,7 @@ int run_eval(const EvalArgs& args) {
         std::cerr << "dubravka eval-dialogue: espeak-ng has no voice '" << voice.name << "'\n";
         return 2;
       }
-      auto hearing = std::make_shared<SpokenHearing>(args.script, voice, args.quiet);
+      auto hearing = std::make_shared<SpokenHearing>(args.script, voice, args);
       auto one = dialogue::evaluate(load.script, asked,
                                     [hearing](const std::string& q, const dialogue::Engine& e) { return (*hearing)(q, e); });
       for (const char* half : {"author", "heldout"}) {
@@ -155,6 +168,8 @@ void add_eval_dialogue_command(CLI::App& root, int& exit_code) {
   cmd->add_flag("--spoken", args->spoken, "Say each question with each voice and recognize it as the kiosk does in that state");
   cmd->add_option("--voices", args->voices, "Spoken: espeak-ng voices, VOICE[/RATE] comma-separated")->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "Spoken: no line per question heard");
+  cmd->add_flag("--decisions", args->decisions, "Spoken: print each recognition pass's hypothesis and scores under its line");
+  cmd->add_option("--asr-option", args->asr_options, "Spoken: a recognizer threshold NAME=VALUE (asr/README.md); repeatable");
   cmd->callback([args, &exit_code] { exit_code = run_eval(*args); });
 }
 

@@ -9,23 +9,28 @@
 #include <espeak-ng/speak_lib.h>
 
 #include "dubravka/core/diagnostic.hpp"
+#include "dubravka/core/espeak_engine.hpp"
 #include "dubravka/core/paths.hpp"
 
 namespace dubravka::asr {
 namespace {
 
-std::mutex espeak_mutex;
-bool espeak_ready = false;
-bool espeak_failed = false;
-
-bool init_espeak() {
-  if (espeak_ready) return true;
-  if (espeak_failed) return false;
-  if (espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, nullptr, 0) < 0 || espeak_SetVoiceByName("en-us") != EE_OK) {
-    espeak_failed = true;
-    return false;
+// Under core::espeak_engine()'s lock: the synthesizer shares the engine.
+bool init_espeak(core::EspeakEngine& engine) {
+  if (engine.sample_rate == 0) {
+    // The synthesizer's options, whoever comes first: a second espeak_Initialize would reset them.
+    const int rate = espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, core::kEspeakBufferMs, nullptr,
+                                       espeakINITIALIZE_PHONEME_EVENTS | espeakINITIALIZE_DONT_EXIT);
+    engine.sample_rate = rate > 0 ? rate : -1;
   }
-  espeak_ready = true;
+  if (engine.sample_rate < 0) return false;
+  if (engine.voice != "en-us") {
+    if (espeak_SetVoiceByName("en-us") != EE_OK) {
+      engine.voice.clear();
+      return false;
+    }
+    engine.voice = "en-us";  // the synthesizer sees the change and sets its voice again
+  }
   return true;
 }
 
@@ -45,8 +50,9 @@ const std::vector<std::pair<std::string, std::string>>& phone_map() {
 }
 
 std::string espeak_phones(const std::string& text) {
-  std::lock_guard lock(espeak_mutex);
-  if (!init_espeak()) return "";
+  auto& engine = core::espeak_engine();
+  std::lock_guard lock(engine.mutex);
+  if (!init_espeak(engine)) return "";
   std::string mnemonics;
   const void* ptr = text.c_str();
   while (ptr) {

@@ -84,24 +84,6 @@ struct Pass {
   int max_hmms = kSentenceMaxHmms;  // -maxhmmpf while this pass is searched
 };
 
-// DUBRAVKA_ASR_TUNE="name=value ..." overrides some thresholds (for measuring; never in a product setting).
-void apply_tuning(RecognizerOptions& o) {
-  const char* env = std::getenv("DUBRAVKA_ASR_TUNE");
-  if (!env) return;
-  std::istringstream in(env);
-  std::string item;
-  const std::map<std::string, double*> known = {
-      {"closed_margin", &o.closed_margin}, {"lm_left_out", &o.lm_max_speech_left_out}, {"lm_factor", &o.lm_factor},
-      {"lm_weight", &o.lm_weight}, {"lm_wip", &o.lm_wip}, {"min_hiss", &o.min_hiss_fraction},
-      {"lm_bigram", &o.lm_script_bigram}, {"lm_unigram", &o.lm_script_unigram}, {"whole", &o.max_whole_llr},
-      {"utt", &o.max_utterance_llr}, {"word", &o.max_word_llr}, {"lm_max_hmms", &o.lm_max_hmms}, {"lm_min_hiss", &o.lm_min_hiss_fraction}, {"refuse_for_rejected", &o.refuse_for_rejected_lm}};
-  while (in >> item) {
-    const auto eq = item.find('=');
-    if (eq == std::string::npos || !known.count(item.substr(0, eq))) throw ModelError("DUBRAVKA_ASR_TUNE: unknown '" + item + "'");
-    *known.at(item.substr(0, eq)) = std::stod(item.substr(eq + 1));
-  }
-}
-
 }  // namespace
 
 struct Recognizer::Impl {
@@ -264,7 +246,6 @@ Recognizer::Recognizer(RecognizerOptions options) : impl_(std::make_unique<Impl>
     while (in >> a) args.push_back(a);
   }
   args.insert(args.end(), options.decoder_args.begin(), options.decoder_args.end());
-  apply_tuning(impl_->options);
   // The phone loop logs its senone scores (a private directory, one file per utterance) and the
   // grammar searches read them instead of computing them again.
   const std::string score_dir = make_score_dir().string();

@@ -95,11 +95,13 @@ RecognitionGrammar state_recognition(const std::filesystem::path& script, const 
 }
 
 struct StateHearing::Impl {
+  explicit Impl(asr::RecognizerOptions recognizer) : listener({}, std::move(recognizer)) {}
   asr::Listener listener;
 };
 
-StateHearing::StateHearing(const std::filesystem::path& script, const std::string& state, const std::vector<std::string>& after)
-    : impl_(std::make_unique<Impl>()) {
+StateHearing::StateHearing(const std::filesystem::path& script, const std::string& state, const std::vector<std::string>& after,
+                           asr::RecognizerOptions recognizer)
+    : impl_(std::make_unique<Impl>(std::move(recognizer))) {
   impl_->listener.set_grammar(state_recognition(script, state, after));
 }
 

@@ -10,5 +10,6 @@ dubravka_test(asr_tests
     pipeline_test.cpp
     cli_test.cpp
     open_vocabulary_test.cpp
-  DEPS dubravka_asr dubravka_kiosk)
+    shared_espeak_test.cpp
+  DEPS dubravka_asr dubravka_kiosk dubravka_realizer)
 add_dependencies(asr_tests dubravka)

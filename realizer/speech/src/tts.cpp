@@ -10,15 +10,14 @@
 
 #include <pugixml.hpp>
 
+#include "dubravka/core/espeak_engine.hpp"
 #include "utf8.hpp"
 
 namespace dubravka::realizer::speech {
 namespace {
 
-std::mutex& engine_mutex() {
-  static std::mutex m;
-  return m;
-}
+// The recognizer's pronunciation guesser uses the same engine (core/espeak_engine.hpp).
+std::mutex& engine_mutex() { return core::espeak_engine().mutex; }
 
 // What the synthesis callback fills; only touched under engine_mutex().
 struct Collect {
@@ -142,8 +141,13 @@ Tts& Tts::instance() {
 Tts::Tts() {
   std::lock_guard lock(engine_mutex());
   // 20 ms buffers: the first audio is handed out as soon as the first clause is made.
-  int rate = espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 20, nullptr,
-                               espeakINITIALIZE_PHONEME_EVENTS | espeakINITIALIZE_DONT_EXIT);
+  auto& engine = core::espeak_engine();
+  if (engine.sample_rate == 0) {
+    const int rate = espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, core::kEspeakBufferMs, nullptr,
+                                       espeakINITIALIZE_PHONEME_EVENTS | espeakINITIALIZE_DONT_EXIT);
+    engine.sample_rate = rate > 0 ? rate : -1;
+  }
+  const int rate = engine.sample_rate;
   if (rate <= 0) {
     init_error_ = "espeak-ng could not be initialised (is espeak-ng-data installed?)";
     return;
@@ -159,6 +163,8 @@ bool Tts::apply_voice(const Voice& wanted, Synthesis& out) {
   v.pitch = std::clamp(v.pitch, 0, 100);
   v.volume = std::clamp(v.volume, 0, 200);
   v.range = std::clamp(v.range, 0, 100);
+  auto& engine = core::espeak_engine();
+  if (current_ && engine.voice != current_->name) current_.reset();  // someone else set a voice
   if (!current_ || current_->name != v.name) {
     if (v.name.empty() || espeak_SetVoiceByName(v.name.c_str()) != EE_OK) {
       out.warnings.push_back("unknown voice '" + v.name + "': using en+f3");
@@ -166,9 +172,11 @@ bool Tts::apply_voice(const Voice& wanted, Synthesis& out) {
       if (espeak_SetVoiceByName("en+f3") != EE_OK && espeak_SetVoiceByName("en") != EE_OK) {
         out.warnings.push_back("no English voice in espeak-ng-data: nothing is spoken");
         current_.reset();
+        engine.voice.clear();
         return false;
       }
     }
+    engine.voice = v.name;
     current_.reset();
   }
   if (!current_ || *current_ != v) {
@@ -186,6 +194,7 @@ bool Tts::has_voice(const std::string& name) {
   if (!available() || name.empty()) return false;
   std::lock_guard lock(engine_mutex());
   bool ok = espeak_SetVoiceByName(name.c_str()) == EE_OK;
+  core::espeak_engine().voice = ok ? name : "";
   current_.reset();  // the engine's voice changed: set it again on the next synthesis
   return ok;
 }

@@ -58,12 +58,12 @@ struct RecognizerOptions {
   // A language-model hypothesis needs this SpeechLikeness::hiss_fraction: generated buzzes and door
   // thumps have none, nearly every spoken question some (16 of 384 author-half items had none).
   double lm_min_hiss_fraction = 0.01;
-  double lm_max_hmms = 1000;            // -maxhmmpf while the language model is searched  // max_speech_left_out for the language-model pass
+  double lm_max_hmms = 1000;            // -maxhmmpf while the language model is searched
   // A fixed sentence accepted in an open-vocabulary state is refused when the language model's
   // hypothesis (other words) fits the whole utterance better than it fits, less this margin (per frame):
   double refuse_for_rejected_lm = 0;  // non-zero: refuse it even when the language model's hypothesis fails its own tests
   // Off (1e9) by default: at -9 (chosen on the author half, en-us) held-out wrong fell 13.8 -> 4.6 %, but
-  // recorded sessions lost expectations (asr/README.md); DUBRAVKA_ASR_TUNE="closed_margin=-9 refuse_for_rejected=1".
+  // recorded sessions lost expectations (asr/README.md); `--asr-option closed_margin=-9 --asr-option refuse_for_rejected=1`.
   double closed_margin = 1e9;
   // Non-speech: an utterance whose spectral shape changes less than this (dB between loud frames
   // 20 ms apart) is a tone, a held note or a buzz, and is not decoded; 0 turns the test off.
@@ -83,6 +83,12 @@ struct RecognizerOptions {
   // Extra pocketsphinx options ("-beam", "1e-50", ...), applied after Dubravka's own (tuning only).
   std::vector<std::string> decoder_args;
 };
+
+// The thresholds that can be set by name ("closed_margin=-9": `dubravka asr` and `dubravka
+// eval-dialogue --asr-option`), for measuring and for a kiosk tuned to its room. Throws
+// std::invalid_argument naming the item and the known names for an unknown name or a bad number.
+void set_recognizer_option(RecognizerOptions& options, const std::string& name_value);
+std::vector<std::string> recognizer_option_names();
 
 // One grammar pass's best hypothesis and its scores (for the log and for tuning the thresholds).
 struct DecodeAttempt {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "dubravka/asr/recognizer.hpp"
 #include "dubravka/core/speech_messages.hpp"
 
 namespace dubravka::kiosk {
@@ -34,7 +35,9 @@ struct Heard {
 // decoded as the kiosk's ASR does (one microphone, no agent voice). Not thread-safe: one per thread.
 class StateHearing {
  public:
-  StateHearing(const std::filesystem::path& script, const std::string& state, const std::vector<std::string>& after = {});
+  // `recognizer`: the thresholds (asr::set_recognizer_option); the defaults are the kiosk's.
+  StateHearing(const std::filesystem::path& script, const std::string& state, const std::vector<std::string>& after = {},
+               asr::RecognizerOptions recognizer = {});
   ~StateHearing();
   Heard hear(const std::filesystem::path& wav);          // throws InputError for a bad file
   Heard hear(std::span<const std::int16_t> samples_16k);
