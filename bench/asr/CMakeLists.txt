@@ -10,7 +10,8 @@ target_link_libraries(asr_eval PRIVATE dubravka_asr_speech_corpus)
 dubravka_target_defaults(asr_eval)
 
 add_executable(bench_asr bench_asr.cpp)
-target_link_libraries(bench_asr PRIVATE dubravka_asr_speech_corpus benchmark::benchmark)
+target_link_libraries(bench_asr PRIVATE dubravka_asr_speech_corpus dubravka_kiosk benchmark::benchmark)
+target_compile_definitions(bench_asr PRIVATE DUBRAVKA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 dubravka_target_defaults(bench_asr)
 
 add_executable(asr_open_eval asr_open_eval.cpp)

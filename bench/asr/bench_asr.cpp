@@ -14,6 +14,7 @@
 #include "dubravka/asr/recognizer.hpp"
 #include "dubravka/core/clock.hpp"
 #include "dubravka/core/local_bus.hpp"
+#include "dubravka/kiosk/state_recognition.hpp"
 
 using namespace dubravka;
 using namespace dubravka::asr;
@@ -31,10 +32,15 @@ RecognitionGrammar tour() {
 // An utterance as the endpointer hands it on: lead-in, speech, tail.
 Samples utterance(const std::string& text, const Voice& v) { return add_noise(pad(trim(speak(text, v)), 0.25, 0.15), 30, 1); }
 
-void decode_both(benchmark::State& state, const std::vector<std::string>& left_texts, const std::vector<std::string>& right_texts) {
+// The kiosk's own recognition in the script's Tour state: its JSGF and the open-vocabulary language
+// model built from the patterns and example questions (issue 18).
+RecognitionGrammar tour_state() { return kiosk::state_recognition(DUBRAVKA_SOURCE_DIR "/scripts/dubrovnik.aiml", "Tour"); }
+
+void decode_both(benchmark::State& state, const std::vector<std::string>& left_texts, const std::vector<std::string>& right_texts,
+                 const RecognitionGrammar& grammar = tour()) {
   Recognizer left, right;
-  left.set_grammar(tour());
-  right.set_grammar(tour());
+  left.set_grammar(grammar);
+  right.set_grammar(grammar);
   std::vector<Samples> l, r;
   double audio = 0;
   for (auto& t : left_texts) {
@@ -78,6 +84,14 @@ void BM_DecodeBothChannelsOutOfGrammar(benchmark::State& state) {
 }
 BENCHMARK(BM_DecodeBothChannelsOutOfGrammar)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
+// Visitors' questions in their own words (corpus-style, not from it) in the script's Tour state.
+void BM_DecodeBothChannelsDialogueState(benchmark::State& state) {
+  decode_both(state, {"where can i get a ticket for the cable car", "how can i get up on the walls", "which saint protects the city", "thank you goodbye"},
+              {"could you show me the way to the cathedral", "when does the franciscan monastery open", "is there a good restaurant near here", "what happened in the earthquake"},
+              tour_state());
+}
+BENCHMARK(BM_DecodeBothChannelsDialogueState)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+
 void BM_EndpointerTwoChannels(benchmark::State& state) {
   Samples a = add_noise(pad(trim(speak("how high are the walls", {"en-us", 150, 50})), 1.0, 1.0), 30, 1);
   Samples b = add_noise(mix(Samples(a.size(), 0), a, -12, 0.002), 30, 2);
@@ -99,9 +113,8 @@ BENCHMARK(BM_EndpointerTwoChannels)->Unit(benchmark::kMillisecond);
 // Five questions spoken into one microphone, delivered in real time as a device would; for each, the
 // time from the end of speech (the endpointer's speech-end message) to the recognized or unrecognized
 // message, minus the configured 0.5 s end silence that has to pass before anyone can know speech ended.
-void BM_LatencyFromTheEndOfSpeech(benchmark::State& state) {
-  const std::string jsgf = "#JSGF V1.0;\ngrammar t;\npublic <s> = how high are the walls | where is the cathedral | yes | no | who is saint blaise;\n";
-  const Samples audio = questions_in_a_row({"yes", "how high are the walls", "no", "where is the cathedral", "who is saint blaise"});
+void latency_from_the_end_of_speech(benchmark::State& state, const RecognitionGrammar& g, const std::vector<std::string>& questions) {
+  const Samples audio = questions_in_a_row(questions);
   std::vector<double> beyond;
   for (auto _ : state) {
     LocalBus bus;
@@ -118,9 +131,6 @@ void BM_LatencyFromTheEndOfSpeech(benchmark::State& state) {
     AsrOptions options;
     options.endpoint.end_silence = 0.5;
     AsrPipeline asr(bus, clock, options);
-    RecognitionGrammar g;
-    g.name = "Tour";
-    g.jsgf = jsgf;
     asr.set_grammar(g);
     asr.add_microphone("left", "left");
     speak_into_microphone(bus, clock, audio, "left");
@@ -139,7 +149,21 @@ void BM_LatencyFromTheEndOfSpeech(benchmark::State& state) {
   state.counters["max_ms"] = beyond.back();
   state.counters["utterances"] = static_cast<double>(beyond.size());
 }
+
+void BM_LatencyFromTheEndOfSpeech(benchmark::State& state) {
+  RecognitionGrammar g;
+  g.name = "Tour";
+  g.jsgf = "#JSGF V1.0;\ngrammar t;\npublic <s> = how high are the walls | where is the cathedral | yes | no | who is saint blaise;\n";
+  latency_from_the_end_of_speech(state, g, {"yes", "how high are the walls", "no", "where is the cathedral", "who is saint blaise"});
+}
 BENCHMARK(BM_LatencyFromTheEndOfSpeech)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+
+// The same in the script's Tour state (language model searched on every utterance).
+void BM_LatencyFromTheEndOfSpeechDialogueState(benchmark::State& state) {
+  latency_from_the_end_of_speech(state, tour_state(),
+                                 {"where can i get a ticket for the cable car", "how high are the walls", "which saint protects the city", "where is the cathedral", "thank you goodbye"});
+}
+BENCHMARK(BM_LatencyFromTheEndOfSpeechDialogueState)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 
 }  // namespace
 

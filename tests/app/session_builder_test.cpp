@@ -170,9 +170,15 @@ TEST_P(BuiltSessionReplay, MeetsItsExpectations) {
   while (std::getline(lines, line)) {
     if (line.rfind("expected.json:", 0) != 0) continue;
     ++checked;
-    if (line.find(": met") != std::string::npos) continue;
     const std::string where = line.substr(0, line.find(':', std::string("expected.json:").size()));
-    if (known != kNotYet.end() && known->second.count(where)) continue;
+    const bool listed = known != kNotYet.end() && known->second.count(where);
+    if (line.find(": met") != std::string::npos) {
+      // A replay is deterministic: an entry that is met now must leave the list, or a later
+      // regression on it would go unseen.
+      if (listed) ADD_FAILURE() << GetParam() << ": " << line << " (listed in kNotYet: remove it)";
+      continue;
+    }
+    if (listed) continue;
     ADD_FAILURE() << GetParam() << ": " << line;
   }
   EXPECT_GT(checked, 0) << r.output;

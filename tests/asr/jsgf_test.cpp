@@ -2,7 +2,10 @@
 // sees it, and a bad grammar must be named precisely.
 #include <gtest/gtest.h>
 
+#include <stdexcept>
+
 #include "dubravka/asr/jsgf.hpp"
+#include "dubravka/asr/recognizer.hpp"
 #include "dubravka/core/diagnostic.hpp"
 #include "speech_corpus.hpp"
 
@@ -112,4 +115,23 @@ TEST(Keywords, ListsWithThresholdsAndComments) {
     EXPECT_EQ(e.diagnostics()[0].line, 2);
     EXPECT_EQ(e.diagnostics()[1].line, 3);
   }
+}
+
+// The recognizer's thresholds set by name (`--asr-option`): a typo is refused, not ignored.
+TEST(RecognizerOptions, AreSetByNameAndBadItemsAreRefused) {
+  RecognizerOptions o;
+  set_recognizer_option(o, "closed_margin=-9");
+  set_recognizer_option(o, "refuse_for_rejected=1");
+  EXPECT_DOUBLE_EQ(o.closed_margin, -9.0);
+  EXPECT_DOUBLE_EQ(o.refuse_for_rejected_lm, 1.0);
+  for (const char* bad : {"closed_margn=-9", "closed_margin", "closed_margin=", "closed_margin=-9x", "=3"}) {
+    try {
+      set_recognizer_option(o, bad);
+      ADD_FAILURE() << bad << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_DOUBLE_EQ(o.closed_margin, -9.0);
+  EXPECT_EQ(recognizer_option_names().size(), 16u);
 }
