@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "dubravka/asr/recognizer.hpp"
 #include "dubravka/core/speech_messages.hpp"
 
 namespace dubravka::kiosk {
@@ -25,13 +26,18 @@ struct Heard {
   std::vector<RecognizedWord> words;  // with per-word confidences
   int utterances = 0;                 // found by the endpointer
   int recognized = 0;
+  // Per utterance, how it was decided: each pass tried ("lm 'where is it' 41.2/97.0/35.3 0.10 s
+  // rejected"), or "not speech": for tools that look at failures.
+  std::vector<std::string> decisions;
 };
 
 // Loads the recognizer once for one state; hears any number of recordings, each endpointed and
 // decoded as the kiosk's ASR does (one microphone, no agent voice). Not thread-safe: one per thread.
 class StateHearing {
  public:
-  StateHearing(const std::filesystem::path& script, const std::string& state, const std::vector<std::string>& after = {});
+  // `recognizer`: the thresholds (asr::set_recognizer_option); the defaults are the kiosk's.
+  StateHearing(const std::filesystem::path& script, const std::string& state, const std::vector<std::string>& after = {},
+               asr::RecognizerOptions recognizer = {});
   ~StateHearing();
   Heard hear(const std::filesystem::path& wav);          // throws InputError for a bad file
   Heard hear(std::span<const std::int16_t> samples_16k);
