@@ -47,6 +47,7 @@ dubravka_add_module(asr dubravka_asr)
 dubravka_add_module(dialogue/info_state dubravka_info_state)
 dubravka_add_module(realizer dubravka_realizer)
 dubravka_add_module(render dubravka_render)
+add_subdirectory(mqtt)
 add_subdirectory(kiosk)
 add_subdirectory(app)
 

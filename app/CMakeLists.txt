@@ -1,6 +1,7 @@
 # app: the `dubravka` executable and its subcommands. Each command lives in its own file under src/.
 dubravka_module(dubravka_app
   SOURCES
+    src/bus_option.cpp
     src/command_asr.cpp
     src/command_bml.cpp
     src/command_chat.cpp
@@ -24,7 +25,7 @@ dubravka_module(dubravka_app
     src/command_timeline.cpp
     src/view_options.cpp
   PUBLIC_DEPS dubravka_core dubravka_kiosk CLI11::CLI11
-  PRIVATE_DEPS dubravka_camera dubravka_motion_detector dubravka_face_orientation dubravka_asr dubravka_info_state
+  PRIVATE_DEPS dubravka_mqtt dubravka_camera dubravka_motion_detector dubravka_face_orientation dubravka_asr dubravka_info_state
                dubravka_realizer dubravka_render spdlog::spdlog PkgConfig::SNDFILE)
 
 add_executable(dubravka src/main.cpp src/lsan_suppressions.cpp)

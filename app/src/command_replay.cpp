@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include "dubravka/app/commands.hpp"
+#include "bus_option.hpp"
 #include "replay.hpp"
 #include "dubravka/kiosk/gaze_share.hpp"
 #include "dubravka/kiosk/kiosk.hpp"
@@ -55,7 +56,14 @@ int run_replay(const ReplayArgs& args) {
 
   VirtualClock clock(session.start);
   SystemClock wall;
-  LocalBus bus;
+  std::unique_ptr<Bus> bus_holder;
+  try {
+    bus_holder = make_bus(args.bus, true);
+  } catch (const std::exception& e) {
+    std::cerr << "dubravka replay: --bus: " << e.what() << "\n";
+    return 2;
+  }
+  Bus& bus = *bus_holder;
   std::unique_ptr<EventLogWriter> log;
   if (!args.log.empty()) {
     log = std::make_unique<EventLogWriter>(args.log == "-" ? "/dev/stdout" : args.log);
@@ -171,6 +179,7 @@ int run_replay(const ReplayArgs& args) {
       << stats.audio_samples << " samples) over " << to_seconds(stats.played) << " s of session time\n";
   out << "bus: " << bus_stats.published << " messages published, " << seen << " input messages delivered, "
       << bus_stats.total_dropped() << " dropped\n";
+  print_bus_transport(bus, out);
   if (session.expected)
     out << "expected: " << session.expected->situations.size() << " situations, " << session.expected->actions.size()
         << " agent actions (" << session.expected->file.filename().string() << ")\n";
@@ -249,6 +258,7 @@ void add_replay_command(CLI::App& root, int& exit_code) {
   CLI::App* cmd = root.add_subcommand("replay", "Play a recorded session (tests/recorded_sessions/<name>) through the pipeline");
   cmd->add_option("session", args->session, "Session folder (or its session.json)")->required();
   cmd->add_option("--log", args->log, "Write the bus traffic as JSON lines to this file ('-': standard output)");
+  cmd->add_option("--bus", args->bus, kBusOptionHelp)->capture_default_str();
   cmd->add_option("--speed", args->speed, "0: as fast as possible; 1: real time; 2: twice as fast ...")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();

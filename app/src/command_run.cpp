@@ -29,6 +29,7 @@
 #include "dubravka/core/paths.hpp"
 #include "dubravka/perception/camera.hpp"
 #include "dubravka/perception/user_areas.hpp"
+#include "bus_option.hpp"
 #include "live_devices.hpp"
 #include "replay.hpp"
 
@@ -60,6 +61,7 @@ struct RunArgs {
   bool check_config = false;         // print what would be opened and exit
   double health_interval = 5;        // seconds between health reports (the configuration's when given)
   ReplayArgs drawn;                  // the view: --out, --window, --fullscreen, --inset, --size ...
+  std::string bus = "local";         // --bus: local or mqtt://host:port/kiosk-name
 };
 
 // build/kiosk-events.jsonl -> build/kiosk-timeline.html (any other log: kiosk-timeline.html beside it).
@@ -136,7 +138,14 @@ void report_log_state(const EventLogWriter& log, bool& failing, Bus& bus, const 
 
 int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
   SystemClock clock;
-  LocalBus bus;
+  std::unique_ptr<Bus> bus_holder;
+  try {
+    bus_holder = make_bus(args.bus, false);
+  } catch (const std::exception& e) {
+    std::cerr << "dubravka run: --bus: " << e.what() << "\n";
+    return 2;
+  }
+  Bus& bus = *bus_holder;
   std::unique_ptr<EventLogWriter> log;
   std::string log_file = args.log;
   if (log_file.empty() && !config.log_folder.empty()) log_file = log_in(config.log_folder, clock.now()).string();
@@ -266,6 +275,7 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
   inputs->finish();
   bus.shutdown();
   if (log) log->close();
+  print_bus_transport(bus, std::cerr);
   std::cerr << "dubravka run: stopped after " << to_seconds(clock.now() - start) << " s; dialogue state "
             << kiosk->dialogue_state() << "\n";
   return 0;
@@ -327,6 +337,7 @@ int run_kiosk(const RunArgs& args) {
   replay.audio_out = args.audio_out;
   replay.timeline = !args.timeline.empty() ? args.timeline : args.log.empty() ? "" : timeline_beside(args.log);
   replay.check = true;
+  replay.bus = args.bus;
   // Seen and heard: in a window when there is a display, else offscreen into build/kiosk.mp4.
   replay.video_out = args.drawn.video_out;
   replay.window = window_wanted(args);
@@ -355,6 +366,7 @@ void add_run_command(CLI::App& root, int& exit_code) {
   cmd->add_option("--audio-device", args->audio_device, "Loudspeaker: PortAudio device name or index (default device)");
   cmd->add_flag("--no-audio", args->no_audio, "Live: do not play the agent's voice");
   cmd->add_option("--log", args->log, "Write the bus traffic as JSON lines to FILE");
+  cmd->add_option("--bus", args->bus, kBusOptionHelp)->capture_default_str();
   cmd->add_option("--voice", args->voice, "espeak-ng voice of the agent")->capture_default_str();
   cmd->add_option("--audio-out", args->audio_out, "Replay: write the agent's voice to FILE.wav");
   cmd->add_option("--timeline", args->timeline, "Replay: write the session timeline page to FILE (default: beside --log, e.g. build/kiosk-timeline.html)");

@@ -12,6 +12,7 @@ namespace dubravka::app {
 struct ReplayArgs {
   std::string session;
   std::string log;
+  std::string bus = "local";
   double speed = 0;
   int block_ms = 20;
   bool quick = false;

@@ -1,0 +1,26 @@
+#include "bus_option.hpp"
+
+#include <ostream>
+
+#include "dubravka/core/local_bus.hpp"
+#include "dubravka/mqtt/mqtt_bus.hpp"
+
+namespace dubravka::app {
+
+std::unique_ptr<Bus> make_bus(const std::string& spec, bool replay) {
+  if (spec.empty() || spec == "local") return std::make_unique<LocalBus>();
+  mqtt::MqttBusOptions options = mqtt::parse_bus_url(spec);
+  options.resume_retained = !replay;
+  return std::make_unique<mqtt::MqttBus>(std::move(options));
+}
+
+void print_bus_transport(const Bus& bus, std::ostream& out) {
+  const auto* m = dynamic_cast<const mqtt::MqttBus*>(&bus);
+  if (!m) return;
+  const mqtt::MqttStats s = m->mqtt_stats();
+  out << "mqtt: " << s.sent << " sent on " << m->prefix() << "#, " << s.received << " received from other clients, "
+      << s.lost << " lost, " << s.queue_dropped << " dropped from the outgoing queue, " << s.connects
+      << " connection(s)\n";
+}
+
+}  // namespace dubravka::app

@@ -1,0 +1,23 @@
+#pragma once
+// `--bus local | mqtt://host:port/kiosk-name`: which bus the pipeline of one command runs on.
+#include <iosfwd>
+#include <memory>
+#include <string>
+
+#include "dubravka/core/bus.hpp"
+
+namespace dubravka::app {
+
+// The in-process bus for "" and "local", else the MQTT bridge (mqtt/mqtt_bus.hpp). `replay`: retained
+// messages on the broker are not taken (a replay depends on its recording only). Throws
+// std::runtime_error with the reason when the address is malformed or the broker refuses or is away.
+std::unique_ptr<Bus> make_bus(const std::string& spec, bool replay);
+
+// One line on the MQTT traffic ("mqtt: ...") when `bus` is the MQTT bridge; nothing otherwise.
+void print_bus_transport(const Bus& bus, std::ostream& out);
+
+inline constexpr const char* kBusOptionHelp =
+    "Bus: 'local' (in-process, the default) or mqtt://[user@]host[:port]/kiosk-name (password in "
+    "DUBRAVKA_MQTT_PASSWORD; mqtts:// with DUBRAVKA_MQTT_CA for TLS; docs/mqtt.md)";
+
+}  // namespace dubravka::app

@@ -1,0 +1,9 @@
+# mqtt: the bus across processes and machines, over an MQTT broker (libmosquitto).
+pkg_check_modules(MOSQUITTO REQUIRED IMPORTED_TARGET libmosquitto)
+dubravka_module(dubravka_mqtt
+  SOURCES
+    src/bus_url.cpp
+    src/envelope.cpp
+    src/mqtt_bus.cpp
+  PUBLIC_DEPS dubravka_core
+  PRIVATE_DEPS PkgConfig::MOSQUITTO spdlog::spdlog nlohmann_json::nlohmann_json)
