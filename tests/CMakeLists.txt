@@ -30,6 +30,11 @@ if(DUBRAVKA_SANITIZE MATCHES "thread")
   target_compile_definitions(core_concurrency_tests PRIVATE DUBRAVKA_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}")
   dubravka_target_defaults(core_concurrency_tests)
   gtest_discover_tests(core_concurrency_tests TEST_PREFIX "tsan." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  # The MQTT bus's threads (network loop, sender, local delivery) against a real broker.
+  add_executable(mqtt_concurrency_tests mqtt/broker.cpp mqtt/mqtt_bus_test.cpp mqtt/mqtt_faults_test.cpp)
+  target_link_libraries(mqtt_concurrency_tests PRIVATE dubravka_core dubravka_mqtt GTest::gtest GTest::gtest_main)
+  dubravka_target_defaults(mqtt_concurrency_tests)
+  gtest_discover_tests(mqtt_concurrency_tests TEST_PREFIX "tsan." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endif()
 
 dubravka_test(core_tests
@@ -68,3 +73,9 @@ foreach(module dialogue realizer perception asr render)
     add_subdirectory(${module})
   endif()
 endforeach()
+
+# The bus over MQTT (issue 20): each test starts its own Mosquitto on 127.0.0.1 on a free port.
+dubravka_test(mqtt_tests
+  SOURCES mqtt/broker.cpp mqtt/mqtt_bus_test.cpp mqtt/mqtt_faults_test.cpp mqtt/mqtt_replay_test.cpp
+  DEPS dubravka_core dubravka_mqtt dubravka_kiosk)
+add_dependencies(mqtt_tests dubravka)

@@ -10,6 +10,8 @@
 #include <deque>
 #include <map>
 #include <mutex>
+#include <set>
+#include <algorithm>
 #include <thread>
 #include <unordered_set>
 
@@ -23,6 +25,7 @@ namespace dubravka::mqtt {
 namespace {
 
 std::once_flag g_lib_init;
+std::atomic<int> g_clients{0};  // several buses in one process need distinct client ids
 
 std::string mosquitto_reason(int rc) {
   if (rc == MOSQ_ERR_ERRNO) return std::strerror(errno);
@@ -57,7 +60,14 @@ struct MqttBus::Impl {
   std::unordered_set<int> early;      // ids whose on_publish came before mosquitto_publish returned
   std::uint64_t next_seq = 0;
   MqttStats stats;
-  std::map<std::string, std::uint64_t> last_seq;  // per sender; touched on the network thread only
+  std::map<std::string, std::uint64_t> last_seq;  // per sender
+  // Retained messages: held until take_retained(), then delivered at once; each (sender, seq) once.
+  int subscribe_mid = -1;
+  int marker_mid = -1;
+  bool synced = false;  // the broker has sent its retained messages for this connection
+  bool taken = false;
+  std::map<std::string, Message> held;  // by type
+  std::set<std::pair<std::string, std::uint64_t>> retained_seen;
   std::atomic<bool> closed{false};
   std::thread sender;
 
@@ -75,7 +85,12 @@ struct MqttBus::Impl {
     }
     // Subscribing again on every connection: a clean session forgets subscriptions.
     const std::string filter = prefix + "#";
-    const int sub = mosquitto_subscribe(mosq, nullptr, filter.c_str(), 1);
+    int mid = 0;
+    const int sub = mosquitto_subscribe(mosq, &mid, filter.c_str(), 1);
+    {
+      std::lock_guard lock(mutex);
+      subscribe_mid = mid;
+    }
     if (sub != MOSQ_ERR_SUCCESS) spdlog::error("MQTT subscribe {}: {}", filter, mosquitto_reason(sub));
     bool again = false;
     {
@@ -107,9 +122,26 @@ struct MqttBus::Impl {
                    mosquitto_reason(rc), unconfirmed);
   }
 
+  // The broker queues a new subscription's retained messages before anything published after its
+  // SUBACK: a marker sent to ourselves now arrives after all of them.
+  void on_subscribe(int mid) {
+    {
+      std::lock_guard lock(mutex);
+      if (mid != subscribe_mid) return;
+    }
+    const std::string topic = sync_topic();
+    int marker = 0;
+    mosquitto_publish(mosq, &marker, topic.c_str(), 0, nullptr, 0, false);
+    std::lock_guard lock(mutex);
+    marker_mid = marker;  // its on_publish comes later on this (the network) thread
+  }
+
+  std::string sync_topic() const { return prefix + "_sync/" + client_id; }
+
   void on_publish(int mid) {
     {
       std::lock_guard lock(mutex);
+      if (mid == marker_mid) return;
       if (in_flight.erase(mid) == 0) early.insert(mid);
     }
     changed.notify_all();
@@ -117,6 +149,16 @@ struct MqttBus::Impl {
 
   void on_message(const mosquitto_message& msg) {
     const std::string_view topic = msg.topic ? msg.topic : "";
+    if (topic.substr(0, prefix.size() + 6) == prefix + "_sync/") {  // another client's marker, or ours
+      if (topic == sync_topic()) {
+        {
+          std::lock_guard lock(mutex);
+          synced = true;
+        }
+        changed.notify_all();
+      }
+      return;
+    }
     if (msg.retain && !options.resume_retained) {
       std::lock_guard lock(mutex);
       ++stats.retained_skipped;
@@ -137,6 +179,7 @@ struct MqttBus::Impl {
       return;
     }
     if (e->sender == client_id) return;  // our own, back from the broker
+    if (msg.retain) return on_retained(std::move(*e));
     std::uint64_t gap = 0;
     {
       std::lock_guard lock(mutex);
@@ -154,6 +197,24 @@ struct MqttBus::Impl {
     }
     if (gap > 0) spdlog::warn("MQTT: {} message(s) from {} lost before {} #{}", gap, e->sender, e->message.type, e->seq);
     local.publish(std::move(e->message));
+  }
+
+  void on_retained(Envelope e) {
+    {
+      std::lock_guard lock(mutex);
+      auto last = last_seq.find(e.sender);
+      const bool had_live = last != last_seq.end() && e.seq <= last->second;
+      if (had_live || !retained_seen.emplace(e.sender, e.seq).second) {
+        ++stats.duplicates;  // again after a reconnection, or already had live
+        return;
+      }
+      ++stats.received;
+      if (!taken) {
+        held[e.message.type] = std::move(e.message);
+        return;
+      }
+    }
+    local.publish(std::move(e.message));
   }
 
   // The sender thread: serializes off the publisher's thread and waits for the broker when it is away.
@@ -200,7 +261,8 @@ MqttBus::MqttBus(MqttBusOptions options, MessageRegistry registry)
   if (o.kiosk.empty() || o.kiosk.find_first_of("/+#") != std::string::npos)
     throw MqttError("MQTT bus: kiosk name '" + o.kiosk + "' must be non-empty without '/', '+' or '#'");
   s.prefix = "dubravka/" + o.kiosk + "/";
-  s.client_id = o.client_id.empty() ? "dubravka-" + o.kiosk + "-" + std::to_string(::getpid()) : o.client_id;
+  s.client_id = o.client_id.empty() ? "dubravka-" + o.kiosk + "-" + std::to_string(::getpid()) + "-" + std::to_string(++g_clients)
+                                     : o.client_id;
   s.broker = o.host + ":" + std::to_string(o.port);
   std::call_once(g_lib_init, [] { mosquitto_lib_init(); });
   s.mosq = mosquitto_new(s.client_id.c_str(), true, &s);
@@ -221,6 +283,9 @@ MqttBus::MqttBus(MqttBusOptions options, MessageRegistry registry)
   }
   mosquitto_connect_callback_set(s.mosq, [](mosquitto*, void* p, int rc) { static_cast<Impl*>(p)->on_connect(rc); });
   mosquitto_disconnect_callback_set(s.mosq, [](mosquitto*, void* p, int rc) { static_cast<Impl*>(p)->on_disconnect(rc); });
+  mosquitto_subscribe_callback_set(s.mosq, [](mosquitto*, void* p, int mid, int, const int*) {
+    static_cast<Impl*>(p)->on_subscribe(mid);
+  });
   mosquitto_publish_callback_set(s.mosq, [](mosquitto*, void* p, int mid) { static_cast<Impl*>(p)->on_publish(mid); });
   mosquitto_message_callback_set(s.mosq, [](mosquitto*, void* p, const mosquitto_message* m) {
     if (m) static_cast<Impl*>(p)->on_message(*m);
@@ -234,10 +299,13 @@ MqttBus::MqttBus(MqttBusOptions options, MessageRegistry registry)
   std::unique_lock lock(s.mutex);
   const bool answered = s.changed.wait_for(lock, o.connect_timeout, [&] { return s.connected || s.refused != 0; });
   const int refused = s.refused;
+  // Then the retained messages (until our marker is back), so take_retained() finds them all.
+  if (s.connected && !s.changed.wait_for(lock, o.connect_timeout, [&] { return s.synced; }))
+    spdlog::warn("MQTT: {} did not get its retained messages from {} in time", s.client_id, s.broker);
   lock.unlock();
   if (!answered || refused != 0) {
     mosquitto_disconnect(s.mosq);
-    mosquitto_loop_stop(s.mosq, true);
+    mosquitto_loop_stop(s.mosq, false);  // not forced: a cancelled thread unwinds through the logger
     std::string why = !answered ? "no answer within " + std::to_string(o.connect_timeout.count()) + " ms"
                                 : std::string(mosquitto_connack_string(refused));
     if (refused == 4 || refused == 5) why += " (check the username and password, and the broker's ACL)";
@@ -279,6 +347,21 @@ bool MqttBus::publish(Message message) {
 
 Subscription MqttBus::subscribe(const std::string& pattern, Handler handler, SubscribeOptions options) {
   return impl_->local.subscribe(pattern, std::move(handler), std::move(options));
+}
+
+std::size_t MqttBus::take_retained() {
+  Impl& s = *impl_;
+  std::vector<Message> held;
+  {
+    std::lock_guard lock(s.mutex);
+    if (s.taken) return 0;
+    s.taken = true;
+    for (auto& [type, m] : s.held) held.push_back(std::move(m));
+    s.held.clear();
+  }
+  std::stable_sort(held.begin(), held.end(), [](const Message& a, const Message& b) { return a.origin < b.origin; });
+  for (auto& m : held) s.local.publish(std::move(m));
+  return held.size();
 }
 
 void MqttBus::end_of_stream(const std::string& source) { impl_->local.end_of_stream(source); }

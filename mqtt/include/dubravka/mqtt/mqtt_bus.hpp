@@ -63,7 +63,7 @@ struct MqttStats {
   std::uint64_t duplicates = 0;          // a sender's sequence number seen again (QoS 1 redelivery)
   std::uint64_t foreign = 0;             // refused: topic outside dubravka/<kiosk>/ or not its type
   std::uint64_t malformed = 0;           // refused: not an envelope, or a payload that does not fit its type
-  std::uint64_t retained_skipped = 0;    // retained messages not taken (resume_retained off)
+  std::uint64_t retained_skipped = 0;    // retained messages refused (resume_retained off)
   std::uint64_t connects = 0;            // successful connections (the first and every reconnection)
   std::uint64_t disconnects = 0;         // connections lost
   bool connected = false;
@@ -81,6 +81,9 @@ class MqttBus final : public Bus {
   bool publish(Message message) override;
   Subscription subscribe(const std::string& pattern, Handler handler, SubscribeOptions options = {}) override;
   void end_of_stream(const std::string& source) override;
+  // The retained messages the broker had at connection (the last users, grammar, health), published
+  // here once the components have subscribed; later ones are published as they come. Returns how many.
+  std::size_t take_retained();
   // Delivers what is queued locally, sends what waits for the broker (a few seconds at most), disconnects.
   void shutdown() override;
   // The local subscriptions, plus "mqtt out" (dropped: queue drops) and "mqtt in" (dropped: gaps).

@@ -1,0 +1,162 @@
+#include "broker.hpp"
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+namespace dubravka::testing {
+
+namespace {
+
+int free_port() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  a.sin_port = 0;
+  socklen_t len = sizeof a;
+  if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) != 0)
+    throw std::runtime_error("no free port on 127.0.0.1");
+  ::close(fd);
+  return ntohs(a.sin_port);
+}
+
+bool accepts(int port) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  a.sin_port = htons(static_cast<std::uint16_t>(port));
+  const bool ok = ::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
+  ::close(fd);
+  return ok;
+}
+
+}  // namespace
+
+Broker::Broker(Options options) : options_(std::move(options)) {
+  std::string templ = (std::filesystem::temp_directory_path() / "dubravka-mqtt-XXXXXX").string();
+  if (!::mkdtemp(templ.data())) throw std::runtime_error("cannot make a temporary folder");
+  dir_ = templ;
+  port_ = free_port();
+  std::ofstream conf(dir_ / "mosquitto.conf");
+  conf << "listener " << port_ << " 127.0.0.1\n"
+       << "set_tcp_nodelay true\n"
+       << "persistence false\n"
+       << "max_queued_messages 100000\n";
+  // Started as root, mosquitto becomes user mosquitto, who cannot read this owner-only folder.
+  if (::geteuid() == 0) conf << "user root\n";
+  if (options_.password) {
+    const std::string cmd = "mosquitto_passwd -b -c '" + (dir_ / "passwd").string() + "' '" + options_.user + "' '" +
+                            options_.pass + "' >/dev/null 2>&1";
+    if (std::system(cmd.c_str()) != 0) throw std::runtime_error("mosquitto_passwd failed");
+    conf << "allow_anonymous false\npassword_file " << (dir_ / "passwd").string() << "\n";
+  } else {
+    conf << "allow_anonymous true\n";
+  }
+  conf.close();
+  start();
+}
+
+Broker::~Broker() {
+  stop();
+  std::error_code ec;
+  std::filesystem::remove_all(dir_, ec);
+}
+
+void Broker::start() {
+  if (pid_ > 0) return;
+  const std::string conf = (dir_ / "mosquitto.conf").string();
+  const std::string log = (dir_ / "mosquitto.log").string();
+  pid_ = ::fork();
+  if (pid_ < 0) throw std::runtime_error("fork failed");
+  if (pid_ == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0600);
+    if (fd >= 0) {
+      ::dup2(fd, 1);
+      ::dup2(fd, 2);
+    }
+    ::execlp("mosquitto", "mosquitto", "-c", conf.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  for (int i = 0; i < 500; ++i) {
+    if (accepts(port_)) return;
+    int status = 0;
+    if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+      pid_ = -1;
+      throw std::runtime_error("mosquitto exited at start:\n" + this->log());
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  throw std::runtime_error("mosquitto does not listen on port " + std::to_string(port_) + ":\n" + this->log());
+}
+
+void Broker::stop() {
+  if (pid_ <= 0) return;
+  ::kill(pid_, SIGTERM);
+  int status = 0;
+  ::waitpid(pid_, &status, 0);
+  pid_ = -1;
+}
+
+std::string Broker::url(const std::string& kiosk) const {
+  return "mqtt://127.0.0.1:" + std::to_string(port_) + "/" + kiosk;
+}
+
+mqtt::MqttBusOptions Broker::client(const std::string& kiosk) const {
+  mqtt::MqttBusOptions o;
+  o.port = port_;
+  o.kiosk = kiosk;
+  if (options_.password) {
+    o.username = options_.user;
+    o.password = options_.pass;
+  }
+  o.reconnect_min_s = 1;
+  o.reconnect_max_s = 1;
+  return o;
+}
+
+std::string Broker::log() const {
+  std::ifstream in(dir_ / "mosquitto.log");
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+Handler Collector::handler() {
+  return [this](const Message& m) {
+    {
+      std::lock_guard lock(mutex_);
+      got_.push_back(m);
+    }
+    arrived_.notify_all();
+  };
+}
+
+bool Collector::wait_for(std::size_t n, std::chrono::milliseconds timeout) {
+  std::unique_lock lock(mutex_);
+  return arrived_.wait_for(lock, timeout, [&] { return got_.size() >= n; });
+}
+
+std::vector<Message> Collector::messages() const {
+  std::lock_guard lock(mutex_);
+  return got_;
+}
+
+std::size_t Collector::size() const {
+  std::lock_guard lock(mutex_);
+  return got_.size();
+}
+
+}  // namespace dubravka::testing

@@ -1,0 +1,62 @@
+#pragma once
+// A real Mosquitto broker for the tests: its own process on 127.0.0.1, a free port, a temporary
+// configuration (anonymous, or a password file), stopped and started again at will.
+#include <sys/types.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <filesystem>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "dubravka/core/bus.hpp"
+#include "dubravka/mqtt/mqtt_bus.hpp"
+
+namespace dubravka::testing {
+
+class Broker {
+ public:
+  struct Options {
+    bool password = false;  // refuse anonymous clients; one user below
+    std::string user = "kiosk";
+    std::string pass = "s3cret";
+  };
+  Broker() : Broker(Options{}) {}
+  explicit Broker(Options options);
+  ~Broker();
+  Broker(const Broker&) = delete;
+  Broker& operator=(const Broker&) = delete;
+
+  void start();  // on the same port as before
+  void stop();   // SIGTERM, waits for the process
+  int port() const { return port_; }
+  std::string url(const std::string& kiosk) const;
+  // Client options for `kiosk` on this broker (with the password when it asks for one); quick reconnects.
+  mqtt::MqttBusOptions client(const std::string& kiosk) const;
+  const std::filesystem::path& dir() const { return dir_; }
+  std::string log() const;
+
+ private:
+  Options options_;
+  std::filesystem::path dir_;
+  int port_ = 0;
+  pid_t pid_ = -1;
+};
+
+// Messages delivered to a subscription, with waiting.
+class Collector {
+ public:
+  Handler handler();
+  // True when at least `n` messages arrived within `timeout`.
+  bool wait_for(std::size_t n, std::chrono::milliseconds timeout = std::chrono::seconds(5));
+  std::vector<Message> messages() const;
+  std::size_t size() const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::condition_variable arrived_;
+  std::vector<Message> got_;
+};
+
+}  // namespace dubravka::testing

@@ -1,0 +1,62 @@
+// The bundled recorded session replayed with its bus over MQTT: the run decides what the in-process
+// run decides, and a second process on the broker, seeing only what crossed it, finds every situation
+// and agent action of expected.json.
+#include <gtest/gtest.h>
+
+#include <regex>
+#include <thread>
+
+#include "broker.hpp"
+#include "cli_support.hpp"
+#include "dubravka/core/session.hpp"
+#include "dubravka/kiosk/session_check.hpp"
+
+namespace dubravka {
+namespace {
+
+using testing::Broker;
+
+const std::string kSession = std::string(DUBRAVKA_TEST_DATA) + "/recorded_sessions/welcome_second_visitor";
+
+// The lines that say what was decided: the transcript, the agent's state and each expectation's verdict.
+std::vector<std::string> decisions(const std::string& output) {
+  std::vector<std::string> out;
+  std::istringstream in(output);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("  [", 0) == 0 || line.rfind("agent:", 0) == 0 || line.rfind("inputs:", 0) == 0 ||
+        line.find("expected.json:") != std::string::npos)
+      out.push_back(line);
+  return out;
+}
+
+TEST(MqttReplay, TheBundledSessionOverTheBrokerDecidesAsInProcessAndAFarClientSeesItAll) {
+  Broker broker;
+  const Session session = load_session(kSession);
+  ASSERT_TRUE(session.expected);
+  mqtt::MqttBus far(broker.client("k1"));
+  kiosk::SessionCheck far_check(far, session.start);
+
+  const auto local = test::run("replay " + kSession + " --check --transcript");
+  ASSERT_EQ(local.status, 0) << local.output;
+  const auto over = test::run("replay " + kSession + " --check --transcript --bus " + broker.url("k1"));
+  ASSERT_EQ(over.status, 0) << over.output;
+  EXPECT_EQ(decisions(over.output), decisions(local.output));
+  EXPECT_GT(decisions(local.output).size(), 10u);
+
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(over.output, m, std::regex(R"(mqtt: (\d+) sent on dubravka/k1/#)"))) << over.output;
+  const std::uint64_t sent = std::stoull(m[1]);
+  EXPECT_GT(sent, 1000u);
+  for (int i = 0; i < 100 && far.mqtt_stats().received < sent; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  far.shutdown();
+  const mqtt::MqttStats st = far.mqtt_stats();
+  EXPECT_EQ(st.received, sent);
+  EXPECT_EQ(st.lost, 0u);
+  const auto results = far_check.check(*session.expected);
+  ASSERT_FALSE(results.empty());
+  std::ostringstream report;
+  EXPECT_EQ(kiosk::print_check(results, report), 0) << "seen across the broker:\n" << report.str();
+}
+
+}  // namespace
+}  // namespace dubravka
