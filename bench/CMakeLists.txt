@@ -3,6 +3,12 @@ add_executable(bench_bus bus_bench.cpp)
 target_link_libraries(bench_bus PRIVATE dubravka_core benchmark::benchmark)
 dubravka_target_defaults(bench_bus)
 
+# The bus over MQTT (issue 20): starts its own Mosquitto (the tests' broker fixture).
+add_executable(bench_mqtt mqtt_bench.cpp ${CMAKE_SOURCE_DIR}/tests/mqtt/broker.cpp)
+target_include_directories(bench_mqtt PRIVATE ${CMAKE_SOURCE_DIR}/tests/mqtt)
+target_link_libraries(bench_mqtt PRIVATE dubravka_core dubravka_mqtt benchmark::benchmark)
+dubravka_target_defaults(bench_mqtt)
+
 add_executable(bench_session session_bench.cpp)
 target_link_libraries(bench_session PRIVATE dubravka_core benchmark::benchmark)
 target_compile_definitions(bench_session PRIVATE DUBRAVKA_TEST_DATA="${CMAKE_SOURCE_DIR}/tests")

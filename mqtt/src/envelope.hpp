@@ -11,7 +11,8 @@
 namespace dubravka::mqtt {
 
 // sender: the client that sent it (its own messages come back from the broker and are skipped);
-// seq: the sender's own count of what it sent, so receivers can count what the broker lost.
+// seq: the sender's own count of what it sent at the message type's QoS, so receivers can count what
+// the broker lost.
 std::string encode_envelope(const Message& m, const std::string& sender, std::uint64_t seq);
 
 struct Envelope {

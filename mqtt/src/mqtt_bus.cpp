@@ -58,9 +58,11 @@ struct MqttBus::Impl {
   std::size_t high_water = 0;
   std::unordered_set<int> in_flight;  // message ids not yet written (QoS 0) or acknowledged (QoS 1)
   std::unordered_set<int> early;      // ids whose on_publish came before mosquitto_publish returned
-  std::uint64_t next_seq = 0;
+  // One count per QoS: the broker keeps each level's order, but a QoS 1 message waiting for its
+  // in-flight window is overtaken by QoS 0 ones sent after it.
+  std::uint64_t next_seq[2] = {0, 0};
   MqttStats stats;
-  std::map<std::string, std::uint64_t> last_seq;  // per sender
+  std::map<std::string, std::uint64_t> last_seq;  // per sender and QoS ("<sender>/<qos>")
   // Retained messages: held until take_retained(), then delivered at once; each (sender, seq) once.
   int subscribe_mid = -1;
   int marker_mid = -1;
@@ -183,7 +185,7 @@ struct MqttBus::Impl {
     std::uint64_t gap = 0;
     {
       std::lock_guard lock(mutex);
-      auto [it, first] = last_seq.try_emplace(e->sender, e->seq);
+      auto [it, first] = last_seq.try_emplace(seq_key(*e), e->seq);
       if (!first) {
         if (e->seq <= it->second) {
           ++stats.duplicates;
@@ -199,12 +201,14 @@ struct MqttBus::Impl {
     local.publish(std::move(e->message));
   }
 
+  static std::string seq_key(const Envelope& e) { return e.sender + "/" + std::to_string(qos_for(e.message.type)); }
+
   void on_retained(Envelope e) {
     {
       std::lock_guard lock(mutex);
-      auto last = last_seq.find(e.sender);
+      auto last = last_seq.find(seq_key(e));
       const bool had_live = last != last_seq.end() && e.seq <= last->second;
-      if (had_live || !retained_seen.emplace(e.sender, e.seq).second) {
+      if (had_live || !retained_seen.emplace(seq_key(e), e.seq).second) {
         ++stats.duplicates;  // again after a reconnection, or already had live
         return;
       }
@@ -226,21 +230,21 @@ struct MqttBus::Impl {
       if (done()) return;
       std::shared_ptr<const Message> m = std::move(queue.front());
       queue.pop_front();
-      const std::uint64_t seq = ++next_seq;
+      const int qos = qos_for(m->type);
+      const std::uint64_t seq = ++next_seq[qos];
       lock.unlock();
       const std::string topic = prefix + m->type;
       const std::string data = encode_envelope(*m, client_id, seq);
       const bool retain = options.retained.count(m->type) != 0;
       int mid = 0;
-      const int rc = mosquitto_publish(mosq, &mid, topic.c_str(), static_cast<int>(data.size()), data.data(),
-                                       qos_for(m->type), retain);
+      const int rc = mosquitto_publish(mosq, &mid, topic.c_str(), static_cast<int>(data.size()), data.data(), qos, retain);
       lock.lock();
       if (rc == MOSQ_ERR_SUCCESS) {
         ++stats.sent;
         // on_publish may already have run for a fast QoS 0 write; then the id must not stay behind.
         if (early.erase(mid) == 0 && connected) in_flight.insert(mid);
       } else {
-        --next_seq;  // not sent: receivers must not count it as lost
+        --next_seq[qos];  // not sent: receivers must not count it as lost
         queue.push_front(std::move(m));
         if (rc == MOSQ_ERR_NO_CONN) {
           connected = false;

@@ -173,6 +173,44 @@ TEST(Mqtt, TwoKiosksOnOneBrokerKeepTheirMessagesApart) {
   }
 }
 
+// QoS 1 messages wait for the broker's in-flight window while QoS 0 ones sent after them go ahead:
+// a burst of both arrives whole, and nothing is taken for lost or duplicated.
+TEST(Mqtt, ABurstOfMixedQosArrivesWholeWithoutFalseLosses) {
+  Broker broker;
+  MqttBus a(broker.client("k1"));
+  MqttBus b(broker.client("k1"));
+  Collector got;
+  SubscribeOptions inline_options;
+  inline_options.delivery = Delivery::Inline;
+  auto s = b.subscribe("*", got.handler(), inline_options);
+  constexpr int kCount = 3000;
+  for (int i = 0; i < kCount; ++i) {
+    if (i % 3 == 0) {
+      Utterance u;
+      u.text = std::to_string(i);
+      a.publish(sample(u, i));
+    } else {
+      MotionArea m;
+      m.activity = i;
+      a.publish(sample(m, i));
+    }
+  }
+  ASSERT_TRUE(got.wait_for(kCount, std::chrono::seconds(20))) << got.size();
+  a.shutdown();
+  b.shutdown();
+  const mqtt::MqttStats st = b.mqtt_stats();
+  EXPECT_EQ(st.received, static_cast<std::uint64_t>(kCount));
+  EXPECT_EQ(st.lost, 0u);
+  EXPECT_EQ(st.duplicates, 0u);
+  // Each QoS level in its own order.
+  int last_utterance = -1;
+  for (const Message& m : got.messages())
+    if (const auto* u = m.get<Utterance>()) {
+      EXPECT_GT(std::stoi(u->text), last_utterance);
+      last_utterance = std::stoi(u->text);
+    }
+}
+
 int mosquitto_pub(const Broker& broker, const std::string& topic, const std::string& data) {
   const std::string cmd = "mosquitto_pub -h 127.0.0.1 -p " + std::to_string(broker.port()) + " -q 1 -t '" + topic +
                           "' -m '" + data + "'";
