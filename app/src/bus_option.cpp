@@ -14,6 +14,10 @@ std::unique_ptr<Bus> make_bus(const std::string& spec, bool replay) {
   return std::make_unique<mqtt::MqttBus>(std::move(options));
 }
 
+void take_retained(Bus& bus) {
+  if (auto* m = dynamic_cast<mqtt::MqttBus*>(&bus)) m->take_retained();
+}
+
 void print_bus_transport(const Bus& bus, std::ostream& out) {
   const auto* m = dynamic_cast<const mqtt::MqttBus*>(&bus);
   if (!m) return;

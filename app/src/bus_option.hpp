@@ -13,6 +13,10 @@ namespace dubravka::app {
 // std::runtime_error with the reason when the address is malformed or the broker refuses or is away.
 std::unique_ptr<Bus> make_bus(const std::string& spec, bool replay);
 
+// On the MQTT bus: the broker's retained messages (the last users, grammar, health) published now that
+// the components have subscribed, so a restarted kiosk resumes where it was. Nothing on the local bus.
+void take_retained(Bus& bus);
+
 // One line on the MQTT traffic ("mqtt: ...") when `bus` is the MQTT bridge; nothing otherwise.
 void print_bus_transport(const Bus& bus, std::ostream& out);
 

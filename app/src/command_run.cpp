@@ -204,6 +204,7 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
     return 2;
   }
   for (const std::string& w : kiosk->warnings()) std::cerr << "dubravka run: " << w << "\n";
+  take_retained(bus);
   // Health every few seconds on the bus (and so in the event log); a stalled stage is named.
   kiosk::HealthOptions health_options;
   health_options.interval = from_seconds(config.health_interval_s);

@@ -296,6 +296,9 @@ MqttBus::MqttBus(MqttBusOptions options, MessageRegistry registry)
   });
   errno = 0;
   const int rc = mosquitto_connect(s.mosq, o.host.c_str(), o.port, o.keepalive_s);
+  if (rc == MOSQ_ERR_TLS)
+    fail("TLS with the MQTT broker at " + s.broker + " failed: its certificate is not signed by " + o.ca_file +
+         ", is not for " + o.host + ", or it has no TLS listener there");
   if (rc != MOSQ_ERR_SUCCESS)
     fail("cannot reach the MQTT broker at " + s.broker + ": " + mosquitto_reason(rc) +
          " (is mosquitto running there? see docs/mqtt.md)");
@@ -310,7 +313,8 @@ MqttBus::MqttBus(MqttBusOptions options, MessageRegistry registry)
   if (!answered || refused != 0) {
     mosquitto_disconnect(s.mosq);
     mosquitto_loop_stop(s.mosq, false);  // not forced: a cancelled thread unwinds through the logger
-    std::string why = !answered ? "no answer within " + std::to_string(o.connect_timeout.count()) + " ms"
+    std::string why = !answered ? "no answer within " + std::to_string(o.connect_timeout.count()) + " ms" +
+                                      (o.ca_file.empty() ? " (a TLS listener? then mqtts://)" : "")
                                 : std::string(mosquitto_connack_string(refused));
     if (refused == 4 || refused == 5) why += " (check the username and password, and the broker's ACL)";
     fail("the MQTT broker at " + s.broker + " refused kiosk '" + o.kiosk + "': " + why);

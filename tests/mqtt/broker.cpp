@@ -57,6 +57,12 @@ Broker::Broker(Options options) : options_(std::move(options)) {
        << "max_queued_messages 100000\n";
   // Started as root, mosquitto becomes user mosquitto, who cannot read this owner-only folder.
   if (::geteuid() == 0) conf << "user root\n";
+  if (!options_.tls_script.empty()) {
+    const std::string cmd = "sh '" + options_.tls_script + "' '" + certs().string() + "'";
+    if (std::system(cmd.c_str()) != 0) throw std::runtime_error("cannot make the test certificates: " + cmd);
+    conf << "cafile " << (certs() / "ca.crt").string() << "\ncertfile " << (certs() / "server.crt").string()
+         << "\nkeyfile " << (certs() / "server.key").string() << "\n";
+  }
   if (options_.password) {
     const std::string cmd = "mosquitto_passwd -b -c '" + (dir_ / "passwd").string() + "' '" + options_.user + "' '" +
                             options_.pass + "' >/dev/null 2>&1";
@@ -122,6 +128,7 @@ mqtt::MqttBusOptions Broker::client(const std::string& kiosk) const {
     o.username = options_.user;
     o.password = options_.pass;
   }
+  if (!options_.tls_script.empty()) o.ca_file = (certs() / "ca.crt").string();
   o.reconnect_min_s = 1;
   o.reconnect_max_s = 1;
   return o;

@@ -21,6 +21,8 @@ class Broker {
     bool password = false;  // refuse anonymous clients; one user below
     std::string user = "kiosk";
     std::string pass = "s3cret";
+    // Non-empty: TLS only, with certificates this script makes in the broker's folder (make_test_certs.sh).
+    std::string tls_script;
   };
   Broker() : Broker(Options{}) {}
   explicit Broker(Options options);
@@ -36,6 +38,7 @@ class Broker {
   mqtt::MqttBusOptions client(const std::string& kiosk) const;
   const std::filesystem::path& dir() const { return dir_; }
   std::string log() const;
+  std::filesystem::path certs() const { return dir_ / "certs"; }
 
  private:
   Options options_;

@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "broker.hpp"
+#include "cli_support.hpp"
 #include "dubravka/core/perception_messages.hpp"
 #include "dubravka/core/behaviour_messages.hpp"
 #include "dubravka/core/time.hpp"
@@ -57,6 +58,54 @@ TEST(MqttFaults, NoBrokerIsAClearError) {
   const std::string e = error_of(o);
   EXPECT_NE(e.find("cannot reach the MQTT broker at 127.0.0.1:" + std::to_string(port)), std::string::npos) << e;
   EXPECT_NE(e.find("refused"), std::string::npos) << e;  // "Connection refused"
+}
+
+TEST(MqttFaults, TlsWithTheBrokersCaAndARefusalWithAnother) {
+  Broker::Options options;
+  options.tls_script = std::string(DUBRAVKA_TEST_DATA) + "/mqtt/make_test_certs.sh";
+  options.password = true;
+  Broker broker(options);
+  {
+    MqttBus a(broker.client("k1"));
+    MqttBus b(broker.client("k1"));
+    Collector got;
+    auto s = b.subscribe("*", got.handler());
+    Utterance u;
+    u.text = "over TLS";
+    Message m;
+    m.type = std::string(Utterance::kType);
+    m.payload = std::make_shared<TypedPayload<Utterance>>(u);
+    a.publish(m);
+    ASSERT_TRUE(got.wait_for(1));
+    EXPECT_EQ(got.messages()[0].get<Utterance>()->text, "over TLS");
+  }
+  mqtt::MqttBusOptions wrong_ca = broker.client("k1");
+  wrong_ca.ca_file = (broker.certs() / "other-ca.crt").string();
+  wrong_ca.connect_timeout = std::chrono::milliseconds(1500);
+  const std::string e = error_of(wrong_ca);
+  EXPECT_NE(e.find("TLS with the MQTT broker at 127.0.0.1:" + std::to_string(broker.port()) + " failed"), std::string::npos) << e;
+  mqtt::MqttBusOptions plain = broker.client("k1");
+  plain.ca_file.clear();  // no TLS to a TLS listener
+  plain.connect_timeout = std::chrono::milliseconds(1500);
+  const std::string p = error_of(plain);
+  EXPECT_NE(p.find("refused kiosk 'k1'"), std::string::npos) << p;
+
+}
+
+TEST(MqttFaults, TheCommandLineSaysWhyItCannotUseTheBus) {
+  int port = 0;
+  {
+    Broker broker;
+    port = broker.port();
+  }
+  const std::string session = std::string(DUBRAVKA_TEST_DATA) + "/recorded_sessions/welcome_second_visitor";
+  const auto away = test::run("replay " + session + " --bus mqtt://127.0.0.1:" + std::to_string(port) + "/k1");
+  EXPECT_EQ(away.status, 2) << away.output;
+  EXPECT_NE(away.output.find("dubravka replay: --bus: cannot reach the MQTT broker at 127.0.0.1:" + std::to_string(port)),
+            std::string::npos) << away.output;
+  const auto bad = test::run("run --session " + session + " --headless --bus mqtt://127.0.0.1/two/levels");
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("bad bus address 'mqtt://127.0.0.1/two/levels'"), std::string::npos) << bad.output;
 }
 
 // The broker goes away for a second under a steady stream and comes back: both clients reconnect, and
