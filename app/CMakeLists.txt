@@ -7,6 +7,7 @@ dubravka_module(dubravka_app
     src/command_chat.cpp
     src/command_eval_dialogue.cpp
     src/command_check.cpp
+    src/command_component.cpp
     src/command_perceive.cpp
     src/command_play.cpp
     src/play_frame_setup.cpp

@@ -3,12 +3,18 @@
 // and agent action of expected.json.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
 #include <regex>
 #include <thread>
 
 #include "broker.hpp"
 #include "cli_support.hpp"
+#include "dubravka/core/event_log.hpp"
 #include "dubravka/core/session.hpp"
+#include "dubravka/core/behaviour_messages.hpp"
 #include "dubravka/kiosk/session_check.hpp"
 
 namespace dubravka {
@@ -36,6 +42,19 @@ TEST(MqttReplay, TheBundledSessionOverTheBrokerDecidesAsInProcessAndAFarClientSe
   mqtt::MqttBus far(broker.client("k1"));
   kiosk::SessionCheck far_check(far, session.start);
 
+  // A third process records what crosses the broker (`dubravka component log`).
+  const std::filesystem::path events = broker.dir() / "far-events.jsonl";
+  const pid_t logger = ::fork();
+  ASSERT_GE(logger, 0);
+  if (logger == 0) {
+    const std::string url = broker.url("k1");
+    ::execl(DUBRAVKA_DUBRAVKA_EXE, "dubravka", "component", "log", "--bus", url.c_str(), "--log", events.c_str(),
+            "--idle", "3", "--seconds", "110", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  for (int i = 0; i < 200 && !std::filesystem::exists(events); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_TRUE(std::filesystem::exists(events)) << "dubravka component log did not start";
+
   const auto local = test::run("replay " + kSession + " --check --transcript");
   ASSERT_EQ(local.status, 0) << local.output;
   const auto over = test::run("replay " + kSession + " --check --transcript --bus " + broker.url("k1"));
@@ -56,6 +75,20 @@ TEST(MqttReplay, TheBundledSessionOverTheBrokerDecidesAsInProcessAndAFarClientSe
   ASSERT_FALSE(results.empty());
   std::ostringstream report;
   EXPECT_EQ(kiosk::print_check(results, report), 0) << "seen across the broker:\n" << report.str();
+
+  int status = 0;
+  ASSERT_EQ(::waitpid(logger, &status, 0), logger);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+  const MessageRegistry registry = MessageRegistry::with_core_types();
+  EventLogReader reader(events, registry);
+  std::uint64_t logged = 0, utterances = 0;
+  while (auto message = reader.next()) {
+    ++logged;
+    utterances += message->get<Utterance>() != nullptr;
+  }
+  EXPECT_TRUE(reader.problems().empty());
+  EXPECT_EQ(logged, sent);
+  EXPECT_GE(utterances, 4u);
 }
 
 }  // namespace
