@@ -5,5 +5,6 @@ dubravka_module(dubravka_mqtt
     src/bus_url.cpp
     src/envelope.cpp
     src/mqtt_bus.cpp
+    src/mqtt_network.cpp
   PUBLIC_DEPS dubravka_core
   PRIVATE_DEPS PkgConfig::MOSQUITTO spdlog::spdlog nlohmann_json::nlohmann_json)
