@@ -64,12 +64,22 @@ MqttBus::MqttBus(MqttBusOptions options, MessageRegistry registry)
          " (is mosquitto running there? see docs/mqtt.md)");
   if (mosquitto_loop_start(s.mosq) != MOSQ_ERR_SUCCESS) fail("MQTT bus: cannot start the network thread");
   std::unique_lock lock(s.mutex);
-  const bool answered = s.changed.wait_for(lock, o.connect_timeout, [&] { return s.connected || s.refused != 0; });
+  const bool answered =
+      s.changed.wait_for(lock, o.connect_timeout, [&] { return s.connected || s.refused != 0 || s.closed_early != 0; });
   const int refused = s.refused;
+  const int closed_early = s.closed_early;
   // Then the retained messages (until our marker is back), so take_retained() finds them all.
   if (s.connected && !s.changed.wait_for(lock, o.connect_timeout, [&] { return s.synced; }))
     spdlog::warn("MQTT: {} did not get its retained messages from {} in time", s.client_id, s.broker);
   lock.unlock();
+  if (closed_early != 0) {  // e.g. a TLS handshake that failed after the TCP connection
+    mosquitto_disconnect(s.mosq);
+    mosquitto_loop_stop(s.mosq, false);
+    fail(o.ca_file.empty() ? "the MQTT broker at " + s.broker + " closed the connection before answering (" +
+                                 mosquitto_reason(closed_early) + "; a TLS listener? then mqtts://)"
+                           : "TLS with the MQTT broker at " + s.broker + " failed (" + mosquitto_reason(closed_early) +
+                                 "): its certificate is not signed by " + o.ca_file + " or is not for " + o.host);
+  }
   if (!answered || refused != 0) {
     mosquitto_disconnect(s.mosq);
     mosquitto_loop_stop(s.mosq, false);  // not forced: a cancelled thread unwinds through the logger
@@ -142,15 +152,25 @@ void MqttBus::shutdown() {
     std::unique_lock lock(s.mutex);
     s.stopping = true;
     s.changed.notify_all();
-    // A broker that is away gets a few seconds to come back for what is still queued.
-    s.changed.wait_for(lock, std::chrono::seconds(3), [&] { return s.queue.empty(); });
+    // What is queued is sent while the broker is there (up to 30 s on a loaded machine); a broker that
+    // is away gets 3 s to come back for it.
+    for (int waited_ms = 0, away_ms = 0; !s.queue.empty() && waited_ms < 30000 && away_ms < 3000; waited_ms += 100) {
+      s.changed.wait_for(lock, std::chrono::milliseconds(100));
+      away_ms = s.connected ? 0 : away_ms + 100;
+    }
     s.abandon = true;
   }
   s.changed.notify_all();
   if (s.sender.joinable()) s.sender.join();
   {
     std::unique_lock lock(s.mutex);
-    s.changed.wait_for(lock, std::chrono::seconds(2), [&] { return s.in_flight.empty() || !s.connected; });
+    // Then what libmosquitto holds: QoS 0 not yet written, QoS 1 not yet acknowledged.
+    s.changed.wait_for(lock, std::chrono::seconds(10), [&] { return s.in_flight.empty() || !s.connected; });
+    if (!s.in_flight.empty()) {
+      s.stats.unconfirmed += s.in_flight.size();
+      spdlog::warn("MQTT: {} message(s) unconfirmed by the broker {} at shutdown", s.in_flight.size(), s.broker);
+      s.in_flight.clear();
+    }
     if (!s.queue.empty()) {
       s.stats.queue_dropped += s.queue.size();
       spdlog::warn("MQTT: {} message(s) never sent: the broker {} is away", s.queue.size(), s.broker);

@@ -42,6 +42,7 @@ struct MqttBus::Impl {
   bool connected = false;
   bool ever_connected = false;
   int refused = 0;         // CONNACK code of a refusal
+  int closed_early = 0;    // the first connection closed before CONNACK: libmosquitto's reason
   bool stopping = false;   // shutting down: the sender thread ends once the queue is empty...
   bool abandon = false;    // ...or at once (the broker stayed away)
   std::deque<std::shared_ptr<const Message>> queue;

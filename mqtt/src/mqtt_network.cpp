@@ -39,7 +39,11 @@ void MqttBus::Impl::on_disconnect(int rc) {
   std::uint64_t unconfirmed = 0;
   {
     std::lock_guard lock(mutex);
-    if (!connected) return;
+    if (!ever_connected && refused == 0 && closed_early == 0) closed_early = rc == 0 ? MOSQ_ERR_CONN_LOST : rc;
+    if (!connected) {
+      changed.notify_all();
+      return;
+    }
     connected = false;
     ++stats.disconnects;
     unconfirmed = in_flight.size();

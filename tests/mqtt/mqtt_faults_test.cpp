@@ -88,7 +88,9 @@ TEST(MqttFaults, TlsWithTheBrokersCaAndARefusalWithAnother) {
   plain.ca_file.clear();  // no TLS to a TLS listener
   plain.connect_timeout = std::chrono::milliseconds(1500);
   const std::string p = error_of(plain);
-  EXPECT_NE(p.find("refused kiosk 'k1'"), std::string::npos) << p;
+  EXPECT_NE(p.find("the MQTT broker at 127.0.0.1:" + std::to_string(broker.port()) + " closed the connection before answering"),
+            std::string::npos) << p;
+  EXPECT_NE(p.find("mqtts://"), std::string::npos) << p;
 
 }
 
