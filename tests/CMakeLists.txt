@@ -33,6 +33,7 @@ if(DUBRAVKA_SANITIZE MATCHES "thread")
   # The MQTT bus's threads (network loop, sender, local delivery) against a real broker.
   add_executable(mqtt_concurrency_tests mqtt/broker.cpp mqtt/mqtt_bus_test.cpp mqtt/mqtt_faults_test.cpp)
   target_link_libraries(mqtt_concurrency_tests PRIVATE dubravka_core dubravka_mqtt GTest::gtest GTest::gtest_main)
+  target_compile_definitions(mqtt_concurrency_tests PRIVATE DUBRAVKA_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}")
   dubravka_target_defaults(mqtt_concurrency_tests)
   gtest_discover_tests(mqtt_concurrency_tests TEST_PREFIX "tsan." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endif()

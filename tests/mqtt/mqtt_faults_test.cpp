@@ -5,7 +5,6 @@
 #include <thread>
 
 #include "broker.hpp"
-#include "cli_support.hpp"
 #include "dubravka/core/perception_messages.hpp"
 #include "dubravka/core/behaviour_messages.hpp"
 #include "dubravka/core/time.hpp"
@@ -92,22 +91,6 @@ TEST(MqttFaults, TlsWithTheBrokersCaAndARefusalWithAnother) {
             std::string::npos) << p;
   EXPECT_NE(p.find("mqtts://"), std::string::npos) << p;
 
-}
-
-TEST(MqttFaults, TheCommandLineSaysWhyItCannotUseTheBus) {
-  int port = 0;
-  {
-    Broker broker;
-    port = broker.port();
-  }
-  const std::string session = std::string(DUBRAVKA_TEST_DATA) + "/recorded_sessions/welcome_second_visitor";
-  const auto away = test::run("replay " + session + " --bus mqtt://127.0.0.1:" + std::to_string(port) + "/k1");
-  EXPECT_EQ(away.status, 2) << away.output;
-  EXPECT_NE(away.output.find("dubravka replay: --bus: cannot reach the MQTT broker at 127.0.0.1:" + std::to_string(port)),
-            std::string::npos) << away.output;
-  const auto bad = test::run("run --session " + session + " --headless --bus mqtt://127.0.0.1/two/levels");
-  EXPECT_EQ(bad.status, 2) << bad.output;
-  EXPECT_NE(bad.output.find("bad bus address 'mqtt://127.0.0.1/two/levels'"), std::string::npos) << bad.output;
 }
 
 // The broker goes away for a second under a steady stream and comes back: both clients reconnect, and

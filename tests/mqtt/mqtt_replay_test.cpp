@@ -1,6 +1,6 @@
 // The bundled recorded session replayed with its bus over MQTT: the run decides what the in-process
 // run decides, and a second process on the broker, seeing only what crossed it, finds every situation
-// and agent action of expected.json.
+// and agent action of expected.json. And the command line's errors about the bus.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -33,6 +33,22 @@ std::vector<std::string> decisions(const std::string& output) {
         line.find("expected.json:") != std::string::npos)
       out.push_back(line);
   return out;
+}
+
+TEST(MqttCli, TheCommandLineSaysWhyItCannotUseTheBus) {
+  int port = 0;
+  {
+    Broker broker;
+    port = broker.port();
+  }
+  const std::string& session = kSession;
+  const auto away = test::run("replay " + session + " --bus mqtt://127.0.0.1:" + std::to_string(port) + "/k1");
+  EXPECT_EQ(away.status, 2) << away.output;
+  EXPECT_NE(away.output.find("dubravka replay: --bus: cannot reach the MQTT broker at 127.0.0.1:" + std::to_string(port)),
+            std::string::npos) << away.output;
+  const auto bad = test::run("run --session " + session + " --headless --bus mqtt://127.0.0.1/two/levels");
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("bad bus address 'mqtt://127.0.0.1/two/levels'"), std::string::npos) << bad.output;
 }
 
 TEST(MqttReplay, TheBundledSessionOverTheBrokerDecidesAsInProcessAndAFarClientSeesItAll) {
