@@ -5,8 +5,13 @@ include(GoogleTest)
 # cannot name (or be told to ignore) the allocations it keeps; leak checking is off for those tests only
 # (ASan and UBSan still check every access).
 set(DUBRAVKA_GL_TEST_ENV "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+# TIMEOUT: seconds per test (default 120); the recorded sessions' real-pipeline replays take longer on a
+# loaded 2-core machine, which is no fault of theirs.
 function(dubravka_test name)
-  cmake_parse_arguments(T "GL_DRIVER" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(T "GL_DRIVER" "TIMEOUT" "SOURCES;DEPS" ${ARGN})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 120)
+  endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
@@ -15,9 +20,9 @@ function(dubravka_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
   dubravka_target_defaults(${name} <gtest/gtest.h>)
   if(T_GL_DRIVER)
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 ENVIRONMENT "${DUBRAVKA_GL_TEST_ENV}")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${T_TIMEOUT} ENVIRONMENT "${DUBRAVKA_GL_TEST_ENV}")
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${T_TIMEOUT})
   endif()
 endfunction()
 
@@ -51,9 +56,16 @@ dubravka_test(core_tests
   DEPS dubravka_core dubravka_app)
 
 dubravka_test(app_tests
-  SOURCES app/cli_test.cpp app/kiosk_test.cpp app/replay_check_test.cpp app/conversation_test.cpp app/view_test.cpp app/session_builder_test.cpp
+  SOURCES app/cli_test.cpp app/kiosk_test.cpp app/replay_check_test.cpp app/conversation_test.cpp app/view_test.cpp
   DEPS dubravka_core dubravka_app)
 add_dependencies(app_tests dubravka)
+
+# Every recorded session replayed through the real pipeline: the tour takes minutes of wall time under load.
+dubravka_test(session_tests
+  SOURCES app/session_builder_test.cpp
+  DEPS dubravka_core dubravka_app
+  TIMEOUT 300)
+add_dependencies(session_tests dubravka)
 
 # The kiosk's session checks and timeline page (the browser test runs headless Chromium; skipped without it).
 dubravka_test(kiosk_timeline_tests
