@@ -105,7 +105,7 @@ int run_realize(const std::vector<std::string>& args, const PoseOutOptions& pose
   realizer.add_observer([](const Feedback& f) { std::cout << f.xml << "\n"; });
   std::unique_ptr<speech::SpeechPlayer> speaker;
   if (*mode != speech::TimingMode::Estimated || speaks)
-    speaker = std::make_unique<speech::SpeechPlayer>(realizer, speech::SpeechPlayer::Options{voice, *mode, !speech_options.audio_out.empty(), {}}, speech_cache);
+    speaker = std::make_unique<speech::SpeechPlayer>(realizer, speech::SpeechPlayer::Options{voice, *mode, !speech_options.audio_out.empty()}, speech_cache);
 
   std::unique_ptr<motion::PoseRecorder> poses;
   if (!pose_out.path.empty()) {

@@ -89,7 +89,7 @@ Realization realize_for_playback(const std::string& bml_file, const PlayOptions&
     ++out.feedback_count;
     if (f.kind == "warningFeedback") out.warnings.push_back(f.xml);
   });
-  speech::SpeechPlayer speaker(realizer, speech::SpeechPlayer::Options{voice, speech::TimingMode::Exact, true, {}}, cache);
+  speech::SpeechPlayer speaker(realizer, speech::SpeechPlayer::Options{voice, speech::TimingMode::Exact, true}, cache);
   engine.set_channel_source(speech::mouth_channels(speaker));
 
   std::map<std::string, std::size_t> span_of;  // "block:id" -> index in out.spans

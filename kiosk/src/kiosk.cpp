@@ -33,8 +33,8 @@ struct Kiosk::Stages {
       realizer::speech::Voice voice;
       voice.name = options.voice;
       player = std::make_unique<realizer::speech::SpeechPlayer>(
-          realizer, realizer::speech::SpeechPlayer::Options{voice, mode_of(options.timing), options.keep_audio, options.fail_utterances},
-          speech_cache);
+          realizer, realizer::speech::SpeechPlayer::Options{voice, mode_of(options.timing), options.keep_audio}, speech_cache);
+      player->fail_utterances(options.fail_utterances);
       // The agent's voice on the bus: the ASR uses it to tell the loudspeaker from a visitor.
       player->attach(bus, clock);
       if (options.play_audio) {

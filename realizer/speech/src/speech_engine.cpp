@@ -190,7 +190,7 @@ void SpeechPlayer::start_speech(const std::string& block, const std::string& beh
     Voice voice = options_.voice;
     if (auto v = spec->attributes.find("voice"); v != spec->attributes.end() && !v->second.empty()) voice.name = v->second;
     const int n = ++tts_utterances_;
-    const auto& fail = options_.fail_utterances;
+    const auto& fail = fail_utterances_;
     if (std::find(fail.begin(), fail.end(), n) != fail.end())
       s.synthesis = std::make_shared<const Synthesis>(
           Tts::instance().say_words(spec->words, {}, voice, [](const std::int16_t*, std::size_t) { return false; }));

@@ -102,9 +102,6 @@ class SpeechPlayer {
     Voice voice;
     TimingMode mode = TimingMode::Exact;
     bool keep_timeline = false;  // mix every utterance into one buffer on the realizer's time base (for WAV output)
-    // Fault injection (operations tests, drills): the synthesis of these utterances (1 = the first TTS
-    // speech started) is stopped by its audio consumer at the first audio, as a dying sound path would.
-    std::vector<int> fail_utterances;
   };
   // Watches `realizer` for speech starts. `cache` should be the one the realizer's timing provider uses.
   // A speech whose synthesis fails is not played: the realizer reports it (warningFeedback of type
@@ -115,6 +112,9 @@ class SpeechPlayer {
   SpeechPlayer& operator=(const SpeechPlayer&) = delete;
 
   void set_output(AudioOutput* output) { output_ = output; }  // live playback (may be null)
+  // Fault injection (operations tests, drills): the synthesis of these utterances (1 = the first TTS
+  // speech started) is stopped by its audio consumer at the first audio, as a dying sound path would.
+  void fail_utterances(std::vector<int> numbers) { fail_utterances_ = std::move(numbers); }
   void attach(Bus& bus, Clock& clock);                         // publishes output.audio.block
 
   // For the motion side: the mouth at realizer global time t (silence when nobody speaks).
@@ -139,6 +139,7 @@ class SpeechPlayer {
   std::vector<std::string> warnings_;
   AudioBuffer timeline_;
   int tts_utterances_ = 0;
+  std::vector<int> fail_utterances_;
 };
 
 }  // namespace dubravka::realizer::speech
