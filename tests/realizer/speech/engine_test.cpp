@@ -28,7 +28,7 @@ Run realize(const std::vector<std::string>& words, std::size_t mark, TimingMode 
   RealizerOptions options;
   options.epoch = TimePoint{};
   Realizer realizer(clock, *timing, options);
-  SpeechPlayer player(realizer, {voice, mode, false, {}}, cache);
+  SpeechPlayer player(realizer, {voice, mode, false}, cache);
   Run r;
   realizer.add_observer([&](const Feedback& f) {
     if (f.kind == "syncPointProgress" && f.id == "bml1:g1:stroke") r.stroke = f.global_time;
@@ -123,7 +123,7 @@ TEST(SpeechPlayer, RecordedSpeechUsesTheFileAndItsMarks) {
   RealizerOptions options;
   options.epoch = TimePoint{};
   Realizer realizer(clock, *timing, options);
-  SpeechPlayer player(realizer, {Voice{}, TimingMode::Exact, true, {}}, cache);
+  SpeechPlayer player(realizer, {Voice{}, TimingMode::Exact, true}, cache);
   double mark = -1;
   realizer.add_observer([&](const Feedback& f) {
     if (f.id == "bml1:s1:p") mark = f.global_time;
@@ -153,7 +153,7 @@ TEST(SpeechPlayer, UnreadableRecordingIsAWarningNotACrash) {
   RealizerOptions options;
   options.epoch = TimePoint{};
   Realizer realizer(clock, *timing, options);
-  SpeechPlayer player(realizer, {Voice{}, TimingMode::Exact, true, {}}, cache);
+  SpeechPlayer player(realizer, {Voice{}, TimingMode::Exact, true}, cache);
   realizer.submit(bml);
   while (auto next = realizer.next_event_time()) {
     clock.set(*next);
