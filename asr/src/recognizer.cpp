@@ -102,6 +102,19 @@ struct Recognizer::Impl {
   std::vector<CommonWord> general; // common words with a pronunciation (built on first use)
   bool has_lm = false;
   int generation = 0;
+  // Each distinct grammar's searches, made once: pocketsphinx 5prealpha never frees what
+  // ps_set_jsgf_string parsed (about 33 KB a grammar), and a kiosk goes back and forth between a few
+  // dialogue states all day (the tour has four). Bounded: past kMaxPrepared the least recently used goes.
+  struct Prepared {
+    std::vector<Pass> passes;
+    std::string kws;
+    std::set<std::string> anchors;
+    std::uint64_t used = 0;
+  };
+  static constexpr std::size_t kMaxPrepared = 8;
+  std::map<std::string, Prepared> prepared;
+  std::string current;  // the key of the grammar in force
+  std::uint64_t uses = 0;
   std::vector<std::pair<std::string, std::string>> added;
   std::multimap<std::string, std::string> extra;
 
@@ -355,7 +368,30 @@ void Recognizer::set_grammar(const RecognitionGrammar& grammar) {
       throw InputError(diag);
     }
   }
-  // New searches under fresh names; the old ones are dropped only once everything is in place.
+  std::string key = grammar.jsgf;
+  for (const auto& list : {grammar.keywords, grammar.sentences}) {
+    key += '\x1e';
+    for (const auto& item : list) key += item + '\x1f';
+  }
+  auto in_force = [&](const Impl::Prepared& p) {
+    d.passes = p.passes;
+    d.kws_search = p.kws;
+    d.anchors = p.anchors;
+    d.fixed_sentences.clear();
+    for (auto& sentence : grammar.sentences)
+      if (sentence.find('*') == std::string::npos) d.fixed_sentences.insert(sentence);
+    d.open_vocabulary = !grammar.sentences.empty() && full && full->has_repetition();
+    d.current = key;
+    d.grammar_name = grammar.name;
+    d.has_grammar = true;
+  };
+  if (auto known = d.prepared.find(key); known != d.prepared.end()) {
+    known->second.used = ++d.uses;
+    in_force(known->second);
+    take_errors();
+    return;
+  }
+  // New searches under fresh names; what is in force changes only once everything is in place.
   const std::string gen = std::to_string(++d.generation);
   std::vector<Pass> passes;
   // A search takes its word insertion penalty from the configuration when it is created.
@@ -425,22 +461,24 @@ void Recognizer::set_grammar(const RecognitionGrammar& grammar) {
       if (rc < 0) throw InputError(Diagnostic{source, 0, 0, "pocketsphinx refused the keyword list: " + take_errors()});
       created.push_back(kws);
     }
-    // Drop the previous generation.
-    for (auto& p : d.passes) ps_unset_search(d.ps, p.search.c_str());
-    if (!d.kws_search.empty()) ps_unset_search(d.ps, d.kws_search.c_str());
-    d.passes = std::move(passes);
-    d.kws_search = kws;
-    d.anchors = std::move(anchors);
-    d.fixed_sentences.clear();
-    for (auto& sentence : grammar.sentences)
-      if (sentence.find('*') == std::string::npos) d.fixed_sentences.insert(sentence);
-    d.open_vocabulary = !grammar.sentences.empty() && full && full->has_repetition();
+    // Too many distinct grammars (a script that makes them up as it goes): the least recently used goes.
+    if (d.prepared.size() >= Impl::kMaxPrepared) {
+      auto oldest = d.prepared.end();
+      for (auto it = d.prepared.begin(); it != d.prepared.end(); ++it)
+        if (it->first != d.current && (oldest == d.prepared.end() || it->second.used < oldest->second.used)) oldest = it;
+      if (oldest != d.prepared.end()) {
+        for (auto& p : oldest->second.passes) ps_unset_search(d.ps, p.search.c_str());
+        if (!oldest->second.kws.empty()) ps_unset_search(d.ps, oldest->second.kws.c_str());
+        d.prepared.erase(oldest);
+      }
+    }
+    Impl::Prepared& made = d.prepared[key];
+    made = {std::move(passes), kws, std::move(anchors), ++d.uses};
+    in_force(made);
   } catch (...) {
     for (auto& n : created) ps_unset_search(d.ps, n.c_str());
     throw;
   }
-  d.grammar_name = grammar.name;
-  d.has_grammar = true;
   take_errors();
 }
 

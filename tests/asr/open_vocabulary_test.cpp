@@ -2,6 +2,8 @@
 // the kiosk's recognition for a dialogue state outside the kiosk (kiosk::state_recognition).
 #include <gtest/gtest.h>
 
+#include <malloc.h>
+
 #include <set>
 #include <sstream>
 
@@ -113,4 +115,26 @@ TEST(StateRecognition, BadStatesAndContextsAreNamed) {
   auto g = kiosk::state_recognition(kScript, "Tour", {"left: yes"});
   // the tour's first sight opens the walls' topic: "where" questions about them are heard there
   EXPECT_NE(g.jsgf.find("where <word>+"), std::string::npos);
+}
+
+// A kiosk goes back and forth between its dialogue states all day: each distinct grammar becomes
+// pocketsphinx searches once (pocketsphinx 5prealpha never frees a JSGF grammar it parsed, ~33 KB each),
+// and coming back to a state decodes as the first time.
+TEST(OpenVocabulary, GoingBackToAStateReusesItsSearchesAndHearsTheSame) {
+  const auto tour = kiosk::state_recognition(kScript, "Tour");
+  const auto first_time = kiosk::state_recognition(kScript, "FirstTime");
+  Listener listener;
+  listener.set_grammar(tour);
+  const Samples audio = question("how long are the walls");
+  const std::string first = heard(listener, audio);
+  listener.set_grammar(first_time);
+  listener.set_grammar(tour);
+  const std::size_t before = mallinfo2().uordblks;
+  for (int i = 0; i < 40; ++i) {
+    listener.set_grammar(first_time);
+    listener.set_grammar(tour);
+  }
+  const std::size_t after = mallinfo2().uordblks;
+  EXPECT_LT(after, before + 256 * 1024) << "80 grammar changes kept " << (after - before) / 1024 << " KB";
+  EXPECT_EQ(heard(listener, audio), first);
 }
