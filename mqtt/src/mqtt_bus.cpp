@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <string_view>
 
 #include <spdlog/spdlog.h>
 
@@ -51,6 +52,18 @@ MqttBus::MqttBus(MqttBusOptions options, MessageRegistry registry)
     static_cast<Impl*>(p)->on_subscribe(mid);
   });
   mosquitto_publish_callback_set(s.mosq, [](mosquitto*, void* p, int mid) { static_cast<Impl*>(p)->on_publish(mid); });
+  // A TLS handshake that fails on the network thread (a certificate not signed by our CA) reaches no
+  // callback but the log in libmosquitto 2.0: taken as the connection closed early, as it is.
+  mosquitto_log_callback_set(s.mosq, [](mosquitto*, void* p, int level, const char* text) {
+    if (!(level & MOSQ_LOG_ERR) || !text || std::string_view(text).find("OpenSSL Error") == std::string_view::npos) return;
+    auto& impl = *static_cast<Impl*>(p);
+    {
+      std::lock_guard lock(impl.mutex);
+      if (impl.ever_connected || impl.closed_early != 0) return;
+      impl.closed_early = MOSQ_ERR_TLS;
+    }
+    impl.changed.notify_all();
+  });
   mosquitto_message_callback_set(s.mosq, [](mosquitto*, void* p, const mosquitto_message* m) {
     if (m) static_cast<Impl*>(p)->on_message(*m);
   });
