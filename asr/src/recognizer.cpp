@@ -3,6 +3,8 @@
 
 #include <pocketsphinx.h>
 #include <sphinxbase/err.h>
+#include <sphinxbase/fsg_model.h>
+#include <sphinxbase/jsgf.h>
 #include <time.h>
 
 #include <algorithm>
@@ -336,6 +338,27 @@ void add_language_model(Recognizer::Impl& d, const std::string& search, const st
 
 }  // namespace
 
+namespace {
+
+// What ps_set_jsgf_string does, and then frees the parsed grammar: Debian's pocketsphinx
+// (0.8+5prealpha) never does (upstream fixed it later), about 33 KB lost per grammar.
+int set_jsgf(ps_decoder_t* ps, const std::string& name, const std::string& text) {
+  jsgf_t* jsgf = jsgf_parse_string(text.c_str(), nullptr);
+  if (!jsgf) return -1;
+  int result = -1;
+  if (jsgf_rule_t* rule = jsgf_get_public_rule(jsgf)) {
+    fsg_model_t* fsg = jsgf_build_fsg(jsgf, rule, ps_get_logmath(ps), cmd_ln_float32_r(ps_get_config(ps), "-lw"));
+    if (fsg) {
+      result = ps_set_fsg(ps, name.c_str(), fsg);  // the search keeps its own reference
+      fsg_model_free(fsg);
+    }
+  }
+  jsgf_grammar_free(jsgf);
+  return result;
+}
+
+}  // namespace
+
 void Recognizer::set_grammar(const RecognitionGrammar& grammar) {
   auto& d = *impl_;
   if (grammar.jsgf.empty() && grammar.keywords.empty())
@@ -397,7 +420,7 @@ void Recognizer::set_grammar(const RecognitionGrammar& grammar) {
   // A search takes its word insertion penalty from the configuration when it is created.
   auto add_jsgf = [&](const std::string& name, const std::string& text, double wip) {
     cmd_ln_set_float_r(ps_get_config(d.ps), "-wip", wip);
-    if (ps_set_jsgf_string(d.ps, name.c_str(), text.c_str()) < 0) {
+    if (set_jsgf(d.ps, name, text) < 0) {
       std::string why = take_errors();
       throw InputError(Diagnostic{source, 0, 0, "pocketsphinx refused the grammar" + (why.empty() ? std::string() : ": " + why)});
     }
