@@ -234,9 +234,58 @@ void Endpointer::analyse(std::int64_t g, std::vector<EndpointEvent>& out) {
         if (frame[c]) ch.level_sum += frame[c]->level;
         ch.margin_sum += margin;
       }
-      if (g - ch.last_speech >= end_frames || g - ch.start_frame + 1 >= max_frames) end_utterance(static_cast<int>(c), ch.last_speech, out);
+      if (g - ch.last_speech >= end_frames || g - ch.start_frame + 1 >= max_frames) {
+        end_utterance(static_cast<int>(c), ch.last_speech, out);
+      } else if (options_.speculate_after > 0 && g - ch.last_speech == frames_of(options_.speculate_after) &&
+                 ch.speech_frames * 0.01 >= options_.min_speech) {
+        EndpointEvent e;
+        e.kind = EndpointEvent::Kind::Tentative;
+        e.channel = static_cast<int>(c);
+        e.time = frame_time(g + 1);
+        e.utterance = utterance_of(ch, static_cast<int>(c), ch.last_speech, ch.audio);
+        e.utterance->collided = ch.collided || overlap_with_others(static_cast<int>(c), ch.last_speech, nullptr) >= options_.collision_overlap;
+        out.push_back(std::move(e));
+      }
     }
   }
+}
+
+// Simultaneous own speech on the other channels during channel c's utterance (up to end_frame): the
+// largest overlap among those that reach collision_overlap, who they are added to *who.
+double Endpointer::overlap_with_others(int c, std::int64_t end_frame, std::vector<int>* who) const {
+  const auto& ch = channels_[static_cast<std::size_t>(c)];
+  double overlap = 0;
+  for (std::size_t o = 0; o < channels_.size(); ++o) {
+    if (static_cast<int>(o) == c) continue;
+    int both = 0;
+    for (auto& [g, is_own] : channels_[o].own)
+      if (is_own && g >= ch.start_frame && g <= end_frame) ++both;
+    if (both * 0.01 >= options_.collision_overlap) {
+      overlap = std::max(overlap, both * 0.01);
+      if (who) who->push_back(static_cast<int>(o));
+    }
+  }
+  return overlap;
+}
+
+// The utterance of channel c ending with frame end_frame: the lead-in, the speech and a short tail.
+Utterance Endpointer::utterance_of(const Channel& ch, int c, std::int64_t end_frame, std::vector<std::int16_t> audio) const {
+  Utterance u;
+  u.channel = c;
+  u.microphone = ch.microphone;
+  u.area = ch.area;
+  u.start = frame_time(ch.start_frame);
+  u.end = frame_time(end_frame + 1);
+  u.lead_in = ch.lead_in;
+  const std::int64_t first_frame = ch.start_frame - static_cast<std::int64_t>(std::lround(ch.lead_in * 100));
+  const std::int64_t keep_until = std::min<std::int64_t>(end_frame + frames_of(options_.tail), first_frame + static_cast<std::int64_t>(audio.size() / kFrameSamples) - 1);
+  const std::size_t keep = static_cast<std::size_t>(std::max<std::int64_t>(0, keep_until - first_frame + 1)) * kFrameSamples;
+  audio.resize(std::min(keep, audio.size()));
+  u.samples = std::move(audio);
+  u.speech_seconds = ch.speech_frames * 0.01;
+  u.mean_level_db = ch.speech_frames > 0 ? ch.level_sum / ch.speech_frames : -120;
+  u.level_margin_db = ch.speech_frames > 0 ? ch.margin_sum / ch.speech_frames : 0;
+  return u;
 }
 
 void Endpointer::end_utterance(int c, std::int64_t end_frame, std::vector<EndpointEvent>& out) {
@@ -249,19 +298,8 @@ void Endpointer::end_utterance(int c, std::int64_t end_frame, std::vector<Endpoi
   end.time = frame_time(end_frame + 1);
   out.push_back(end);
   const double speech = ch.speech_frames * 0.01;
-  // Simultaneous own speech on another channel during this utterance.
-  double overlap = 0;
   std::vector<int> who{c};
-  for (std::size_t o = 0; o < channels_.size(); ++o) {
-    if (static_cast<int>(o) == c) continue;
-    int both = 0;
-    for (auto& [g, is_own] : channels_[o].own)
-      if (is_own && g >= ch.start_frame && g <= end_frame) ++both;
-    if (both * 0.01 >= options_.collision_overlap) {
-      overlap = std::max(overlap, both * 0.01);
-      who.push_back(static_cast<int>(o));
-    }
-  }
+  const double overlap = overlap_with_others(c, end_frame, &who);
   if (who.size() > 1 && speech >= options_.min_speech) {
     ch.collided = true;
     const bool already = last_collision_end_ >= ch.start_frame;
@@ -281,22 +319,7 @@ void Endpointer::end_utterance(int c, std::int64_t end_frame, std::vector<Endpoi
     last_collision_end_ = std::max(last_collision_end_, end_frame);
   }
   if (speech >= options_.min_speech) {
-    Utterance u;
-    u.channel = c;
-    u.microphone = ch.microphone;
-    u.area = ch.area;
-    u.start = frame_time(ch.start_frame);
-    u.end = frame_time(end_frame + 1);
-    u.lead_in = ch.lead_in;
-    // Keep the lead-in, the speech and a short tail.
-    const std::int64_t first_frame = ch.start_frame - static_cast<std::int64_t>(std::lround(ch.lead_in * 100));
-    const std::int64_t keep_until = std::min<std::int64_t>(end_frame + frames_of(options_.tail), first_frame + static_cast<std::int64_t>(ch.audio.size() / kFrameSamples) - 1);
-    const std::size_t keep = static_cast<std::size_t>(std::max<std::int64_t>(0, keep_until - first_frame + 1)) * kFrameSamples;
-    ch.audio.resize(std::min(keep, ch.audio.size()));
-    u.samples = std::move(ch.audio);
-    u.speech_seconds = speech;
-    u.mean_level_db = ch.speech_frames > 0 ? ch.level_sum / ch.speech_frames : -120;
-    u.level_margin_db = ch.speech_frames > 0 ? ch.margin_sum / ch.speech_frames : 0;
+    Utterance u = utterance_of(ch, c, end_frame, std::move(ch.audio));
     u.collided = ch.collided;
     EndpointEvent e;
     e.kind = EndpointEvent::Kind::Utterance;

@@ -4,6 +4,7 @@
 #include <condition_variable>
 #include <deque>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include <spdlog/spdlog.h>
@@ -22,7 +23,21 @@ using Steady = std::chrono::steady_clock;
 struct Job {
   Utterance utterance;
   Steady::time_point endpoint_time;
+  bool tentative = false;  // decoded ahead of the endpoint, kept in case the utterance ends as it is
 };
+
+// A decode done ahead of the endpoint and what it was done on.
+struct Speculation {
+  TimePoint start;
+  std::size_t samples = 0;
+  bool collided = false;
+  int generation = -1;
+  Decoded decoded;
+};
+
+bool same_utterance(const Speculation& s, const Utterance& u, int generation) {
+  return s.generation == generation && s.start == u.start && s.samples == u.samples.size() && s.collided == u.collided;
+}
 }  // namespace
 
 struct AsrPipeline::Impl {
@@ -52,11 +67,20 @@ struct AsrPipeline::Impl {
     std::unique_ptr<Recognizer> inline_recognizer;
     bool inline_loaded = false;
     int inline_applied = 0;
+    std::optional<Speculation> speculation;  // worker thread only
   };
   std::mutex workers_mutex;
   std::vector<std::unique_ptr<Worker>> workers;
 
-  Impl(Bus& b, Clock& c, AsrOptions o) : bus(b), clock(c), options(std::move(o)), endpointer(options.endpoint) {}
+  Impl(Bus& b, Clock& c, AsrOptions o) : bus(b), clock(c), options(std::move(o)), endpointer(endpoint_options(options)) {}
+
+  // A worker starts decoding once the utterance's tail is in (its samples are then final), so the
+  // result is ready soon after the end silence instead of a whole decode after it.
+  static EndpointerOptions endpoint_options(const AsrOptions& o) {
+    EndpointerOptions e = o.endpoint;
+    if (o.decode_ahead && !o.decode_inline && e.speculate_after <= 0) e.speculate_after = e.tail;
+    return e;
+  }
 
   ~Impl() {
     for (auto& s : subscriptions) s.unsubscribe();
@@ -138,6 +162,22 @@ struct AsrPipeline::Impl {
           w->wake.notify_all();
           break;
         }
+        case EndpointEvent::Kind::Tentative: {
+          // Only a worker gains from starting early; an inline decode would just be done twice.
+          if (options.decode_inline || (e.utterance->collided && !options.decode_collisions)) break;
+          Worker* w = nullptr;
+          {
+            std::lock_guard lock(workers_mutex);
+            if (e.channel >= 0 && static_cast<std::size_t>(e.channel) < workers.size()) w = workers[static_cast<std::size_t>(e.channel)].get();
+          }
+          if (!w) break;
+          {
+            std::lock_guard lock(w->mutex);
+            w->jobs.push_back({std::move(*e.utterance), Steady::now(), true});
+          }
+          w->wake.notify_all();
+          break;
+        }
       }
     }
   }
@@ -168,6 +208,12 @@ struct AsrPipeline::Impl {
         if (w.jobs.empty()) return;  // stop requested and nothing left
         job = std::move(w.jobs.front());
         w.jobs.pop_front();
+        // A tentative decode is wasted when the same utterance already follows (longer, or ended).
+        if (job.tentative) {
+          bool superseded = false;
+          for (auto& later : w.jobs) superseded = superseded || later.utterance.start == job.utterance.start;
+          if (superseded) continue;
+        }
         w.busy = true;
       }
       decode(w, rec.get(), applied, std::move(job));
@@ -202,7 +248,10 @@ struct AsrPipeline::Impl {
       applied = gen;
     }
     Decoded d;
-    if (rec && rec->has_grammar()) {
+    const bool reuse = !job.tentative && w.speculation && same_utterance(*w.speculation, u, applied);
+    if (reuse) {
+      d = std::move(w.speculation->decoded);
+    } else if (rec && rec->has_grammar()) {
       try {
         d = rec->decode(u.samples);
       } catch (const std::exception& e) {
@@ -211,6 +260,12 @@ struct AsrPipeline::Impl {
         d.grammar = rec->grammar_name();
       }
     }
+    if (job.tentative) {
+      w.speculation = Speculation{u.start, u.samples.size(), u.collided, applied, std::move(d)};
+      return;
+    }
+    const bool had_speculation = w.speculation.has_value();
+    w.speculation.reset();
     if (d.recognized) {
       SpeechRecognized r;
       r.area = u.area;
@@ -237,6 +292,8 @@ struct AsrPipeline::Impl {
     }
     const double latency = std::chrono::duration<double>(Steady::now() - job.endpoint_time).count();
     std::lock_guard lock(stats_mutex);
+    if (reuse) ++stats.decoded_ahead;
+    else if (had_speculation) ++stats.decoded_ahead_wasted;
     ++stats.utterances;
     ++(d.recognized ? stats.recognized : stats.unrecognized);
     stats.audio_seconds += d.audio_seconds;

@@ -130,6 +130,7 @@ void latency_from_the_end_of_speech(benchmark::State& state, const RecognitionGr
     }, inline_delivery);
     AsrOptions options;
     options.endpoint.end_silence = 0.5;
+    options.decode_ahead = state.range(0) != 0;  // /1: decoded during the end silence (the kiosk's default)
     AsrPipeline asr(bus, clock, options);
     asr.set_grammar(g);
     asr.add_microphone("left", "left");
@@ -156,14 +157,14 @@ void BM_LatencyFromTheEndOfSpeech(benchmark::State& state) {
   g.jsgf = "#JSGF V1.0;\ngrammar t;\npublic <s> = how high are the walls | where is the cathedral | yes | no | who is saint blaise;\n";
   latency_from_the_end_of_speech(state, g, {"yes", "how high are the walls", "no", "where is the cathedral", "who is saint blaise"});
 }
-BENCHMARK(BM_LatencyFromTheEndOfSpeech)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+BENCHMARK(BM_LatencyFromTheEndOfSpeech)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 
 // The same in the script's Tour state (language model searched on every utterance).
 void BM_LatencyFromTheEndOfSpeechDialogueState(benchmark::State& state) {
   latency_from_the_end_of_speech(state, tour_state(),
                                  {"where can i get a ticket for the cable car", "how high are the walls", "which saint protects the city", "where is the cathedral", "thank you goodbye"});
 }
-BENCHMARK(BM_LatencyFromTheEndOfSpeechDialogueState)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+BENCHMARK(BM_LatencyFromTheEndOfSpeechDialogueState)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 
 }  // namespace
 

@@ -225,3 +225,42 @@ TEST(Endpointer, AChannelThatNeverDeliversDoesNotHoldTheOtherUp) {
   auto ev = feed(ep, {add_noise(pad(voice_of(4), 0.5, 1.0), 30, 3)});
   EXPECT_EQ(count(ev, EndpointEvent::Kind::Utterance, 0), 1);
 }
+
+TEST(Endpointer, ATentativeUtteranceCarriesTheSamplesOfTheOneThatEnds) {
+  // Two phrases with a 0.35 s pause and 0.5 s end silence: a tentative utterance after each phrase's
+  // tail, one utterance at the end, and the last tentative is that utterance sample for sample.
+  Samples w1 = voice_of(7), w2 = voice_of(1);
+  Samples two = pad(w1, 0.8, 0);
+  Samples gap(static_cast<std::size_t>(0.35 * 16000), 0);
+  two.insert(two.end(), gap.begin(), gap.end());
+  two.insert(two.end(), w2.begin(), w2.end());
+  two = add_noise(pad(two, 0, 1.2), 35, 2);
+  EndpointerOptions o;
+  o.speculate_after = o.tail;
+  Endpointer ep(o);
+  ep.add_channel("left", "left");
+  auto ev = feed(ep, {two});
+  ASSERT_EQ(count(ev, EndpointEvent::Kind::Utterance), 1);
+  ASSERT_EQ(count(ev, EndpointEvent::Kind::Tentative), 2);
+  const Utterance *tentative = nullptr, *final = nullptr, *first = nullptr;
+  TimePoint tentative_at, final_at;
+  for (auto& e : ev) {
+    if (e.kind == EndpointEvent::Kind::Tentative) {
+      if (!first) first = &*e.utterance;
+      tentative = &*e.utterance;
+      tentative_at = e.time;
+    }
+    if (e.kind == EndpointEvent::Kind::Utterance) final = &*e.utterance, final_at = e.time;
+  }
+  EXPECT_LT(first->samples.size(), final->samples.size());  // the speaker went on after the first
+  EXPECT_EQ(tentative->start, final->start);
+  EXPECT_EQ(tentative->end, final->end);
+  EXPECT_EQ(tentative->samples, final->samples);
+  EXPECT_EQ(tentative->collided, final->collided);
+  // Handed on 0.35 s before the end is declared (0.5 s of silence against the 0.15 s tail).
+  EXPECT_NEAR(to_seconds(final_at - TimePoint{}) + 0.5 - to_seconds(tentative_at - TimePoint{}), 0.35, 0.02);
+  // Off by default.
+  Endpointer plain;
+  plain.add_channel("left", "left");
+  EXPECT_EQ(count(feed(plain, {two}), EndpointEvent::Kind::Tentative), 0);
+}

@@ -308,3 +308,36 @@ TEST(AsrPipeline, EachUtteranceInRealTimeGetsItsResultAfterItsEnd) {
     }
   }
 }
+
+TEST(AsrPipeline, AWorkerDecodesDuringTheEndSilenceAndPublishesTheSameResultAtTheEndpoint) {
+  const std::vector<std::string> questions{"how high are the walls", "who is saint blaise", "yes"};
+  std::vector<std::vector<std::string>> texts;
+  for (bool ahead : {false, true}) {
+    LocalBus bus;
+    SystemClock clock;
+    Recorder rec(bus);
+    AsrOptions options;
+    options.decode_ahead = ahead;
+    AsrPipeline asr(bus, clock, options);
+    asr.set_grammar(grammar("Tour", kGrammar));
+    asr.add_microphone("left", "left");
+    speak_into_microphone(bus, clock, questions_in_a_row(questions), "left");
+    asr.finish();
+    std::vector<TimePoint> speech_end;
+    for (auto& m : rec.of("input.speech.activity"))
+      if (!m.get<SpeechActivity>()->speaking) speech_end.push_back(m.origin);
+    auto results = rec.of("input.speech.recognized");
+    ASSERT_EQ(results.size(), questions.size()) << (ahead ? "ahead" : "at the endpoint");
+    ASSERT_EQ(speech_end.size(), questions.size());
+    std::vector<std::string> heard;
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      heard.push_back(results[i].get<SpeechRecognized>()->text);
+      // Never before the end silence has passed: the visitor might have gone on.
+      EXPECT_GE(results[i].created, speech_end[i] + std::chrono::milliseconds(500)) << "result " << i;
+    }
+    texts.push_back(heard);
+    EXPECT_EQ(asr.stats().decoded_ahead, ahead ? static_cast<int>(questions.size()) : 0);
+  }
+  EXPECT_EQ(texts[0], texts[1]);
+  EXPECT_EQ(texts[1], questions);
+}

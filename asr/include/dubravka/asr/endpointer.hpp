@@ -39,6 +39,10 @@ struct EndpointerOptions {
   double echo_margin_db = 8.0;     // speech must stand this far above the agent's echo
   double echo_window = 0.15;       // s of loudspeaker history the echo estimate looks back on
   double max_skew = 0.5;           // s a channel may lag the other before it is taken as silent
+  // s of silence after the last speech frame at which a Tentative event hands on the utterance as it
+  // would end if nobody spoke again (0: never). At `tail` the samples are already those the final
+  // Utterance will carry, so a decoder can start during the rest of the end silence.
+  double speculate_after = 0.0;
 };
 
 struct Utterance {
@@ -54,7 +58,9 @@ struct Utterance {
 };
 
 struct EndpointEvent {
-  enum class Kind { SpeechStart, SpeechEnd, Utterance, Collision };
+  // Tentative: the utterance so far, while the end silence runs (see speculate_after); an Utterance
+  // with the same start and samples follows unless the speaker goes on.
+  enum class Kind { SpeechStart, SpeechEnd, Utterance, Collision, Tentative };
   Kind kind = Kind::SpeechStart;
   int channel = 0;
   TimePoint time;                  // start / end of speech; collision: when it was detected
@@ -121,6 +127,8 @@ class Endpointer {
   std::vector<EndpointEvent> process();
   void analyse(std::int64_t g, std::vector<EndpointEvent>& out);
   void end_utterance(int c, std::int64_t end_frame, std::vector<EndpointEvent>& out);
+  Utterance utterance_of(const Channel& ch, int c, std::int64_t end_frame, std::vector<std::int16_t> audio) const;
+  double overlap_with_others(int c, std::int64_t end_frame, std::vector<int>* who) const;
   void finish_closing(std::int64_t g, std::vector<EndpointEvent>& out);
   TimePoint frame_time(std::int64_t g) const;
   std::int64_t frame_at(TimePoint t) const;

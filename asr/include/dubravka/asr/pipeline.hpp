@@ -30,10 +30,15 @@ struct AsrOptions {
   // Decode on the thread that delivers the audio, at the endpoint, instead of on a worker per channel:
   // a replay then gets each result at the same session time on every run.
   bool decode_inline = false;
+  // Workers start decoding during the end silence (EndpointerOptions::speculate_after, = tail) and
+  // publish that result at the endpoint when the speaker said no more; same result, sooner.
+  bool decode_ahead = true;
 };
 
 struct AsrStats {
   int utterances = 0, recognized = 0, unrecognized = 0, collisions = 0, grammar_errors = 0;
+  int decoded_ahead = 0;             // results decoded during the end silence (a worker's, see speculate_after)
+  int decoded_ahead_wasted = 0;      // such decodes not used: the speaker went on or the grammar changed
   double audio_seconds = 0;          // decoded
   double cpu_seconds = 0;            // spent decoding
   std::vector<double> latencies;     // s from the endpoint decision to the published result (wall)
