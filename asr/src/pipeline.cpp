@@ -1,5 +1,6 @@
 #include "dubravka/asr/pipeline.hpp"
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -50,7 +51,7 @@ struct AsrPipeline::Impl {
 
   std::mutex grammar_mutex;
   RecognitionGrammar grammar;
-  int grammar_generation = 0;
+  std::atomic<int> grammar_generation{0};  // written under grammar_mutex; read by workers to wake
 
   mutable std::mutex stats_mutex;
   AsrStats stats;
@@ -204,7 +205,18 @@ struct AsrPipeline::Impl {
       Job job;
       {
         std::unique_lock lock(w.mutex);
-        w.wake.wait(lock, [&] { return w.stop || !w.jobs.empty(); });
+        // A new grammar is taken as soon as it comes (the visitor is still listening to the agent's
+        // question), not when the answer has been spoken: the first Tour grammar takes 0.3-0.7 s.
+        w.wake.wait(lock, [&] { return w.stop || !w.jobs.empty() || grammar_generation.load() != applied; });
+        if (w.jobs.empty() && !w.stop) {
+          w.busy = true;
+          lock.unlock();
+          apply_grammar(w, rec.get(), applied);
+          lock.lock();
+          w.busy = false;
+          w.idle.notify_all();
+          continue;
+        }
         if (w.jobs.empty()) return;  // stop requested and nothing left
         job = std::move(w.jobs.front());
         w.jobs.pop_front();
@@ -225,9 +237,7 @@ struct AsrPipeline::Impl {
     }
   }
 
-  void decode(Worker& w, Recognizer* rec, int& applied, Job job) {
-    const Utterance& u = job.utterance;
-    const double duration = to_seconds(u.end - u.start);
+  void apply_grammar(Worker& w, Recognizer* rec, int& applied) {
     RecognitionGrammar g;
     int gen = 0;
     {
@@ -238,6 +248,8 @@ struct AsrPipeline::Impl {
     if (rec && gen != applied) {
       try {
         rec->set_grammar(g);
+        std::lock_guard lock(stats_mutex);
+        ++stats.grammars_taken;
       } catch (const InputError& e) {
         std::string why;
         for (auto& d : e.diagnostics()) why += (why.empty() ? "" : "; ") + d.to_string();
@@ -245,8 +257,14 @@ struct AsrPipeline::Impl {
         std::lock_guard lock(stats_mutex);
         ++stats.grammar_errors;
       }
-      applied = gen;
     }
+    applied = gen;
+  }
+
+  void decode(Worker& w, Recognizer* rec, int& applied, Job job) {
+    const Utterance& u = job.utterance;
+    const double duration = to_seconds(u.end - u.start);
+    apply_grammar(w, rec, applied);
     Decoded d;
     const bool reuse = !job.tentative && w.speculation && same_utterance(*w.speculation, u, applied);
     if (reuse) {
@@ -390,9 +408,16 @@ void AsrPipeline::set_grammar(const RecognitionGrammar& grammar) {
   if (grammar.jsgf.empty() && grammar.keywords.empty()) throw InputError(Diagnostic{source, 0, 0, "neither a JSGF grammar nor keywords"});
   if (!grammar.jsgf.empty()) parse_jsgf(grammar.jsgf, source);  // throws with every problem
   for (auto& k : grammar.keywords) parse_keywords(k, source);
-  std::lock_guard lock(impl_->grammar_mutex);
-  impl_->grammar = grammar;
-  ++impl_->grammar_generation;
+  {
+    std::lock_guard lock(impl_->grammar_mutex);
+    impl_->grammar = grammar;
+    ++impl_->grammar_generation;
+  }
+  std::lock_guard lock(impl_->workers_mutex);
+  for (auto& w : impl_->workers) {
+    { std::lock_guard wl(w->mutex); }  // a worker between its check and its wait sees the new generation
+    w->wake.notify_all();
+  }
 }
 
 void AsrPipeline::add_microphone(const std::string& microphone, const std::string& area) {

@@ -92,6 +92,20 @@ void BM_DecodeBothChannelsDialogueState(benchmark::State& state) {
 }
 BENCHMARK(BM_DecodeBothChannelsDialogueState)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
+// Taking the Tour state's grammar (its language model and pronunciations) on a loaded recognizer, first
+// time: what a decode waits for when the grammar is applied only when speech comes.
+void BM_SetGrammarDialogueState(benchmark::State& state) {
+  const RecognitionGrammar g = tour_state();
+  for (auto _ : state) {
+    state.PauseTiming();
+    Recognizer r;
+    r.set_grammar(tour());
+    state.ResumeTiming();
+    r.set_grammar(g);
+  }
+}
+BENCHMARK(BM_SetGrammarDialogueState)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+
 void BM_EndpointerTwoChannels(benchmark::State& state) {
   Samples a = add_noise(pad(trim(speak("how high are the walls", {"en-us", 150, 50})), 1.0, 1.0), 30, 1);
   Samples b = add_noise(mix(Samples(a.size(), 0), a, -12, 0.002), 30, 2);

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <mutex>
+#include <thread>
 
 #include "asr_test_support.hpp"
 #include "dubravka/asr/capture.hpp"
@@ -340,4 +341,18 @@ TEST(AsrPipeline, AWorkerDecodesDuringTheEndSilenceAndPublishesTheSameResultAtTh
   }
   EXPECT_EQ(texts[0], texts[1]);
   EXPECT_EQ(texts[1], questions);
+}
+
+TEST(AsrPipeline, AWorkerTakesANewGrammarBeforeAnyoneSpeaks) {
+  // The dialogue sends the grammar with the agent's question; building it (the Tour state's language
+  // model: 0.3-0.7 s) must not wait for the visitor's answer to end.
+  LocalBus bus;
+  SystemClock clock;
+  AsrPipeline asr(bus, clock);
+  asr.add_microphone("left", "left");
+  asr.add_microphone("right", "right");
+  asr.set_grammar(grammar("Tour", kGrammar));
+  for (int i = 0; i < 600 && asr.stats().grammars_taken < 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_EQ(asr.stats().grammars_taken, 2) << "each channel's recognizer, with no audio yet";
+  asr.finish();
 }

@@ -37,6 +37,7 @@ struct AsrOptions {
 
 struct AsrStats {
   int utterances = 0, recognized = 0, unrecognized = 0, collisions = 0, grammar_errors = 0;
+  int grammars_taken = 0;            // grammars handed to the recognizers (a worker's: as soon as they come)
   int decoded_ahead = 0;             // results decoded during the end silence (a worker's, see speculate_after)
   int decoded_ahead_wasted = 0;      // such decodes not used: the speaker went on or the grammar changed
   double audio_seconds = 0;          // decoded
