@@ -309,6 +309,8 @@ struct AsrPipeline::Impl {
       publish(std::move(r), u.start);
     }
     const double latency = std::chrono::duration<double>(Steady::now() - job.endpoint_time).count();
+    spdlog::debug("asr: mic.{}: {:.2f} s decoded ({}), result {:.0f} ms after the endpoint, {:.0f} ms of CPU", w.microphone, duration,
+                  reuse ? "ahead" : had_speculation ? "again: the one ahead did not fit" : "at the endpoint", latency * 1000, d.cpu_seconds * 1000);
     std::lock_guard lock(stats_mutex);
     if (reuse) ++stats.decoded_ahead;
     else if (had_speculation) ++stats.decoded_ahead_wasted;
