@@ -14,7 +14,7 @@ TimePoint sample_time(TimePoint start, std::int64_t index) { return start + Dura
 }  // namespace
 
 WavSource::WavSource(std::filesystem::path file, SourceSpec spec, TimePoint start, int channel, Duration block)
-    : file_(std::move(file)), spec_(std::move(spec)), start_(start), channel_(channel), block_(block_samples(block)) {}
+    : AudioSource(std::move(spec), false), file_(std::move(file)), start_(start), channel_(channel), block_(block_samples(block)) {}
 
 void WavSource::open() {
   try {
@@ -44,7 +44,7 @@ void WavSource::close() {
 }
 
 FileDeviceSource::FileDeviceSource(std::filesystem::path file, SourceSpec spec, Clock& clock, int channel, bool loop, Duration block)
-    : file_(std::move(file)), spec_(std::move(spec)), clock_(clock), channel_(channel), loop_(loop), block_(block_samples(block)) {}
+    : AudioSource(std::move(spec), true), file_(std::move(file)), clock_(clock), channel_(channel), loop_(loop), block_(block_samples(block)) {}
 
 std::string FileDeviceSource::describe() const {
   return "audio file " + file_.string() + " as a microphone" + (loop_ ? " (looping)" : "");
@@ -89,11 +89,11 @@ void FileDeviceSource::close() {
 
 MemorySource::MemorySource(std::vector<std::int16_t> samples, SourceSpec spec, TimePoint start, Duration block, std::int64_t fail_after,
                            bool live)
-    : samples_(std::move(samples)), spec_(std::move(spec)), start_(start), block_(block_samples(block)), fail_after_(fail_after), live_(live) {}
+    : AudioSource(std::move(spec), live), samples_(std::move(samples)), start_(start), block_(block_samples(block)), fail_after_(fail_after) {}
 
 void MemorySource::open() {
   ++opens_;
-  if (failed_ && live_) return;  // a device that came back: carries on where it was
+  if (failed_ && live()) return;  // a device that came back: carries on where it was
 }
 
 std::optional<AudioChunk> MemorySource::read() {

@@ -125,7 +125,7 @@ std::map<int, std::weak_ptr<PortAudioSource::Device>> registry;
 }  // namespace
 
 PortAudioSource::PortAudioSource(SourceSpec spec, PortAudioOptions options, Clock& clock)
-    : spec_(std::move(spec)), options_(std::move(options)), clock_(clock) {}
+    : AudioSource(std::move(spec), true), options_(std::move(options)), clock_(clock) {}
 
 PortAudioSource::~PortAudioSource() { close(); }
 

@@ -13,7 +13,7 @@ struct SessionMicSource::State {
 };
 
 SessionMicSource::SessionMicSource(const Session& session, const std::string& microphone_id, Duration block)
-    : session_(session), block_(block) {
+    : AudioSource({}, false), session_(session), block_(block) {
   session_.cameras.clear();
   session_.microphones.clear();
   for (auto& m : session.microphones)

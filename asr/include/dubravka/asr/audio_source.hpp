@@ -27,21 +27,28 @@ class SourceError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-class AudioSource {
- public:
-  virtual ~AudioSource() = default;
-  virtual const std::string& microphone() const = 0;  // id: messages come from "mic.<id>"
-  virtual const std::string& area() const = 0;        // the user area it serves
-  // Live sources (devices) are retried after a failure; files and recordings are not.
-  virtual bool live() const = 0;
-  virtual void open() = 0;                    // throws SourceError
-  virtual std::optional<AudioChunk> read() = 0;  // nullopt at the end; throws SourceError
-  virtual void close() = 0;
-};
-
 struct SourceSpec {
   std::string microphone;
   std::string area;
+};
+
+class AudioSource {
+ public:
+  virtual ~AudioSource() = default;
+  const std::string& microphone() const { return spec_.microphone; }  // id: messages come from "mic.<id>"
+  const std::string& area() const { return spec_.area; }              // the user area it serves
+  // Live sources (devices) are retried after a failure; files and recordings are not.
+  bool live() const { return live_; }
+  virtual void open() = 0;                    // throws SourceError
+  virtual std::optional<AudioChunk> read() = 0;  // nullopt at the end; throws SourceError
+  virtual void close() = 0;
+
+ protected:
+  AudioSource(SourceSpec spec, bool live) : spec_(std::move(spec)), live_(live) {}
+  SourceSpec spec_;
+
+ private:
+  bool live_;
 };
 
 // A WAV file (any rate or channel count: mixed or one channel picked, resampled to 16 kHz).
@@ -49,16 +56,12 @@ class WavSource final : public AudioSource {
  public:
   WavSource(std::filesystem::path file, SourceSpec spec, TimePoint start = TimePoint{}, int channel = -1,
             Duration block = std::chrono::milliseconds(20));
-  const std::string& microphone() const override { return spec_.microphone; }
-  const std::string& area() const override { return spec_.area; }
-  bool live() const override { return false; }
   void open() override;
   std::optional<AudioChunk> read() override;
   void close() override;
 
  private:
   std::filesystem::path file_;
-  SourceSpec spec_;
   TimePoint start_;
   int channel_;
   std::size_t block_;
@@ -75,9 +78,6 @@ class FileDeviceSource final : public AudioSource {
  public:
   FileDeviceSource(std::filesystem::path file, SourceSpec spec, Clock& clock, int channel = -1, bool loop = false,
                    Duration block = std::chrono::milliseconds(20));
-  const std::string& microphone() const override { return spec_.microphone; }
-  const std::string& area() const override { return spec_.area; }
-  bool live() const override { return true; }
   void open() override;
   std::optional<AudioChunk> read() override;
   void close() override;
@@ -85,7 +85,6 @@ class FileDeviceSource final : public AudioSource {
 
  private:
   std::filesystem::path file_;
-  SourceSpec spec_;
   Clock& clock_;
   int channel_;
   bool loop_;
@@ -103,9 +102,6 @@ class MemorySource final : public AudioSource {
  public:
   MemorySource(std::vector<std::int16_t> samples, SourceSpec spec, TimePoint start = TimePoint{},
                Duration block = std::chrono::milliseconds(20), std::int64_t fail_after = -1, bool live = false);
-  const std::string& microphone() const override { return spec_.microphone; }
-  const std::string& area() const override { return spec_.area; }
-  bool live() const override { return live_; }
   void open() override;
   std::optional<AudioChunk> read() override;
   void close() override {}
@@ -115,11 +111,9 @@ class MemorySource final : public AudioSource {
 
  private:
   std::vector<std::int16_t> samples_;
-  SourceSpec spec_;
   TimePoint start_;
   std::size_t block_;
   std::int64_t fail_after_;
-  bool live_;
   std::size_t pos_ = 0;
   int opens_ = 0;
   bool failed_ = false;

@@ -36,9 +36,6 @@ class PortAudioSource final : public AudioSource {
  public:
   PortAudioSource(SourceSpec spec, PortAudioOptions options, Clock& clock);
   ~PortAudioSource() override;
-  const std::string& microphone() const override { return spec_.microphone; }
-  const std::string& area() const override { return spec_.area; }
-  bool live() const override { return true; }
   void open() override;
   std::optional<AudioChunk> read() override;
   void close() override;
@@ -46,7 +43,6 @@ class PortAudioSource final : public AudioSource {
   struct Device;
 
  private:
-  SourceSpec spec_;
   PortAudioOptions options_;
   Clock& clock_;
   std::shared_ptr<Device> device_;

@@ -12,9 +12,6 @@ class SessionMicSource final : public AudioSource {
   // Throws std::invalid_argument when the session has no microphone `microphone_id`.
   SessionMicSource(const Session& session, const std::string& microphone_id, Duration block = std::chrono::milliseconds(20));
   ~SessionMicSource() override;
-  const std::string& microphone() const override { return spec_.microphone; }
-  const std::string& area() const override { return spec_.area; }
-  bool live() const override { return false; }
   void open() override;
   std::optional<AudioChunk> read() override;
   void close() override;
@@ -23,7 +20,6 @@ class SessionMicSource final : public AudioSource {
 
  private:
   Session session_;  // a copy holding this microphone only
-  SourceSpec spec_;
   Duration block_;
   std::unique_ptr<State> state_;
 };
