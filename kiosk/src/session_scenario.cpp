@@ -75,6 +75,14 @@ class Reader {
 
 const std::set<std::string> kAreas = {"left", "right"};
 
+// f(element, where it is) for each element of the array `name` in j; nothing when it is absent.
+template <class F>
+void each_of(const json& j, const std::vector<JsonStep>& at, const char* name, F&& f) {
+  const auto a = j.find(name);
+  if (a == j.end() || !a->is_array()) return;
+  for (std::size_t i = 0; i < a->size(); ++i) f((*a)[i], Reader::index(Reader::key(at, name), i));
+}
+
 void parse_camera(Reader& r, const json& j, const std::vector<JsonStep>& at, const Scenario& s, Camera& c) {
   r.get(j, at, "id", c.id, true);
   std::string bg;
@@ -163,26 +171,20 @@ void parse_visitor(Reader& r, const json& j, const std::vector<JsonStep>& at, Sc
   if (v.leave <= v.enter) r.error(Reader::key(at, "leave_s"), "must come after enter_s");
   if (v.role == Role::Observer && v.join >= 0 && (v.join <= v.enter || v.join >= v.leave))
     r.error(Reader::key(at, "join_s"), "must lie between enter_s and leave_s");
-  if (auto turns = j.find("turns"); turns != j.end() && turns->is_array()) {
-    for (std::size_t i = 0; i < turns->size(); ++i) {
-      const auto t_at = Reader::index(Reader::key(at, "turns"), i);
-      Turn t;
-      r.get((*turns)[i], t_at, "from_s", t.from, true);
-      r.get((*turns)[i], t_at, "to_s", t.to, true);
-      r.get((*turns)[i], t_at, "toward", t.toward, true);
-      if (t.toward != "other" && t.toward != "away" && t.toward != "down")
-        r.error(Reader::key(t_at, "toward"), "must be other, away or down");
-      if (t.to <= t.from) r.error(Reader::key(t_at, "to_s"), "must come after from_s");
-      v.turns.push_back(t);
-    }
-  }
-  if (auto lines = j.find("lines"); lines != j.end() && lines->is_array()) {
-    for (std::size_t i = 0; i < lines->size(); ++i) {
-      Line l;
-      parse_line(r, (*lines)[i], Reader::index(Reader::key(at, "lines"), i), l);
-      v.lines.push_back(l);
-    }
-  }
+  each_of(j, at, "turns", [&](const json& item, const std::vector<JsonStep>& t_at) {
+    Turn t;
+    r.get(item, t_at, "from_s", t.from, true);
+    r.get(item, t_at, "to_s", t.to, true);
+    r.get(item, t_at, "toward", t.toward, true);
+    if (t.toward != "other" && t.toward != "away" && t.toward != "down") r.error(Reader::key(t_at, "toward"), "must be other, away or down");
+    if (t.to <= t.from) r.error(Reader::key(t_at, "to_s"), "must come after from_s");
+    v.turns.push_back(t);
+  });
+  each_of(j, at, "lines", [&](const json& item, const std::vector<JsonStep>& l_at) {
+    Line l;
+    parse_line(r, item, l_at, l);
+    v.lines.push_back(l);
+  });
   (void)s;
 }
 
@@ -249,23 +251,18 @@ Scenario parse(std::string_view text, const std::filesystem::path& file) {
   } else {
     r.error(top, "needs 'cameras': one or two");
   }
-  if (auto vs = j.find("visitors"); vs != j.end() && vs->is_array()) {
-    std::set<std::string> ids;
-    for (std::size_t i = 0; i < vs->size(); ++i) {
-      Visitor v;
-      const auto at = Reader::index(Reader::key(top, "visitors"), i);
-      parse_visitor(r, (*vs)[i], at, s, v);
-      if (!ids.insert(v.id).second) r.error(Reader::key(at, "id"), "visitor '" + v.id + "' is named twice");
-      s.visitors.push_back(v);
-    }
-  }
-  if (auto snds = j.find("sounds"); snds != j.end() && snds->is_array()) {
-    for (std::size_t i = 0; i < snds->size(); ++i) {
-      Sound snd;
-      parse_sound(r, (*snds)[i], Reader::index(Reader::key(top, "sounds"), i), snd);
-      s.sounds.push_back(snd);
-    }
-  }
+  std::set<std::string> ids;
+  each_of(j, top, "visitors", [&](const json& item, const std::vector<JsonStep>& at) {
+    Visitor v;
+    parse_visitor(r, item, at, s, v);
+    if (!ids.insert(v.id).second) r.error(Reader::key(at, "id"), "visitor '" + v.id + "' is named twice");
+    s.visitors.push_back(v);
+  });
+  each_of(j, top, "sounds", [&](const json& item, const std::vector<JsonStep>& at) {
+    Sound snd;
+    parse_sound(r, item, at, snd);
+    s.sounds.push_back(snd);
+  });
   if (auto acts = j.find("actions"); acts != j.end() && acts->is_array()) {
     s.actions = *acts;
     for (std::size_t i = 0; i < acts->size(); ++i) {
