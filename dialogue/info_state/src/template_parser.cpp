@@ -32,6 +32,13 @@ int index_attribute(const pugi::xml_node& node, ParserContext& ctx) {
   return v;
 }
 
+Node node_at(NodeKind kind, const pugi::xml_node& el, ParserContext& ctx) {
+  Node n;
+  n.kind = kind;
+  n.where = ctx.position(el);
+  return n;
+}
+
 std::string required(const pugi::xml_node& node, const char* attr, ParserContext& ctx) {
   auto a = node.attribute(attr);
   if (!a || std::string(a.value()).empty()) {
@@ -81,9 +88,7 @@ std::vector<Branch> parse_branches(const pugi::xml_node& node, bool random, Pars
 }
 
 Node parse_condition_element(const pugi::xml_node& el, ParserContext& ctx) {
-  Node n;
-  n.kind = NodeKind::Condition;
-  n.where = ctx.position(el);
+  Node n = node_at(NodeKind::Condition, el, ctx);
   auto name = el.attribute("name");
   auto value = el.attribute("value");
   if (value || ctx.ext_attribute(el, "if")) {
@@ -109,9 +114,7 @@ Node parse_condition_element(const pugi::xml_node& el, ParserContext& ctx) {
 }
 
 Node parse_effect(const pugi::xml_node& el, ParserContext& ctx) {
-  Node n;
-  n.kind = NodeKind::Effect;
-  n.where = ctx.position(el);
+  Node n = node_at(NodeKind::Effect, el, ctx);
   n.text = required(el, "var", ctx);
   auto value = el.attribute("value");
   auto add = el.attribute("add");
@@ -130,9 +133,7 @@ Node parse_effect(const pugi::xml_node& el, ParserContext& ctx) {
 }
 
 Node parse_timer(const pugi::xml_node& el, ParserContext& ctx) {
-  Node n;
-  n.kind = NodeKind::StartTimer;
-  n.where = ctx.position(el);
+  Node n = node_at(NodeKind::StartTimer, el, ctx);
   n.text = required(el, "name", ctx);
   std::string after = required(el, "after", ctx);
   std::istringstream in(after);
