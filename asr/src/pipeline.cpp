@@ -117,8 +117,23 @@ struct AsrPipeline::Impl {
     return c;
   }
 
+  static bool utterance_follows(const std::vector<EndpointEvent>& events, std::size_t end) {
+    for (std::size_t k = end + 1; k < events.size(); ++k)
+      if (events[k].channel == events[end].channel && events[k].kind == EndpointEvent::Kind::Utterance) return true;
+    return false;
+  }
+
+  void ignored(const std::string& area, double duration, const char* reason, TimePoint origin) {
+    SpeechIgnored x;
+    x.area = area;
+    x.duration = duration;
+    x.reason = reason;
+    publish(std::move(x), origin);
+  }
+
   void handle(std::vector<EndpointEvent> events) {
-    for (auto& e : events) {
+    for (std::size_t i = 0; i < events.size(); ++i) {
+      auto& e = events[i];
       const auto& mic = endpointer_channel(e.channel);
       switch (e.kind) {
         case EndpointEvent::Kind::SpeechStart:
@@ -128,6 +143,8 @@ struct AsrPipeline::Impl {
           a.area = mic.second;
           a.speaking = e.kind == EndpointEvent::Kind::SpeechStart;
           publish(std::move(a), e.time);
+          // The endpointer hands on the utterance with its end, in the same batch; none: too short.
+          if (e.kind == EndpointEvent::Kind::SpeechEnd && !utterance_follows(events, i)) ignored(mic.second, 0.0, "too short", e.time);
           break;
         }
         case EndpointEvent::Kind::Collision: {
@@ -141,13 +158,19 @@ struct AsrPipeline::Impl {
           break;
         }
         case EndpointEvent::Kind::Utterance: {
-          if (e.utterance->collided && !options.decode_collisions) break;
+          if (e.utterance->collided && !options.decode_collisions) {
+            ignored(e.utterance->area, to_seconds(e.utterance->end - e.utterance->start), "collision", e.utterance->start);
+            break;
+          }
           Worker* w = nullptr;
           {
             std::lock_guard lock(workers_mutex);
             if (e.channel >= 0 && static_cast<std::size_t>(e.channel) < workers.size()) w = workers[static_cast<std::size_t>(e.channel)].get();
           }
-          if (!w) break;
+          if (!w) {
+            ignored(e.utterance->area, 0.0, "no recognizer", e.utterance->start);
+            break;
+          }
           if (options.decode_inline) {
             if (!w->inline_loaded) {
               w->inline_loaded = true;
@@ -298,8 +321,10 @@ struct AsrPipeline::Impl {
       r.grammar = d.grammar;
       publish(std::move(r), u.start);
     } else if (d.non_speech) {
-      // A cough, a door, a tone: nobody said anything, so the dialogue hears nothing (no "sorry?").
+      // A cough, a door, a tone: nobody said anything, so the dialogue hears nothing (no "sorry?"),
+      // only that no answer is coming.
       spdlog::debug("asr: mic.{}: {:.2f} s of non-speech ignored", w.microphone, duration);
+      ignored(u.area, duration, "non-speech", u.start);
     } else {
       SpeechUnrecognized r;
       r.area = u.area;

@@ -151,6 +151,10 @@ std::vector<Turn> turns_of(const Session& session, const std::vector<Seen>& seen
       if ((s.type == "input.speech.recognized" || s.type == "input.speech.unrecognized") && s.area == t.area && !t.heard &&
           s.t >= t.end - 1.0 && s.t <= until)
         t.heard = s.t;
+    }
+    // A second pass: the dialogue's line can be seen before the result that caused it, at the same time
+    // (the dialogue hears the result first, inline, and answers at once).
+    for (const auto& s : seen) {
       // Her answer: the first line once the recognizer has spoken (a line before it, e.g. a timer's, is
       // not caused by the question); a line the recognizer never spoke of is no answer.
       if (s.type == "dialogue.utterance" && t.heard && !t.answer && s.origin > t.end && s.origin >= *t.heard - 1e-3 &&
@@ -168,13 +172,15 @@ std::vector<Turn> turns_of(const Session& session, const std::vector<Seen>& seen
 int main(int argc, char** argv) {
   double speed = 1;
   std::string csv;
+  bool events = false;
   std::vector<fs::path> dirs;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--speed" && i + 1 < argc) speed = std::stod(argv[++i]);
     else if (a == "--csv" && i + 1 < argc) csv = argv[++i];
+    else if (a == "--events") events = true;
     else if (a == "-h" || a == "--help") {
-      std::cout << "usage: bench_responsiveness [--speed 1] [--csv FILE] [SESSION_DIR...]\n";
+      std::cout << "usage: bench_responsiveness [--speed 1] [--csv FILE] [--events] [SESSION_DIR...]\n";
       return 0;
     } else dirs.emplace_back(a);
   }
@@ -201,6 +207,9 @@ int main(int argc, char** argv) {
     }
     if (!session.expected) continue;
     const auto seen = replay(session, speed);
+    if (events)  // what the measure is made from: when seen (session clock), its origin, what
+      for (const auto& e : seen)
+        std::printf("  %8.2f %8.2f %-26s %-5s %s%s\n", e.t, e.origin, e.type.c_str(), e.area.c_str(), e.speaking ? "speaking " : "", e.text.substr(0, 60).c_str());
     const auto turns = turns_of(session, seen);
     std::vector<double> lat, vad, said, heard;
     for (const auto& t : turns) {

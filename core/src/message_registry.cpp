@@ -30,6 +30,7 @@ MessageRegistry MessageRegistry::with_core_types() {
   registry.add<SpeechRecognized>();
   registry.add<SpeechUnrecognized>();
   registry.add<SpeechCollision>();
+  registry.add<SpeechIgnored>();
   registry.add<RecognitionGrammar>();
   registry.add<AgentAudio>();
   registry.add<CharacterPose>();

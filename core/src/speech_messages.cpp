@@ -44,6 +44,13 @@ void from_json(const nlohmann::json& j, SpeechUnrecognized& u) {
   u.grammar = j.value("grammar", "");
 }
 
+void to_json(nlohmann::json& j, const SpeechIgnored& i) { j = {{"area", i.area}, {"duration", i.duration}, {"reason", i.reason}}; }
+void from_json(const nlohmann::json& j, SpeechIgnored& i) {
+  j.at("area").get_to(i.area);
+  i.duration = j.value("duration", 0.0);
+  i.reason = j.value("reason", "");
+}
+
 void to_json(nlohmann::json& j, const SpeechCollision& c) { j = {{"overlap", c.overlap}}; }
 void from_json(const nlohmann::json& j, SpeechCollision& c) { c.overlap = j.value("overlap", 0.0); }
 

@@ -8,12 +8,14 @@
 #include <thread>
 
 #include "asr_test_support.hpp"
+#include "nonspeech.hpp"
 #include "dubravka/asr/capture.hpp"
 #include "dubravka/asr/pipeline.hpp"
 #include "dubravka/asr/portaudio_source.hpp"
 #include "dubravka/core/local_bus.hpp"
 #include "dubravka/core/media.hpp"
 #include "dubravka/core/message.hpp"
+#include "dubravka/kiosk/state_recognition.hpp"
 
 using namespace dubravka;
 using namespace dubravka::asr;
@@ -355,4 +357,42 @@ TEST(AsrPipeline, AWorkerTakesANewGrammarBeforeAnyoneSpeaks) {
   for (int i = 0; i < 600 && asr.stats().grammars_taken < 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   EXPECT_EQ(asr.stats().grammars_taken, 2) << "each channel's recognizer, with no audio yet";
   asr.finish();
+}
+
+TEST(AsrPipeline, EveryEndOfSpeechGetsOneResultEvenNoneSpeech) {
+  // A question, a cough and a 90 ms knock on one microphone: three ends of speech activity, each
+  // followed by one of recognized, unrecognized or ignored (the dialogue waits for it, so it must come).
+  LocalBus bus;
+  VirtualClock clock;
+  Recorder rec(bus);
+  SubscribeOptions o;
+  o.delivery = Delivery::Inline;
+  std::vector<std::string> ignored;
+  auto sub = bus.subscribe("input.speech.ignored", [&](const Message& m) { ignored.push_back(m.get<SpeechIgnored>()->reason); }, o);
+  AsrOptions options;
+  options.endpoint.min_speech = 0.2;  // the knock is under it, the cough above
+  AsrPipeline asr(bus, clock, options);
+  asr.set_grammar(kiosk::state_recognition(std::string(DUBRAVKA_TEST_DATA) + "/../../scripts/dubrovnik.aiml", "Tour"));
+  Samples left = pad(trim(speak("how high are the walls", {"en-us", 150, 50})), 0.8, 1.5);
+  for (auto& s : non_speech_sounds(1))
+    if (s.kind == "cough") left.insert(left.end(), s.samples.begin(), s.samples.end());
+  Samples knock(static_cast<std::size_t>(0.09 * 16000));
+  for (std::size_t i = 0; i < knock.size(); ++i) knock[i] = static_cast<std::int16_t>((i * 7919 % 2001) * 10 - 10000);
+  left.insert(left.end(), knock.begin(), knock.end());
+  left = pad(left, 0, 1.5);
+  auto [l, r] = two_mics(left, Samples(left.size(), 0));
+  Capture cap(bus, clock);
+  cap.add(std::make_unique<MemorySource>(l, SourceSpec{"left", "left"}));
+  cap.add(std::make_unique<MemorySource>(r, SourceSpec{"right", "right"}));
+  cap.start();
+  cap.wait_files();
+  asr.finish();
+  int ends = 0;
+  for (auto& m : rec.of("input.speech.activity")) ends += m.get<SpeechActivity>()->speaking ? 0 : 1;
+  const auto results = rec.of("input.speech.recognized").size() + rec.of("input.speech.unrecognized").size() + ignored.size();
+  EXPECT_EQ(ends, 3);
+  EXPECT_EQ(static_cast<std::size_t>(ends), results);
+  EXPECT_EQ(rec.of("input.speech.recognized").size() + rec.of("input.speech.unrecognized").size(), 1u) << "the question";
+  EXPECT_NE(std::find(ignored.begin(), ignored.end(), "non-speech"), ignored.end()) << "the cough";
+  EXPECT_NE(std::find(ignored.begin(), ignored.end(), "too short"), ignored.end()) << "the knock; ignored: " << ::testing::PrintToString(ignored);
 }

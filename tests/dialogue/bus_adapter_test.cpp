@@ -145,5 +145,39 @@ TEST_F(BusAdapterTest, ScriptTimersFireOnPoll) {
   EXPECT_GT(bml_.size(), before);  // the 20 s answer timer started the tour anyway
 }
 
+// Her 20 s answer timer must not run out between the end of a visitor's speech and its recognition
+// result (a live recognizer takes a while): until the result comes it is still the visitor's turn.
+TEST_F(BusAdapterTest, TimersWaitForTheResultOfSpeechThatHasEnded) {
+  send(users_with(true, "agent"), 10);
+  const auto before = bml_.size();
+  send(SpeechActivity{"left", "left", true}, 25);
+  send(SpeechActivity{"left", "left", false}, 26);
+  clock_.set(TimePoint{} + from_seconds(32.5));
+  adapter_->poll();
+  EXPECT_EQ(bml_.size(), before) << "the timer ran out while the visitor's speech was being recognized";
+  send(SpeechIgnored{"left", 1.0, "non-speech"}, 33);  // a cough: no answer coming; the timer goes on
+  clock_.set(TimePoint{} + from_seconds(36));
+  adapter_->poll();
+  EXPECT_EQ(bml_.size(), before) << "the timer lost the time the visitor held the turn";
+  clock_.set(TimePoint{} + from_seconds(45));
+  adapter_->poll();
+  EXPECT_GT(bml_.size(), before);
+}
+
+TEST_F(BusAdapterTest, AResultThatNeverComesHoldsTheTimersTenSecondsAtMost) {
+  send(users_with(true, "agent"), 10);
+  const auto before = bml_.size();
+  send(SpeechActivity{"left", "left", true}, 25);
+  send(SpeechActivity{"left", "left", false}, 26);
+  clock_.set(TimePoint{} + from_seconds(32.5));
+  adapter_->poll();
+  EXPECT_EQ(bml_.size(), before);
+  clock_.set(TimePoint{} + from_seconds(36.5));
+  adapter_->poll();  // 10.5 s without a result: given up
+  clock_.set(TimePoint{} + from_seconds(50));
+  adapter_->poll();
+  EXPECT_GT(bml_.size(), before);
+}
+
 }  // namespace
 }  // namespace dubravka::dialogue

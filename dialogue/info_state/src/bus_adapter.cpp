@@ -12,6 +12,11 @@
 
 namespace dubravka::dialogue {
 
+namespace {
+// A result that never comes (a recognizer that failed) must not hold the conversation for ever.
+constexpr Duration kResultWait = std::chrono::seconds(10);
+}  // namespace
+
 BusAdapter::BusAdapter(Engine& engine, Bus& bus, Clock& clock, std::string source)
     : BusAdapter(engine, bus, clock, BusAdapterOptions{std::move(source), false}) {}
 
@@ -20,7 +25,7 @@ BusAdapter::BusAdapter(Engine& engine, Bus& bus, Clock& clock, BusAdapterOptions
   SubscribeOptions inline_delivery;
   inline_delivery.delivery = Delivery::Inline;
   auto handler = [this](const Message& m) { on_message(m); };
-  for (const char* pattern : {"input.users", "input.speech.recognized", "input.speech.unrecognized",
+  for (const char* pattern : {"input.users", "input.speech.recognized", "input.speech.unrecognized", "input.speech.ignored",
                               "input.speech.collision", "input.speech.activity", "realizer.feedback"}) {
     subscriptions_.push_back(bus_.subscribe(pattern, handler, inline_delivery));
   }
@@ -36,6 +41,13 @@ void BusAdapter::poll() {
   std::lock_guard lock(mutex_);
   if (draining_) return;  // called back from a handler: the timers are looked at again next tick
   draining_ = true;
+  for (auto& [area, a] : awaiting_)
+    if (a.count > 0 && clock_.now() - a.since > kResultWait) {
+      spdlog::warn("dialogue: no recognition result for the {} visitor's speech within {} s; going on", area,
+                   std::chrono::duration_cast<std::chrono::seconds>(kResultWait).count());
+      a.count = 0;
+    }
+  update_hold();
   release_held();
   speak(engine_.poll());
   publish_grammar_if_changed();
@@ -78,11 +90,15 @@ void BusAdapter::dispatch(const Message& m) {
     e.kind = EventKind::Speech;
     e.area = r->area;
     e.text = r->text;
+    result_for(r->area);
     handle(e);
   } else if (const auto* u = m.get<SpeechUnrecognized>()) {
     e.kind = EventKind::Unrecognized;
     e.area = u->area;
+    result_for(u->area);
     handle(e);
+  } else if (const auto* i = m.get<SpeechIgnored>()) {
+    result_for(i->area);
   } else if (const auto* a = m.get<SpeechActivity>()) {
     on_activity(a->area, a->speaking);
   } else if (m.get<SpeechCollision>()) {
@@ -171,7 +187,7 @@ bool BusAdapter::handle(const InputEvent& e) {
 
 void BusAdapter::speak(std::vector<Output> outs) {
   if (!speaks_) return;
-  bool visitor_talking = std::any_of(talking_.begin(), talking_.end(), [](const auto& t) { return t.second; });
+  const bool visitor_talking = visitor_turn();
   for (Output& out : outs) {
     if (out.bml.priority == BmlPriority::Interrupt) held_.clear();  // replaced before they began
     if (visitor_talking && out.bml.priority == BmlPriority::Normal && !out.utterance.text.empty()) {
@@ -199,11 +215,31 @@ void BusAdapter::send_own_bml(const std::string& body) {
   bus_.publish(make_message(std::move(request), source_, clock_.now(), clock_));
 }
 
+bool BusAdapter::visitor_turn() const {
+  return std::any_of(talking_.begin(), talking_.end(), [](const auto& t) { return t.second; }) ||
+         std::any_of(awaiting_.begin(), awaiting_.end(), [](const auto& a) { return a.second.count > 0; });
+}
+
+void BusAdapter::update_hold() {
+  const bool now = visitor_turn();
+  if (now == timers_held_) return;
+  timers_held_ = now;
+  engine_.hold_timers(now);
+}
+
+void BusAdapter::result_for(const std::string& area) {
+  if (auto it = awaiting_.find(area); it != awaiting_.end() && it->second.count > 0) --it->second.count;
+  update_hold();
+}
+
 void BusAdapter::on_activity(const std::string& area, bool speaking) {
-  bool before = std::any_of(talking_.begin(), talking_.end(), [](const auto& t) { return t.second; });
   talking_[area] = speaking;
-  bool now = std::any_of(talking_.begin(), talking_.end(), [](const auto& t) { return t.second; });
-  if (now != before) engine_.hold_timers(now);
+  if (!speaking) {
+    Awaited& a = awaiting_[area];
+    ++a.count;
+    a.since = clock_.now();
+  }
+  update_hold();
   // Listening: she looks at whoever starts to speak while she is silent.
   if (speaks_ && speaking && agent_speaking_.empty() && (area == "left" || area == "right"))
     send_own_bml("<gazeShift id=\"listen\" target=\"user." + area + "\" influence=\"HEAD\"/>");
@@ -212,7 +248,7 @@ void BusAdapter::on_activity(const std::string& area, bool speaking) {
 // The visitor has finished: the lines that waited are said now (the tick after the speech's end, so a
 // recognition of that speech, which interrupts, comes first).
 void BusAdapter::release_held() {
-  if (held_.empty() || std::any_of(talking_.begin(), talking_.end(), [](const auto& t) { return t.second; })) return;
+  if (held_.empty() || visitor_turn()) return;
   auto lines = std::move(held_);
   held_.clear();
   for (const Output& out : lines) send_bml(out);

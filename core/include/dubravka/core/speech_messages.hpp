@@ -54,6 +54,19 @@ struct SpeechUnrecognized {
 void to_json(nlohmann::json& j, const SpeechUnrecognized& u);
 void from_json(const nlohmann::json& j, SpeechUnrecognized& u);
 
+// input.speech.ignored: speech activity that ended and will get no recognition result (a cough, a
+// door, a tone; a burst too short to be a word; an utterance that collided with the other visitor's).
+// With it, every end of speech activity is followed by exactly one of recognized, unrecognized or
+// ignored for that area, so the dialogue can wait for the result without guessing.
+struct SpeechIgnored {
+  static constexpr std::string_view kType = "input.speech.ignored";
+  std::string area;
+  double duration = 0.0;
+  std::string reason;        // "non-speech", "too short", "collision"
+};
+void to_json(nlohmann::json& j, const SpeechIgnored& i);
+void from_json(const nlohmann::json& j, SpeechIgnored& i);
+
 // input.speech.collision: both visitors spoke at the same time.
 struct SpeechCollision {
   static constexpr std::string_view kType = "input.speech.collision";

@@ -63,6 +63,9 @@ class BusAdapter {
   void send_own_bml(const std::string& body);
   void on_activity(const std::string& area, bool speaking);
   void release_held();
+  bool visitor_turn() const;
+  void result_for(const std::string& area);
+  void update_hold();
 
   struct Seen {
     bool present = false;
@@ -89,6 +92,14 @@ class BusAdapter {
   std::map<std::string, Utterance> unspoken_;  // by block id: lines whose speech has not started
   std::vector<Output> held_;                   // lines waiting for a visitor to finish speaking
   std::map<std::string, bool> talking_;        // visitors' voice activity by area
+  // Areas whose speech ended and whose recognition result has not come yet: how many, since when.
+  // Until it comes it is still the visitor's turn (her timers wait, she does not start a line).
+  struct Awaited {
+    int count = 0;
+    TimePoint since;
+  };
+  std::map<std::string, Awaited> awaiting_;
+  bool timers_held_ = false;
   std::map<std::string, bool> agent_speaking_; // blocks whose speech has started and not ended
   int own_blocks_ = 0;
 };
