@@ -270,6 +270,7 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
     view.monitor = args.drawn.view.monitor.empty() ? config.monitor : args.drawn.view.monitor;
     view.rig = config.character;
     view.cameras = cameras;
+    view.on_frame = [&health] { health.frame_drawn(); };  // the render rate in kiosk.health
     try {
       kiosk::show_in_window(bus, view, config.screen == "fullscreen", pipeline, [] { g_stop = true; }, args.drawn.screenshot);
       drawn = true;

@@ -4,7 +4,7 @@ namespace dubravka {
 
 void to_json(nlohmann::json& j, const Health& h) {
   j = {{"interval_s", h.interval_s}, {"recognizer", h.recognizer}, {"realizer_queue", h.realizer_queue},
-       {"pose_fps", h.pose_fps}, {"rss_mb", h.rss_mb}, {"stalled", h.stalled}, {"faults", h.faults}};
+       {"pose_fps", h.pose_fps}, {"render_fps", h.render_fps}, {"rss_mb", h.rss_mb}, {"stalled", h.stalled}, {"faults", h.faults}};
   j["cameras"] = nlohmann::json::array();
   for (const auto& c : h.cameras) j["cameras"].push_back({{"id", c.id}, {"fps", c.fps}, {"state", c.state}});
   j["microphones"] = nlohmann::json::array();
@@ -17,6 +17,7 @@ void from_json(const nlohmann::json& j, Health& h) {
   h.recognizer = j.value("recognizer", "");
   h.realizer_queue = j.value("realizer_queue", 0);
   h.pose_fps = j.value("pose_fps", 0.0);
+  h.render_fps = j.value("render_fps", 0.0);
   h.rss_mb = j.value("rss_mb", 0.0);
   h.stalled = j.value("stalled", std::vector<std::string>{});
   h.faults = j.value("faults", std::vector<std::string>{});

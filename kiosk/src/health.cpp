@@ -1,8 +1,10 @@
 // The kiosk's health report: counts what passes on the bus per interval and names what has stalled.
 #include "dubravka/kiosk/health.hpp"
 
+#include <malloc.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -21,7 +23,7 @@ namespace dubravka::kiosk {
 
 void report_fault(Bus& bus, const Clock& clock, const std::string& stage, bool active, const std::string& detail) {
   if (active) spdlog::warn("kiosk: {}: {}", stage, detail);
-  else spdlog::info("kiosk: {} is back: {}", stage, detail);
+  else spdlog::warn("kiosk: {} is back: {}", stage, detail);
   bus.publish(make_message(Fault{stage, active, detail}, "kiosk", clock.now(), clock));
 }
 
@@ -30,6 +32,14 @@ double resident_mb() {
   long pages_total = 0, pages_resident = 0;
   if (!(statm >> pages_total >> pages_resident)) return 0;
   return static_cast<double>(pages_resident) * static_cast<double>(::sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+}
+
+double release_free_memory() {
+  const double before = resident_mb();
+#ifdef __GLIBC__
+  ::malloc_trim(0);
+#endif
+  return std::max(0.0, before - resident_mb());
 }
 
 struct HealthMonitor::State {
@@ -55,6 +65,8 @@ struct HealthMonitor::State {
   std::set<std::string> blocks;                // BML blocks started and not ended
   std::int64_t poses = 0;
   std::optional<TimePoint> last_pose;
+  std::int64_t frames_drawn = 0;               // by the view, this interval
+  std::optional<TimePoint> last_frame;
   std::map<std::string, TimePoint> heartbeats;
   std::map<std::string, std::string> faults;   // stage -> detail
   TimePoint interval_start{};
@@ -110,6 +122,8 @@ HealthMonitor::HealthMonitor(Bus& bus, Clock& clock, HealthOptions options)
     // A device that ends while the kiosk runs is worth a line in the journal: it sees or hears less.
     if (st->state == SourceStatus::State::Ended)
       spdlog::warn("kiosk: {} ended ({}); the kiosk goes on without it", st->device, st->detail);
+    // Its failure was a warning: so is its end, or the journal says it is still broken.
+    if (st->state == SourceStatus::State::Recovered) spdlog::warn("kiosk: {} is back ({})", st->device, st->detail);
     std::lock_guard lock(state_->mutex);
     const TimePoint now = clock_.now();
     if (st->device.rfind("camera.", 0) == 0) {
@@ -168,9 +182,15 @@ void HealthMonitor::heartbeat(const std::string& stage) {
   state_->heartbeats[stage] = clock_.now();
 }
 
+void HealthMonitor::frame_drawn() {
+  std::lock_guard lock(state_->mutex);
+  ++state_->frames_drawn;
+  state_->last_frame = clock_.now();
+}
+
 Health HealthMonitor::report() {
   Health h;
-  std::vector<std::string> newly_stalled;
+  std::vector<std::string> newly_stalled, moving_again;
   {
     std::lock_guard lock(state_->mutex);
     State& s = *state_;
@@ -230,6 +250,10 @@ Health HealthMonitor::report() {
     h.pose_fps = std::round(10 * s.poses / seconds) / 10;
     if (options_.poses && s.last_pose && now - *s.last_pose > options_.stall)
       h.stalled.push_back("pose stream: no pose for " + std::to_string(static_cast<int>(to_seconds(now - *s.last_pose))) + " s");
+    h.render_fps = std::round(10 * s.frames_drawn / seconds) / 10;
+    if (s.last_frame && now - *s.last_frame > options_.stall)
+      h.stalled.push_back("render: no frame drawn for " + std::to_string(static_cast<int>(to_seconds(now - *s.last_frame))) + " s");
+    s.frames_drawn = 0;
     for (const auto& [stage, last] : s.heartbeats)
       if (now - last > options_.stall)
         h.stalled.push_back(stage + ": has not ticked for " + std::to_string(static_cast<int>(to_seconds(now - last))) + " s");
@@ -242,10 +266,13 @@ Health HealthMonitor::report() {
       stages.insert(stage);
       if (!s.stalled_before.count(stage)) newly_stalled.push_back(st);
     }
+    for (const auto& stage : s.stalled_before)
+      if (!stages.count(stage)) moving_again.push_back(stage);
     s.stalled_before = std::move(stages);
   }
   h.rss_mb = std::round(10 * resident_mb()) / 10;
   for (const auto& st : newly_stalled) spdlog::warn("kiosk health: stalled: {}", st);
+  for (const auto& stage : moving_again) spdlog::warn("kiosk health: {} is moving again", stage);
   bus_.publish(make_message(h, "health", clock_.now(), clock_));
   return h;
 }

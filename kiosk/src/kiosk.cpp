@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "dubravka/core/message_types.hpp"
+#include "dubravka/core/perception_messages.hpp"
 #include "dubravka/core/speech_messages.hpp"
 #include "dubravka/dialogue/bus_adapter.hpp"
 #include "dubravka/dialogue/engine.hpp"
@@ -65,6 +66,7 @@ struct Kiosk::Stages {
     adapter = std::make_unique<dialogue::BusAdapter>(*engine, bus, clock, adapter_options());
     watch_visitor_speech();
     watch_speech_faults();
+    watch_visits();
     // realizer.pose at a fixed rate whatever draws it (or nothing): what render draws and what the gaze
     // measure reads. Without the rig the kiosk goes on without poses.
     if (options.pose_fps > 0) {
@@ -132,6 +134,12 @@ struct Kiosk::Stages {
   std::function<void(const std::filesystem::path&)> script_swapped;
   void watch_visitor_speech();
   void watch_speech_faults();
+  void watch_visits();
+  void end_visit_when_idle();
+  int visitors = 0;
+  bool visit_ending = false;  // the last visitor has gone; she may still be saying goodbye
+  int visits_ended = 0;
+  double memory_released_mb = 0;
   bool speech_failing = false;  // a speech could not be synthesized and she has not been heard since
   bool swap_script_when_idle();
   std::unique_ptr<realizer::SpeechTiming> speech;
@@ -156,6 +164,34 @@ void Kiosk::Stages::watch_visitor_speech() {
       visitor_speaking[a->area] = a->speaking;
     }
   }, now));
+}
+
+void Kiosk::Stages::watch_visits() {
+  SubscribeOptions now;
+  now.name = "kiosk visits";
+  now.delivery = Delivery::Inline;
+  subscriptions.push_back(bus.subscribe(std::string(types::kUsers), [this](const Message& m) {
+    if (const auto* u = m.get<Users>()) {
+      std::lock_guard lock(mutex);
+      if (visitors > 0 && u->count == 0) visit_ending = true;
+      if (u->count > 0) visit_ending = false;
+      visitors = u->count;
+    }
+  }, now));
+}
+
+// Once the visit has ended and she is silent: what the visit used and freed goes back to the system.
+void Kiosk::Stages::end_visit_when_idle() {
+  {
+    std::lock_guard lock(mutex);
+    if (!visit_ending) return;
+  }
+  if (!realizer.idle()) return;
+  const double released = options.release_memory_after_visits ? release_free_memory() : 0;
+  std::lock_guard lock(mutex);
+  visit_ending = false;
+  ++visits_ended;
+  memory_released_mb += released;
 }
 
 // The realizer says when a speech could not be spoken; her voice on the bus again ends the fault.
@@ -203,13 +239,17 @@ bool Kiosk::Stages::swap_script_when_idle() {
 Kiosk::Kiosk(Bus& bus, Clock& clock, KioskOptions options)
     : stages_(std::make_unique<Stages>(bus, clock, options)) {}
 
-Kiosk::~Kiosk() = default;
+Kiosk::~Kiosk() {
+  stages_.reset();
+  release_free_memory();  // the dialogue, realizer and speech memory just freed (health.hpp)
+}
 
 void Kiosk::tick() {
   if (stages_->next_script) stages_->swap_script_when_idle();
   stages_->adapter->poll();
   stages_->realizer.update();
   if (stages_->poses) stages_->poses->advance();
+  stages_->end_visit_when_idle();
 }
 
 void Kiosk::tick_on_frames() {
@@ -255,6 +295,16 @@ std::vector<std::string> Kiosk::warnings() const {
 std::string Kiosk::dialogue_state() const { return stages_->engine->state(); }
 
 bool Kiosk::realizer_idle() const { return stages_->realizer.idle(); }
+
+int Kiosk::visits_ended() const {
+  std::lock_guard lock(stages_->mutex);
+  return stages_->visits_ended;
+}
+
+double Kiosk::memory_released_mb() const {
+  std::lock_guard lock(stages_->mutex);
+  return stages_->memory_released_mb;
+}
 
 void Kiosk::stage_script(const std::filesystem::path& file) {
   stages_->next_script = dialogue::require_usable_script(file);  // throws InputError: nothing changes

@@ -7,6 +7,7 @@
 #include "dubravka/asr/pipeline.hpp"
 #include "dubravka/core/media.hpp"
 #include "dubravka/core/message.hpp"
+#include "dubravka/kiosk/health.hpp"
 #include "dubravka/perception/camera_fusion.hpp"
 #include "dubravka/perception/face_detector.hpp"
 #include "dubravka/perception/pipeline.hpp"
@@ -113,6 +114,10 @@ KioskInputs::KioskInputs(Bus& bus, Clock& clock, const std::vector<CameraSpec>& 
 
 KioskInputs::~KioskInputs() {
   for (auto& s : stages_->subscriptions) s.unsubscribe();
+  // The recognizer's models and the trackers are the bulk of the heap: their pages go back now, or
+  // glibc keeps them resident under whatever is still allocated above them.
+  stages_.reset();
+  release_free_memory();
 }
 
 void KioskInputs::finish() {

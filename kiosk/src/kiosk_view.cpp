@@ -90,6 +90,7 @@ struct VideoView::Impl {
       if (inset) inset->draw(frame, t);
       writer.write(frame);
       ++frames;
+      if (options.on_frame) options.on_frame();
     }
     writer.close();
     draw_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();

@@ -113,6 +113,7 @@ WindowResult show_in_window(Bus& bus, const ViewOptions& options, bool fullscree
     if (!screenshot.empty()) last = window.read();
     window.swap_buffers();
     ++result.frames;
+    if (options.on_frame) options.on_frame();
   }
   worker.join();
   poses.unsubscribe();

@@ -24,6 +24,7 @@ std::vector<std::string> health_lines(const Health& h) {
     lines.push_back("mic " + m.id + ": " + fixed(m.level_db, 0) + " dB, " + m.state);
   lines.push_back("recognizer: " + (h.recognizer.empty() ? std::string("-") : h.recognizer));
   lines.push_back("realizer: " + std::to_string(h.realizer_queue) + " block(s), poses " + fixed(h.pose_fps, 1) + "/s");
+  if (h.render_fps > 0) lines.push_back("drawn: " + fixed(h.render_fps, 1) + " fps");
   lines.push_back("memory: " + fixed(h.rss_mb, 0) + " MB");
   for (const std::string& s : h.stalled) lines.push_back("stalled: " + s);
   for (const std::string& f : h.faults) lines.push_back("fault: " + f);

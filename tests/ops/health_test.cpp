@@ -13,6 +13,9 @@
 #include "dubravka/core/pose.hpp"
 #include "dubravka/kiosk/health.hpp"
 
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/spdlog.h>
+
 using namespace dubravka;
 using namespace dubravka::kiosk;
 using namespace std::chrono_literals;
@@ -129,6 +132,60 @@ TEST_F(HealthTest, FaultsAndFailedDevicesAreListedUntilTheyEnd) {
   EXPECT_TRUE(h.faults.empty());
 }
 
+// What the journal keeps: the kiosk's default level is warn (dubravka --log-level).
+class JournalAtWarn {
+ public:
+  JournalAtWarn() : previous_(spdlog::default_logger()) {
+    auto logger = std::make_shared<spdlog::logger>("journal", std::make_shared<spdlog::sinks::ostream_sink_mt>(text_));
+    logger->set_level(spdlog::level::warn);
+    spdlog::set_default_logger(logger);
+  }
+  ~JournalAtWarn() { spdlog::set_default_logger(previous_); }
+  std::string text() const { return text_.str(); }
+
+ private:
+  std::ostringstream text_;
+  std::shared_ptr<spdlog::logger> previous_;
+};
+
+TEST_F(HealthTest, TheRenderRateIsReportedAndAStalledRenderNamed) {
+  EXPECT_EQ(monitor_->report().render_fps, 0);  // nothing draws: no rate, no stall
+  EXPECT_TRUE(monitor_->report().stalled.empty());
+  JournalAtWarn journal;
+  for (int i = 0; i < 150; ++i) {  // 30 frames a second for 5 s
+    clock_.advance(std::chrono::microseconds(33'333));
+    monitor_->frame_drawn();
+    monitor_->heartbeat();
+  }
+  clock_.advance(5s - 150 * std::chrono::microseconds(33'333));
+  Health h = monitor_->report();
+  EXPECT_NEAR(h.render_fps, 30, 0.1);
+  EXPECT_TRUE(h.stalled.empty());
+  clock_.advance(4s);  // the view stops drawing; the pipeline goes on
+  monitor_->heartbeat();
+  h = monitor_->report();
+  EXPECT_EQ(h.render_fps, 0);
+  ASSERT_EQ(h.stalled.size(), 1u);
+  EXPECT_EQ(h.stalled[0], "render: no frame drawn for 4 s");
+  EXPECT_NE(journal.text().find("stalled: render: no frame drawn for 4 s"), std::string::npos) << journal.text();
+  monitor_->frame_drawn();
+  monitor_->heartbeat();
+  EXPECT_TRUE(monitor_->report().stalled.empty());
+  EXPECT_NE(journal.text().find("render is moving again"), std::string::npos) << journal.text();
+}
+
+TEST_F(HealthTest, RecoveriesReachTheJournalAtItsDefaultLevel) {
+  JournalAtWarn journal;
+  report_fault(bus_, clock_, "speech", true, "utterance 2 failed");
+  report_fault(bus_, clock_, "speech", false, "utterance 3 spoken");
+  status("camera.front", SourceStatus::State::Failed, "video file x delivers black frames");
+  status("camera.front", SourceStatus::State::Recovered, "picture is back after 40 black frames");
+  const std::string text = journal.text();
+  EXPECT_NE(text.find("speech: utterance 2 failed"), std::string::npos) << text;
+  EXPECT_NE(text.find("speech is back: utterance 3 spoken"), std::string::npos) << text;
+  EXPECT_NE(text.find("camera.front is back (picture is back after 40 black frames)"), std::string::npos) << text;
+}
+
 TEST(HealthMessage, GoesThroughTheRegistryAndTheEventLog) {
   Health h;
   h.interval_s = 5;
@@ -137,6 +194,7 @@ TEST(HealthMessage, GoesThroughTheRegistryAndTheEventLog) {
   h.recognizer = "hearing left";
   h.realizer_queue = 1;
   h.pose_fps = 25;
+  h.render_fps = 59.9;
   h.rss_mb = 512.5;
   h.stalled = {"mic.right: no audio for 4 s"};
   VirtualClock clock(TimePoint(5s));

@@ -230,6 +230,13 @@ void SpeechPlayer::start_speech(const std::string& block, const std::string& beh
     }
   }
   spoken_.push_back(std::move(s));
+  // The oldest lines go once there are more than keep_spoken, unless still heard at the newest's start.
+  const double newest = spoken_.back().start;
+  while (spoken_.size() > std::max<std::size_t>(1, options_.keep_spoken) &&
+         spoken_.front().start + spoken_.front().duration() + LipSync::kBlend < newest) {
+    spoken_.pop_front();
+    ++spoken_dropped_;
+  }
 }
 
 MouthFrame SpeechPlayer::mouth(double t) const {
@@ -243,7 +250,12 @@ MouthFrame SpeechPlayer::mouth(double t) const {
 
 std::vector<SpokenSpeech> SpeechPlayer::spoken() const {
   std::lock_guard lock(mutex_);
-  return spoken_;
+  return {spoken_.begin(), spoken_.end()};
+}
+
+std::size_t SpeechPlayer::spoken_count() const {
+  std::lock_guard lock(mutex_);
+  return spoken_dropped_ + spoken_.size();
 }
 
 std::vector<std::string> SpeechPlayer::warnings() const {

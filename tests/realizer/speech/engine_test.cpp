@@ -165,5 +165,36 @@ TEST(SpeechPlayer, UnreadableRecordingIsAWarningNotACrash) {
   EXPECT_FLOAT_EQ(player.mouth(0.5).visemes[kSil], 1.0f);
 }
 
+// A kiosk speaks for months: the player keeps only its recent lines (each holds lip sync and audio),
+// while the mouth still follows the line being spoken.
+TEST(SpeechPlayer, KeepsOnlyTheRecentUtterances) {
+  VirtualClock clock{TimePoint{}};
+  auto cache = std::make_shared<SpeechCache>();
+  auto timing = make_speech_timing(TimingMode::Exact, Voice{}, cache);
+  RealizerOptions options;
+  options.epoch = TimePoint{};
+  Realizer realizer(clock, *timing, options);
+  SpeechPlayer::Options po{Voice{}, TimingMode::Exact, false};
+  po.keep_spoken = 3;
+  SpeechPlayer player(realizer, po, cache);
+  const int lines = 8;
+  for (int i = 1; i <= lines; ++i) {
+    const std::string id = "bml" + std::to_string(i);
+    realizer.submit("<bml xmlns=\"http://www.bml-initiative.org/bml/bml-1.0\" id=\"" + id + "\" composition=\"APPEND\">"
+                    "<speech id=\"s1\"><text>Line " + std::to_string(i) + " of the tour.</text></speech></bml>");
+    while (auto next = realizer.next_event_time()) {
+      if (*next > clock.now()) clock.set(*next);
+      realizer.update();
+    }
+  }
+  EXPECT_EQ(player.spoken_count(), static_cast<std::size_t>(lines));
+  const auto kept = player.spoken();
+  ASSERT_EQ(kept.size(), 3u);
+  EXPECT_EQ(kept.front().block, "bml6");
+  EXPECT_EQ(kept.back().block, "bml8");
+  const SpokenSpeech& last = kept.back();
+  EXPECT_LT(player.mouth(last.start + 0.3 * last.duration()).visemes[kSil], 0.9f);  // the newest is still heard
+}
+
 }  // namespace
 }  // namespace dubravka::realizer::speech

@@ -1,7 +1,7 @@
 #pragma once
 // kiosk.health: how the running kiosk is, every few seconds (kiosk/health.hpp makes it): each camera's
 // frame rate and state, each microphone's level and state, the recognizer, the realizer's queue, the
-// pose stream's rate (what the view draws from), memory, and the stages that have stalled or are
+// pose stream's rate (what the view draws from), the frames drawn, memory, and the stages that have stalled or are
 // in fault. Written to the event log like every message, so a month of logs says how the kiosk was.
 #include <string>
 #include <string_view>
@@ -34,6 +34,7 @@ struct Health {
   std::string recognizer;   // "idle", "hearing left", "idle, 2 utterance(s) decoded", "off"
   int realizer_queue = 0;   // BML blocks started and not ended
   double pose_fps = 0;      // realizer.pose messages per second (what the view draws)
+  double render_fps = 0;    // frames the view drew per second (window or offscreen; 0: nothing draws)
   double rss_mb = 0;        // resident memory of the process
   std::vector<std::string> stalled;  // stages that have not moved when they should have, with why
   std::vector<std::string> faults;   // what is wrong now (a failed device, a refused script, ...)

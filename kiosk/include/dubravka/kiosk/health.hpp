@@ -2,8 +2,8 @@
 // The kiosk's health (issue 19): watches the bus (frames, audio, source states, speech, the realizer's
 // feedback, the pose stream, fault reports) and every `interval` publishes a kiosk.health message
 // (core/health_messages.hpp). A stage that should be moving and is not (a started camera without
-// frames, a microphone without audio, a pose stream that stopped, a pipeline loop that no longer
-// ticks) is named in it and in the log. It runs on its own
+// frames, a microphone without audio, a pose stream that stopped, a view that stopped drawing, a
+// pipeline loop that no longer ticks) is named in it and in the log, and so is its recovery. It runs on its own
 // thread so that it still reports when the pipeline's thread is the one that hangs.
 #include <atomic>
 #include <functional>
@@ -18,7 +18,8 @@
 
 namespace dubravka::kiosk {
 
-// Publishes a kiosk.fault (and logs it: a warning when it starts, info when it ends).
+// Publishes a kiosk.fault and logs it, its start and its end (the recovery) both as warnings: the
+// journal keeps warnings by default (--log-level warn), and a fault without its end reads as ongoing.
 void report_fault(Bus& bus, const Clock& clock, const std::string& stage, bool active, const std::string& detail);
 
 struct HealthOptions {
@@ -40,6 +41,9 @@ class HealthMonitor {
 
   // The pipeline loop calls this every time round: a loop that stops calling it is named as stalled.
   void heartbeat(const std::string& stage = "pipeline");
+  // The view calls this for every frame it draws (ViewOptions::on_frame): the render rate in the report;
+  // once drawing has begun, a view that stops drawing is named as stalled ("render").
+  void frame_drawn();
   // Makes and publishes one report of the interval since the last one (tests call this directly).
   Health report();
   // Reports every interval on a thread of its own until stop().
@@ -60,5 +64,10 @@ class HealthMonitor {
 
 // Resident memory of this process in MB (from /proc/self/statm); 0 when unknown.
 double resident_mb();
+
+// Gives the pages of freed heap memory back to the system (glibc's malloc_trim): glibc returns only
+// the top of its heap by itself, and a visit's freed working set (decoding, synthesis, frames) stays
+// resident below whatever small block is still in use above it. Returns the resident MB released.
+double release_free_memory();
 
 }  // namespace dubravka::kiosk

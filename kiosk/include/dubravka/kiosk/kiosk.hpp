@@ -33,6 +33,9 @@ struct KioskOptions {
   // Lines kept for spoken() (0: all, for replays and their transcripts). A kiosk that runs for months
   // keeps the latest few: every line is in the event log.
   std::size_t keep_lines = 0;
+  // When the last visitor has gone and she has finished speaking, the heap's freed pages go back to
+  // the system (release_free_memory): a kiosk that runs for months does not keep every visit's peak.
+  bool release_memory_after_visits = true;
 };
 
 // What the agent said, for transcripts and session checks.
@@ -64,6 +67,9 @@ class Kiosk {
   std::vector<std::string> warnings() const;
   std::string dialogue_state() const;
   bool realizer_idle() const;
+  // Visits ended (the last visitor gone, the agent silent) and the freed memory given back then.
+  int visits_ended() const;
+  double memory_released_mb() const;
 
   // Script reloading (issue 19, script_watch.cpp): checks `file` and, when usable, lets it take over at
   // the next idle moment (the agent silent, no visitor speaking), from its first state. Throws

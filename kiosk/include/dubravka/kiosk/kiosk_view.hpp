@@ -25,6 +25,7 @@ struct ViewOptions {
   std::string monitor;              // fullscreen window: "" or "primary", N (1: the primary), or a part of its name
   bool health_overlay = false;      // the latest kiosk.health as a small panel in the bottom left corner
   std::vector<CameraSpec> cameras;  // user areas for the inset (the first camera is shown)
+  std::function<void()> on_frame;   // called on the view's thread after each frame drawn (HealthMonitor::frame_drawn)
 };
 
 // Throws std::invalid_argument naming the option when a size, framing or quality is not usable.

@@ -102,6 +102,9 @@ class SpeechPlayer {
     Voice voice;
     TimingMode mode = TimingMode::Exact;
     bool keep_timeline = false;  // mix every utterance into one buffer on the realizer's time base (for WAV output)
+    // Utterances kept for mouth() and spoken(): the most recent ones (and any still being heard). A
+    // kiosk speaks for months; each kept line holds its lip sync and its audio.
+    std::size_t keep_spoken = 16;
   };
   // Watches `realizer` for speech starts. `cache` should be the one the realizer's timing provider uses.
   // A speech whose synthesis fails is not played: the realizer reports it (warningFeedback of type
@@ -119,7 +122,8 @@ class SpeechPlayer {
 
   // For the motion side: the mouth at realizer global time t (silence when nobody speaks).
   MouthFrame mouth(double global_time) const;
-  std::vector<SpokenSpeech> spoken() const;
+  std::vector<SpokenSpeech> spoken() const;  // the kept utterances, oldest first (Options::keep_spoken)
+  std::size_t spoken_count() const;          // every utterance spoken so far, kept or not
   std::vector<std::string> warnings() const;
   // The timeline buffer (keep_timeline), from global time 0.
   AudioBuffer timeline() const;
@@ -135,7 +139,8 @@ class SpeechPlayer {
   Bus* bus_ = nullptr;
   Clock* clock_ = nullptr;
   mutable std::mutex mutex_;
-  std::vector<SpokenSpeech> spoken_;
+  std::deque<SpokenSpeech> spoken_;
+  std::size_t spoken_dropped_ = 0;
   std::vector<std::string> warnings_;
   AudioBuffer timeline_;
   int tts_utterances_ = 0;
