@@ -76,7 +76,7 @@ add_dependencies(kiosk_timeline_tests dubravka)
 # Running a kiosk for months (issue 19): file-backed devices, configuration, health, recording,
 # script reloading, faults.
 dubravka_test(ops_tests
-  SOURCES ops/ops_support.cpp ops/live_files_test.cpp ops/run_live_test.cpp ops/config_test.cpp ops/health_test.cpp ops/record_test.cpp ops/script_reload_test.cpp ops/faults_test.cpp ops/monitor_test.cpp
+  SOURCES ops/ops_support.cpp ops/live_files_test.cpp ops/run_live_test.cpp ops/config_test.cpp ops/health_test.cpp ops/record_test.cpp ops/script_reload_test.cpp ops/faults_test.cpp ops/monitor_test.cpp ops/memory_release_test.cpp
   DEPS dubravka_core dubravka_camera dubravka_asr dubravka_kiosk dubravka_render dubravka_opencv PkgConfig::SNDFILE spdlog::spdlog)
 add_dependencies(ops_tests dubravka)
 # The health overlay is drawn in this process, through Mesa's GL driver (see GL_DRIVER above).
