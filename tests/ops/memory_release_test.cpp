@@ -17,8 +17,13 @@ using namespace std::chrono_literals;
 
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kOwnAllocator = true;  // AddressSanitizer's allocator: glibc's trimming does not apply
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define DUBRAVKA_OWN_ALLOCATOR 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__) || defined(DUBRAVKA_OWN_ALLOCATOR)
+constexpr bool kOwnAllocator = true;  // a sanitizer's allocator: glibc's trimming does not apply
 #else
 constexpr bool kOwnAllocator = false;
 #endif
