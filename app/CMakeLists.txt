@@ -8,6 +8,11 @@ dubravka_module(dubravka_app
     src/command_eval_dialogue.cpp
     src/command_check.cpp
     src/command_component.cpp
+    src/split_inputs.cpp
+    src/split_link.cpp
+    src/split_processes.cpp
+    src/split_replay.cpp
+    src/split_stages.cpp
     src/command_perceive.cpp
     src/command_play.cpp
     src/play_frame_setup.cpp

@@ -1,6 +1,7 @@
 // `dubravka component NAME --bus mqtt://host:port/kiosk`: one part of a kiosk as its own process on
-// the kiosk's MQTT bus. For now `log`: what crosses the broker for this kiosk, into an event log
-// (on a machine other than the kiosk's, or beside it), until Ctrl-C, --seconds or --idle.
+// the kiosk's MQTT bus. `log`: what crosses the broker for this kiosk, into an event log (on a machine
+// other than the kiosk's, or beside it), until Ctrl-C, --seconds or --idle. inputs, perception, asr,
+// dialogue, realizer: the kiosk's stages (split_component.hpp).
 #include <atomic>
 #include <csignal>
 #include <iostream>
@@ -11,8 +12,11 @@
 #include "dubravka/core/clock.hpp"
 #include "dubravka/core/event_log.hpp"
 #include "dubravka/core/time.hpp"
+#include "split_component.hpp"
 
 namespace dubravka::app {
+
+std::atomic<bool> g_component_stop{false};
 
 namespace {
 
@@ -22,10 +26,21 @@ struct ComponentArgs {
   std::string log;
   double seconds = 0;  // stop after this long (0: no limit)
   double idle = 0;     // stop once nothing arrived for this long after the first message (0: never)
+  ComponentOptions stage;
 };
 
-std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop = true; }
+
+std::atomic<bool>& g_stop = g_component_stop;
+void on_signal(int) { g_component_stop = true; }
+
+int run_component(ComponentArgs& args) {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  args.stage.name = args.name;
+  args.stage.bus = args.bus;
+  if (args.name == "dialogue" || args.name == "realizer") return run_stage_component(args.stage);
+  return run_input_component(args.stage);
+}
 
 int run_log_component(const ComponentArgs& args) {
   if (args.log.empty()) {
@@ -77,15 +92,28 @@ int run_log_component(const ComponentArgs& args) {
 void add_component_command(CLI::App& root, int& exit_code) {
   auto args = std::make_shared<ComponentArgs>();
   CLI::App* cmd = root.add_subcommand("component", "Run one part of a kiosk as its own process on the kiosk's MQTT bus");
-  cmd->add_option("name", args->name, "Which part: log (the kiosk's traffic into an event log)")
+  cmd->add_option("name", args->name,
+                  "Which part: log (the kiosk's traffic into an event log); inputs (perception and ASR of a "
+                  "session's cameras and microphones), perception, asr, dialogue, realizer (docs/mqtt.md)")
       ->required()
-      ->check(CLI::IsMember({"log"}));
+      ->check(CLI::IsMember({"log", "inputs", "perception", "asr", "dialogue", "realizer"}));
   cmd->add_option("--bus", args->bus, kBusOptionHelp)->required();
   cmd->add_option("--log", args->log, "log: the event log to write (JSON lines, docs/recording-format.md)");
   cmd->add_option("--seconds", args->seconds, "Stop after this many seconds (default: until Ctrl-C)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--idle", args->idle, "Stop once nothing arrived for this many seconds after the first message")
       ->check(CLI::NonNegativeNumber);
-  cmd->callback([args, &exit_code] { exit_code = run_log_component(*args); });
+  ComponentOptions& st = args->stage;
+  cmd->add_option("--session", st.session, "inputs, perception, asr: the recorded session to read");
+  cmd->add_flag("--lockstep", st.lockstep,
+                "inputs: after each step wait for the dialogue to settle it (a replay that decides as one process does)");
+  cmd->add_option("--speed", st.speed, "inputs: 0 as fast as the others follow, 1 real time")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--block-ms", st.block_ms, "inputs: audio block length in milliseconds")->check(CLI::Range(1, 1000));
+  cmd->add_flag("--no-faces", st.no_faces, "perception: motion only");
+  cmd->add_option("--script", st.script, "dialogue: the script (default scripts/dubrovnik.aiml)");
+  cmd->add_option("--voice", st.voice, "realizer: espeak-ng voice")->capture_default_str();
+  cmd->add_option("--timing", st.timing, "realizer: speech timing")->capture_default_str();
+  cmd->add_option("--wait", st.wait_s, "Seconds to wait for the other components (start, each step)")->check(CLI::PositiveNumber);
+  cmd->callback([args, &exit_code] { exit_code = args->name == "log" ? run_log_component(*args) : run_component(*args); });
 }
 
 }  // namespace dubravka::app

@@ -42,6 +42,7 @@ void print_problems(const std::vector<Diagnostic>& problems) {
 }  // namespace
 
 int run_replay(const ReplayArgs& args) {
+  if (args.split) return run_replay_split(args);
   SessionLoadOptions load;
   load.decode_all_frames = !args.quick;
   Session session;
@@ -281,6 +282,9 @@ void add_replay_command(CLI::App& root, int& exit_code) {
                   "Fault drill (repeatable): the speech synthesis of the agent's Nth utterance fails (1: the first); she goes on with the next")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--check", args->check, "Compare what happened with the session's expected.json (exit 1 when not met)");
+  cmd->add_flag("--split", args->split,
+                "The components (inputs, dialogue, realizer) as separate processes on the broker of --bus, or on a "
+                "private mosquitto on loopback (docs/mqtt.md); decides as one process does");
   add_view_options(*cmd, *args);
   cmd->callback([args, &exit_code] { exit_code = run_replay(*args); });
 }

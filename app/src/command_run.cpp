@@ -63,7 +63,14 @@ struct RunArgs {
   std::vector<int> fail_utterances;  // fault drill: these utterances' speech synthesis fails
   ReplayArgs drawn;                  // the view: --out, --window, --fullscreen, --inset, --size ...
   std::string bus = "local";         // --bus: local or mqtt://host:port/kiosk-name
+  bool split = false;                // --split: the components as processes (split_replay.cpp)
 };
+
+int split_live_not_done() {
+  std::cerr << "dubravka run: --split runs a replay's components as processes; live devices as components are not "
+               "done yet (docs/mqtt.md)\n";
+  return 2;
+}
 
 // build/kiosk-events.jsonl -> build/kiosk-timeline.html (any other log: kiosk-timeline.html beside it).
 std::string timeline_beside(const std::string& log) {
@@ -313,6 +320,7 @@ int run_with_config(const RunArgs& args) {
     std::cout << (problems.empty() ? "configuration ok\n" : "configuration ok; " + std::to_string(problems.size()) + " warning(s) about this machine\n");
     return 0;
   }
+  if (args.split) return split_live_not_done();
   return run_live(args, config);
 }
 
@@ -335,7 +343,8 @@ int run_kiosk(const RunArgs& args) {
       std::cout << (cameras.empty() ? "no camera: the bundled session would be replayed\n" : kiosk::describe(config));
       return 0;
     }
-    return run_live(args, config);
+    if (args.split) return split_live_not_done();
+  return run_live(args, config);
   }
   ReplayArgs replay;
   replay.session = args.session.empty() ? (project_dir() / "tests/recorded_sessions/welcome_second_visitor").string() : args.session;
@@ -351,13 +360,17 @@ int run_kiosk(const RunArgs& args) {
   replay.timeline = !args.timeline.empty() ? args.timeline : args.log.empty() ? "" : timeline_beside(args.log);
   replay.check = true;
   replay.bus = args.bus;
+  replay.split = args.split;
   // Seen and heard: in a window when there is a display, else offscreen into build/kiosk.mp4.
   replay.video_out = args.drawn.video_out;
   replay.window = window_wanted(args);
   replay.fullscreen = args.drawn.fullscreen;
   replay.screenshot = args.drawn.screenshot;
   replay.view = args.drawn.view;
-  if (!replay.window && replay.video_out.empty()) replay.video_out = (project_dir() / "build/kiosk.mp4").string();
+  if (replay.split) {  // not drawn: no render component yet
+    replay.window = false;
+    replay.video_out.clear();
+  } else if (!replay.window && replay.video_out.empty()) replay.video_out = (project_dir() / "build/kiosk.mp4").string();
   const int status = run_replay(replay);
   if (!replay.video_out.empty() && std::filesystem::exists(replay.video_out))
     std::cout << "Dubravka seen and heard: " << replay.video_out << std::endl;
@@ -380,6 +393,9 @@ void add_run_command(CLI::App& root, int& exit_code) {
   cmd->add_flag("--no-audio", args->no_audio, "Live: do not play the agent's voice");
   cmd->add_option("--log", args->log, "Write the bus traffic as JSON lines to FILE");
   cmd->add_option("--bus", args->bus, kBusOptionHelp)->capture_default_str();
+  cmd->add_flag("--split", args->split,
+                "The components (inputs, dialogue, realizer) as supervised processes on the broker of --bus, or on a "
+                "private mosquitto on loopback (docs/mqtt.md); replays only so far");
   cmd->add_option("--voice", args->voice, "espeak-ng voice of the agent")->capture_default_str();
   cmd->add_option("--audio-out", args->audio_out, "Replay: write the agent's voice to FILE.wav");
   cmd->add_option("--timeline", args->timeline, "Replay: write the session timeline page to FILE (default: beside --log, e.g. build/kiosk-timeline.html)");

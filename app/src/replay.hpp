@@ -35,6 +35,8 @@ struct ReplayArgs {
   bool fullscreen = false;
   std::string screenshot;  // window: the last frame drawn, as PNG
   kiosk::ViewOptions view;
+  // The components as separate processes on a broker (split_replay.cpp).
+  bool split = false;
 };
 
 // The options that draw the replay (--out, --window, --inset, ...), shared by `replay` and `run`.
@@ -42,5 +44,6 @@ void add_view_options(CLI::App& cmd, ReplayArgs& args);
 
 // Prints what happened; 0 when the replay was clean (and --check met), 1 otherwise, 2 for bad input.
 int run_replay(const ReplayArgs& args);
+int run_replay_split(const ReplayArgs& args);
 
 }  // namespace dubravka::app

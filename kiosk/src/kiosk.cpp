@@ -24,10 +24,17 @@ struct Kiosk::Stages {
       : bus(bus),
         clock(clock),
         options(options),
-        engine(std::make_unique<dialogue::Engine>(dialogue::require_usable_script(options.script), clock, engine_options(bus, options))),
+        engine(options.dialogue ? std::make_unique<dialogue::Engine>(dialogue::require_usable_script(options.script), clock,
+                                                                     engine_options(bus, options))
+                                : nullptr),
         speech(speech_timing(options, speech_cache, warnings)),
         realizer(clock, *speech, realizer_options(options)) {
     // The realizer listens first, so BML that the dialogue sends on arrival is realized at once.
+    if (options.realizer) attach_realizer();
+    if (options.dialogue) attach_dialogue();
+    if (options.realizer) attach_motion();
+  }
+  void attach_realizer() {
     realizer.attach(bus);
     if (options.timing != "estimated" || options.keep_audio || options.play_audio) {
       realizer::speech::Voice voice;
@@ -46,6 +53,8 @@ struct Kiosk::Stages {
         player->set_output(output.get());
       }
     }
+  }
+  void attach_dialogue() {
     SubscribeOptions now;
     now.name = "kiosk transcript";
     now.delivery = Delivery::Inline;
@@ -64,6 +73,8 @@ struct Kiosk::Stages {
         now));
     adapter = std::make_unique<dialogue::BusAdapter>(*engine, bus, clock, adapter_options());
     watch_visitor_speech();
+  }
+  void attach_motion() {
     watch_speech_faults();
     // realizer.pose at a fixed rate whatever draws it (or nothing): what render draws and what the gaze
     // measure reads. Without the rig the kiosk goes on without poses.
@@ -207,8 +218,8 @@ Kiosk::~Kiosk() = default;
 
 void Kiosk::tick() {
   if (stages_->next_script) stages_->swap_script_when_idle();
-  stages_->adapter->poll();
-  stages_->realizer.update();
+  if (stages_->adapter) stages_->adapter->poll();
+  if (stages_->options.realizer) stages_->realizer.update();
   if (stages_->poses) stages_->poses->advance();
 }
 
@@ -252,7 +263,7 @@ std::vector<std::string> Kiosk::warnings() const {
   return all;
 }
 
-std::string Kiosk::dialogue_state() const { return stages_->engine->state(); }
+std::string Kiosk::dialogue_state() const { return stages_->engine ? stages_->engine->state() : std::string(); }
 
 bool Kiosk::realizer_idle() const { return stages_->realizer.idle(); }
 

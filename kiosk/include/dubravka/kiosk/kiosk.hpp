@@ -33,6 +33,10 @@ struct KioskOptions {
   // Lines kept for spoken() (0: all, for replays and their transcripts). A kiosk that runs for months
   // keeps the latest few: every line is in the event log.
   std::size_t keep_lines = 0;
+  // Which stages this kiosk object runs (components as processes, docs/mqtt.md): the dialogue alone
+  // (its BML goes to a realizer elsewhere) or the realizer alone (it realizes the BML it hears).
+  bool dialogue = true;
+  bool realizer = true;
 };
 
 // What the agent said, for transcripts and session checks.

@@ -1,0 +1,32 @@
+#pragma once
+// `dubravka component inputs|perception|asr|dialogue|realizer`: one part of the kiosk as its own process
+// on the kiosk's MQTT bus (docs/mqtt.md, "Components as processes").
+#include <atomic>
+#include <string>
+
+namespace dubravka::app {
+
+struct ComponentOptions {
+  std::string name;       // inputs (perception and ASR), perception, asr, dialogue, realizer
+  std::string bus;        // mqtt://host:port/kiosk
+  std::string session;    // inputs: the recorded session whose cameras and microphones are read
+  bool lockstep = false;  // inputs: wait for the dialogue to settle each step (a deterministic replay)
+  double speed = 0;       // inputs: 0 as fast as the others follow, 1 real time
+  int block_ms = 20;
+  bool no_faces = false;
+  std::string script;     // dialogue
+  std::string voice = "en+f3";
+  std::string timing = "exact";
+  double wait_s = 120;    // how long to wait for the others (start) and for each step
+};
+
+// Set by SIGINT and SIGTERM: the component stops.
+extern std::atomic<bool> g_component_stop;
+
+int run_input_component(const ComponentOptions& options);  // split_inputs.cpp
+int run_stage_component(const ComponentOptions& options);  // split_stages.cpp
+
+// The roles that read a recording or devices (their ticks are the session clock).
+bool is_source_role(const std::string& role);
+
+}  // namespace dubravka::app

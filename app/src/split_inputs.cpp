@@ -1,0 +1,195 @@
+// `dubravka component inputs|perception|asr --session DIR`: the cameras and microphones of a recorded
+// session read by the process that perceives and recognizes them; it holds the session clock and, with
+// --lockstep, waits for the dialogue to settle each step (split_messages.hpp), so a replay through
+// separate processes decides what one process decides.
+#include <condition_variable>
+#include <iostream>
+#include <mutex>
+#include <set>
+
+#include <spdlog/spdlog.h>
+
+#include "dubravka/core/message_types.hpp"
+#include "dubravka/core/session_reader.hpp"
+#include "dubravka/core/speech_messages.hpp"
+#include "dubravka/core/time.hpp"
+#include "dubravka/kiosk/kiosk_inputs.hpp"
+#include "split_component.hpp"
+#include "split_link.hpp"
+
+namespace dubravka::app {
+
+using mqtt::SplitControl;
+using mqtt::SplitStep;
+
+bool is_source_role(const std::string& role) { return role == "inputs" || role == "perception" || role == "asr"; }
+
+namespace {
+
+// What the session reader publishes goes here: after each frame, and after each audio block that made
+// the inputs say something, one lockstep step.
+class SteppingBus final : public Bus {
+ public:
+  SteppingBus(SplitLink& link, bool lockstep, double wait_s) : link_(link), lockstep_(lockstep), wait_s_(wait_s) {
+    SubscribeOptions now;
+    now.name = "split settled";
+    now.delivery = Delivery::Inline;
+    sub_ = link_.subscribe(std::string(SplitStep::kType), [this](const Message& m) {
+      const auto* s = m.get<SplitStep>();
+      if (!s || !s->settled || s->from != "dialogue") return;
+      std::lock_guard lock(mutex_);
+      settled_ = std::max(settled_, s->n);
+      changed_.notify_all();
+    }, now);
+  }
+  ~SteppingBus() override { sub_.unsubscribe(); }
+
+  bool publish(Message message) override {
+    const bool frame = message.type == types::kCameraFrame;
+    const bool audio = message.type == types::kAudioBlock;
+    const bool ok = link_.publish(std::move(message));
+    if (lockstep_ && (frame || audio)) {
+      const bool said = link_.take_sent() > 0;
+      if (frame || said) step(frame);
+    }
+    return ok;
+  }
+  // One step and its settling (the end of input: as the one-process replay's last tick).
+  void step(bool frame) {
+    SplitStep s;
+    s.n = ++n_;
+    s.frame = frame;
+    link_.send_step(s);
+    std::unique_lock lock(mutex_);
+    if (!changed_.wait_for(lock, std::chrono::duration<double>(wait_s_), [&] { return settled_ >= n_ || g_component_stop; }))
+      throw std::runtime_error("the dialogue did not settle step " + std::to_string(n_) + " within " +
+                               std::to_string(static_cast<int>(wait_s_)) + " s (is `dubravka component dialogue` running?)");
+    if (g_component_stop) throw std::runtime_error("stopped");
+  }
+  Subscription subscribe(const std::string& p, Handler h, SubscribeOptions o = {}) override {
+    return link_.subscribe(p, std::move(h), std::move(o));
+  }
+  void end_of_stream(const std::string& source) override { link_.end_of_stream(source); }
+  void shutdown() override {}
+  BusStats stats() const override { return link_.stats(); }
+  std::uint64_t steps() const { return n_; }
+
+ private:
+  SplitLink& link_;
+  bool lockstep_;
+  double wait_s_;
+  Subscription sub_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::uint64_t settled_ = 0;
+  std::uint64_t n_ = 0;
+};
+
+}  // namespace
+
+int run_input_component(const ComponentOptions& o) {
+  const std::string who = "dubravka component " + o.name;
+  if (o.session.empty()) {
+    std::cerr << who << ": --session DIR is required (live devices as a component are not done yet: docs/mqtt.md)\n";
+    return 2;
+  }
+  Session session;
+  try {
+    session = load_session(o.session, {});
+  } catch (const InputError& e) {
+    std::cerr << who << ": cannot use the session:\n";
+    for (const auto& d : e.diagnostics()) std::cerr << d.to_string() << "\n";
+    return 2;
+  }
+  VirtualClock clock(session.start);
+  SystemClock wall;
+  std::unique_ptr<SplitLink> link;
+  try {
+    link = std::make_unique<SplitLink>(o.bus, o.name, clock, false);
+  } catch (const std::exception& e) {
+    std::cerr << who << ": --bus: " << e.what() << "\n";
+    return 2;
+  }
+  // The agent's voice, from the realizer: the ASR tells the loudspeaker from a visitor with it.
+  SubscribeOptions now;
+  now.delivery = Delivery::Inline;
+  now.name = "split agent voice in";
+  std::vector<Subscription> subs;
+  subs.push_back(link->subscribe(std::string(mqtt::AgentPcm::kType), [&](const Message& m) {
+    if (const auto* a = m.get<mqtt::AgentPcm>())
+      link->publish(make_message(AgentAudio{a->sample_rate, a->samples}, m.source, m.origin, clock));
+  }, now));
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::set<std::string> ready;
+  nlohmann::json ends = nlohmann::json::object();
+  now.name = "split control";
+  subs.push_back(link->subscribe(std::string(SplitControl::kType), [&](const Message& m) {
+    const auto* c = m.get<SplitControl>();
+    if (!c || c->what != "ready") return;
+    std::lock_guard lock(mutex);
+    ready.insert(c->from);
+    changed.notify_all();
+  }, now));
+  kiosk::KioskInputOptions io;
+  io.perception = o.name != "asr";
+  io.asr = o.name != "perception";
+  io.faces = !o.no_faces;
+  std::unique_ptr<kiosk::KioskInputs> inputs;
+  try {
+    inputs = std::make_unique<kiosk::KioskInputs>(*link, clock, session.cameras, session.microphones, io);
+  } catch (const std::exception& e) {
+    std::cerr << who << ": cannot start the input stages: " << e.what() << "\n";
+    return 2;
+  }
+  if (o.lockstep) {
+    // The dialogue and the realizer build their stages on the session's start, then say ready.
+    const TimePoint until = wall.now() + from_seconds(o.wait_s);
+    std::unique_lock lock(mutex);
+    while (!(ready.count("dialogue") && ready.count("realizer"))) {
+      if (g_component_stop || wall.now() > until) {
+        std::cerr << who << ": the dialogue and the realizer did not say ready within " << o.wait_s << " s\n";
+        return 1;
+      }
+      lock.unlock();
+      link->send_control("hello", {{"start_ns", to_ns(session.start)}, {"session", session.name}});
+      lock.lock();
+      changed.wait_for(lock, std::chrono::milliseconds(300));
+    }
+  }
+  SteppingBus stepping(*link, o.lockstep, o.wait_s);
+  ReplayOptions options;
+  options.reader.audio_block = std::chrono::milliseconds(o.block_ms);
+  options.speed = o.speed;
+  options.wall = &wall;
+  ReplayStats stats;
+  int status = 0;
+  try {
+    stats = replay_session(session, stepping, clock, options);
+    inputs->finish();
+    if (o.lockstep) stepping.step(true);  // what the last recognition caused
+  } catch (const std::exception& e) {
+    std::cerr << who << ": " << e.what() << "\n";
+    status = 1;
+  }
+  const kiosk::KioskInputStats in = inputs->stats();
+  link->send_control("end", {{"frames", stats.frames},
+                             {"audio_blocks", stats.audio_blocks},
+                             {"audio_samples", stats.audio_samples},
+                             {"played_ns", stats.played.count()},
+                             {"steps", stepping.steps()},
+                             {"perceived", in.frames},
+                             {"utterances", in.utterances},
+                             {"recognized", in.recognized},
+                             {"unrecognized", in.unrecognized},
+                             {"collisions", in.collisions},
+                             {"problems", stats.problems.size()}});
+  for (const auto& d : stats.problems) std::cerr << d.to_string() << "\n";
+  link->shutdown();
+  for (auto& s : subs) s.unsubscribe();
+  std::cerr << who << ": " << stats.frames << " frames, " << stats.audio_blocks << " audio blocks, " << stepping.steps()
+            << " lockstep steps\n";
+  return status != 0 ? status : stats.problems.empty() ? 0 : 1;
+}
+
+}  // namespace dubravka::app

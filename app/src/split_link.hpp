@@ -1,0 +1,59 @@
+#pragma once
+// One component's connection to the others (components as processes, docs/mqtt.md): the MQTT bus with
+// the session clock carried across it. What a component publishes goes through link.bus(), which sends
+// a split.tick before the first message at each new time of the component's clock; the component's own
+// clock follows the ticks of the role it listens to (never the wall clock in a replay).
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <string>
+
+#include "dubravka/core/bus.hpp"
+#include "dubravka/core/clock.hpp"
+#include "dubravka/mqtt/mqtt_bus.hpp"
+#include "dubravka/mqtt/split_messages.hpp"
+
+namespace dubravka::app {
+
+class SplitLink final : public Bus {
+ public:
+  // Connects to the broker at `url` (mqtt://host:port/kiosk) as component `role`; `resume_retained`
+  // false in a replay. Throws mqtt::MqttError / std::runtime_error when the broker cannot be used.
+  SplitLink(const std::string& url, std::string role, VirtualClock& clock, bool resume_retained);
+  ~SplitLink() override;
+
+  // The clock follows the split.tick messages of these roles (and end_of_stream they forward).
+  void follow(std::set<std::string> roles);
+
+  bool publish(Message message) override;
+  Subscription subscribe(const std::string& pattern, Handler handler, SubscribeOptions options = {}) override;
+  // Also sent to the other processes (split.control end_of_stream), so their origin-ordered
+  // subscriptions stop waiting for the source too.
+  void end_of_stream(const std::string& source) override;
+  void shutdown() override;
+  BusStats stats() const override;
+
+  // Messages other than split.* sent to the broker since the last take (the lockstep's rounds).
+  std::uint64_t take_sent();
+  void send_control(const std::string& what, nlohmann::json detail = nlohmann::json::object());
+  void send_step(mqtt::SplitStep step);
+
+  const std::string& role() const { return role_; }
+  mqtt::MqttBus& mqtt() { return *bus_; }
+  VirtualClock& clock() { return clock_; }
+
+ private:
+  std::unique_ptr<mqtt::MqttBus> bus_;
+  std::string role_;
+  VirtualClock& clock_;
+  std::set<std::string, std::less<>> local_only_;
+  std::recursive_mutex mutex_;  // a publish and its tick go out together, whichever thread publishes
+  bool announced_ = false;
+  TimePoint announced_at_{};
+  std::uint64_t sent_ = 0;
+  std::set<std::string> followed_;
+  std::vector<Subscription> subscriptions_;
+};
+
+}  // namespace dubravka::app

@@ -1,0 +1,75 @@
+#pragma once
+// `--split`: the kiosk's components as child processes on this machine (docs/mqtt.md): a private
+// Mosquitto on loopback when no broker is given, and a supervisor that restarts a component that
+// dies (with backoff, logged) and stops them all cleanly.
+#include <sys/types.h>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace dubravka::app {
+
+// mosquitto on 127.0.0.1 on a free port, with a temporary configuration (anonymous, loopback only,
+// no persistence, Nagle off); stopped when destroyed. Throws std::runtime_error with the reason.
+class PrivateBroker {
+ public:
+  PrivateBroker();
+  ~PrivateBroker();
+  PrivateBroker(const PrivateBroker&) = delete;
+  PrivateBroker& operator=(const PrivateBroker&) = delete;
+  int port() const { return port_; }
+
+ private:
+  std::filesystem::path dir_;
+  int port_ = 0;
+  pid_t pid_ = -1;
+};
+
+class Supervisor {
+ public:
+  struct Child {
+    std::string name;
+    std::vector<std::string> argv;  // argv[0]: the executable
+    pid_t pid = -1;
+    int restarts = 0;
+    bool finished = false;  // exited 0: its work is done, not restarted
+    std::chrono::steady_clock::time_point restart_at{};
+    std::chrono::milliseconds backoff{500};
+  };
+  Supervisor() = default;
+  ~Supervisor();  // stop()
+  Supervisor(const Supervisor&) = delete;
+  Supervisor& operator=(const Supervisor&) = delete;
+
+  // Starts the child now and watches it: an exit other than 0 (or a signal) restarts it after a backoff
+  // (0.5 s doubling to 8 s), at most `max_restarts` times.
+  void start(std::string name, std::vector<std::string> argv);
+  // SIGTERM to each running child, SIGKILL after `grace`; waits for them.
+  void stop(std::chrono::milliseconds grace = std::chrono::seconds(5));
+  // The running child's process id (-1 when it is not running).
+  pid_t pid(const std::string& name) const;
+  int restarts(const std::string& name) const;
+  bool all_finished() const;
+  // A child that failed more than max_restarts times, or "".
+  std::string given_up() const;
+  int max_restarts = 5;
+
+ private:
+  void watch();
+  void launch(Child& c);
+  mutable std::mutex mutex_;
+  std::vector<Child> children_;
+  std::atomic<bool> stopping_{false};
+  std::string given_up_;
+  std::thread watcher_;
+};
+
+// This executable (/proc/self/exe), for the children.
+std::string self_executable();
+
+}  // namespace dubravka::app

@@ -1,0 +1,202 @@
+// `dubravka replay SESSION --split` (and `dubravka run --split` without a camera): the session replayed
+// through the kiosk's components as separate processes on one broker (a private one on loopback when
+// --bus gives none), supervised; this process only watches the broker and reports as `replay` does.
+#include <unistd.h>
+
+#include <cmath>
+#include <condition_variable>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include <spdlog/spdlog.h>
+
+#include "bus_option.hpp"
+#include "dubravka/core/event_log.hpp"
+#include "dubravka/core/behaviour_messages.hpp"
+#include "dubravka/core/diagnostic.hpp"
+#include "dubravka/core/message_types.hpp"
+#include "dubravka/core/paths.hpp"
+#include "dubravka/core/session_reader.hpp"
+#include "dubravka/core/speech_messages.hpp"
+#include "dubravka/kiosk/gaze_share.hpp"
+#include "dubravka/kiosk/session_check.hpp"
+#include "dubravka/kiosk/timeline.hpp"
+#include "dubravka/mqtt/mqtt_bus.hpp"
+#include "dubravka/mqtt/split_messages.hpp"
+#include "replay.hpp"
+#include "split_component.hpp"
+#include "split_processes.hpp"
+
+namespace dubravka::app {
+
+namespace {
+
+std::string number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+int run_replay_split(const ReplayArgs& args) {
+  const std::string who = "dubravka replay --split";
+  SessionLoadOptions load;
+  load.decode_all_frames = !args.quick;
+  Session session;
+  try {
+    session = load_session(args.session, load);
+  } catch (const InputError& e) {
+    std::cerr << "dubravka replay: cannot use the session:\n";
+    for (const auto& d : e.diagnostics()) std::cerr << d.to_string() << "\n";
+    return 2;
+  }
+  if (!args.video_out.empty() || args.window)
+    std::cerr << who << ": not drawn (the render component is not done: docs/mqtt.md)\n";
+  if (args.check && !session.expected) {
+    std::cerr << "dubravka replay: --check: session " << session.name << " has no expected.json\n";
+    return 2;
+  }
+  std::unique_ptr<PrivateBroker> broker;
+  std::string url = args.bus;
+  std::unique_ptr<mqtt::MqttBus> bus;
+  try {
+    if (url.empty() || url == "local") {
+      broker = std::make_unique<PrivateBroker>();
+      url = "mqtt://127.0.0.1:" + std::to_string(broker->port()) + "/split-" + std::to_string(::getpid());
+    }
+    mqtt::MqttBusOptions options = mqtt::parse_bus_url(url);
+    options.resume_retained = false;
+    options.queue_capacity = 1 << 16;
+    options.client_id = "dubravka-" + options.kiosk + "-replay";
+    bus = std::make_unique<mqtt::MqttBus>(std::move(options), mqtt::split_registry());
+  } catch (const std::exception& e) {
+    std::cerr << who << ": " << e.what() << "\n";
+    return 2;
+  }
+  std::unique_ptr<EventLogWriter> log;
+  if (!args.log.empty()) {
+    log = std::make_unique<EventLogWriter>(args.log == "-" ? "/dev/stdout" : args.log);
+    log->attach(*bus);
+  }
+  std::unique_ptr<kiosk::SessionCheck> check;
+  if (session.expected && (args.check || !args.timeline.empty())) check = std::make_unique<kiosk::SessionCheck>(*bus, session.start);
+  std::unique_ptr<kiosk::TimelineRecorder> timeline;
+  if (!args.timeline.empty()) timeline = std::make_unique<kiosk::TimelineRecorder>(*bus, session.start);
+
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::map<std::string, nlohmann::json> ends;
+  std::vector<Message> gaze_messages;
+  std::vector<std::pair<TimePoint, Utterance>> spoken;
+  std::vector<Subscription> subs;
+  SubscribeOptions now;
+  now.delivery = Delivery::Inline;
+  now.name = "split ends";
+  subs.push_back(bus->subscribe(std::string(mqtt::SplitControl::kType), [&](const Message& m) {
+    const auto* c = m.get<mqtt::SplitControl>();
+    if (!c || c->what != "end") return;
+    std::lock_guard lock(mutex);
+    ends[c->from] = c->detail;
+    changed.notify_all();
+  }, now));
+  now.name = "split watch";
+  for (auto type : {types::kPose, types::kUtterance, types::kRealizerFeedback})
+    subs.push_back(bus->subscribe(std::string(type), [&](const Message& m) {
+      std::lock_guard lock(mutex);
+      gaze_messages.push_back(m);
+      if (const auto* u = m.get<Utterance>()) spoken.emplace_back(m.origin, *u);
+    }, now));
+
+  const std::string exe = self_executable();
+  const std::string inputs_role = args.no_perception ? "asr" : args.no_asr ? "perception" : "inputs";
+  const std::string last = args.no_dialogue ? inputs_role : "realizer";
+  Supervisor supervisor;
+  if (!args.no_dialogue) {
+    const std::string script =
+        args.script.empty() ? (project_dir() / "scripts/dubrovnik.aiml").string() : args.script;
+    supervisor.start("dialogue", {exe, "component", "dialogue", "--bus", url, "--script", script, "--timing", args.timing});
+    supervisor.start("realizer", {exe, "component", "realizer", "--bus", url, "--voice", args.voice, "--timing", args.timing});
+  }
+  std::vector<std::string> in = {exe, "component", inputs_role, "--bus", url, "--session", session.dir.string(),
+                                 "--speed", number(args.speed), "--block-ms", std::to_string(args.block_ms)};
+  if (!args.no_dialogue) in.push_back("--lockstep");
+  if (args.no_faces) in.push_back("--no-faces");
+  supervisor.start(inputs_role, in);
+  std::cerr << who << ": components " << (args.no_dialogue ? "" : "dialogue, realizer, ") << inputs_role
+            << " as processes on " << url << "\n";
+  bool complete = false;
+  {
+    std::unique_lock lock(mutex);
+    while (!(complete = ends.count(last) != 0)) {
+      if (!supervisor.given_up().empty() || supervisor.all_finished()) break;
+      changed.wait_for(lock, std::chrono::milliseconds(200));
+    }
+  }
+  supervisor.stop();
+  bus->shutdown();
+  for (auto& s : subs) s.unsubscribe();
+  if (log) log->close();
+
+  std::ostream& out = args.log == "-" ? std::cerr : std::cout;
+  std::lock_guard lock(mutex);
+  const nlohmann::json input = ends.count(inputs_role) ? ends[inputs_role] : nlohmann::json::object();
+  const nlohmann::json dialogue = ends.count("dialogue") ? ends["dialogue"] : nlohmann::json::object();
+  const BusStats bus_stats = bus->stats();
+  out << "session " << session.name << ": " << to_seconds(session.duration) << " s, " << session.cameras.size()
+      << " camera(s), " << session.microphones.size() << " microphone(s) (" << session.dir.string() << ")\n";
+  out << "replayed " << input.value("frames", 0) << " frames and " << input.value("audio_blocks", 0) << " audio blocks ("
+      << input.value("audio_samples", 0) << " samples) over " << to_seconds(Duration(input.value("played_ns", std::int64_t{0})))
+      << " s of session time\n";
+  out << "bus: " << bus_stats.published << " messages seen here, " << bus_stats.total_dropped() << " dropped\n";
+  print_bus_transport(*bus, out);
+  out << "split: " << (args.no_dialogue ? "" : "dialogue, realizer, ") << inputs_role << " as processes, "
+      << input.value("steps", 0) << " lockstep steps, restarts: dialogue " << supervisor.restarts("dialogue")
+      << ", realizer " << supervisor.restarts("realizer") << ", " << inputs_role << " " << supervisor.restarts(inputs_role)
+      << "\n";
+  if (session.expected)
+    out << "expected: " << session.expected->situations.size() << " situations, " << session.expected->actions.size()
+        << " agent actions (" << session.expected->file.filename().string() << ")\n";
+  out << "inputs: " << input.value("perceived", 0) << " frames perceived, " << input.value("utterances", 0) << " utterance(s) ("
+      << input.value("recognized", 0) << " recognized, " << input.value("unrecognized", 0) << " unrecognized), "
+      << input.value("collisions", 0) << " collision(s)\n";
+  if (!args.no_dialogue) {
+    out << "agent: " << spoken.size() << " utterance(s), dialogue state " << dialogue.value("state", std::string("?")) << "\n";
+    if (args.transcript)
+      for (const auto& [time, u] : spoken)
+        out << "  [" << to_seconds(time - session.start) << " s] to " << u.addressee << ": " << u.text << "\n";
+    const kiosk::SpeakingGaze gaze = kiosk::speaking_gaze(gaze_messages);
+    if (gaze.utterances > 0)
+      out << "gaze: on the addressee " << std::round(1000 * gaze.share()) / 10 << " % of "
+          << std::round(10 * gaze.speaking_s) / 10 << " s spoken to one visitor (" << gaze.utterances << " line(s))\n";
+  }
+  if (log) out << "event log: " << log->written() << " messages in " << args.log << "\n";
+  int status = 0;
+  if (!complete) {
+    std::cerr << who << ": the components did not finish (" << (supervisor.given_up().empty() ? "they exited" : supervisor.given_up() + " kept failing") << ")\n";
+    status = 1;
+  }
+  int unmet = 0;
+  std::vector<kiosk::CheckResult> results;
+  if (check) results = check->check(*session.expected);
+  if (check && args.check) {
+    out << "check against " << session.expected->file.filename().string() << ":\n";
+    unmet = kiosk::print_check(results, out);
+    out << (unmet == 0 ? "all expectations met\n" : std::to_string(unmet) + " expectation(s) not met\n");
+  }
+  if (timeline) {
+    kiosk::TimelinePage page{session.name, to_seconds(session.duration), results};
+    std::string error;
+    if (timeline->write(args.timeline, page, &error)) {
+      out << "timeline: " << args.timeline << "\n";
+    } else {
+      std::cerr << "dubravka replay: " << error << "\n";
+      status = 1;
+    }
+  }
+  return status == 0 && input.value("problems", 0) == 0 && bus_stats.total_dropped() == 0 && unmet == 0 ? 0 : 1;
+}
+
+}  // namespace dubravka::app

@@ -1,0 +1,160 @@
+// `dubravka component dialogue` and `dubravka component realizer`: the kiosk's stages after the inputs,
+// each in its own process, on the clock the inputs carry over the broker (split_link.hpp).
+#include <atomic>
+#include <condition_variable>
+#include <iostream>
+#include <mutex>
+#include <optional>
+
+#include <spdlog/spdlog.h>
+
+#include "dubravka/core/behaviour_messages.hpp"
+#include "dubravka/core/diagnostic.hpp"
+#include "dubravka/core/message_types.hpp"
+#include "dubravka/core/paths.hpp"
+#include "dubravka/core/speech_messages.hpp"
+#include "dubravka/core/time.hpp"
+#include "dubravka/kiosk/kiosk.hpp"
+#include "split_component.hpp"
+#include "split_link.hpp"
+
+namespace dubravka::app {
+
+using mqtt::SplitControl;
+using mqtt::SplitStep;
+
+namespace {
+
+struct StageState {
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::optional<std::int64_t> start_ns;  // the session's start, from the inputs' hello
+  std::atomic<bool> built{false};  // the stages exist: steps are for them
+  bool done = false;
+  std::uint64_t step = 0;  // the dialogue: the inputs' step in progress
+};
+
+}  // namespace
+
+int run_stage_component(const ComponentOptions& o) {
+  const std::string who = "dubravka component " + o.name;
+  const bool is_dialogue = o.name == "dialogue";
+  VirtualClock clock;
+  std::unique_ptr<SplitLink> link;
+  try {
+    link = std::make_unique<SplitLink>(o.bus, o.name, clock, false);
+  } catch (const std::exception& e) {
+    std::cerr << who << ": --bus: " << e.what() << "\n";
+    return 2;
+  }
+  if (is_dialogue)
+    link->follow({"inputs", "perception", "asr"});
+  else
+    link->follow({"dialogue"});
+  StageState st;
+  std::unique_ptr<kiosk::Kiosk> kiosk;
+  std::vector<Subscription> subs;
+  SubscribeOptions now;
+  now.delivery = Delivery::Inline;
+  now.name = "split control";
+  subs.push_back(link->subscribe(std::string(SplitControl::kType), [&](const Message& m) {
+    const auto* c = m.get<SplitControl>();
+    if (!c) return;
+    std::unique_lock lock(st.mutex);
+    if (c->what == "hello" && is_source_role(c->from)) {
+      if (!st.start_ns) {
+        st.start_ns = c->detail.value("start_ns", std::int64_t{0});
+        st.changed.notify_all();
+      } else if (st.built) {
+        lock.unlock();
+        link->send_control("ready");  // the inputs ask until everyone has answered
+      }
+    } else if (c->what == "end" && (is_dialogue ? is_source_role(c->from) : c->from == "dialogue") && st.built) {
+      lock.unlock();
+      nlohmann::json detail = nlohmann::json::object();
+      if (is_dialogue) detail = {{"state", kiosk->dialogue_state()}, {"utterances", kiosk->spoken_count()}};
+      link->send_control("end", detail);
+      lock.lock();
+      st.done = true;
+      st.changed.notify_all();
+    }
+  }, now));
+  if (!is_dialogue) {
+    now.name = "split agent voice";
+    subs.push_back(link->subscribe(std::string(AgentAudio::kType), [&](const Message& m) {
+      if (const auto* a = m.get<AgentAudio>()) {
+        Message out = make_message(mqtt::AgentPcm{a->sample_rate, a->samples}, m.source, m.origin, clock);
+        link->publish(std::move(out));
+      }
+    }, now));
+  }
+  now.name = "split step";
+  subs.push_back(link->subscribe(std::string(SplitStep::kType), [&](const Message& m) {
+    const auto* s = m.get<SplitStep>();
+    if (!s || s->settled || !st.built) return;
+    if (m.origin > clock.now()) clock.set(m.origin);
+    SplitStep answer;
+    answer.n = s->n;
+    answer.frame = s->frame;
+    answer.round = s->round;
+    if (!is_dialogue) {
+      if (s->from != "dialogue") return;
+      if (s->frame && s->round == 0) kiosk->tick();  // the realizer's update and the poses of this frame
+      link->send_step(answer);
+      return;
+    }
+    if (is_source_role(s->from)) {
+      st.step = s->n;
+      if (s->frame) kiosk->tick();  // the script's timers
+      // Only what the dialogue said, or a frame's realizer update, needs the realizer's round.
+      answer.settled = link->take_sent() == 0 && !s->frame;
+      link->send_step(answer);
+    } else if (s->from == "realizer" && s->n == st.step) {
+      // The realizer's feedback may have made the dialogue say more: then one more round.
+      answer.round = s->round + 1;
+      answer.frame = false;
+      answer.settled = link->take_sent() == 0;
+      link->send_step(answer);
+    }
+  }, now));
+
+  std::cerr << who << ": waiting for the inputs' hello on " << link->mqtt().prefix() << "\n";
+  {
+    std::unique_lock lock(st.mutex);
+    while (!st.start_ns && !g_component_stop) st.changed.wait_for(lock, std::chrono::milliseconds(100));
+    if (g_component_stop) return 0;
+    clock.set(from_ns(*st.start_ns));
+  }
+  kiosk::KioskOptions ko;
+  ko.script = o.script.empty() ? project_dir() / "scripts/dubrovnik.aiml" : std::filesystem::path(o.script);
+  ko.voice = o.voice;
+  ko.timing = o.timing;
+  ko.dialogue = is_dialogue;
+  ko.realizer = !is_dialogue;
+  ko.pose_fps = is_dialogue ? 0 : 25;
+  try {
+    kiosk = std::make_unique<kiosk::Kiosk>(*link, clock, ko);
+  } catch (const InputError& e) {
+    std::cerr << who << ": the dialogue script cannot be used:\n";
+    for (const auto& d : e.diagnostics()) std::cerr << d.to_string() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << who << ": " << e.what() << "\n";
+    return 2;
+  }
+  for (const std::string& w : kiosk->warnings()) std::cerr << who << ": " << w << "\n";
+  st.built = true;
+  link->send_control("ready");
+  {
+    std::unique_lock lock(st.mutex);
+    while (!st.done && !g_component_stop) st.changed.wait_for(lock, std::chrono::milliseconds(100));
+  }
+  link->shutdown();
+  for (auto& s : subs) s.unsubscribe();
+  std::cerr << who << ": done";
+  if (is_dialogue) std::cerr << ", " << kiosk->spoken_count() << " utterance(s), state " << kiosk->dialogue_state();
+  std::cerr << "\n";
+  return 0;
+}
+
+}  // namespace dubravka::app
