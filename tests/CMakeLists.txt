@@ -97,3 +97,9 @@ dubravka_test(mqtt_tests
   SOURCES mqtt/broker.cpp mqtt/mqtt_bus_test.cpp mqtt/mqtt_faults_test.cpp mqtt/mqtt_replay_test.cpp
   DEPS dubravka_core dubravka_mqtt dubravka_kiosk)
 add_dependencies(mqtt_tests dubravka)
+# The components as processes: each test replays a session twice (one process, then split), minutes on a loaded machine.
+dubravka_test(mqtt_split_tests
+  SOURCES mqtt/broker.cpp mqtt/mqtt_split_test.cpp
+  DEPS dubravka_core dubravka_mqtt nlohmann_json::nlohmann_json
+  TIMEOUT 300)
+add_dependencies(mqtt_split_tests dubravka)

@@ -157,6 +157,7 @@ int run_input_component(const ComponentOptions& o) {
       changed.wait_for(lock, std::chrono::milliseconds(300));
     }
   }
+  link->start_probes();
   SteppingBus stepping(*link, o.lockstep, o.wait_s);
   ReplayOptions options;
   options.reader.audio_block = std::chrono::milliseconds(o.block_ms);
@@ -183,7 +184,8 @@ int run_input_component(const ComponentOptions& o) {
                              {"recognized", in.recognized},
                              {"unrecognized", in.unrecognized},
                              {"collisions", in.collisions},
-                             {"problems", stats.problems.size()}});
+                             {"problems", stats.problems.size()},
+                             {"clock", mqtt::ClockSkew{o.name, link->skew()}}});
   for (const auto& d : stats.problems) std::cerr << d.to_string() << "\n";
   link->shutdown();
   for (auto& s : subs) s.unsubscribe();

@@ -1,6 +1,11 @@
 #include "split_link.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include <spdlog/spdlog.h>
+
+#include "dubravka/core/time.hpp"
 
 namespace dubravka::app {
 
@@ -12,10 +17,71 @@ SplitLink::SplitLink(const std::string& url, std::string role, VirtualClock& clo
   local_only_ = options.local_only;
   // Lockstep keeps the queues short; a long session still sends its poses and voice without a drop.
   options.queue_capacity = 1 << 16;
+  options.retained.insert(std::string(mqtt::ClockSkew::kType));
   bus_ = std::make_unique<mqtt::MqttBus>(std::move(options), mqtt::split_registry());
+  SubscribeOptions now;
+  now.name = "split clock probes";
+  now.delivery = Delivery::Inline;
+  probes_ = bus_->subscribe(std::string(mqtt::ClockProbe::kType), [this](const Message& m) {
+    if (const auto* p = m.get<mqtt::ClockProbe>()) on_probe(*p);
+  }, now);
 }
 
 SplitLink::~SplitLink() { shutdown(); }
+
+void SplitLink::on_probe(const mqtt::ClockProbe& p) {
+  if (p.from == role_) return;
+  const std::int64_t at = to_ns(wall_.now());
+  if (p.to.empty()) {  // a probe: answered at once, past the tick logic (wall time is not session time)
+    mqtt::ClockProbe answer{role_, p.from, p.id, p.sent_ns, at};
+    bus_->publish(make_message(std::move(answer), role_, clock_.now(), clock_));
+    return;
+  }
+  if (p.to != role_) return;
+  mqtt::ClockSkew::Peer e;
+  e.rtt_ms = static_cast<double>(at - p.sent_ns) / 1e6;
+  e.offset_ms = (static_cast<double>(p.seen_ns) - (static_cast<double>(p.sent_ns) + static_cast<double>(at)) / 2) / 1e6;
+  std::lock_guard lock(skew_mutex_);
+  auto& last = samples_[p.from];
+  last.push_back(e);
+  if (last.size() > 8) last.pop_front();
+}
+
+std::map<std::string, mqtt::ClockSkew::Peer> SplitLink::skew() const {
+  std::lock_guard lock(skew_mutex_);
+  std::map<std::string, mqtt::ClockSkew::Peer> out;
+  for (const auto& [peer, last] : samples_) {
+    // The shortest round trip of the last few: the least queueing, the tightest bound on the offset.
+    auto best = std::min_element(last.begin(), last.end(), [](const auto& a, const auto& b) { return a.rtt_ms < b.rtt_ms; });
+    if (best != last.end()) out[peer] = *best;
+  }
+  return out;
+}
+
+void SplitLink::start_probes(std::chrono::milliseconds interval) {
+  if (prober_.joinable()) return;
+  prober_ = std::thread([this, interval] {
+    std::uint64_t id = 0;
+    for (TimePoint next = wall_.now(); wall_.sleep_until(next); next += interval) {
+      mqtt::ClockProbe p{role_, "", ++id, to_ns(wall_.now()), 0};
+      bus_->publish(make_message(std::move(p), role_, clock_.now(), clock_));
+      const auto now = skew();
+      bool moved = false;
+      for (const auto& [peer, e] : now) {
+        auto it = reported_.find(peer);
+        if (it == reported_.end() || std::abs(it->second.offset_ms - e.offset_ms) > 1.0) {
+          spdlog::info("clock: {} to {}: offset {:+.3f} ms (round trip {:.3f} ms)", role_, peer, e.offset_ms, e.rtt_ms);
+          moved = true;
+        }
+      }
+      if (moved || (id % 8 == 0 && !now.empty())) {
+        reported_ = now;
+        mqtt::ClockSkew c{role_, now};
+        bus_->publish(make_message(std::move(c), role_, clock_.now(), clock_));
+      }
+    }
+  });
+}
 
 void SplitLink::follow(std::set<std::string> roles) {
   followed_ = std::move(roles);
@@ -58,7 +124,10 @@ void SplitLink::end_of_stream(const std::string& source) {
 }
 
 void SplitLink::shutdown() {
+  wall_.interrupt();
+  if (prober_.joinable()) prober_.join();
   for (auto& s : subscriptions_) s.unsubscribe();
+  probes_.unsubscribe();
   if (bus_) bus_->shutdown();
 }
 

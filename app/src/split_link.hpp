@@ -4,6 +4,9 @@
 // a split.tick before the first message at each new time of the component's clock; the component's own
 // clock follows the ticks of the role it listens to (never the wall clock in a replay).
 #include <cstdint>
+#include <deque>
+#include <map>
+#include <thread>
 #include <memory>
 #include <mutex>
 #include <set>
@@ -39,6 +42,11 @@ class SplitLink final : public Bus {
   void send_control(const std::string& what, nlohmann::json detail = nlohmann::json::object());
   void send_step(mqtt::SplitStep step);
 
+  // Clock-offset probes every `interval` of wall time (mqtt::ClockProbe): the estimates go out as
+  // split.clock (retained) and into the log when they move by more than a millisecond.
+  void start_probes(std::chrono::milliseconds interval = std::chrono::seconds(2));
+  std::map<std::string, mqtt::ClockSkew::Peer> skew() const;
+
   const std::string& role() const { return role_; }
   mqtt::MqttBus& mqtt() { return *bus_; }
   VirtualClock& clock() { return clock_; }
@@ -54,6 +62,14 @@ class SplitLink final : public Bus {
   std::uint64_t sent_ = 0;
   std::set<std::string> followed_;
   std::vector<Subscription> subscriptions_;
+  // Probes (wall time only: measured and reported, never used to decide).
+  void on_probe(const mqtt::ClockProbe& p);
+  SystemClock wall_;
+  std::thread prober_;
+  mutable std::mutex skew_mutex_;
+  std::map<std::string, std::deque<mqtt::ClockSkew::Peer>> samples_;
+  std::map<std::string, mqtt::ClockSkew::Peer> reported_;
+  Subscription probes_;
 };
 
 }  // namespace dubravka::app

@@ -156,6 +156,20 @@ int run_replay_split(const ReplayArgs& args) {
       << input.value("steps", 0) << " lockstep steps, restarts: dialogue " << supervisor.restarts("dialogue")
       << ", realizer " << supervisor.restarts("realizer") << ", " << inputs_role << " " << supervisor.restarts(inputs_role)
       << "\n";
+  // The components' clock offsets to each other (wall clocks, by round-trip probes over the broker).
+  std::string skews;
+  for (const auto& [from, detail] : ends) {
+    if (!detail.contains("clock")) continue;
+    const auto c = detail["clock"].get<mqtt::ClockSkew>();
+    for (const auto& [peer, e] : c.peers) {
+      std::ostringstream one;
+      one.precision(3);
+      one << std::fixed << from << "->" << peer << " " << std::showpos << e.offset_ms << std::noshowpos << " ms (rtt "
+          << e.rtt_ms << " ms)";
+      skews += (skews.empty() ? "" : ", ") + one.str();
+    }
+  }
+  if (!skews.empty()) out << "clock offsets: " << skews << "\n";
   if (session.expected)
     out << "expected: " << session.expected->situations.size() << " situations, " << session.expected->actions.size()
         << " agent actions (" << session.expected->file.filename().string() << ")\n";

@@ -73,6 +73,7 @@ int run_stage_component(const ComponentOptions& o) {
       lock.unlock();
       nlohmann::json detail = nlohmann::json::object();
       if (is_dialogue) detail = {{"state", kiosk->dialogue_state()}, {"utterances", kiosk->spoken_count()}};
+      detail["clock"] = mqtt::ClockSkew{o.name, link->skew()};
       link->send_control("end", detail);
       lock.lock();
       st.done = true;
@@ -145,6 +146,7 @@ int run_stage_component(const ComponentOptions& o) {
   for (const std::string& w : kiosk->warnings()) std::cerr << who << ": " << w << "\n";
   st.built = true;
   link->send_control("ready");
+  link->start_probes();
   {
     std::unique_lock lock(st.mutex);
     while (!st.done && !g_component_stop) st.changed.wait_for(lock, std::chrono::milliseconds(100));

@@ -29,12 +29,37 @@ void from_json(const nlohmann::json& j, AgentPcm& a) {
   a.samples = j.at("samples").get<std::vector<std::int16_t>>();
 }
 
+void to_json(nlohmann::json& j, const ClockProbe& p) {
+  j = {{"from", p.from}, {"to", p.to}, {"id", p.id}, {"sent_ns", p.sent_ns}, {"seen_ns", p.seen_ns}};
+}
+void from_json(const nlohmann::json& j, ClockProbe& p) {
+  p.from = j.at("from").get<std::string>();
+  p.to = j.value("to", std::string());
+  p.id = j.at("id").get<std::uint64_t>();
+  p.sent_ns = j.at("sent_ns").get<std::int64_t>();
+  p.seen_ns = j.value("seen_ns", std::int64_t{0});
+}
+
+void to_json(nlohmann::json& j, const ClockSkew& c) {
+  j = {{"from", c.from}, {"peers", nlohmann::json::object()}};
+  for (const auto& [name, p] : c.peers) j["peers"][name] = {{"offset_ms", p.offset_ms}, {"rtt_ms", p.rtt_ms}};
+}
+void from_json(const nlohmann::json& j, ClockSkew& c) {
+  c.from = j.at("from").get<std::string>();
+  c.peers.clear();
+  const nlohmann::json peers = j.value("peers", nlohmann::json::object());
+  for (const auto& [name, p] : peers.items())
+    c.peers[name] = {p.value("offset_ms", 0.0), p.value("rtt_ms", 0.0)};
+}
+
 MessageRegistry split_registry() {
   MessageRegistry r = MessageRegistry::with_core_types();
   r.add<ClockTick>();
   r.add<SplitStep>();
   r.add<SplitControl>();
   r.add<AgentPcm>();
+  r.add<ClockProbe>();
+  r.add<ClockSkew>();
   return r;
 }
 

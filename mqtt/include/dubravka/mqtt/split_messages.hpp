@@ -13,6 +13,7 @@
 // said (more BML), the round goes again. So the microphones' next block is heard with the grammar and
 // the agent's voice that one process would have had.
 #include <cstdint>
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -64,6 +65,34 @@ struct AgentPcm {
 };
 void to_json(nlohmann::json& j, const AgentPcm& a);
 void from_json(const nlohmann::json& j, AgentPcm& a);
+
+// Clock offsets between the machines (wall clocks; never used to decide, only measured and reported):
+// each component sends a split.probe now and then; every other one answers at once with its own wall
+// time; the round trip gives the offset (Cristian: theirs - (sent + back) / 2), the one with the
+// shortest round trip of the last few kept.
+struct ClockProbe {
+  static constexpr std::string_view kType = "split.probe";
+  std::string from;
+  std::string to;            // "" for a probe; the prober's role in an answer
+  std::uint64_t id = 0;
+  std::int64_t sent_ns = 0;  // the prober's wall clock when sent
+  std::int64_t seen_ns = 0;  // the answerer's wall clock when it answered (answers only)
+};
+void to_json(nlohmann::json& j, const ClockProbe& p);
+void from_json(const nlohmann::json& j, ClockProbe& p);
+
+// A component's estimates (retained): per other component, its clock minus ours and the round trip.
+struct ClockSkew {
+  static constexpr std::string_view kType = "split.clock";
+  struct Peer {
+    double offset_ms = 0;
+    double rtt_ms = 0;
+  };
+  std::string from;
+  std::map<std::string, Peer> peers;
+};
+void to_json(nlohmann::json& j, const ClockSkew& c);
+void from_json(const nlohmann::json& j, ClockSkew& c);
 
 // The core types plus these.
 MessageRegistry split_registry();

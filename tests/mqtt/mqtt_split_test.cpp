@@ -1,0 +1,85 @@
+// The kiosk's components as separate processes on a real broker (`replay --split`): a recorded session
+// replayed through them decides exactly what the one-process replay decides: the same situations and
+// agent actions (the expectation checker's verdicts), the same transcript, and the same decision
+// messages at the same session times in the event log.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "broker.hpp"
+#include "cli_support.hpp"
+
+namespace dubravka {
+namespace {
+
+using testing::Broker;
+
+const std::string kSessions = std::string(DUBRAVKA_TEST_DATA) + "/recorded_sessions/";
+
+// The lines that say what was decided: the transcript, the agent's state, the inputs' counts and each
+// expectation's verdict.
+std::vector<std::string> decisions(const std::string& output) {
+  std::vector<std::string> out;
+  std::istringstream in(output);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("  [", 0) == 0 || line.rfind("agent:", 0) == 0 || line.rfind("inputs:", 0) == 0 ||
+        line.rfind("gaze:", 0) == 0 || line.find("expected.json:") != std::string::npos)
+      out.push_back(line);
+  return out;
+}
+
+// Per message type, what the users, the recognizer, the dialogue and the realizer said, with origins.
+std::map<std::string, std::vector<std::string>> decided(const std::filesystem::path& log) {
+  static const std::set<std::string> kinds = {"input.users", "input.speech.recognized", "input.speech.unrecognized",
+                                              "input.speech.collision", "dialogue.grammar", "dialogue.utterance",
+                                              "output.bml", "realizer.feedback"};
+  std::map<std::string, std::vector<std::string>> out;
+  std::ifstream in(log);
+  for (std::string line; std::getline(in, line);) {
+    const auto j = nlohmann::json::parse(line, nullptr, false);
+    if (!j.is_object() || !j.contains("type") || !kinds.count(j["type"].get<std::string>())) continue;
+    out[j["type"]].push_back(std::to_string(j["origin_ns"].get<std::int64_t>()) + " " + j["payload"].dump());
+  }
+  return out;
+}
+
+void expect_same_decisions(const std::string& session, const std::string& bus, const std::string& options = "") {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("dubravka-split-" + session);
+  std::filesystem::create_directories(dir);
+  const std::string replay = "replay " + kSessions + session + " --quick --check --transcript " + options;
+  const auto one = test::run(replay + " --log " + (dir / "one.jsonl").string());
+  ASSERT_EQ(one.status, 0) << one.output;
+  const auto split = test::run(replay + " --split --log " + (dir / "split.jsonl").string() + (bus.empty() ? "" : " --bus " + bus));
+  ASSERT_EQ(split.status, 0) << split.output;
+  EXPECT_NE(split.output.find("split: dialogue, realizer, inputs as processes"), std::string::npos) << split.output;
+  EXPECT_NE(split.output.find("restarts: dialogue 0, realizer 0, inputs 0"), std::string::npos) << split.output;
+  EXPECT_NE(split.output.find("all expectations met"), std::string::npos) << split.output;
+  EXPECT_EQ(decisions(split.output), decisions(one.output));
+  EXPECT_GT(decisions(one.output).size(), 10u);
+  const auto a = decided(dir / "one.jsonl"), b = decided(dir / "split.jsonl");
+  EXPECT_FALSE(a.at("dialogue.utterance").empty());
+  EXPECT_FALSE(a.at("output.bml").empty());
+  for (const auto& [type, said] : a) EXPECT_EQ(b.count(type) ? b.at(type) : std::vector<std::string>{}, said) << type;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(MqttSplit, TheBundledSessionThroughSeparateProcessesOnABrokerDecidesAsOneProcess) {
+  Broker broker;
+  expect_same_decisions("welcome_second_visitor", broker.url("split-welcome"));
+}
+
+// With the speech timed by the word-timing network: with `exact` timing one line here lasts 81 ms longer
+// in the realizer's own process than in the one-process kiosk, because there espeak-ng (one engine per
+// process) also serves the recognizer's pronunciations and its state then changes the agent's speech
+// (core/espeak_engine.hpp). Split, the realizer's speech no longer depends on what the recognizer did.
+TEST(MqttSplit, TwoVisitorsAndAPasserBehind_OnItsOwnPrivateBroker_DecideAsOneProcess) {
+  expect_same_decisions("passer_behind", "", "--timing predicted");
+}
+
+}  // namespace
+}  // namespace dubravka
