@@ -6,6 +6,7 @@ dubravka_module(dubravka_mqtt
     src/envelope.cpp
     src/mqtt_bus.cpp
     src/mqtt_network.cpp
+    src/monitor.cpp
     src/split_messages.cpp
   PUBLIC_DEPS dubravka_core
   PRIVATE_DEPS PkgConfig::MOSQUITTO spdlog::spdlog nlohmann_json::nlohmann_json)

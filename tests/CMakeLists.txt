@@ -94,7 +94,7 @@ endforeach()
 
 # The bus over MQTT (issue 20): each test starts its own Mosquitto on 127.0.0.1 on a free port.
 dubravka_test(mqtt_tests
-  SOURCES mqtt/broker.cpp mqtt/mqtt_bus_test.cpp mqtt/mqtt_faults_test.cpp mqtt/mqtt_replay_test.cpp
+  SOURCES mqtt/broker.cpp mqtt/mqtt_bus_test.cpp mqtt/mqtt_faults_test.cpp mqtt/mqtt_replay_test.cpp mqtt/mqtt_monitor_test.cpp
   DEPS dubravka_core dubravka_mqtt dubravka_kiosk)
 add_dependencies(mqtt_tests dubravka)
 # The components as processes: each test replays a session twice (one process, then split), minutes on a loaded machine.

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   dubravka::app::add_eval_dialogue_command(root, exit_code);
   dubravka::app::add_check_command(root, exit_code);
   dubravka::app::add_component_command(root, exit_code);
+  dubravka::app::add_monitor_command(root, exit_code);
   dubravka::app::add_perceive_command(root, exit_code);
   dubravka::app::add_play_command(root, exit_code);
   dubravka::app::add_render_command(root, exit_code);

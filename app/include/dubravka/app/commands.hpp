@@ -10,6 +10,7 @@ void add_bml_command(CLI::App& root, int& exit_code);
 void add_chat_command(CLI::App& root, int& exit_code);
 void add_check_command(CLI::App& root, int& exit_code);
 void add_component_command(CLI::App& root, int& exit_code);
+void add_monitor_command(CLI::App& root, int& exit_code);
 void add_eval_dialogue_command(CLI::App& root, int& exit_code);
 void add_perceive_command(CLI::App& root, int& exit_code);
 void add_play_command(CLI::App& root, int& exit_code);
