@@ -126,6 +126,11 @@ int run_input_component(const ComponentOptions& o) {
   now.name = "split control";
   subs.push_back(link->subscribe(std::string(SplitControl::kType), [&](const Message& m) {
     const auto* c = m.get<SplitControl>();
+    if (c && c->what == "join") {  // a component restarted mid-session: it needs the session's start
+      spdlog::info("split: {} joins", c->from);
+      link->send_control("hello", {{"start_ns", to_ns(session.start)}, {"session", session.name}});
+      return;
+    }
     if (!c || c->what != "ready") return;
     std::lock_guard lock(mutex);
     ready.insert(c->from);

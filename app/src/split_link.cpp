@@ -1,5 +1,7 @@
 #include "split_link.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -13,7 +15,8 @@ SplitLink::SplitLink(const std::string& url, std::string role, VirtualClock& clo
     : role_(std::move(role)), clock_(clock) {
   mqtt::MqttBusOptions options = mqtt::parse_bus_url(url);
   options.resume_retained = resume_retained;
-  options.client_id = "dubravka-" + options.kiosk + "-" + role_;
+  // With the process id: a restarted component is a new sender (its sequence numbers start again).
+  options.client_id = "dubravka-" + options.kiosk + "-" + role_ + "-" + std::to_string(::getpid());
   local_only_ = options.local_only;
   // Lockstep keeps the queues short; a long session still sends its poses and voice without a drop.
   options.queue_capacity = 1 << 16;

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <csignal>
 #include <condition_variable>
 #include <iostream>
 #include <map>
@@ -127,11 +128,14 @@ int run_replay_split(const ReplayArgs& args) {
   supervisor.start(inputs_role, in);
   std::cerr << who << ": components " << (args.no_dialogue ? "" : "dialogue, realizer, ") << inputs_role
             << " as processes on " << url << "\n";
+  // Ctrl-C or SIGTERM: the children are stopped, then this process reports and ends.
+  std::signal(SIGINT, [](int) { g_component_stop = true; });
+  std::signal(SIGTERM, [](int) { g_component_stop = true; });
   bool complete = false;
   {
     std::unique_lock lock(mutex);
     while (!(complete = ends.count(last) != 0)) {
-      if (!supervisor.given_up().empty() || supervisor.all_finished()) break;
+      if (!supervisor.given_up().empty() || supervisor.all_finished() || g_component_stop) break;
       changed.wait_for(lock, std::chrono::milliseconds(200));
     }
   }

@@ -32,6 +32,9 @@ struct StageState {
   std::atomic<bool> built{false};  // the stages exist: steps are for them
   bool done = false;
   std::uint64_t step = 0;  // the dialogue: the inputs' step in progress
+  // The dialogue: the step it passed to the realizer and has no answer to yet, sent again to a
+  // realizer that was restarted (it says ready again).
+  std::optional<SplitStep> with_realizer;
 };
 
 }  // namespace
@@ -69,6 +72,11 @@ int run_stage_component(const ComponentOptions& o) {
         lock.unlock();
         link->send_control("ready");  // the inputs ask until everyone has answered
       }
+    } else if (c->what == "ready" && is_dialogue && c->from == "realizer" && st.with_realizer) {
+      SplitStep again = *st.with_realizer;
+      lock.unlock();
+      spdlog::warn("split: the realizer is back: step {} round {} sent again", again.n, again.round);
+      link->send_step(again);
     } else if (c->what == "end" && (is_dialogue ? is_source_role(c->from) : c->from == "dialogue") && st.built) {
       lock.unlock();
       nlohmann::json detail = nlohmann::json::object();
@@ -89,6 +97,13 @@ int run_stage_component(const ComponentOptions& o) {
       }
     }, now));
   }
+  auto remember = [&](const SplitStep& sent) {
+    std::lock_guard lock(st.mutex);
+    if (sent.settled)
+      st.with_realizer.reset();
+    else
+      st.with_realizer = sent;
+  };
   now.name = "split step";
   subs.push_back(link->subscribe(std::string(SplitStep::kType), [&](const Message& m) {
     const auto* s = m.get<SplitStep>();
@@ -109,12 +124,14 @@ int run_stage_component(const ComponentOptions& o) {
       if (s->frame) kiosk->tick();  // the script's timers
       // Only what the dialogue said, or a frame's realizer update, needs the realizer's round.
       answer.settled = link->take_sent() == 0 && !s->frame;
+      remember(answer);
       link->send_step(answer);
     } else if (s->from == "realizer" && s->n == st.step) {
       // The realizer's feedback may have made the dialogue say more: then one more round.
       answer.round = s->round + 1;
       answer.frame = false;
       answer.settled = link->take_sent() == 0;
+      remember(answer);
       link->send_step(answer);
     }
   }, now));
@@ -122,7 +139,15 @@ int run_stage_component(const ComponentOptions& o) {
   std::cerr << who << ": waiting for the inputs' hello on " << link->mqtt().prefix() << "\n";
   {
     std::unique_lock lock(st.mutex);
-    while (!st.start_ns && !g_component_stop) st.changed.wait_for(lock, std::chrono::milliseconds(100));
+    // A component restarted mid-session asks the inputs for their hello again ("join").
+    for (int i = 0; !st.start_ns && !g_component_stop; ++i) {
+      if (i % 5 == 4) {
+        lock.unlock();
+        link->send_control("join");
+        lock.lock();
+      }
+      st.changed.wait_for(lock, std::chrono::milliseconds(100));
+    }
     if (g_component_stop) return 0;
     clock.set(from_ns(*st.start_ns));
   }

@@ -4,7 +4,12 @@
 // messages at the same session times in the event log.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+
+#include <algorithm>
 #include <filesystem>
+#include <future>
+#include <thread>
 #include <fstream>
 #include <map>
 #include <set>
@@ -79,6 +84,48 @@ TEST(MqttSplit, TheBundledSessionThroughSeparateProcessesOnABrokerDecidesAsOnePr
 // (core/espeak_engine.hpp). Split, the realizer's speech no longer depends on what the recognizer did.
 TEST(MqttSplit, TwoVisitorsAndAPasserBehind_OnItsOwnPrivateBroker_DecideAsOneProcess) {
   expect_same_decisions("passer_behind", "", "--timing predicted");
+}
+
+// The process of `dubravka component NAME` on this kiosk's bus, or -1.
+pid_t component_pid(const std::string& name, const std::string& bus) {
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    std::ifstream in(entry.path() / "cmdline");
+    std::string cmdline((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
+    if (cmdline.find("component " + name + " --bus " + bus + " ") != std::string::npos) {
+      try {
+        return static_cast<pid_t>(std::stol(entry.path().filename().string()));
+      } catch (const std::exception&) {
+      }
+    }
+  }
+  return -1;
+}
+
+// Supervision: the realizer killed mid-session is started again (logged, with backoff); it asks for the
+// session's start, the dialogue sends it the step it was working on again, and the session goes on to
+// its end. (What the dead realizer was saying is lost: verdicts are not compared here.)
+TEST(MqttSplit, TheRealizerKilledMidSessionIsRestartedAndTheSessionGoesOnToItsEnd) {
+  Broker broker;
+  const std::string bus = broker.url("split-kill");
+  auto replay = std::async(std::launch::async, [&] {
+    return test::run("replay " + kSessions + "welcome_second_visitor --quick --split --bus " + bus);
+  });
+  // Once the inputs have run a while (the realizer is speaking the welcome by then).
+  pid_t inputs = -1;
+  for (int i = 0; i < 600 && inputs < 0; ++i, std::this_thread::sleep_for(std::chrono::milliseconds(100)))
+    inputs = component_pid("inputs", bus);
+  ASSERT_GT(inputs, 0) << "the inputs component did not start";
+  std::this_thread::sleep_for(std::chrono::seconds(8));
+  const pid_t realizer = component_pid("realizer", bus);
+  ASSERT_GT(realizer, 0);
+  ASSERT_EQ(::kill(realizer, SIGKILL), 0);
+  const auto r = replay.get();
+  EXPECT_NE(r.output.find("split: component realizer killed by signal 9; restarting in 500 ms"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("split: the realizer is back: step "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("dubravka component inputs: 520 frames"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("dubravka component realizer: done"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("restarts: dialogue 0, realizer 1, inputs 0"), std::string::npos) << r.output;
 }
 
 }  // namespace
