@@ -73,7 +73,9 @@ void SplitLink::start_probes(std::chrono::milliseconds interval) {
       for (const auto& [peer, e] : now) {
         auto it = reported_.find(peer);
         if (it == reported_.end() || std::abs(it->second.offset_ms - e.offset_ms) > 1.0) {
-          spdlog::info("clock: {} to {}: offset {:+.3f} ms (round trip {:.3f} ms)", role_, peer, e.offset_ms, e.rtt_ms);
+          // Beyond 50 ms the machines' clocks disagree enough to mislead whoever compares their logs.
+          spdlog::log(std::abs(e.offset_ms) > 50 ? spdlog::level::warn : spdlog::level::info,
+                      "clock: {} to {}: offset {:+.3f} ms (round trip {:.3f} ms)", role_, peer, e.offset_ms, e.rtt_ms);
           moved = true;
         }
       }
