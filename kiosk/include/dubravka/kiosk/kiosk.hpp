@@ -36,6 +36,10 @@ struct KioskOptions {
   // When the last visitor has gone and she has finished speaking, the heap's freed pages go back to
   // the system (release_free_memory): a kiosk that runs for months does not keep every visit's peak.
   bool release_memory_after_visits = true;
+  // Which stages this kiosk object runs (components as processes, docs/mqtt.md): the dialogue alone
+  // (its BML goes to a realizer elsewhere) or the realizer alone (it realizes the BML it hears).
+  bool dialogue = true;
+  bool realizer = true;
 };
 
 // What the agent said, for transcripts and session checks.
