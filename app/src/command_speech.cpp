@@ -65,7 +65,9 @@ struct TrainArgs {
   int epochs = 16;
   int thesis_epochs = 40;
   int hidden1 = TrainOptions{}.hidden1, hidden2 = TrainOptions{}.hidden2;
+  std::size_t max_utterances = 4000;
   std::string cache_dir;
+  std::string script;
   bool quiet = false;
 };
 
@@ -113,6 +115,22 @@ int run_train(const TrainArgs& a) {
     bar.finish();
     spdlog::info("{}: {} words measured", lang, words);
 
+    // Whole utterances too (training sentences joined, and for English the tour's own on the training
+    // side of its split), so that our network learns the pauses between sentences; the baseline keeps
+    // the sentences alone.
+    std::vector<std::string> whole = capped(joined_utterances(train), a.max_utterances);
+    if (lang == "en")
+      for (const std::string& u : tour_utterances(a.script))
+        if (!held_out(u)) whole.push_back(u);
+    std::vector<Utterance> net_data = data;
+    if (!whole.empty()) {
+      std::vector<Utterance> whole_data =
+          measure_all_cached(whole, voice, cache_file(a.cache_dir, voice.name, "train-whole"), progress, &cache_error);
+      bar.finish();
+      spdlog::info("{}: {} whole utterances measured", lang, whole_data.size());
+      net_data.insert(net_data.end(), whole_data.begin(), whole_data.end());
+    }
+
     TimingNetwork net;
     net.voice = voice.name;
     net.rates = rates;
@@ -120,7 +138,7 @@ int run_train(const TrainArgs& a) {
     options.epochs = a.epochs;
     options.hidden1 = a.hidden1;
     options.hidden2 = a.hidden2;
-    net.train(data, options, progress);
+    net.train(net_data, options, progress);
     bar.finish();
     ThesisNetworks thesis;
     thesis.voice = voice.name;
@@ -149,6 +167,7 @@ struct EvalArgs {
   std::string cache_dir;
   std::string script;
   std::size_t worst = 0;
+  std::string words_out;
   bool json = false;
 };
 
@@ -195,6 +214,20 @@ struct WholeColumn {
   std::vector<std::string> texts;
 };
 
+// --words: every word of every whole utterance, our network's onset beside espeak-ng's (appended, TSV).
+void write_word_onsets(const std::string& file, const std::string& set, const TimingNetwork& net, const std::vector<Utterance>& data, int rate) {
+  std::ofstream out(file, std::ios::app);
+  if (!out) {
+    spdlog::warn("cannot write {}", file);
+    return;
+  }
+  for (std::size_t u = 0; u < data.size(); ++u) {
+    std::vector<double> predicted = net.starts(data[u].words, rate);
+    for (std::size_t i = 0; i < data[u].words.size(); ++i)
+      out << set << '\t' << u << '\t' << i << '\t' << data[u].words[i] << '\t' << data[u].starts[i] << '\t' << predicted[i] << '\n';
+  }
+}
+
 // The whole-utterance sets of a language, each split like the sentences (held_out()): utterances joined
 // from held-out sentences and from training sentences, and for English the tour's own utterances
 // (scripts/dubrovnik.aiml) split by a hash of the utterance. Measured with espeak-ng (or the cache).
@@ -221,6 +254,7 @@ std::vector<WholeColumn> whole_columns(const EvalArgs& a, const std::string& lan
       for (const std::string& w : u.words) t += (t.empty() ? "" : " ") + w;
       kept.push_back(t);
     }
+    if (!a.words_out.empty()) write_word_onsets(a.words_out, lang + " " + name, net, data, voice.rate);
     for (const char* model : {"net", "thesis"}) {
       WholeColumn c{name, model, data.size(), {}, {}, kept};
       const DurationModel& m = std::string(model) == "net" ? static_cast<const DurationModel&>(net) : thesis;
@@ -406,6 +440,8 @@ void add_speech_command(CLI::App& root, int& exit_code) {
   t->add_option("--hidden", train->hidden1, "Units in our network's first hidden layer");
   t->add_option("--hidden2", train->hidden2, "Units in our network's second hidden layer");
   t->add_option("--cache", train->cache_dir, "Folder keeping the espeak-ng measurements between runs (<voice>.train.tsv)");
+  t->add_option("--max-utterances", train->max_utterances, "Whole utterances joined from the training sentences (0: sentences only)");
+  t->add_option("--script", train->script, "Dialogue script whose training-side utterances are learned whole (default scripts/dubrovnik.aiml; English)");
   t->add_flag("--quiet", train->quiet, "No progress bar");
   t->callback([train, &exit_code] { exit_code = run_train(*train); });
 
@@ -418,6 +454,7 @@ void add_speech_command(CLI::App& root, int& exit_code) {
   e->add_option("--max-utterances", eval->max_utterances, "Whole utterances per set joined from the corpus sentences");
   e->add_option("--script", eval->script, "Dialogue script whose utterances are measured whole (default scripts/dubrovnik.aiml; English)");
   e->add_option("--worst", eval->worst, "List the N largest whole-utterance errors of our network per set");
+  e->add_option("--words", eval->words_out, "Append every whole-utterance word's onsets (set, utterance, word index, word, espeak-ng's, ours) to this TSV file");
   e->add_flag("--json", eval->json, "One JSON object per table column (whole-utterance columns: \"measure\": \"whole\", \"set\")");
   e->callback([eval, &exit_code] { exit_code = run_eval(*eval); });
 }

@@ -27,14 +27,13 @@ void BM_WholeSentence(benchmark::State& state) {
 }
 BENCHMARK(BM_WholeSentence)->Unit(benchmark::kMillisecond);
 
-void BM_NetworkPerWord(benchmark::State& state) {
-  TimingNetwork net;
+// The committed network and the bench sentence's tokens.
+bool load_network(TimingNetwork& net, std::vector<std::string>& words, benchmark::State& state) {
   std::string error;
   if (!net.load(timing_weights_path("en+f3"), &error)) {
     state.SkipWithError(error.c_str());
-    return;
+    return false;
   }
-  std::vector<std::string> words;
   std::string s = kSentence;
   for (std::size_t from = 0; from < s.size();) {
     std::size_t sp = s.find(' ', from);
@@ -42,10 +41,40 @@ void BM_NetworkPerWord(benchmark::State& state) {
     if (sp == std::string::npos) break;
     from = sp + 1;
   }
-  for (auto _ : state) benchmark::DoNotOptimize(net.durations(words, 175));
+  return true;
+}
+
+// The prediction step alone (features and network for every word; the phonemes found beforehand, once
+// per utterance text): what the 5 us per word budget is for.
+void BM_NetworkPerWord(benchmark::State& state) {
+  TimingNetwork net;
+  std::vector<std::string> words;
+  if (!load_network(net, words, state)) return;
+  const std::vector<std::string> phonemes = net.phonemize(words);
+  for (auto _ : state) benchmark::DoNotOptimize(net.predict(words, phonemes, 175));
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * words.size()));
 }
 BENCHMARK(BM_NetworkPerWord)->Unit(benchmark::kMicrosecond);
+
+// espeak-ng's text-to-phoneme for every word (through the shared engine), once per utterance text.
+void BM_PhonemizePerWord(benchmark::State& state) {
+  TimingNetwork net;
+  std::vector<std::string> words;
+  if (!load_network(net, words, state)) return;
+  for (auto _ : state) benchmark::DoNotOptimize(net.phonemize(words));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * words.size()));
+}
+BENCHMARK(BM_PhonemizePerWord)->Unit(benchmark::kMicrosecond);
+
+// Both: what a planner pays for an utterance it has not seen (durations()).
+void BM_DurationsPerWord(benchmark::State& state) {
+  TimingNetwork net;
+  std::vector<std::string> words;
+  if (!load_network(net, words, state)) return;
+  for (auto _ : state) benchmark::DoNotOptimize(net.durations(words, 175));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * words.size()));
+}
+BENCHMARK(BM_DurationsPerWord)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

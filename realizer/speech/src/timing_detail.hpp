@@ -114,7 +114,8 @@ struct Reader {
   }
 };
 
-inline constexpr char kMagicOurs[8] = {'D', 'B', 'V', 'T', 'N', 'E', 'T', '2'};  // 2: 16384 buckets, 40 dense features
+// 3: 16384 buckets, a direct path per bucket, 58 dense features (phonemes), read sentence by sentence
+inline constexpr char kMagicOurs[8] = {'D', 'B', 'V', 'T', 'N', 'E', 'T', '3'};
 inline constexpr char kMagicThesis[8] = {'D', 'B', 'V', 'T', 'H', 'S', 'S', '1'};
 
 inline bool open_writer(Writer& w, const std::filesystem::path& file, const char (&magic)[8], std::string* error) {

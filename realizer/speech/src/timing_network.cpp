@@ -9,9 +9,12 @@ using namespace timing_detail;
 float TimingNetwork::forward(const Features& f, std::vector<float>* a1, std::vector<float>* a2) const {
   float h1[256];
   float h2[256];
+  float direct = 0;
   for (int j = 0; j < h1_; ++j) h1[j] = b1_[static_cast<std::size_t>(j)];
   for (int s = 0; s < f.n_sparse; ++s) {
-    const float* row = &embed_[static_cast<std::size_t>(f.sparse[static_cast<std::size_t>(s)]) * static_cast<std::size_t>(h1_)];
+    const std::size_t bucket = f.sparse[static_cast<std::size_t>(s)];
+    direct += lin_[bucket];
+    const float* row = &embed_[bucket * static_cast<std::size_t>(h1_)];
     for (int j = 0; j < h1_; ++j) h1[j] += row[j];
   }
   for (int k = 0; k < kDense; ++k) {
@@ -27,7 +30,7 @@ float TimingNetwork::forward(const Features& f, std::vector<float>* a1, std::vec
     const float* row = &w2_[static_cast<std::size_t>(k * h2_)];
     for (int j = 0; j < h2_; ++j) h2[j] += h1[k] * row[j];
   }
-  float y = b3_;
+  float y = b3_ + direct;
   for (int j = 0; j < h2_; ++j) {
     h2[j] = relu(h2[j]);
     y += h2[j] * w3_[static_cast<std::size_t>(j)];
@@ -42,12 +45,21 @@ double TimingNetwork::duration(const std::vector<std::string>& words, std::size_
   return durations(words, kReferenceRate)[i] / rates.factor(kReferenceRate);
 }
 
+std::vector<std::string> TimingNetwork::phonemize(const std::vector<std::string>& words) const {
+  return Tts::instance().phonemes(words, voice);
+}
+
 std::vector<double> TimingNetwork::durations(const std::vector<std::string>& words, int rate) const {
+  if (!trained()) return std::vector<double>(words.size());
+  return predict(words, phonemize(words), rate);
+}
+
+std::vector<double> TimingNetwork::predict(const std::vector<std::string>& words, const std::vector<std::string>& phonemes, int rate) const {
   std::vector<double> out(words.size());
   if (!trained()) return out;
-  double k = rates.factor(rate);
-  Sentence sentence(words);
-  for (std::size_t i = 0; i < words.size(); ++i) out[i] = std::max(0.0f, forward(features(sentence, i), nullptr, nullptr)) / kOutScale * k;
+  const double k = rates.factor(rate);
+  std::vector<Features> f = utterance_features(words, phonemes);
+  for (std::size_t i = 0; i < words.size(); ++i) out[i] = std::max(0.0f, forward(f[i], nullptr, nullptr)) / kOutScale * k;
   return out;
 }
 
@@ -68,7 +80,7 @@ bool TimingNetwork::save(const std::filesystem::path& file, std::string* error) 
   w.rates(rates);
   w.u32(static_cast<std::uint32_t>(h1_));
   w.u32(static_cast<std::uint32_t>(h2_));
-  w.tensor(embed_), w.tensor(dense_), w.tensor(b1_), w.tensor(w2_), w.tensor(b2_), w.tensor(w3_);
+  w.tensor(embed_), w.tensor(lin_), w.tensor(dense_), w.tensor(b1_), w.tensor(w2_), w.tensor(b2_), w.tensor(w3_);
   w.f32(b3_);
   w.out.flush();
   if (!w.out) {
@@ -92,6 +104,7 @@ bool TimingNetwork::load(const std::filesystem::path& file, std::string* error) 
   }
   auto h1 = static_cast<std::size_t>(n.h1_), h2 = static_cast<std::size_t>(n.h2_);
   n.embed_ = r.tensor(kBuckets * h1);
+  n.lin_ = r.tensor(kBuckets);
   n.dense_ = r.tensor(kDense * h1);
   n.b1_ = r.tensor(h1);
   n.w2_ = r.tensor(h1 * h2);

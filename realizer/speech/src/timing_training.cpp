@@ -48,6 +48,7 @@ void TimingNetwork::train(const std::vector<Utterance>& data, const TrainOptions
     for (float& v : t) v = g(rng);
   };
   init(embed_, kBuckets * H1, 0.05f);
+  lin_.assign(kBuckets, 0.0f);
   init(dense_, kDense * H1, 1.0f / std::sqrt(static_cast<float>(kDense)));
   b1_.assign(H1, 0.1f);
   init(w2_, H1 * H2, std::sqrt(2.0f / h1_));
@@ -62,12 +63,16 @@ void TimingNetwork::train(const std::vector<Utterance>& data, const TrainOptions
   std::vector<Measured> sentences;
   double mean = 0;
   std::size_t n_words = 0;
-  for (const Utterance& u : data) {
+  for (std::size_t k = 0; k < data.size(); ++k) {
+    const Utterance& u = data[k];
+    if (progress && (k % 256 == 0 || k + 1 == data.size())) progress(k + 1, data.size(), "phonemes");
     if (u.words.empty()) continue;
+    // espeak-ng now and then reports a clause's last word after the next one ("do so. Life"): such an
+    // utterance would teach a negative duration and a long one beside it.
+    if (!std::is_sorted(u.starts.begin(), u.starts.end()) || u.starts.back() > u.end) continue;
     Measured s;
-    Sentence letters(u.words);
+    s.f = utterance_features(u.words, phonemize(u.words));
     for (std::size_t i = 0; i < u.words.size(); ++i) {
-      s.f.push_back(features(letters, i));
       s.y.push_back(static_cast<float>(u.duration(i)) * kOutScale);
       mean += s.y.back();
     }
@@ -79,10 +84,10 @@ void TimingNetwork::train(const std::vector<Utterance>& data, const TrainOptions
   const float delta = static_cast<float>(o.huber) * kOutScale;
   const auto onset_weight = static_cast<float>(o.onset_weight);
 
-  std::vector<float> g_embed(embed_.size()), g_dense(dense_.size()), g_b1(b1_.size()), g_w2(w2_.size()), g_b2(b2_.size()), g_w3(w3_.size());
+  std::vector<float> g_embed(embed_.size()), g_lin(lin_.size()), g_dense(dense_.size()), g_b1(b1_.size()), g_w2(w2_.size()), g_b2(b2_.size()), g_w3(w3_.size());
   float g_b3 = 0;
-  Adam a_embed, a_dense, a_b1, a_w2, a_b2, a_w3;
-  a_embed.init(embed_.size()), a_dense.init(dense_.size()), a_b1.init(b1_.size()), a_w2.init(w2_.size()), a_b2.init(b2_.size()), a_w3.init(w3_.size());
+  Adam a_embed, a_lin, a_dense, a_b1, a_w2, a_b2, a_w3;
+  a_embed.init(embed_.size()), a_lin.init(lin_.size()), a_dense.init(dense_.size()), a_b1.init(b1_.size()), a_w2.init(w2_.size()), a_b2.init(b2_.size()), a_w3.init(w3_.size());
   float m_b3 = 0, v_b3 = 0;
   std::vector<std::uint16_t> touched;
   std::vector<char> is_touched(kBuckets, 0);
@@ -121,6 +126,7 @@ void TimingNetwork::train(const std::vector<Utterance>& data, const TrainOptions
     for (int q = 0; q < f.n_sparse; ++q) {
       std::uint16_t r = f.sparse[static_cast<std::size_t>(q)];
       if (!is_touched[r]) is_touched[r] = 1, touched.push_back(r);
+      g_lin[r] += dy;
       float* g = &g_embed[r * H1];
       for (std::size_t i = 0; i < H1; ++i) g[i] += d1[i];
     }
@@ -144,6 +150,7 @@ void TimingNetwork::train(const std::vector<Utterance>& data, const TrainOptions
     AdamStep s(lr, t);
     for (std::uint16_t r : touched) {
       for (std::size_t i = 0; i < H1; ++i) g_embed[r * H1 + i] *= scale, a_embed.step(embed_.data(), g_embed.data(), r * H1 + i, s);
+      g_lin[r] *= scale, a_lin.step(lin_.data(), g_lin.data(), r, s);
       is_touched[r] = 0;
     }
     touched.clear();

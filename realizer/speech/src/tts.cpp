@@ -199,6 +199,26 @@ bool Tts::has_voice(const std::string& name) {
   return ok;
 }
 
+std::vector<std::string> Tts::phonemes(const std::vector<std::string>& tokens, const std::string& voice) {
+  std::vector<std::string> out(tokens.size());
+  if (!available()) return out;
+  std::lock_guard lock(engine_mutex());
+  Synthesis ignored;
+  Voice v = current_ ? *current_ : Voice{};
+  v.name = voice;
+  if (!apply_voice(v, ignored)) return out;
+  for (std::size_t i = 0; i < tokens.size(); ++i) {
+    const void* text = tokens[i].c_str();
+    while (text) {
+      const char* p = espeak_TextToPhonemes(&text, espeakCHARS_UTF8, '_' << 8);
+      if (!p || !*p) break;
+      if (!out[i].empty()) out[i] += ' ';
+      out[i] += p;
+    }
+  }
+  return out;
+}
+
 std::vector<std::string> Tts::voices() {
   std::vector<std::string> out;
   if (!available()) return out;

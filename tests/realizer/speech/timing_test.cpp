@@ -4,7 +4,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include "dubravka/core/paths.hpp"
 #include "dubravka/realizer/speech/corpus.hpp"
+#include "dubravka/realizer/speech/tts.hpp"
 #include "dubravka/realizer/speech/word_timing.hpp"
 
 namespace dubravka::realizer::speech {
@@ -76,14 +78,36 @@ TEST(TimingNetwork, TrainsSavesAndLoads) {
   TimingEval e = evaluate(net, data, 0.5, 175);
   EXPECT_GT(e.handled, 5u);
   // A damaged file is refused with a message.
-  std::ofstream(f, std::ios::binary | std::ios::trunc) << "DBVTNET2garbage";
+  std::ofstream(f, std::ios::binary | std::ios::trunc) << "DBVTNET3garbage";
   EXPECT_FALSE(back.load(f, &error));
   EXPECT_NE(error.find("damaged"), std::string::npos) << error;
   // Weights of the earlier layout are refused with what to do about it.
-  std::ofstream(f, std::ios::binary | std::ios::trunc) << "DBVTNET1garbage";
+  std::ofstream(f, std::ios::binary | std::ios::trunc) << "DBVTNET2garbage";
   EXPECT_FALSE(back.load(f, &error));
   EXPECT_NE(error.find("train-timing"), std::string::npos) << error;
   fs::remove(f);
+}
+
+// The network's phoneme input is espeak-ng's own reading: numbers as the words it says, stress marks.
+TEST(TimingNetwork, ReadsEspeakPhonemes) {
+  std::vector<std::string> ph = Tts::instance().phonemes({"1516", "the", "Palace,", "--"}, "en+f3");
+  ASSERT_EQ(ph.size(), 4u);
+  auto number = TimingNetwork::parse_phonemes(ph[0]);
+  ASSERT_FALSE(number.empty()) << ph[0];
+  EXPECT_EQ(number.back().word, 3) << ph[0];  // one thousand five-hundred sixteen: four words
+  int stressed = 0, vowels = 0;
+  for (const auto& p : number) stressed += p.stress == 2, vowels += p.vowel;
+  EXPECT_GE(stressed, 3) << ph[0];
+  EXPECT_GE(vowels, 8) << ph[0];
+  auto the = TimingNetwork::parse_phonemes(ph[1]);
+  ASSERT_EQ(the.size(), 2u) << ph[1];
+  EXPECT_FALSE(the[0].vowel);
+  EXPECT_TRUE(the[1].vowel);
+  EXPECT_EQ(TimingNetwork::parse_phonemes(ph[2]).size(), 5u) << ph[2];  // p a l I s
+  EXPECT_TRUE(ph[3].empty()) << ph[3];
+  // The sentences of an utterance: not after a title's full stop or an initial.
+  std::vector<std::string> w = {"Mr.", "Smith", "met", "J.", "Doe.", "Then", "he", "left!", "Why?"};
+  EXPECT_EQ(TimingNetwork::sentence_starts(w), (std::vector<std::size_t>{0, 5, 8, 9}));
 }
 
 TEST(UtteranceCache, RoundTripsAndRefusesOtherSentences) {
@@ -154,6 +178,26 @@ TEST(CommittedWeights, BeatTheThesisLayoutOnHeldOutSentences) {
     EXPECT_LT(ours.mean, theirs.mean);
     EXPECT_GE(ours.within80, interval < 1 ? 0.96 : 0.88) << interval;
   }
+}
+
+// Every word of the tour's held-out utterances (several sentences, years, names; never trained on):
+// the committed network before phonemes and sentence reading had 41 % of them within 80 ms.
+TEST(CommittedWeights, TimeWholeTourUtterances) {
+  TimingNetwork net;
+  std::string error;
+  if (!net.load(timing_weights_path("en+f3"), &error)) GTEST_FAIL() << error;
+  std::vector<std::string> tour = script_utterances(project_dir() / kTourScript, &error);
+  ASSERT_TRUE(error.empty()) << error;
+  std::vector<std::string> held;
+  for (const std::string& u : tour)
+    if (held_out(u)) held.push_back(u);
+  ASSERT_GE(held.size(), 5u);
+  std::vector<Utterance> data = measure_all(held, Voice{});
+  TimingEval e = evaluate_whole(net, data, 175);
+  std::printf("tour held-out: %zu utterances, %zu words, within 80 ms %.2f %%, largest %.0f ms\n", data.size(), e.handled,
+              e.within80 * 100, e.largest * 1000);
+  EXPECT_GT(e.handled, 200u);
+  EXPECT_GE(e.within80, 0.75);
 }
 
 }  // namespace

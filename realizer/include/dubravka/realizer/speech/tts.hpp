@@ -86,6 +86,11 @@ class Tts {
   Synthesis say_words(const std::vector<std::string>& words, const std::vector<SpeechMark>& marks,
                       const Voice& voice = {}, const AudioChunk& chunk = {});
 
+  // espeak-ng's own text-to-phoneme for each token alone, in `voice` (the word-timing network's input):
+  // ASCII mnemonics with stress marks, '_' between phonemes, ' ' between the words a token is read as
+  // ("1516" is four). No audio is made; the shared engine's lock is taken once for all the tokens.
+  std::vector<std::string> phonemes(const std::vector<std::string>& tokens, const std::string& voice);
+
   // Installed espeak-ng voices (file identifiers such as "gmw/en", and their language names).
   std::vector<std::string> voices();
   bool has_voice(const std::string& name);

@@ -4,13 +4,19 @@
 // so that a gesture can be planned before the TTS says anything.
 //
 // TimingNetwork (ours): one small network for every word. Inputs: hashed letter 1- to 4-grams of the
-// word with its boundaries, the whole word, the word with its punctuation and the words around it (a
-// sparse bag, an embedding sum), plus dense features: length, vowel groups, digits, capitals, the
-// punctuation after it (6 classes), position in the sentence and in the clause, the clause's length and
-// how it ends, the neighbours' lengths and edges. Two hidden layers (ReLU), one output (seconds at the
-// reference rate); other rates scale by a table measured at training time. Trained on each word's
-// duration and on every onset of the sentence (the running sum, what a sync point needs), both with a
-// Huber loss, so that small errors do not pile up over a sentence and rare outliers do not dominate.
+// word with its boundaries, the whole word, the word with its punctuation and the words around it, and
+// espeak-ng's own phonemes for the word (Tts::phonemes: each phoneme with its stress, pairs, the whole
+// string, the sounds from the last vowel on when a clause ends there, the edges next to the neighbours;
+// numbers are read as espeak-ng says them), the punctuation as written (a sparse bag, an embedding sum,
+// plus a direct additive weight per bucket), and dense features: length, vowel groups, digits,
+// capitals, phoneme, vowel and stress counts, the punctuation after it, position in the sentence and in
+// the clause, the clause's length and how it ends, the neighbours' lengths and edges. An utterance is
+// read sentence by sentence (a sentence's last word knows whether another follows). Two hidden layers
+// (ReLU), one output (seconds at the reference rate); other rates scale by a table measured at training
+// time. Trained on each word's duration and on every onset of the sentence or utterance (the running
+// sum, what a sync point needs), both with a Huber loss, so that small errors do not pile up and rare
+// outliers do not dominate. Phonemizing (tens of us a word) is done once per utterance text; the
+// prediction step itself (predict()) costs a few us a word.
 //
 // ThesisNetworks (baseline): the thesis's layout, a pair of two-layer sigmoid networks per word length
 // 1..16 (plain words, words before punctuation), letter codes as inputs, 15 hidden units per letter.
@@ -80,14 +86,22 @@ struct RateTable {
 class TimingNetwork final : public DurationModel {
  public:
   static constexpr int kBuckets = 16384;  // hashed sparse features
-  static constexpr int kDense = 40;       // dense features
+  static constexpr int kDense = 58;       // dense features
   static constexpr int kReferenceRate = 175;
 
   TimingNetwork() = default;
 
+  // Phonemizes the words with espeak-ng (phonemize()), then predict().
   std::vector<double> durations(const std::vector<std::string>& words, int rate) const override;
+  // espeak-ng's phonemes of each word alone in the network's voice (Tts::phonemes): the slow part
+  // (about 25-50 us a word), done once per utterance text.
+  std::vector<std::string> phonemize(const std::vector<std::string>& words) const;
+  // The prediction step: durations from the words and their phonemes (phonemize()), the utterance read
+  // sentence by sentence.
+  std::vector<double> predict(const std::vector<std::string>& words, const std::vector<std::string>& phonemes, int rate) const;
   double duration(const std::vector<std::string>& words, std::size_t i) const;  // at the reference rate
 
+  // `data` holds single sentences and whole utterances alike (onsets are learned over each item).
   void train(const std::vector<Utterance>& data, const TrainOptions& options = {}, const Progress& progress = {});
   // Mean absolute duration error (seconds) on `data`.
   double mean_error(const std::vector<Utterance>& data) const;
@@ -96,28 +110,46 @@ class TimingNetwork final : public DurationModel {
   bool load(const std::filesystem::path& file, std::string* error = nullptr);
   bool trained() const { return h1_ > 0; }
 
-  std::string voice;  // the voice it was trained for
+  std::string voice;  // the voice it was trained for (and phonemizes with)
   RateTable rates;
 
   struct Features {
-    std::array<std::uint16_t, 72> sparse{};
+    std::array<std::uint16_t, 160> sparse{};
     int n_sparse = 0;
     std::array<float, kDense> dense{};
   };
-  // The letters and punctuation of every word of a sentence, found once for all its words.
+  // One phoneme of espeak-ng's mnemonics: its code (the mnemonic hashed), stress 0 none, 1 secondary,
+  // 2 primary; whether it is a vowel; `word` counts the spoken words before it inside the token.
+  struct Phoneme {
+    std::uint32_t code = 0;
+    int stress = 0;
+    bool vowel = false, long_vowel = false;
+    int word = 0;
+  };
+  static std::vector<Phoneme> parse_phonemes(const std::string& mnemonics);
+  // The letters, punctuation and phonemes of every word of a sentence, found once for all its words.
+  // `first` / `followed`: the sentence starts the utterance / another sentence follows it.
   struct Sentence {
-    explicit Sentence(const std::vector<std::string>& words);
+    Sentence(const std::vector<std::string>& words, const std::vector<std::string>& phonemes, bool first = true, bool followed = false);
     const std::vector<std::string>& words;
+    bool first = true, followed = false;
     std::vector<std::vector<std::uint32_t>> letters;  // code points of core_word()
     std::vector<int> punct;                           // punctuation_class()
+    std::vector<std::vector<Phoneme>> phonemes;       // parse_phonemes()
   };
   static Features features(const Sentence& sentence, std::size_t i);
-  static Features features(const std::vector<std::string>& words, std::size_t i) { return features(Sentence(words), i); }
+  // An utterance's sentences (as espeak-ng ends them: . ? ! but not after "Mr." or a single capital, nor
+  // a full stop before a lower-case word):
+  // the index of each sentence's first word, and the words' count at the end.
+  static std::vector<std::size_t> sentence_starts(const std::vector<std::string>& words);
+  // The features of every word of an utterance, read sentence by sentence.
+  static std::vector<Features> utterance_features(const std::vector<std::string>& words, const std::vector<std::string>& phonemes);
 
  private:
   float forward(const Features& f, std::vector<float>* a1, std::vector<float>* a2) const;
   int h1_ = 0, h2_ = 0;
   std::vector<float> embed_;  // kBuckets x h1
+  std::vector<float> lin_;    // kBuckets: a direct additive path (a duration per phoneme, letter group...)
   std::vector<float> dense_;  // kDense x h1
   std::vector<float> b1_;     // h1
   std::vector<float> w2_;     // h1 x h2
