@@ -62,10 +62,10 @@ struct TrainArgs {
   std::vector<std::string> languages{"en", "hr"};
   std::string out_dir;
   std::size_t max_sentences = 20000;
-  int epochs = 16;
+  int epochs = 20;
   int thesis_epochs = 40;
-  int hidden1 = TrainOptions{}.hidden1, hidden2 = TrainOptions{}.hidden2;
-  std::size_t max_utterances = 4000;
+  int hidden1 = 96, hidden2 = TrainOptions{}.hidden2;  // the committed en+f3 weights (issue 21)
+  std::size_t max_utterances = 8000;
   std::string cache_dir;
   std::string script;
   bool quiet = false;

@@ -110,6 +110,22 @@ TEST(TimingNetwork, ReadsEspeakPhonemes) {
   EXPECT_EQ(TimingNetwork::sentence_starts(w), (std::vector<std::size_t>{0, 5, 8, 9}));
 }
 
+// Phonemizing goes through the one shared engine and changes nothing of the speech that follows it
+// (a second espeak-ng initialisation once did), in another voice neither.
+TEST(TimingNetwork, PhonemizingLeavesTheSpeechAlone) {
+  const std::string text = "From 1358 it was the free Republic of Dubrovnik. It abolished the slave trade in 1416.";
+  Voice v;
+  v.rate = 190;
+  Synthesis before = Tts::instance().say(text, v);
+  ASSERT_FALSE(before.words.empty());
+  Tts::instance().phonemes({"Dobrodošli", "u", "Dubrovnik."}, "hr");
+  Tts::instance().phonemes({"1516", "and", "1522."}, "en+f3");
+  Synthesis after = Tts::instance().say(text, v);
+  ASSERT_EQ(after.words.size(), before.words.size());
+  for (std::size_t i = 0; i < before.words.size(); ++i) EXPECT_DOUBLE_EQ(after.words[i].start, before.words[i].start) << i;
+  EXPECT_EQ(after.samples.size(), before.samples.size());
+}
+
 TEST(UtteranceCache, RoundTripsAndRefusesOtherSentences) {
   std::vector<std::string> s = {"The old town is surrounded by walls.", "Boats leave the harbour, early."};
   std::vector<Utterance> d = measure_all(s, Voice{});
