@@ -65,7 +65,7 @@ TEST(MqttReplay, TheBundledSessionOverTheBrokerDecidesAsInProcessAndAFarClientSe
   if (logger == 0) {
     const std::string url = broker.url("k1");
     ::execl(DUBRAVKA_DUBRAVKA_EXE, "dubravka", "component", "log", "--bus", url.c_str(), "--log", events.c_str(),
-            "--idle", "3", "--seconds", "110", static_cast<char*>(nullptr));
+            "--idle", "10", "--seconds", "110", static_cast<char*>(nullptr));  // 10 s: an inline decode can pause it seconds under load
     ::_exit(127);
   }
   for (int i = 0; i < 200 && !std::filesystem::exists(events); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
