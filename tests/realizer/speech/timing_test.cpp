@@ -111,7 +111,10 @@ TEST(TimingNetwork, ReadsEspeakPhonemes) {
 }
 
 // Phonemizing goes through the one shared engine and changes nothing of the speech that follows it
-// (a second espeak-ng initialisation once did), in another voice neither.
+// (a second espeak-ng initialisation once did), in another voice neither: the voice, rate and options
+// stay. espeak-ng itself varies by a few ms from one synthesis of a text to the next (5.398 / 5.403 s
+// for the last word here), so the words must agree within 20 ms, not to the sample; a rate or voice
+// left changed moves them by hundreds of ms.
 TEST(TimingNetwork, PhonemizingLeavesTheSpeechAlone) {
   const std::string text = "From 1358 it was the free Republic of Dubrovnik. It abolished the slave trade in 1416.";
   Voice v;
@@ -122,8 +125,8 @@ TEST(TimingNetwork, PhonemizingLeavesTheSpeechAlone) {
   Tts::instance().phonemes({"1516", "and", "1522."}, "en+f3");
   Synthesis after = Tts::instance().say(text, v);
   ASSERT_EQ(after.words.size(), before.words.size());
-  for (std::size_t i = 0; i < before.words.size(); ++i) EXPECT_DOUBLE_EQ(after.words[i].start, before.words[i].start) << i;
-  EXPECT_EQ(after.samples.size(), before.samples.size());
+  for (std::size_t i = 0; i < before.words.size(); ++i) EXPECT_NEAR(after.words[i].start, before.words[i].start, 0.020) << i;
+  EXPECT_NEAR(after.duration(), before.duration(), 0.020);
 }
 
 TEST(UtteranceCache, RoundTripsAndRefusesOtherSentences) {
