@@ -63,6 +63,13 @@ class ConversationTest : public ::testing::Test {
     a.speaking = speaking;
     send(a);
   }
+  // What the ASR says of speech that gets no answer (a cough, a hum): the visitor's turn is over.
+  void ignored(const std::string& area) {
+    SpeechIgnored i;
+    i.area = area;
+    i.reason = "non-speech";
+    send(i);
+  }
   void run_until(double s) {
     while (now() < s - 1e-9) {
       clock_.advance(from_seconds(0.1));
@@ -177,6 +184,7 @@ TEST_F(ConversationTest, AVisitorSpeakingHoldsTheTimersAndSheDoesNotTalkOverThem
   run_until(asked + 25);
   for (const auto& l : kiosk_->spoken()) EXPECT_LT(seconds(l.time), asked + 15) << l.utterance.text;
   activity("left", false);
+  ignored("left");
   run_until(asked + 40);
   auto never = line("Never mind");
   ASSERT_TRUE(never);
@@ -194,6 +202,9 @@ TEST_F(ConversationTest, SheWaitsForTheEndOfAVisitorsSpeechBeforeTheNextLine) {
   const double quiet = now();
   EXPECT_FALSE(line("Pile Gate")) << "the tour went on over the visitor";
   activity("right", false);
+  run_until(now() + 1);
+  EXPECT_FALSE(line("Pile Gate")) << "the visitor's speech has not been recognized yet";
+  ignored("right");
   run_until(now() + 1);
   auto stop = line("Pile Gate");
   ASSERT_TRUE(stop);
