@@ -249,12 +249,17 @@ Recognizer::Recognizer(RecognizerOptions options) : impl_(std::make_unique<Impl>
   // (Computed once per utterance for all searches, see below; -topn 8 gained little for 40 % more.)
   // -bestpath no: the language-model pass's words keep their forward-search scores (the lattice's best
   // path gave acoustic scores on another scale, tens of thousands a frame), which the test needs.
+  // -pl_window 0: the n-gram search's phone-loop lookahead (5 frames by default) reads the senone log
+  // out of step when it searches a logged utterance (ps_decode_senscr): the language model's words came
+  // out stretched over three times the utterance's frames, so their likelihood tests compared them with
+  // the wrong audio (random rejections: "are you a robot" heard right, 0.41 s "left out"). Without it
+  // the words' frames are those of decoding the audio itself (to a frame).
   // -maxhmmpf: at most 3000 HMMs a frame (1000 in the word loops, set per pass in run()); capped so,
   // the whole evaluation gives the same figures (two or three more stray words rejected) in less time.
   std::vector<std::string> args = {"-hmm", hmm_s, "-dict", dict_s, "-samprate", "16000", "-allphone_ci", "yes",
                                     "-remove_noise", "yes", "-remove_silence", "no", "-cmn", "current",
                                     "-compallsen", "yes", "-maxhmmpf", std::to_string(kSentenceMaxHmms),
-                                    "-bestpath", "no"};
+                                    "-bestpath", "no", "-pl_window", "0"};
   if (const char* env = std::getenv("DUBRAVKA_PS_ARGS")) {
     std::istringstream in(env);
     std::string a;
