@@ -309,7 +309,7 @@ void add_language_model(Recognizer::Impl& d, const std::string& search, const st
     }
   }
   std::set<std::string> frequent;
-  for (std::size_t i = 0; i < d.general.size() && i < d.options.lm_anchor_rank; ++i) frequent.insert(d.general[i].word);
+  for (std::size_t i = 0; i < d.general.size() && static_cast<double>(i) < d.options.lm_anchor_rank; ++i) frequent.insert(d.general[i].word);
   std::set<std::string> unsayable;  // an example's word that no pronunciation could be found for
   for (auto& w : sentence_words(sentences)) {
     try {
@@ -335,6 +335,9 @@ void add_language_model(Recognizer::Impl& d, const std::string& search, const st
   }
   cmd_ln_set_float_r(ps_get_config(d.ps), "-wip", d.options.lm_wip);
   cmd_ln_set_float_r(ps_get_config(d.ps), "-lw", d.options.lm_weight);
+  // The words heard are the second (flat-lexicon) pass's, which weighs the language model by -fwdflatlw
+  // (pocketsphinx scales the first pass's scores by fwdflatlw / lw): that is the weight that counts.
+  cmd_ln_set_float_r(ps_get_config(d.ps), "-fwdflatlw", d.options.lm_flat_weight);
   const int rc = ps_set_lm_file(d.ps, search.c_str(), tmpl);
   cmd_ln_set_float_r(ps_get_config(d.ps), "-lw", 6.5);  // the grammars' default
   std::filesystem::remove(tmpl);
@@ -582,6 +585,17 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
   for (auto& pass : d.passes) {
     std::string hyp;
     Scored x{&pass, d.run(pass.search, scores.get(), &hyp, pass.max_hmms), {}, false};
+    // A sentence start laid over audio in the middle of an utterance ("<s> 103-112 18242") comes out of
+    // the n-gram search with its language score taken from the acoustic one: a positive acoustic score,
+    // which no path has. Scored as fitting that audio only as well as the utterance test allows, so it
+    // neither passes the tests nor makes the words around it look better than the phone loop.
+    for (auto& g : x.segs) {
+      if (!is_filler(g.word) || g.ascr <= 0) continue;
+      double phone = 0;
+      for (int f = g.start; f <= g.end; ++f)
+        if (f >= 0 && static_cast<std::size_t>(f) < phone_frame.size()) phone += phone_frame[static_cast<std::size_t>(f)];
+      g.ascr = phone - d.options.max_utterance_llr * (g.end - g.start + 1);
+    }
     x.score = score_pass(x.segs, phone_frame, sounding);
     if (x.score.words.empty()) continue;
     const bool lm = std::string_view(pass.label) == "lm";
@@ -608,7 +622,22 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
     if (!x.accept || !lm_pass || &x == lm_pass || x.score.text == lm_pass->score.text) continue;
     // Only a sentence shorter than what the language model heard: a short answer said in other
     // words ("yes" heard as "yes please") is not a longer question.
-    if (lm_pass->score.words.size() <= x.score.words.size() + 1) continue;
+    // The sentence's words all in the language model's, in order, and the words added say nothing
+    // (no anchor: "yes" in "yes it is"): the same answer, not another reading (refusing it lost
+    // passer_behind's and welcome_second_visitor's "yes"). "what are the opening hours" in "... of the
+    // walls" adds a topic: refused.
+    std::vector<std::string> mine;
+    for (auto* w : x.score.words) mine.push_back(base_word(w->word));
+    std::size_t at = 0;
+    bool adds_topic = false;
+    for (auto* w : lm_pass->score.words) {
+      const std::string word = base_word(w->word);
+      if (at < mine.size() && word == mine[at]) ++at;
+      else if (d.anchors.count(word)) adds_topic = true;
+    }
+    if (at == mine.size() && !adds_topic) continue;
+    const double extra = lm_pass->accept ? d.options.closed_extra_words : d.options.rejected_extra_words;
+    if (static_cast<double>(lm_pass->score.words.size()) < static_cast<double>(x.score.words.size()) + extra) continue;
     if (!lm_pass->accept && !d.options.refuse_for_rejected_lm) continue;  // only for words it would hear
     if (lm_pass->score.whole_llr + d.options.closed_margin < x.score.whole_llr) x.accept = false;
   }

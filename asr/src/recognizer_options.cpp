@@ -16,7 +16,9 @@ std::map<std::string, double*> known_options(RecognizerOptions& o) {
           {"lm_max_hmms", &o.lm_max_hmms},           {"lm_min_hiss", &o.lm_min_hiss_fraction},
           {"min_hiss", &o.min_hiss_fraction},        {"left_out", &o.max_speech_left_out},
           {"whole", &o.max_whole_llr},               {"utt", &o.max_utterance_llr},
-          {"word", &o.max_word_llr},                 {"open_factor", &o.open_factor}};
+          {"word", &o.max_word_llr},                 {"open_factor", &o.open_factor},
+          {"closed_extra_words", &o.closed_extra_words}, {"rejected_extra_words", &o.rejected_extra_words},
+          {"lm_anchor_rank", &o.lm_anchor_rank},         {"lm_flat_weight", &o.lm_flat_weight}};
 }
 
 }  // namespace

@@ -37,9 +37,9 @@ const std::map<std::string, std::map<std::string, std::string>> kNotYet = {
     // endpointer ends the repeated question 0.8 s early and she answers over its end.
     {"question_repeat", {{"expected.json:68", "utterance Welcome back 31.79-34.79 s"}, {"expected.json:74", "utterance right repeat 46.35-49.35 s"}, {"expected.json:81", "no_utterance 52-54.5 s"}, {"expected.json:87", "utterance right two hours 54.84-57.84 s"}}},
     // The right visitor's question at 42 s, said over the left one's, is not heard (no collision).
-    {"speech_collision", {{"expected.json:46", "speech right 42-43.65 s"}, {"expected.json:52", "collision 42.2-44.11 s"}, {"expected.json:71", "utterance left one by one 43.65-46.65 s"}, {"expected.json:98", "utterance right now you 53.61-61.61 s"}, {"expected.json:105", "utterance right fourteenth 61.43-64.43 s"}}},
+    {"speech_collision", {{"expected.json:46", "speech right 42-43.65 s"}, {"expected.json:52", "collision 42.2-44.11 s"}, {"expected.json:71", "utterance left one by one 43.65-46.65 s"}, {"expected.json:98", "utterance right now you 53.61-61.61 s"}}},
     // Recognition: the visitors' answers and questions rejected or misheard.
-    {"tour_two_visitors", {{"expected.json:88", "utterance Welcome back 31.89-34.89 s"}, {"expected.json:94", "utterance Pile Gate 34.89-40.89 s"}, {"expected.json:100", "utterance right footsteps 71.51-74.51 s"}, {"expected.json:120", "utterance left Pile Gate, on the left 109.7-112.7 s"}, {"expected.json:140", "utterance right twenty-seven euros 133.04-136.04 s"}}},
+    {"tour_two_visitors", {{"expected.json:88", "utterance Welcome back 31.89-34.89 s"}, {"expected.json:94", "utterance Pile Gate 34.89-40.89 s"}}},
     // "Who made you" rejected; the dialogue says nothing to 16 s of "away"; "Carry on" taken for non-speech.
     {"turned_away_stays", {{"expected.json:50", "utterance left not interested 30-50 s"}, {"expected.json:57", "utterance left carry on 46.1-49.1 s"}, {"expected.json:64", "answer_latency max_s=0.7 45-50 s"}}},
 };

@@ -133,5 +133,5 @@ TEST(RecognizerOptions, AreSetByNameAndBadItemsAreRefused) {
     }
   }
   EXPECT_DOUBLE_EQ(o.closed_margin, -9.0);
-  EXPECT_EQ(recognizer_option_names().size(), 16u);
+  EXPECT_EQ(recognizer_option_names().size(), 20u);
 }

@@ -50,10 +50,11 @@ struct RecognizerOptions {
   double lm_script_unigram = 0.5;       // the script's words' share of the unigram distribution
   double lm_factor = 1.0;               // thresholds for the language-model pass are multiplied by this
   double lm_wip = 0.2;                  // its word insertion penalty
-  double lm_weight = 6.5;               // its language weight (pocketsphinx -lw)
+  double lm_weight = 6.5;               // its language weight in the first pass (pocketsphinx -lw)
+  double lm_flat_weight = 8.5;          // ... and in the second, whose words are heard (-fwdflatlw)
   // An accepted language-model hypothesis holds at least one word of the sentences that is not among
   // this many commonest words ("walls", "ticket", "goodbye"): "and it was the" answers nothing.
-  std::size_t lm_anchor_rank = 500;
+  double lm_anchor_rank = 500;
   double lm_max_speech_left_out = 0.25;  // 0.5 made question_repeat's "please repeat" utterance heard
   // A language-model hypothesis needs this SpeechLikeness::hiss_fraction: generated buzzes and door
   // thumps have none, nearly every spoken question some (16 of 384 author-half items had none).
@@ -61,10 +62,16 @@ struct RecognizerOptions {
   double lm_max_hmms = 1000;            // -maxhmmpf while the language model is searched
   // A fixed sentence accepted in an open-vocabulary state is refused when the language model's
   // hypothesis (other words) fits the whole utterance better than it fits, less this margin (per frame):
-  double refuse_for_rejected_lm = 0;  // non-zero: refuse it even when the language model's hypothesis fails its own tests
-  // Off (1e9) by default: at -9 (chosen on the author half, en-us) held-out wrong fell 13.8 -> 4.6 %, but
-  // recorded sessions lost expectations (asr/README.md); `--asr-option closed_margin=-9 --asr-option refuse_for_rejected=1`.
-  double closed_margin = 1e9;
+  // "how long are the city walls" for "how tall are the city walls", "what is the pile gate" for "what
+  // is the price of the city walls". Chosen on the author half, en-us, once the language model's words
+  // were scored on their own frames (-pl_window 0): margin 0 and +5 gave the same; without the rule
+  // (1e9) wrong was 21.4 %, with it 8.9 %, and refusing also for a rejected hypothesis 7.7 %.
+  double refuse_for_rejected_lm = 1;  // non-zero: refuse it even when the language model's hypothesis fails its own tests
+  double closed_margin = 0;
+  double closed_extra_words = 0;    // ... and only when the language model heard at least this many more words
+  // The same for a hypothesis that failed its own tests: with 0, "hello" lost to a rejected "oh" and
+  // "what is your name" to "what are the you"; a longer question fitted as a short sentence needs 2.
+  double rejected_extra_words = 2;
   // Non-speech: an utterance whose spectral shape changes less than this (dB between loud frames
   // 20 ms apart) is a tone, a held note or a buzz, and is not decoded; 0 turns the test off.
   double min_spectral_change_db = 1.8;
