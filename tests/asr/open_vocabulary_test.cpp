@@ -138,3 +138,22 @@ TEST(OpenVocabulary, GoingBackToAStateReusesItsSearchesAndHearsTheSame) {
   EXPECT_LT(after, before + 256 * 1024) << "80 grammar changes kept " << (after - before) / 1024 << " KB";
   EXPECT_EQ(heard(listener, audio), first);
 }
+
+// The language model's words lie on the utterance's own frames: pocketsphinx's n-gram search, searching
+// the logged senone scores, stretched them over three times the utterance with its phone-loop lookahead
+// (-pl_window), so "are you a robot", heard right, failed the left-out test (0.41 s) and was rejected.
+TEST(OpenVocabulary, TheLanguageModelsWordsLieOnTheUtterancesFrames) {
+  Listener listener;
+  listener.set_grammar(kiosk::state_recognition(kScript, "Tour"));
+  const auto results = listener.listen(question("are you a robot"));
+  ASSERT_EQ(results.size(), 1u);
+  bool seen = false;
+  for (auto& a : results[0].attempts) {
+    if (a.pass != "lm") continue;
+    seen = true;
+    EXPECT_EQ(a.text, "are you a robot");
+    EXPECT_LT(a.speech_left_out, 0.1) << a.text;
+    EXPECT_TRUE(a.accepted) << a.text << " " << a.utterance_llr << "/" << a.worst_word_llr << "/" << a.whole_llr;
+  }
+  EXPECT_TRUE(seen) << "the language model is searched on every utterance of an open-vocabulary state";
+}
