@@ -233,6 +233,13 @@ int run_replay(const ReplayArgs& args) {
       status = 1;
     }
   }
+  const int unmet = report_check_and_timeline(session, args, check.get(), timeline.get(), out, status);
+  print_problems(stats.problems);
+  return stats.problems.empty() && bus_stats.total_dropped() == 0 && unmet == 0 && status == 0 ? 0 : 1;
+}
+
+int report_check_and_timeline(const Session& session, const ReplayArgs& args, kiosk::SessionCheck* check,
+                              kiosk::TimelineRecorder* timeline, std::ostream& out, int& status) {
   int unmet = 0;
   std::vector<kiosk::CheckResult> results;
   if (check) results = check->check(*session.expected);
@@ -251,8 +258,7 @@ int run_replay(const ReplayArgs& args) {
       status = 1;
     }
   }
-  print_problems(stats.problems);
-  return stats.problems.empty() && bus_stats.total_dropped() == 0 && unmet == 0 && status == 0 ? 0 : 1;
+  return unmet;
 }
 
 void add_replay_command(CLI::App& root, int& exit_code) {

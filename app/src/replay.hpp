@@ -1,12 +1,21 @@
 #pragma once
 // Replaying a recorded session through the kiosk's whole pipeline: shared by `dubravka replay` and
 // `dubravka run` (which replays the bundled session when no camera is present).
+#include <iosfwd>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "dubravka/kiosk/kiosk_view.hpp"
+
+namespace dubravka {
+struct Session;
+}
+namespace dubravka::kiosk {
+class SessionCheck;
+class TimelineRecorder;
+}  // namespace dubravka::kiosk
 
 namespace dubravka::app {
 
@@ -45,5 +54,11 @@ void add_view_options(CLI::App& cmd, ReplayArgs& args);
 // Prints what happened; 0 when the replay was clean (and --check met), 1 otherwise, 2 for bad input.
 int run_replay(const ReplayArgs& args);
 int run_replay_split(const ReplayArgs& args);
+
+// The end of a replay's report, one process or split: the check against expected.json (printed with
+// --check) and the timeline page (--timeline). Returns how many expectations were not met; a page that
+// cannot be written sets `status` to 1.
+int report_check_and_timeline(const Session& session, const ReplayArgs& args, kiosk::SessionCheck* check,
+                              kiosk::TimelineRecorder* timeline, std::ostream& out, int& status);
 
 }  // namespace dubravka::app

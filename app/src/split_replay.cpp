@@ -196,24 +196,7 @@ int run_replay_split(const ReplayArgs& args) {
     std::cerr << who << ": the components did not finish (" << (supervisor.given_up().empty() ? "they exited" : supervisor.given_up() + " kept failing") << ")\n";
     status = 1;
   }
-  int unmet = 0;
-  std::vector<kiosk::CheckResult> results;
-  if (check) results = check->check(*session.expected);
-  if (check && args.check) {
-    out << "check against " << session.expected->file.filename().string() << ":\n";
-    unmet = kiosk::print_check(results, out);
-    out << (unmet == 0 ? "all expectations met\n" : std::to_string(unmet) + " expectation(s) not met\n");
-  }
-  if (timeline) {
-    kiosk::TimelinePage page{session.name, to_seconds(session.duration), results};
-    std::string error;
-    if (timeline->write(args.timeline, page, &error)) {
-      out << "timeline: " << args.timeline << "\n";
-    } else {
-      std::cerr << "dubravka replay: " << error << "\n";
-      status = 1;
-    }
-  }
+  const int unmet = report_check_and_timeline(session, args, check.get(), timeline.get(), out, status);
   return status == 0 && input.value("problems", 0) == 0 && bus_stats.total_dropped() == 0 && unmet == 0 ? 0 : 1;
 }
 
