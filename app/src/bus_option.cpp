@@ -1,5 +1,6 @@
 #include "bus_option.hpp"
 
+#include <iostream>
 #include <ostream>
 
 #include "dubravka/core/local_bus.hpp"
@@ -12,6 +13,15 @@ std::unique_ptr<Bus> make_bus(const std::string& spec, bool replay) {
   mqtt::MqttBusOptions options = mqtt::parse_bus_url(spec);
   options.resume_retained = !replay;
   return std::make_unique<mqtt::MqttBus>(std::move(options));
+}
+
+std::unique_ptr<Bus> make_bus_or_say(const std::string& spec, bool replay, const std::string& who) {
+  try {
+    return make_bus(spec, replay);
+  } catch (const std::exception& e) {
+    std::cerr << who << ": --bus: " << e.what() << "\n";
+    return nullptr;
+  }
 }
 
 void take_retained(Bus& bus) {

@@ -12,6 +12,8 @@ namespace dubravka::app {
 // messages on the broker are not taken (a replay depends on its recording only). Throws
 // std::runtime_error with the reason when the address is malformed or the broker refuses or is away.
 std::unique_ptr<Bus> make_bus(const std::string& spec, bool replay);
+// The same for a command: on failure prints "<who>: --bus: <reason>" and returns null (exit 2).
+std::unique_ptr<Bus> make_bus_or_say(const std::string& spec, bool replay, const std::string& who);
 
 // On the MQTT bus: the broker's retained messages (the last users, grammar, health) published now that
 // the components have subscribed, so a restarted kiosk resumes where it was. Nothing on the local bus.

@@ -47,13 +47,8 @@ int run_log_component(const ComponentArgs& args) {
     std::cerr << "dubravka component log: --log FILE is required\n";
     return 2;
   }
-  std::unique_ptr<Bus> bus;
-  try {
-    bus = make_bus(args.bus, false);
-  } catch (const std::exception& e) {
-    std::cerr << "dubravka component log: --bus: " << e.what() << "\n";
-    return 2;
-  }
+  std::unique_ptr<Bus> bus = make_bus_or_say(args.bus, false, "dubravka component log");
+  if (!bus) return 2;
   std::unique_ptr<EventLogWriter> log;
   try {
     log = std::make_unique<EventLogWriter>(args.log);

@@ -57,13 +57,8 @@ int run_replay(const ReplayArgs& args) {
 
   VirtualClock clock(session.start);
   SystemClock wall;
-  std::unique_ptr<Bus> bus_holder;
-  try {
-    bus_holder = make_bus(args.bus, true);
-  } catch (const std::exception& e) {
-    std::cerr << "dubravka replay: --bus: " << e.what() << "\n";
-    return 2;
-  }
+  std::unique_ptr<Bus> bus_holder = make_bus_or_say(args.bus, true, "dubravka replay");
+  if (!bus_holder) return 2;
   Bus& bus = *bus_holder;
   std::unique_ptr<EventLogWriter> log;
   if (!args.log.empty()) {

@@ -152,13 +152,8 @@ void report_log_state(const EventLogWriter& log, bool& failing, Bus& bus, const 
 
 int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
   SystemClock clock;
-  std::unique_ptr<Bus> bus_holder;
-  try {
-    bus_holder = make_bus(args.bus, false);
-  } catch (const std::exception& e) {
-    std::cerr << "dubravka run: --bus: " << e.what() << "\n";
-    return 2;
-  }
+  std::unique_ptr<Bus> bus_holder = make_bus_or_say(args.bus, false, "dubravka run");
+  if (!bus_holder) return 2;
   Bus& bus = *bus_holder;
   std::unique_ptr<EventLogWriter> log;
   std::string log_file = args.log;
