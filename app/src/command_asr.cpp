@@ -10,6 +10,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "asr_option.hpp"
 #include "dubravka/app/commands.hpp"
 #include "dubravka/asr/capture.hpp"
 #include "dubravka/asr/jsgf.hpp"
@@ -191,14 +192,7 @@ int run_asr(const AsrArgs& args) {
   asr::AsrOptions options;
   options.endpoint.end_silence = args.end_silence_ms / 1000.0;
   options.recognizer.open_decode = args.open_decode;
-  for (auto& item : args.asr_options) {
-    try {
-      asr::set_recognizer_option(options.recognizer, item);
-    } catch (const std::invalid_argument& e) {
-      std::cerr << "dubravka asr: --asr-option: " << e.what() << "\n";
-      return 2;
-    }
-  }
+  if (!apply_asr_options(options.recognizer, args.asr_options, "dubravka asr")) return 2;
   options.decode_collisions = args.decode_collisions;
   std::unique_ptr<asr::AsrPipeline> pipeline;
   try {

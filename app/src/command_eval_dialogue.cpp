@@ -9,6 +9,7 @@
 #include <map>
 #include <sstream>
 
+#include "asr_option.hpp"
 #include "dubravka/app/commands.hpp"
 #include "dubravka/core/diagnostic.hpp"
 #include "dubravka/dialogue/evaluation.hpp"
@@ -85,14 +86,7 @@ void print_rates(const char* half, const char* what, const dialogue::Rates& r, b
 }
 
 int run_eval(EvalArgs& args) {
-  for (auto& item : args.asr_options) {
-    try {
-      asr::set_recognizer_option(args.recognizer, item);
-    } catch (const std::invalid_argument& e) {
-      std::cerr << "dubravka eval-dialogue: --asr-option: " << e.what() << "\n";
-      return 2;
-    }
-  }
+  if (!apply_asr_options(args.recognizer, args.asr_options, "dubravka eval-dialogue")) return 2;
   auto load = dialogue::load_script(args.script);
   if (!load.usable()) {
     for (const auto& p : load.problems) std::cerr << p.to_string() << "\n";
