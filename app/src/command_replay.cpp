@@ -45,14 +45,9 @@ int run_replay(const ReplayArgs& args) {
   if (args.split) return run_replay_split(args);
   SessionLoadOptions load;
   load.decode_all_frames = !args.quick;
-  Session session;
-  try {
-    session = load_session(args.session, load);
-  } catch (const InputError& e) {
-    std::cerr << "dubravka replay: cannot use the session:\n";
-    print_problems(e.diagnostics());
-    return 2;
-  }
+  std::optional<Session> loaded = load_session_or_say(args.session, load, "dubravka replay");
+  if (!loaded) return 2;
+  Session& session = *loaded;
   print_problems(session.warnings);
 
   VirtualClock clock(session.start);
@@ -231,6 +226,16 @@ int run_replay(const ReplayArgs& args) {
   const int unmet = report_check_and_timeline(session, args, check.get(), timeline.get(), out, status);
   print_problems(stats.problems);
   return stats.problems.empty() && bus_stats.total_dropped() == 0 && unmet == 0 && status == 0 ? 0 : 1;
+}
+
+std::optional<Session> load_session_or_say(const std::string& path, const SessionLoadOptions& options, const std::string& who) {
+  try {
+    return load_session(path, options);
+  } catch (const InputError& e) {
+    std::cerr << who << ": cannot use the session:\n";
+    print_problems(e.diagnostics());
+    return std::nullopt;
+  }
 }
 
 int report_check_and_timeline(const Session& session, const ReplayArgs& args, kiosk::SessionCheck* check,

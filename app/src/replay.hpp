@@ -2,16 +2,15 @@
 // Replaying a recorded session through the kiosk's whole pipeline: shared by `dubravka replay` and
 // `dubravka run` (which replays the bundled session when no camera is present).
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "dubravka/core/session.hpp"
 #include "dubravka/kiosk/kiosk_view.hpp"
 
-namespace dubravka {
-struct Session;
-}
 namespace dubravka::kiosk {
 class SessionCheck;
 class TimelineRecorder;
@@ -54,6 +53,10 @@ void add_view_options(CLI::App& cmd, ReplayArgs& args);
 // Prints what happened; 0 when the replay was clean (and --check met), 1 otherwise, 2 for bad input.
 int run_replay(const ReplayArgs& args);
 int run_replay_split(const ReplayArgs& args);
+
+// The recorded session at `path`; nullopt after printing "<who>: cannot use the session:" and each
+// problem (file, line, reason) on standard error.
+std::optional<Session> load_session_or_say(const std::string& path, const SessionLoadOptions& options, const std::string& who);
 
 // The end of a replay's report, one process or split: the check against expected.json (printed with
 // --check) and the timeline page (--timeline). Returns how many expectations were not met; a page that

@@ -15,6 +15,7 @@
 #include "dubravka/core/time.hpp"
 #include "dubravka/kiosk/kiosk_inputs.hpp"
 #include "split_component.hpp"
+#include "replay.hpp"
 #include "split_link.hpp"
 
 namespace dubravka::app {
@@ -93,23 +94,13 @@ int run_input_component(const ComponentOptions& o) {
     std::cerr << who << ": --session DIR is required (live devices as a component are not done yet: docs/mqtt.md)\n";
     return 2;
   }
-  Session session;
-  try {
-    session = load_session(o.session, {});
-  } catch (const InputError& e) {
-    std::cerr << who << ": cannot use the session:\n";
-    for (const auto& d : e.diagnostics()) std::cerr << d.to_string() << "\n";
-    return 2;
-  }
+  std::optional<Session> loaded = load_session_or_say(o.session, {}, who);
+  if (!loaded) return 2;
+  Session& session = *loaded;
   VirtualClock clock(session.start);
   SystemClock wall;
-  std::unique_ptr<SplitLink> link;
-  try {
-    link = std::make_unique<SplitLink>(o.bus, o.name, clock, false);
-  } catch (const std::exception& e) {
-    std::cerr << who << ": --bus: " << e.what() << "\n";
-    return 2;
-  }
+  std::unique_ptr<SplitLink> link = connect_or_say(o.bus, o.name, clock, who);
+  if (!link) return 2;
   // The agent's voice, from the realizer: the ASR tells the loudspeaker from a visitor with it.
   SubscribeOptions now;
   now.delivery = Delivery::Inline;

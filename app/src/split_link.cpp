@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 
 #include <spdlog/spdlog.h>
 
@@ -152,6 +153,15 @@ void SplitLink::send_control(const std::string& what, nlohmann::json detail) {
 void SplitLink::send_step(mqtt::SplitStep step) {
   step.from = role_;
   publish(make_message(std::move(step), role_, clock_.now(), clock_));
+}
+
+std::unique_ptr<SplitLink> connect_or_say(const std::string& url, const std::string& role, VirtualClock& clock, const std::string& who) {
+  try {
+    return std::make_unique<SplitLink>(url, role, clock, false);
+  } catch (const std::exception& e) {
+    std::cerr << who << ": --bus: " << e.what() << "\n";
+    return nullptr;
+  }
 }
 
 }  // namespace dubravka::app

@@ -72,4 +72,8 @@ class SplitLink final : public Bus {
   Subscription probes_;
 };
 
+// A component's link to the broker (no retained messages: a replay's); null after printing
+// "<who>: --bus: <reason>" when the broker cannot be used.
+std::unique_ptr<SplitLink> connect_or_say(const std::string& url, const std::string& role, VirtualClock& clock, const std::string& who);
+
 }  // namespace dubravka::app

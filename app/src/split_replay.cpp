@@ -46,14 +46,9 @@ int run_replay_split(const ReplayArgs& args) {
   const std::string who = "dubravka replay --split";
   SessionLoadOptions load;
   load.decode_all_frames = !args.quick;
-  Session session;
-  try {
-    session = load_session(args.session, load);
-  } catch (const InputError& e) {
-    std::cerr << "dubravka replay: cannot use the session:\n";
-    for (const auto& d : e.diagnostics()) std::cerr << d.to_string() << "\n";
-    return 2;
-  }
+  std::optional<Session> loaded = load_session_or_say(args.session, load, "dubravka replay");
+  if (!loaded) return 2;
+  Session& session = *loaded;
   if (!args.video_out.empty() || args.window)
     std::cerr << who << ": not drawn (the render component is not done: docs/mqtt.md)\n";
   if (args.check && !session.expected) {

@@ -43,13 +43,8 @@ int run_stage_component(const ComponentOptions& o) {
   const std::string who = "dubravka component " + o.name;
   const bool is_dialogue = o.name == "dialogue";
   VirtualClock clock;
-  std::unique_ptr<SplitLink> link;
-  try {
-    link = std::make_unique<SplitLink>(o.bus, o.name, clock, false);
-  } catch (const std::exception& e) {
-    std::cerr << who << ": --bus: " << e.what() << "\n";
-    return 2;
-  }
+  std::unique_ptr<SplitLink> link = connect_or_say(o.bus, o.name, clock, who);
+  if (!link) return 2;
   if (is_dialogue)
     link->follow({"inputs", "perception", "asr"});
   else
