@@ -8,9 +8,13 @@ set(DUBRAVKA_GL_TEST_ENV "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 # TIMEOUT: seconds per test (default 120); the recorded sessions' real-pipeline replays take longer on a
 # loaded 2-core machine, which is no fault of theirs.
 function(dubravka_test name)
-  cmake_parse_arguments(T "GL_DRIVER" "TIMEOUT" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(T "GL_DRIVER;SERIAL" "TIMEOUT" "SOURCES;DEPS" ${ARGN})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 120)
+  endif()
+  set(serial FALSE)
+  if(T_SERIAL)
+    set(serial TRUE)
   endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main)
@@ -20,9 +24,9 @@ function(dubravka_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
   dubravka_target_defaults(${name} <gtest/gtest.h>)
   if(T_GL_DRIVER)
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${T_TIMEOUT} ENVIRONMENT "${DUBRAVKA_GL_TEST_ENV}")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${T_TIMEOUT} RUN_SERIAL ${serial} ENVIRONMENT "${DUBRAVKA_GL_TEST_ENV}")
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${T_TIMEOUT})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${T_TIMEOUT} RUN_SERIAL ${serial})
   endif()
 endfunction()
 
@@ -93,7 +97,9 @@ foreach(module dialogue realizer perception asr render)
 endforeach()
 
 # The bus over MQTT (issue 20): each test starts its own Mosquitto on 127.0.0.1 on a free port.
-dubravka_test(mqtt_tests
+# SERIAL: beside another test under ctest -j2, the bundled replay over the broker has lost its last
+# message to the far clients (2 of 4 CI runs on 24 December; never alone): not found yet.
+dubravka_test(mqtt_tests SERIAL
   SOURCES mqtt/broker.cpp mqtt/mqtt_bus_test.cpp mqtt/mqtt_faults_test.cpp mqtt/mqtt_replay_test.cpp mqtt/mqtt_monitor_test.cpp
   DEPS dubravka_core dubravka_mqtt dubravka_kiosk)
 add_dependencies(mqtt_tests dubravka)
