@@ -181,7 +181,7 @@ void SpeechPlayer::start_speech(const std::string& block, const std::string& beh
     for (const std::string& w : s.recording->warnings) warnings.push_back(block + ":" + behaviour + ": " + w);
     if (!s.recording->ok) {
       std::lock_guard lock(mutex_);
-      warnings_.insert(warnings_.end(), warnings.begin(), warnings.end());
+      keep_warnings(warnings);
       return;
     }
     s.lips = s.recording->lips;
@@ -200,7 +200,7 @@ void SpeechPlayer::start_speech(const std::string& block, const std::string& beh
     if (!s.synthesis->error.empty()) {
       {
         std::lock_guard lock(mutex_);
-        warnings_.insert(warnings_.end(), warnings.begin(), warnings.end());
+        keep_warnings(warnings);
       }
       realizer_.report_failure(block, behaviour, warning::kSpeechFailed, "speech synthesis failed: " + s.synthesis->error);
       return;
@@ -218,7 +218,7 @@ void SpeechPlayer::start_speech(const std::string& block, const std::string& beh
     bus_->publish(make_message(std::move(audio), "speech", clock_->now(), *clock_));
   }
   std::lock_guard lock(mutex_);
-  warnings_.insert(warnings_.end(), warnings.begin(), warnings.end());
+  keep_warnings(warnings);
   if (options_.keep_timeline && !samples.empty()) {
     AudioBuffer piece{s.sample_rate(), samples};
     if (piece.sample_rate != timeline_.sample_rate) piece = resample(piece, timeline_.sample_rate);
@@ -258,9 +258,22 @@ std::size_t SpeechPlayer::spoken_count() const {
   return spoken_dropped_ + spoken_.size();
 }
 
+void SpeechPlayer::keep_warnings(const std::vector<std::string>& warnings) {
+  for (const std::string& w : warnings) {
+    warnings_.push_back(w);
+    if (warnings_.size() > std::max<std::size_t>(1, options_.keep_warnings)) {
+      warnings_.pop_front();
+      ++warnings_dropped_;
+    }
+  }
+}
+
 std::vector<std::string> SpeechPlayer::warnings() const {
   std::lock_guard lock(mutex_);
-  return warnings_;
+  std::vector<std::string> out;
+  if (warnings_dropped_ > 0) out.push_back(std::to_string(warnings_dropped_) + " earlier warnings not kept");
+  out.insert(out.end(), warnings_.begin(), warnings_.end());
+  return out;
 }
 
 AudioBuffer SpeechPlayer::timeline() const {

@@ -165,6 +165,34 @@ TEST(SpeechPlayer, UnreadableRecordingIsAWarningNotACrash) {
   EXPECT_FLOAT_EQ(player.mouth(0.5).visemes[kSil], 1.0f);
 }
 
+// A kiosk that speaks for months with a recording gone warns at every line: the player keeps only the
+// recent warnings and counts the others.
+TEST(SpeechPlayer, KeepsOnlyTheRecentWarnings) {
+  VirtualClock clock{TimePoint{}};
+  auto cache = std::make_shared<SpeechCache>();
+  auto timing = make_speech_timing(TimingMode::Exact, Voice{}, cache);
+  RealizerOptions options;
+  options.epoch = TimePoint{};
+  Realizer realizer(clock, *timing, options);
+  SpeechPlayer::Options player_options{Voice{}, TimingMode::Exact, false};
+  player_options.keep_warnings = 5;
+  SpeechPlayer player(realizer, player_options, cache);
+  for (int i = 1; i <= 12; ++i) {
+    realizer.submit("<bml xmlns=\"http://www.bml-initiative.org/bml/bml-1.0\" id=\"b" + std::to_string(i) +
+                    "\" composition=\"APPEND\"><speech id=\"s1\"><file ref=\"/nonexistent/" + std::to_string(i) +
+                    ".wav\"/><text>nothing to hear</text></speech></bml>");
+    while (auto next = realizer.next_event_time()) {
+      clock.set(*next);
+      realizer.update();
+    }
+  }
+  const std::vector<std::string> warnings = player.warnings();
+  ASSERT_EQ(warnings.size(), 6u);
+  EXPECT_EQ(warnings[0], "7 earlier warnings not kept");
+  EXPECT_NE(warnings[1].find("/nonexistent/8.wav"), std::string::npos) << warnings[1];
+  EXPECT_NE(warnings[5].find("/nonexistent/12.wav"), std::string::npos) << warnings[5];
+}
+
 // A kiosk speaks for months: the player keeps only its recent lines (each holds lip sync and audio),
 // while the mouth still follows the line being spoken.
 TEST(SpeechPlayer, KeepsOnlyTheRecentUtterances) {

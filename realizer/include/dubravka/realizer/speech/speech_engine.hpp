@@ -105,6 +105,8 @@ class SpeechPlayer {
     // Utterances kept for mouth() and spoken(): the most recent ones (and any still being heard). A
     // kiosk speaks for months; each kept line holds its lip sync and its audio.
     std::size_t keep_spoken = 16;
+    // Warnings kept for warnings(): the most recent ones (a missing recording warns at every line).
+    std::size_t keep_warnings = 64;
   };
   // Watches `realizer` for speech starts. `cache` should be the one the realizer's timing provider uses.
   // A speech whose synthesis fails is not played: the realizer reports it (warningFeedback of type
@@ -124,6 +126,7 @@ class SpeechPlayer {
   MouthFrame mouth(double global_time) const;
   std::vector<SpokenSpeech> spoken() const;  // the kept utterances, oldest first (Options::keep_spoken)
   std::size_t spoken_count() const;          // every utterance spoken so far, kept or not
+  // The kept warnings, oldest first, after a line counting the older ones no longer kept (if any).
   std::vector<std::string> warnings() const;
   // The timeline buffer (keep_timeline), from global time 0.
   AudioBuffer timeline() const;
@@ -131,6 +134,7 @@ class SpeechPlayer {
  private:
   void on_feedback(const Feedback& f);
   void start_speech(const std::string& block, const std::string& behaviour, double global);
+  void keep_warnings(const std::vector<std::string>& warnings);  // mutex_ held
   Realizer& realizer_;
   Options options_;
   std::shared_ptr<SpeechCache> cache_;
@@ -141,7 +145,8 @@ class SpeechPlayer {
   mutable std::mutex mutex_;
   std::deque<SpokenSpeech> spoken_;
   std::size_t spoken_dropped_ = 0;
-  std::vector<std::string> warnings_;
+  std::deque<std::string> warnings_;
+  std::size_t warnings_dropped_ = 0;
   AudioBuffer timeline_;
   int tts_utterances_ = 0;
   std::vector<int> fail_utterances_;
