@@ -4,8 +4,10 @@ dubravka_module(dubravka_info_state
     src/bml_builder.cpp
     src/builtin_variables.cpp
     src/bus_adapter.cpp
+    src/bus_adapter_state.cpp
     src/condition.cpp
     src/engine.cpp
+    src/engine_state.cpp
     src/evaluation.cpp
     src/example_checks.cpp
     src/grammar.cpp

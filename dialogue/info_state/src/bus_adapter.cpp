@@ -18,10 +18,11 @@ constexpr Duration kResultWait = std::chrono::seconds(10);
 }  // namespace
 
 BusAdapter::BusAdapter(Engine& engine, Bus& bus, Clock& clock, std::string source)
-    : BusAdapter(engine, bus, clock, BusAdapterOptions{std::move(source), false}) {}
+    : BusAdapter(engine, bus, clock, BusAdapterOptions{std::move(source), false, {}}) {}
 
 BusAdapter::BusAdapter(Engine& engine, Bus& bus, Clock& clock, BusAdapterOptions options)
     : engine_(engine), bus_(bus), clock_(clock), source_(std::move(options.source)), speaks_(options.speaks) {
+  if (!options.resume.is_null()) restore(options.resume);  // before anything is heard
   SubscribeOptions inline_delivery;
   inline_delivery.delivery = Delivery::Inline;
   auto handler = [this](const Message& m) { on_message(m); };

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "bml_builder.hpp"
+#include "engine_memory.hpp"
 #include "builtin_variables.hpp"
 #include "grammar.hpp"
 #include "graphmaster.hpp"
@@ -18,39 +19,6 @@
 namespace dubravka::dialogue {
 
 namespace {
-
-struct Spoken {
-  std::string bml_id;
-  std::string text;         // what d:resume says again: for a resumed utterance, only the resumed part
-  std::string full_text;    // the words of its BML speech, which the realizer's progress counts
-  std::size_t reached = 0;  // index of the word starting the last sentence the realizer began to say
-
-  // After an interruption: the sentence that was cut off and all after it. A sentence not yet begun
-  // (reached 0) resumes the whole resumable part.
-  std::string rest() const {
-    if (reached == 0) return text;
-    auto words = split_words(full_text);
-    if (reached >= words.size()) return text;
-    // The realizer reports every mark it passes, beats on single words too: back to the sentence's start.
-    auto ends_sentence = [](const std::string& w) { return !w.empty() && (w.back() == '.' || w.back() == '?' || w.back() == '!'); };
-    std::size_t from = reached;
-    while (from > 0 && !ends_sentence(words[from - 1])) --from;
-    if (from == 0) return text;
-    std::string out;
-    for (std::size_t i = from; i < words.size(); ++i) out += (out.empty() ? "" : " ") + words[i];
-    return out;
-  }
-};
-
-struct PendingTimer {
-  std::string name;
-  TimePoint due;
-  std::uint64_t order = 0;
-  // With EngineOptions::timers_after_speech, a timer waits for the end of what its template says (the
-  // block id; "" while the template still runs) and then starts to run; nullopt once it runs.
-  std::optional<std::string> after_block;
-  Duration length{};
-};
 
 // What one category's template needs while it runs.
 struct Frame {
@@ -75,9 +43,10 @@ std::string last_sentence(const std::string& text) {
 
 }  // namespace
 
-struct Engine::Impl {
+struct Engine::Impl : EngineMemory {
   Impl(std::shared_ptr<const Script> s, Clock& c, EngineOptions o)
-      : script(std::move(s)), clock(c), options(o), rng(o.seed), retriever(*script) {
+      : script(std::move(s)), clock(c), options(o), retriever(*script) {
+    rng.seed(o.seed);
     for (auto& [name, decl] : script->variables) vars[name] = decl.initial;
     set_state(script->initial_state);
     speech_order[""] = speech_of(script->global_categories);
@@ -533,23 +502,10 @@ struct Engine::Impl {
   std::shared_ptr<const Script> script;
   Clock& clock;
   EngineOptions options;
-  std::mt19937 rng;
-  std::map<std::string, std::string> vars;
-  std::string state;
   std::map<std::string, std::vector<std::size_t>> speech_order;  // speech categories per scope, file order
   std::map<std::string, Graphmaster> tries;
-  std::vector<std::string> that;
-  bool left_present = false, right_present = false, left_away = false, right_away = false;
-  std::deque<Spoken> queue;  // blocks sent and not yet reported finished, oldest first
-  std::optional<Spoken> interrupted;
-  std::string last_text;              // for d:repeat
   std::optional<std::string> resumed_text;  // set by d:resume in the running template
   std::set<std::string> assigned;     // variables the running template set
-  std::vector<PendingTimer> timers;
-  std::uint64_t timer_order = 0;
-  std::optional<TimePoint> held_since;  // timers held while a visitor speaks
-  int bml_count = 0;
-  TimePoint now{};
   std::vector<std::string> warnings;
   Retriever retriever;
   std::vector<std::string> answer_ids;  // of the running template's categories
@@ -586,6 +542,13 @@ const std::string& Engine::state() const { return impl_->state; }
 std::optional<std::string> Engine::variable(const std::string& name) const { return impl_->lookup(name); }
 const std::map<std::string, std::string>& Engine::variables() const { return impl_->vars; }
 const std::vector<std::string>& Engine::warnings() const { return impl_->warnings; }
+
+nlohmann::json Engine::save() const { return save_memory(*impl_, *impl_->script); }
+
+void Engine::restore(const nlohmann::json& saved) {
+  EngineMemory& memory = *impl_;
+  memory = restore_memory(saved, *impl_->script, memory);
+}
 
 Grammar Engine::grammar() const {
   auto topic = impl_->topic_words();

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "dubravka/core/bus.hpp"
 #include "dubravka/core/clock.hpp"
 #include "dubravka/dialogue/engine.hpp"
@@ -23,6 +25,10 @@ struct BusAdapterOptions {
   // false: `engine` was made with EngineOptions::bus = &bus and publishes its own outputs (at once).
   // true: the engine has no bus and the adapter speaks for it, as a kiosk needs (see speaks below).
   bool speaks = false;
+  // A state saved by save() (null: a fresh start): the engine and the adapter continue from it before
+  // anything is heard or published (a dialogue process restarted mid-session). The constructor throws
+  // std::invalid_argument naming what does not fit; the engine is then unchanged.
+  nlohmann::json resume;
 };
 
 // When the adapter speaks:
@@ -50,6 +56,9 @@ class BusAdapter {
   void poll();
   // Events handed to the engine so far, in order (for the event log and tests).
   std::vector<InputEvent> events() const;
+  // The engine's state and the adapter's (the visitors seen, results awaited, lines not yet spoken or
+  // held, who is speaking) as JSON, for BusAdapterOptions::resume (bus_adapter_state.cpp).
+  nlohmann::json save() const;
 
  private:
   void on_message(const Message& m);
@@ -66,6 +75,7 @@ class BusAdapter {
   bool visitor_turn() const;
   void result_for(const std::string& area);
   void update_hold();
+  void restore(const nlohmann::json& saved);
 
   struct Seen {
     bool present = false;

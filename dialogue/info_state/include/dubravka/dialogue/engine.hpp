@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "dubravka/core/behaviour_messages.hpp"
 #include "dubravka/core/bus.hpp"
 #include "dubravka/core/clock.hpp"
@@ -78,6 +80,14 @@ class Engine {
   Grammar grammar() const;
   // Run-time problems met so far (srai too deep, a value that does not fit its type, ...).
   const std::vector<std::string>& warnings() const;
+
+  // Everything the engine knows and waits for (state, variables, the blocks being said, timers, its
+  // random generator) as JSON: restore() into an engine of the same script continues exactly as this one
+  // would (a dialogue process restarted mid-session). restore() throws std::invalid_argument naming
+  // what does not fit (another script, a state it lacks, a missing or mistyped field), leaving the
+  // engine as it was.
+  nlohmann::json save() const;
+  void restore(const nlohmann::json& saved);
 
   struct Impl;
 

@@ -1,0 +1,76 @@
+#pragma once
+// What an Engine has learned and still waits for, apart from its script: the part a restarted dialogue
+// must get back to continue as if it had never stopped (engine_state.cpp saves and restores it).
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "dubravka/core/time.hpp"
+#include "text_util.hpp"
+
+namespace dubravka::dialogue {
+
+struct Spoken {
+  std::string bml_id;
+  std::string text;         // what d:resume says again: for a resumed utterance, only the resumed part
+  std::string full_text;    // the words of its BML speech, which the realizer's progress counts
+  std::size_t reached = 0;  // index of the word starting the last sentence the realizer began to say
+
+  // After an interruption: the sentence that was cut off and all after it. A sentence not yet begun
+  // (reached 0) resumes the whole resumable part.
+  std::string rest() const {
+    if (reached == 0) return text;
+    auto words = split_words(full_text);
+    if (reached >= words.size()) return text;
+    // The realizer reports every mark it passes, beats on single words too: back to the sentence's start.
+    auto ends_sentence = [](const std::string& w) { return !w.empty() && (w.back() == '.' || w.back() == '?' || w.back() == '!'); };
+    std::size_t from = reached;
+    while (from > 0 && !ends_sentence(words[from - 1])) --from;
+    if (from == 0) return text;
+    std::string out;
+    for (std::size_t i = from; i < words.size(); ++i) out += (out.empty() ? "" : " ") + words[i];
+    return out;
+  }
+};
+
+struct PendingTimer {
+  std::string name;
+  TimePoint due;
+  std::uint64_t order = 0;
+  // With EngineOptions::timers_after_speech, a timer waits for the end of what its template says (the
+  // block id; "" while the template still runs) and then starts to run; nullopt once it runs.
+  std::optional<std::string> after_block;
+  Duration length{};
+};
+
+struct EngineMemory {
+  std::mt19937 rng;
+  std::map<std::string, std::string> vars;
+  std::string state;
+  std::vector<std::string> that;
+  bool left_present = false, right_present = false, left_away = false, right_away = false;
+  std::deque<Spoken> queue;  // blocks sent and not yet reported finished, oldest first
+  std::optional<Spoken> interrupted;
+  std::string last_text;              // for d:repeat
+  std::vector<PendingTimer> timers;
+  std::uint64_t timer_order = 0;
+  std::optional<TimePoint> held_since;  // timers held while a visitor speaks
+  int bml_count = 0;
+  TimePoint now{};
+};
+
+struct Script;
+
+// The memory as JSON, with the script it belongs to (file name and number of categories).
+nlohmann::json save_memory(const EngineMemory& memory, const Script& script);
+// The memory saved by save_memory for `script`; `fresh` is a new engine's memory (the variables every
+// saved state must have). Throws std::invalid_argument naming what does not fit.
+EngineMemory restore_memory(const nlohmann::json& saved, const Script& script, const EngineMemory& fresh);
+
+}  // namespace dubravka::dialogue
