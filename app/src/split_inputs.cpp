@@ -2,6 +2,9 @@
 // session read by the process that perceives and recognizes them; it holds the session clock and, with
 // --lockstep, waits for the dialogue to settle each step (split_messages.hpp), so a replay through
 // separate processes decides what one process decides.
+#include <unistd.h>
+
+#include <atomic>
 #include <condition_variable>
 #include <iostream>
 #include <mutex>
@@ -44,6 +47,16 @@ class SteppingBus final : public Bus {
     }, now);
   }
   ~SteppingBus() override { sub_.unsubscribe(); }
+  // A dialogue restarted mid-session never saw the step in progress: it gets it again.
+  void resend() {
+    std::unique_lock lock(mutex_);
+    if (n_ == 0 || settled_ >= n_) return;
+    const SplitStep again = last_;
+    lock.unlock();
+    spdlog::warn("split: the dialogue is back: step {} sent again", again.n);
+    link_.send_step(again);
+  }
+  std::uint64_t step_now() const { return n_; }
 
   bool publish(Message message) override {
     const bool frame = message.type == types::kCameraFrame;
@@ -58,8 +71,12 @@ class SteppingBus final : public Bus {
   // One step and its settling (the end of input: as the one-process replay's last tick).
   void step(bool frame) {
     SplitStep s;
-    s.n = ++n_;
     s.frame = frame;
+    {
+      std::lock_guard lock(mutex_);
+      s.n = ++n_;
+      last_ = s;
+    }
     link_.send_step(s);
     std::unique_lock lock(mutex_);
     if (!changed_.wait_for(lock, std::chrono::duration<double>(wait_s_), [&] { return settled_ >= n_ || g_component_stop; }))
@@ -83,7 +100,8 @@ class SteppingBus final : public Bus {
   std::mutex mutex_;
   std::condition_variable changed_;
   std::uint64_t settled_ = 0;
-  std::uint64_t n_ = 0;
+  std::atomic<std::uint64_t> n_{0};
+  SplitStep last_;  // the step in progress
 };
 
 }  // namespace
@@ -101,6 +119,13 @@ int run_input_component(const ComponentOptions& o) {
   SystemClock wall;
   std::unique_ptr<SplitLink> link = connect_or_say(o.bus, o.name, clock, who);
   if (!link) return 2;
+  SteppingBus stepping(*link, o.lockstep, o.wait_s);
+  // This run's name: a dialogue restarted in it resumes from its state saved in it, not another's.
+  const std::string run = std::to_string(::getpid()) + "-" + std::to_string(to_ns(wall.now()));
+  auto hello = [&] {
+    return nlohmann::json{{"start_ns", to_ns(session.start)}, {"session", session.name}, {"run", run},
+                          {"step", stepping.step_now()}};
+  };
   // The agent's voice, from the realizer: the ASR tells the loudspeaker from a visitor with it.
   SubscribeOptions now;
   now.delivery = Delivery::Inline;
@@ -119,10 +144,11 @@ int run_input_component(const ComponentOptions& o) {
     const auto* c = m.get<SplitControl>();
     if (c && c->what == "join") {  // a component restarted mid-session: it needs the session's start
       spdlog::info("split: {} joins", c->from);
-      link->send_control("hello", {{"start_ns", to_ns(session.start)}, {"session", session.name}});
+      link->send_control("hello", hello());
       return;
     }
     if (!c || c->what != "ready") return;
+    if (c->from == "dialogue" && c->detail.value("rejoined", false)) stepping.resend();
     std::lock_guard lock(mutex);
     ready.insert(c->from);
     changed.notify_all();
@@ -148,13 +174,12 @@ int run_input_component(const ComponentOptions& o) {
         return 1;
       }
       lock.unlock();
-      link->send_control("hello", {{"start_ns", to_ns(session.start)}, {"session", session.name}});
+      link->send_control("hello", hello());
       lock.lock();
       changed.wait_for(lock, std::chrono::milliseconds(300));
     }
   }
   link->start_probes();
-  SteppingBus stepping(*link, o.lockstep, o.wait_s);
   ReplayOptions options;
   options.reader.audio_block = std::chrono::milliseconds(o.block_ms);
   options.speed = o.speed;

@@ -22,6 +22,10 @@ SplitLink::SplitLink(const std::string& url, std::string role, VirtualClock& clo
   // Lockstep keeps the queues short; a long session still sends its poses and voice without a drop.
   options.queue_capacity = 1 << 16;
   options.retained.insert(std::string(mqtt::ClockSkew::kType));
+  if (role_ == "dialogue") {  // its saved state: what a restarted dialogue goes on from (split_stages.cpp)
+    options.retained.insert(std::string(mqtt::DialogueSnapshot::kType));
+    options.resume_always.insert(std::string(mqtt::DialogueSnapshot::kType));
+  }
   bus_ = std::make_unique<mqtt::MqttBus>(std::move(options), mqtt::split_registry());
   SubscribeOptions now;
   now.name = "split clock probes";
@@ -109,7 +113,8 @@ void SplitLink::follow(std::set<std::string> roles) {
 bool SplitLink::publish(Message message) {
   std::lock_guard lock(mutex_);
   const bool crosses = !local_only_.count(message.type);
-  const bool own = message.type.rfind("split.", 0) == 0;
+  // The dialogue's saved state is bookkeeping too: it asks the realizer for no round.
+  const bool own = message.type.rfind("split.", 0) == 0 || message.type == mqtt::DialogueSnapshot::kType;
   const TimePoint now = clock_.now();
   if (crosses && message.type != mqtt::ClockTick::kType && (!announced_ || now != announced_at_)) {
     announced_ = true;

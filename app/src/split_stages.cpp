@@ -15,6 +15,7 @@
 #include "dubravka/core/speech_messages.hpp"
 #include "dubravka/core/time.hpp"
 #include "dubravka/kiosk/kiosk.hpp"
+#include "dubravka/mqtt/split_messages.hpp"
 #include "split_component.hpp"
 #include "split_link.hpp"
 
@@ -35,7 +36,28 @@ struct StageState {
   // The dialogue: the step it passed to the realizer and has no answer to yet, sent again to a
   // realizer that was restarted (it says ready again).
   std::optional<SplitStep> with_realizer;
+  // The dialogue's saved state (retained, dialogue.state): the one found on the broker at the start,
+  // and the last one sent. `run` and `joined_at` come from the inputs' hello.
+  std::string run;
+  std::uint64_t joined_at = 0;
+  std::optional<mqtt::DialogueSnapshot> found;
+  std::string saved;
 };
+
+// A dialogue started mid-run goes on from the state it saved in this run (issue 20: she does not
+// greet the visitors a second time); any other is named and left alone.
+void resume_from_saved(StageState& st, kiosk::KioskOptions& ko, const std::string& who) {
+  if (!st.found) return;
+  if (st.found->run != st.run || st.run.empty()) {
+    std::cerr << who << ": the dialogue state on the broker is from another run (" << st.found->run << "): not used\n";
+    return;
+  }
+  ko.resume_dialogue = st.found->state.dump();
+  st.saved = ko.resume_dialogue;
+  std::cerr << who << ": resuming from the dialogue state saved at step " << st.found->step << " round "
+            << st.found->round << "\n";
+}
+
 
 }  // namespace
 
@@ -51,6 +73,18 @@ int run_stage_component(const ComponentOptions& o) {
     link->follow({"dialogue"});
   StageState st;
   std::unique_ptr<kiosk::Kiosk> kiosk;
+  // Started mid-session (the inputs were past step 0): the inputs send the step in progress again.
+  auto send_ready = [&] {
+    link->send_control("ready", st.joined_at > 0 ? nlohmann::json{{"rejoined", true}} : nlohmann::json::object());
+  };
+  // After each answer, before it goes out: the dialogue's state when it has changed (retained).
+  auto save = [&](const SplitStep& answer) {
+    std::string now_state = kiosk->dialogue_snapshot();
+    if (now_state == st.saved) return;
+    st.saved = std::move(now_state);
+    link->publish(make_message(mqtt::DialogueSnapshot{st.run, answer.n, answer.round, nlohmann::json::parse(st.saved)},
+                               o.name, clock.now(), clock));
+  };
   std::vector<Subscription> subs;
   SubscribeOptions now;
   now.delivery = Delivery::Inline;
@@ -62,10 +96,12 @@ int run_stage_component(const ComponentOptions& o) {
     if (c->what == "hello" && is_source_role(c->from)) {
       if (!st.start_ns) {
         st.start_ns = c->detail.value("start_ns", std::int64_t{0});
+        st.run = c->detail.value("run", std::string());
+        st.joined_at = c->detail.value("step", std::uint64_t{0});
         st.changed.notify_all();
       } else if (st.built) {
         lock.unlock();
-        link->send_control("ready");  // the inputs ask until everyone has answered
+        send_ready();  // the inputs ask until everyone has answered
       }
     } else if (c->what == "ready" && is_dialogue && c->from == "realizer" && st.with_realizer) {
       SplitStep again = *st.with_realizer;
@@ -120,6 +156,7 @@ int run_stage_component(const ComponentOptions& o) {
       // Only what the dialogue said, or a frame's realizer update, needs the realizer's round.
       answer.settled = link->take_sent() == 0 && !s->frame;
       remember(answer);
+      save(answer);
       link->send_step(answer);
     } else if (s->from == "realizer" && s->n == st.step) {
       // The realizer's feedback may have made the dialogue say more: then one more round.
@@ -127,10 +164,19 @@ int run_stage_component(const ComponentOptions& o) {
       answer.frame = false;
       answer.settled = link->take_sent() == 0;
       remember(answer);
+      save(answer);
       link->send_step(answer);
     }
   }, now));
 
+  if (is_dialogue) {
+    now.name = "split saved dialogue";
+    subs.push_back(link->subscribe(std::string(mqtt::DialogueSnapshot::kType), [&](const Message& m) {
+      std::lock_guard lock(st.mutex);
+      if (const auto* d = m.get<mqtt::DialogueSnapshot>(); d && !st.built) st.found = *d;
+    }, now));
+    link->mqtt().take_retained();  // the state a dialogue of this kiosk saved last, if any
+  }
   std::cerr << who << ": waiting for the inputs' hello on " << link->mqtt().prefix() << "\n";
   {
     std::unique_lock lock(st.mutex);
@@ -153,6 +199,10 @@ int run_stage_component(const ComponentOptions& o) {
   ko.dialogue = is_dialogue;
   ko.realizer = !is_dialogue;
   ko.pose_fps = is_dialogue ? 0 : 25;
+  if (is_dialogue) {
+    std::lock_guard lock(st.mutex);
+    resume_from_saved(st, ko, who);
+  }
   try {
     kiosk = std::make_unique<kiosk::Kiosk>(*link, clock, ko);
   } catch (const InputError& e) {
@@ -165,7 +215,7 @@ int run_stage_component(const ComponentOptions& o) {
   }
   for (const std::string& w : kiosk->warnings()) std::cerr << who << ": " << w << "\n";
   st.built = true;
-  link->send_control("ready");
+  send_ready();
   link->start_probes();
   {
     std::unique_lock lock(st.mutex);

@@ -5,6 +5,8 @@
 #include <mutex>
 #include <stdexcept>
 
+#include <nlohmann/json.hpp>
+
 #include "dubravka/core/message_types.hpp"
 #include "dubravka/core/perception_messages.hpp"
 #include "dubravka/core/speech_messages.hpp"
@@ -72,7 +74,7 @@ struct Kiosk::Stages {
           }
         },
         now));
-    adapter = std::make_unique<dialogue::BusAdapter>(*engine, bus, clock, adapter_options());
+    adapter = resumed_adapter();
     watch_visitor_speech();
   }
   void attach_motion() {
@@ -92,6 +94,20 @@ struct Kiosk::Stages {
     for (auto& s : subscriptions) s.unsubscribe();
   }
 
+  // The adapter on the saved state when there is one that fits, else on a fresh start (named).
+  std::unique_ptr<dialogue::BusAdapter> resumed_adapter() {
+    if (!options.resume_dialogue.empty()) {
+      dialogue::BusAdapterOptions o = adapter_options();
+      try {
+        o.resume = nlohmann::json::parse(options.resume_dialogue);
+        return std::make_unique<dialogue::BusAdapter>(*engine, bus, clock, o);
+      } catch (const std::exception& e) {  // a parse error or a state that does not fit: nothing changed
+        warnings.push_back(std::string("the saved dialogue state cannot be used (") + e.what() +
+                           "): the dialogue starts afresh");
+      }
+    }
+    return std::make_unique<dialogue::BusAdapter>(*engine, bus, clock, adapter_options());
+  }
   static dialogue::BusAdapterOptions adapter_options() {
     dialogue::BusAdapterOptions speaking;
     speaking.speaks = true;  // utterances when they play, one resumption per interruption, turn-taking
@@ -304,6 +320,8 @@ std::vector<std::string> Kiosk::warnings() const {
 }
 
 std::string Kiosk::dialogue_state() const { return stages_->engine ? stages_->engine->state() : std::string(); }
+
+std::string Kiosk::dialogue_snapshot() const { return stages_->adapter ? stages_->adapter->save().dump() : std::string(); }
 
 bool Kiosk::realizer_idle() const { return stages_->realizer.idle(); }
 

@@ -92,7 +92,7 @@ void MqttBus::Impl::on_message(const mosquitto_message& msg) {
     }
     return;
   }
-  if (msg.retain && !options.resume_retained) {
+  if (msg.retain && !options.resume_retained && !options.resume_always.count(topic.substr(prefix.size()))) {
     std::lock_guard lock(mutex);
     ++stats.retained_skipped;
     return;

@@ -52,6 +52,16 @@ void from_json(const nlohmann::json& j, ClockSkew& c) {
     c.peers[name] = {p.value("offset_ms", 0.0), p.value("rtt_ms", 0.0)};
 }
 
+void to_json(nlohmann::json& j, const DialogueSnapshot& d) {
+  j = {{"run", d.run}, {"step", d.step}, {"round", d.round}, {"state", d.state}};
+}
+void from_json(const nlohmann::json& j, DialogueSnapshot& d) {
+  d.run = j.at("run").get<std::string>();
+  d.step = j.at("step").get<std::uint64_t>();
+  d.round = j.value("round", 0);
+  d.state = j.at("state").get<nlohmann::json::object_t>();  // a json type_error when it is not one
+}
+
 MessageRegistry split_registry() {
   MessageRegistry r = MessageRegistry::with_core_types();
   r.add<ClockTick>();
@@ -60,6 +70,7 @@ MessageRegistry split_registry() {
   r.add<AgentPcm>();
   r.add<ClockProbe>();
   r.add<ClockSkew>();
+  r.add<DialogueSnapshot>();
   return r;
 }
 

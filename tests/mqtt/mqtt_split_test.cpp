@@ -7,6 +7,8 @@
 #include <signal.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cstdlib>
 #include <filesystem>
 #include <future>
 #include <thread>
@@ -18,6 +20,8 @@
 
 #include "broker.hpp"
 #include "cli_support.hpp"
+#include "dubravka/core/behaviour_messages.hpp"
+#include "dubravka/mqtt/split_messages.hpp"
 
 namespace dubravka {
 namespace {
@@ -126,6 +130,63 @@ TEST(MqttSplit, TheRealizerKilledMidSessionIsRestartedAndTheSessionGoesOnToItsEn
   EXPECT_NE(r.output.find("dubravka component inputs: 520 frames"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("dubravka component realizer: done"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("restarts: dialogue 0, realizer 1, inputs 0"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace dubravka
+
+namespace dubravka {
+namespace {
+
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+// The dialogue SIGKILLed mid-session, after the greeting: restarted, it goes on from the state it saved
+// on the broker (retained dialogue.state), asks the inputs for the step in progress, and the visitor
+// is not greeted twice. A bad retained state left from before (here: not even JSON) is refused with a
+// message and the first dialogue starts afresh.
+TEST(MqttSplit, TheDialogueKilledAfterTheGreetingResumesFromItsSavedStateAndGreetsNobodyTwice) {
+  Broker broker;
+  const std::string kiosk = "split-dialogue-kill";
+  const std::string bus = broker.url(kiosk);
+  const std::string pub = "mosquitto_pub -h 127.0.0.1 -p " + std::to_string(broker.port()) + " -r -q 1 -t dubravka/" +
+                          kiosk + "/dialogue.state -m 'not a state'";
+  ASSERT_EQ(std::system(pub.c_str()), 0) << pub;
+  const std::string replay = "replay " + kSessions + "welcome_second_visitor --quick --check --transcript";
+  const auto one = test::run(replay);
+  ASSERT_EQ(one.status, 0) << one.output;
+  auto split = std::async(std::launch::async, [&] { return test::run(replay + " --split --bus " + bus); });
+  // Once the greeting has been said (a far client on the broker hears it), and a moment more.
+  mqtt::MqttBusOptions far = broker.client(kiosk);
+  far.resume_retained = false;
+  mqtt::MqttBus listener(far, mqtt::split_registry());
+  std::atomic<bool> greeted{false};
+  SubscribeOptions now;
+  now.delivery = Delivery::Inline;
+  auto sub = listener.subscribe("dialogue.utterance", [&](const Message& m) {
+    if (const auto* u = m.get<Utterance>(); u && u->text.find("Hello and welcome") != std::string::npos) greeted = true;
+  }, now);
+  for (int i = 0; i < 1200 && !greeted; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_TRUE(greeted) << "the greeting never came";
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  const pid_t dialogue = component_pid("dialogue", bus);
+  ASSERT_GT(dialogue, 0);
+  ASSERT_EQ(::kill(dialogue, SIGKILL), 0);
+  const auto r = split.get();
+  sub.unsubscribe();
+  EXPECT_NE(r.output.find("refused a message on dubravka/" + kiosk + "/dialogue.state"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("split: component dialogue killed by signal 9; restarting in 500 ms"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("dubravka component dialogue: resuming from the dialogue state saved at step "), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("split: the dialogue is back: step "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("restarts: dialogue 1, realizer 0, inputs 0"), std::string::npos) << r.output;
+  EXPECT_EQ(count_of(r.output, "Hello and welcome to Dubrovnik"), 1u) << r.output;
+  // What was decided after the restart is what one process decides.
+  EXPECT_EQ(decisions(r.output), decisions(one.output)) << r.output;
+  EXPECT_NE(r.output.find("all expectations met"), std::string::npos) << r.output;
 }
 
 }  // namespace

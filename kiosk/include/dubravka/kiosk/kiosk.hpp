@@ -40,6 +40,9 @@ struct KioskOptions {
   // (its BML goes to a realizer elsewhere) or the realizer alone (it realizes the BML it hears).
   bool dialogue = true;
   bool realizer = true;
+  // The dialogue's state as dialogue_snapshot() gave it (a dialogue process restarted mid-session):
+  // the dialogue goes on from it. One that cannot be used is named in warnings() and she starts afresh.
+  std::string resume_dialogue;
 };
 
 // What the agent said, for transcripts and session checks.
@@ -70,6 +73,9 @@ class Kiosk {
   std::vector<std::int16_t> agent_audio(int* sample_rate) const;
   std::vector<std::string> warnings() const;
   std::string dialogue_state() const;
+  // The dialogue's whole state (engine and bus adapter) as JSON text, for KioskOptions::resume_dialogue;
+  // "" without a dialogue. Call it on the thread that ticks, between messages.
+  std::string dialogue_snapshot() const;
   bool realizer_idle() const;
   // Visits ended (the last visitor gone, the agent silent) and the freed memory given back then.
   int visits_ended() const;

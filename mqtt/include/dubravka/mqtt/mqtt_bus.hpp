@@ -45,6 +45,9 @@ struct MqttBusOptions {
   // Take the broker's retained messages when connecting. A replay turns this off: it is decided by
   // its recording alone, not by what an earlier run left on the broker.
   bool resume_retained = true;
+  // Taken even with resume_retained off: a component's own saved state (the dialogue's), which it
+  // checks itself against the run it joins.
+  std::set<std::string, std::less<>> resume_always;
 };
 
 // Parses mqtt://[user[:password]@]host[:port]/kiosk-name (mqtts:// for TLS; then the CA file comes from

@@ -94,6 +94,19 @@ struct ClockSkew {
 void to_json(nlohmann::json& j, const ClockSkew& c);
 void from_json(const nlohmann::json& j, ClockSkew& c);
 
+// The dialogue's whole state (Kiosk::dialogue_snapshot), retained: sent after each step it answers
+// when it has changed; a dialogue process restarted in the same run goes on from it instead of
+// greeting the visitors again. `run` is the inputs' run (their hello), so an earlier run's is not used.
+struct DialogueSnapshot {
+  static constexpr std::string_view kType = "dialogue.state";
+  std::string run;
+  std::uint64_t step = 0;  // the inputs' step it had answered
+  int round = 0;
+  nlohmann::json state;
+};
+void to_json(nlohmann::json& j, const DialogueSnapshot& d);
+void from_json(const nlohmann::json& j, DialogueSnapshot& d);
+
 // The core types plus these.
 MessageRegistry split_registry();
 
