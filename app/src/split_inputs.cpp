@@ -4,7 +4,9 @@
 // separate processes decides what one process decides.
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <condition_variable>
 #include <iostream>
 #include <mutex>
@@ -29,6 +31,8 @@ using mqtt::SplitStep;
 bool is_source_role(const std::string& role) { return role == "inputs" || role == "perception" || role == "asr"; }
 
 namespace {
+
+constexpr std::chrono::seconds kAskAgain{2};
 
 // What the session reader publishes goes here: after each frame, and after each audio block that made
 // the inputs say something, one lockstep step.
@@ -79,7 +83,18 @@ class SteppingBus final : public Bus {
     }
     link_.send_step(s);
     std::unique_lock lock(mutex_);
-    if (!changed_.wait_for(lock, std::chrono::duration<double>(wait_s_), [&] { return settled_ >= n_ || g_component_stop; }))
+    // A step or its answer lost (a broker that went away and came back): asked again every 2 s; the
+    // others answer a step they have done without doing it again (split_stages.cpp).
+    auto done = [&] { return settled_ >= n_ || g_component_stop; };
+    const int asks = std::max(1, static_cast<int>(std::ceil(wait_s_ / static_cast<double>(kAskAgain.count()))));
+    for (int ask = 1; ask <= asks; ++ask) {
+      if (changed_.wait_for(lock, kAskAgain, done) || ask == asks) break;
+      lock.unlock();
+      spdlog::warn("split: step {} not settled within {} s: sent again", s.n, kAskAgain.count());
+      link_.send_step(s);
+      lock.lock();
+    }
+    if (!done())
       throw std::runtime_error("the dialogue did not settle step " + std::to_string(n_) + " within " +
                                std::to_string(static_cast<int>(wait_s_)) + " s (is `dubravka component dialogue` running?)");
     if (g_component_stop) throw std::runtime_error("stopped");
@@ -210,6 +225,7 @@ int run_input_component(const ComponentOptions& o) {
   for (const auto& d : stats.problems) std::cerr << d.to_string() << "\n";
   link->shutdown();
   for (auto& s : subs) s.unsubscribe();
+  link->report(std::cerr, who);
   std::cerr << who << ": " << stats.frames << " frames, " << stats.audio_blocks << " audio blocks, " << stepping.steps()
             << " lockstep steps\n";
   return status != 0 ? status : stats.problems.empty() ? 0 : 1;

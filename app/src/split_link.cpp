@@ -144,6 +144,12 @@ void SplitLink::shutdown() {
 
 BusStats SplitLink::stats() const { return bus_->stats(); }
 
+void SplitLink::report(std::ostream& out, const std::string& who) const {
+  const mqtt::MqttStats s = bus_->mqtt_stats();
+  out << who << ": mqtt: " << s.sent << " sent, " << s.received << " received, " << s.lost << " lost (gaps), "
+      << s.unconfirmed << " unconfirmed, " << s.queue_dropped << " dropped, " << s.connects << " connection(s)\n";
+}
+
 std::uint64_t SplitLink::take_sent() {
   std::lock_guard lock(mutex_);
   const std::uint64_t n = sent_;

@@ -5,6 +5,7 @@
 // clock follows the ticks of the role it listens to (never the wall clock in a replay).
 #include <cstdint>
 #include <deque>
+#include <ostream>
 #include <map>
 #include <thread>
 #include <memory>
@@ -46,6 +47,10 @@ class SplitLink final : public Bus {
   // split.clock (retained) and into the log when they move by more than a millisecond.
   void start_probes(std::chrono::milliseconds interval = std::chrono::seconds(2));
   std::map<std::string, mqtt::ClockSkew::Peer> skew() const;
+
+  // "<who>: mqtt: ... connection(s)": what crossed the broker and what was lost on the way (a broker
+  // that went away: messages unconfirmed, other senders' sequence gaps), at the component's end.
+  void report(std::ostream& out, const std::string& who) const;
 
   const std::string& role() const { return role_; }
   mqtt::MqttBus& mqtt() { return *bus_; }

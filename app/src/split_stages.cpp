@@ -36,6 +36,9 @@ struct StageState {
   // The dialogue: the step it passed to the realizer and has no answer to yet, sent again to a
   // realizer that was restarted (it says ready again).
   std::optional<SplitStep> with_realizer;
+  // The last answer sent (the dialogue's to the inputs, the realizer's to the dialogue): a step that
+  // comes again (its answer lost with a broker that went away, split_inputs.cpp) gets it again.
+  std::optional<SplitStep> answered;
   // The dialogue's saved state (retained, dialogue.state): the one found on the broker at the start,
   // and the last one sent. `run` and `joined_at` come from the inputs' hello.
   std::string run;
@@ -144,27 +147,47 @@ int run_stage_component(const ComponentOptions& o) {
     answer.n = s->n;
     answer.frame = s->frame;
     answer.round = s->round;
+    auto again = [&](const SplitStep& last) {
+      spdlog::warn("split: step {} round {} came again: answer sent again", s->n, s->round);
+      link->send_step(last);
+    };
     if (!is_dialogue) {
       if (s->from != "dialogue") return;
+      if (st.answered && st.answered->n == s->n && st.answered->round == s->round) return again(*st.answered);
       if (s->frame && s->round == 0) kiosk->tick();  // the realizer's update and the poses of this frame
+      st.answered = answer;
       link->send_step(answer);
       return;
     }
-    if (is_source_role(s->from)) {
+    if (is_source_role(s->from) && s->n <= st.step) {
+      if (s->n < st.step) return;
+      // The inputs did not hear the end of this step: the realizer's round or the settled answer again.
+      std::unique_lock lock(st.mutex);
+      const std::optional<SplitStep> pending = st.with_realizer;
+      lock.unlock();
+      if (pending) return again(*pending);
+      if (st.answered) again(*st.answered);
+    } else if (is_source_role(s->from)) {
       st.step = s->n;
       if (s->frame) kiosk->tick();  // the script's timers
       // Only what the dialogue said, or a frame's realizer update, needs the realizer's round.
       answer.settled = link->take_sent() == 0 && !s->frame;
       remember(answer);
       save(answer);
+      st.answered = answer;
       link->send_step(answer);
     } else if (s->from == "realizer" && s->n == st.step) {
+      {
+        std::lock_guard lock(st.mutex);  // only the answer to the round asked for (not one sent again)
+        if (!st.with_realizer || st.with_realizer->n != s->n || st.with_realizer->round != s->round) return;
+      }
       // The realizer's feedback may have made the dialogue say more: then one more round.
       answer.round = s->round + 1;
       answer.frame = false;
       answer.settled = link->take_sent() == 0;
       remember(answer);
       save(answer);
+      st.answered = answer;
       link->send_step(answer);
     }
   }, now));
@@ -223,6 +246,7 @@ int run_stage_component(const ComponentOptions& o) {
   }
   link->shutdown();
   for (auto& s : subs) s.unsubscribe();
+  link->report(std::cerr, who);
   std::cerr << who << ": done";
   if (is_dialogue) std::cerr << ", " << kiosk->spoken_count() << " utterance(s), state " << kiosk->dialogue_state();
   std::cerr << "\n";

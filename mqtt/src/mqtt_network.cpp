@@ -32,7 +32,7 @@ void MqttBus::Impl::on_connect(int rc) {
     ++stats.connects;
   }
   changed.notify_all();
-  if (again) spdlog::info("MQTT: {} connected again to {}", client_id, broker);
+  if (again) spdlog::warn("MQTT: {} connected again to {}", client_id, broker);  // a recovery: in the journal too
 }
 
 void MqttBus::Impl::on_disconnect(int rc) {

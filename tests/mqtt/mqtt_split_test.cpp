@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <signal.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -58,7 +59,9 @@ std::map<std::string, std::vector<std::string>> decided(const std::filesystem::p
 }
 
 void expect_same_decisions(const std::string& session, const std::string& bus, const std::string& options = "") {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("dubravka-split-" + session);
+  // With the process id: another checkout's tests may run beside these on the same machine.
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("dubravka-split-" + session + "-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string replay = "replay " + kSessions + session + " --quick --check --transcript " + options;
   const auto one = test::run(replay + " --log " + (dir / "one.jsonl").string());
@@ -187,6 +190,45 @@ TEST(MqttSplit, TheDialogueKilledAfterTheGreetingResumesFromItsSavedStateAndGree
   // What was decided after the restart is what one process decides.
   EXPECT_EQ(decisions(r.output), decisions(one.output)) << r.output;
   EXPECT_NE(r.output.find("all expectations met"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace dubravka
+
+namespace dubravka {
+namespace {
+
+// The broker stopped and started again mid-session: every client reconnects (with backoff), what was
+// lost on the way is counted and logged, a step or an answer lost is asked for again, nothing crashes
+// and the replay ends. (What it decides may differ from one process when a decision message was lost.)
+TEST(MqttSplit, TheBrokerRestartedMidSessionClientsReconnectLossesAreCountedAndTheReplayEnds) {
+  Broker broker;
+  const std::string bus = broker.url("split-broker-restart");
+  auto split = std::async(std::launch::async, [&] {
+    return test::run("replay " + kSessions + "welcome_second_visitor --quick --check --transcript --split --bus " + bus);
+  });
+  pid_t inputs = -1;
+  for (int i = 0; i < 600 && inputs < 0; ++i, std::this_thread::sleep_for(std::chrono::milliseconds(100)))
+    inputs = component_pid("inputs", bus);
+  ASSERT_GT(inputs, 0) << "the inputs component did not start";
+  std::this_thread::sleep_for(std::chrono::seconds(8));
+  broker.stop();
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  broker.start();
+  const auto r = split.get();
+  for (const std::string role : {"inputs", "dialogue", "realizer"}) {
+    EXPECT_NE(r.output.find("dubravka-split-broker-restart-" + role), std::string::npos) << role << r.output;
+    EXPECT_NE(r.output.find("dubravka component " + role + ": mqtt: "), std::string::npos) << role << r.output;
+  }
+  EXPECT_NE(r.output.find("lost the broker 127.0.0.1:" + std::to_string(broker.port())), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("connected again to 127.0.0.1:" + std::to_string(broker.port())), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("2 connection(s)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("dubravka component inputs: 520 frames"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("dubravka component realizer: done"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("restarts: dialogue 0, realizer 0, inputs 0"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("agent: "), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("did not settle"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("the components did not finish"), std::string::npos) << r.output;
 }
 
 }  // namespace
