@@ -25,3 +25,8 @@ foreach(module dialogue realizer perception asr render kiosk)
     add_subdirectory(${module})
   endif()
 endforeach()
+# Components as processes (issue 20): a hop and the session's traffic from one process to another.
+add_executable(bench_split split_bench.cpp ${CMAKE_SOURCE_DIR}/tests/mqtt/broker.cpp)
+target_include_directories(bench_split PRIVATE ${CMAKE_SOURCE_DIR}/tests/mqtt)
+target_link_libraries(bench_split PRIVATE dubravka_core dubravka_mqtt benchmark::benchmark)
+dubravka_target_defaults(bench_split)
