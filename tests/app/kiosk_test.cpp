@@ -130,3 +130,51 @@ TEST_F(KioskTest, AnInterruptedTourStopResumesFromTheSentenceThatWasCutOff) {
 
 }  // namespace
 }  // namespace dubravka::kiosk
+
+namespace dubravka::kiosk {
+namespace {
+
+// A dialogue restarted mid-session (docs/mqtt.md): a kiosk started on the state another one saved goes
+// on without greeting the visitor again; a saved state that cannot be used is named and she starts afresh.
+TEST(Kiosk, ADialogueResumedFromASavedStateDoesNotGreetTheVisitorAgain) {
+  auto kiosk_on = [](const std::string& resume, LocalBus& bus, VirtualClock& clock) {
+    KioskOptions options;
+    options.script = kTests / "../scripts/dubrovnik.aiml";
+    options.timing = "estimated";
+    options.realizer = false;
+    options.pose_fps = 0;
+    options.resume_dialogue = resume;
+    return std::make_unique<Kiosk>(bus, clock, options);
+  };
+  auto greets = [&](const std::string& resume, std::vector<std::string>* warnings, std::string* saved) {
+    LocalBus bus;
+    VirtualClock clock(TimePoint{} + from_seconds(5));
+    auto kiosk = kiosk_on(resume, bus, clock);
+    if (warnings) *warnings = kiosk->warnings();
+    bus.publish(make_message(one_visitor_left(), "test", clock.now(), clock));
+    kiosk->tick();
+    if (saved) *saved = kiosk->dialogue_snapshot();
+    return kiosk->spoken_count();
+  };
+  std::string saved;
+  // The first kiosk's line is published when its speech starts, which needs a realizer; the BML is
+  // enough here: a greeting is a dialogue.utterance waiting for its speech in the adapter's state.
+  greets("", nullptr, &saved);
+  ASSERT_NE(saved.find("Hello and welcome"), std::string::npos) << saved;
+  // On the saved state the same picture is nothing new: no greeting is even planned.
+  std::string after;
+  greets(saved, nullptr, &after);
+  EXPECT_EQ(after, saved);
+  for (const std::string& bad : {std::string("{not json"), std::string(R"({"format":"dubravka.dialogue.adapter/1"})")}) {
+    std::vector<std::string> warnings;
+    std::string fresh;
+    greets(bad, &warnings, &fresh);
+    ASSERT_EQ(warnings.size(), 1u) << bad;
+    EXPECT_NE(warnings[0].find("the saved dialogue state cannot be used ("), std::string::npos) << warnings[0];
+    EXPECT_NE(warnings[0].find("): the dialogue starts afresh"), std::string::npos) << warnings[0];
+    EXPECT_NE(fresh.find("Hello and welcome"), std::string::npos) << "a fresh start greets: " << bad;
+  }
+}
+
+}  // namespace
+}  // namespace dubravka::kiosk

@@ -109,6 +109,24 @@ pid_t component_pid(const std::string& name, const std::string& bus) {
   return -1;
 }
 
+// Waits until the greeting has been said on this kiosk's broker (a far client hears its utterance), so a
+// fault comes mid-session however slowly the components start on a loaded machine.
+bool greeting_heard(const Broker& broker, const std::string& kiosk) {
+  mqtt::MqttBusOptions far = broker.client(kiosk);
+  far.resume_retained = false;
+  mqtt::MqttBus listener(far, mqtt::split_registry());
+  std::atomic<bool> greeted{false};
+  SubscribeOptions now;
+  now.delivery = Delivery::Inline;
+  auto sub = listener.subscribe("dialogue.utterance", [&](const Message& m) {
+    if (const auto* u = m.get<Utterance>(); u && u->text.find("Hello and welcome") != std::string::npos) greeted = true;
+  }, now);
+  for (int i = 0; i < 1800 && !greeted; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  sub.unsubscribe();
+  listener.shutdown();
+  return greeted;
+}
+
 // Supervision: the realizer killed mid-session is started again (logged, with backoff); it asks for the
 // session's start, the dialogue sends it the step it was working on again, and the session goes on to
 // its end. (What the dead realizer was saying is lost: verdicts are not compared here.)
@@ -118,12 +136,9 @@ TEST(MqttSplit, TheRealizerKilledMidSessionIsRestartedAndTheSessionGoesOnToItsEn
   auto replay = std::async(std::launch::async, [&] {
     return test::run("replay " + kSessions + "welcome_second_visitor --quick --split --bus " + bus);
   });
-  // Once the inputs have run a while (the realizer is speaking the welcome by then).
-  pid_t inputs = -1;
-  for (int i = 0; i < 600 && inputs < 0; ++i, std::this_thread::sleep_for(std::chrono::milliseconds(100)))
-    inputs = component_pid("inputs", bus);
-  ASSERT_GT(inputs, 0) << "the inputs component did not start";
-  std::this_thread::sleep_for(std::chrono::seconds(8));
+  // While the realizer speaks the welcome (an 8 s sleep once killed it before the session began at load 14).
+  ASSERT_TRUE(greeting_heard(broker, "split-kill")) << "the greeting never came";
+  std::this_thread::sleep_for(std::chrono::seconds(1));
   const pid_t realizer = component_pid("realizer", bus);
   ASSERT_GT(realizer, 0);
   ASSERT_EQ(::kill(realizer, SIGKILL), 0);
@@ -162,24 +177,13 @@ TEST(MqttSplit, TheDialogueKilledAfterTheGreetingResumesFromItsSavedStateAndGree
   const auto one = test::run(replay);
   ASSERT_EQ(one.status, 0) << one.output;
   auto split = std::async(std::launch::async, [&] { return test::run(replay + " --split --bus " + bus); });
-  // Once the greeting has been said (a far client on the broker hears it), and a moment more.
-  mqtt::MqttBusOptions far = broker.client(kiosk);
-  far.resume_retained = false;
-  mqtt::MqttBus listener(far, mqtt::split_registry());
-  std::atomic<bool> greeted{false};
-  SubscribeOptions now;
-  now.delivery = Delivery::Inline;
-  auto sub = listener.subscribe("dialogue.utterance", [&](const Message& m) {
-    if (const auto* u = m.get<Utterance>(); u && u->text.find("Hello and welcome") != std::string::npos) greeted = true;
-  }, now);
-  for (int i = 0; i < 1200 && !greeted; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  ASSERT_TRUE(greeted) << "the greeting never came";
+  // Once the greeting has been said, and a moment more.
+  ASSERT_TRUE(greeting_heard(broker, kiosk)) << "the greeting never came";
   std::this_thread::sleep_for(std::chrono::seconds(2));
   const pid_t dialogue = component_pid("dialogue", bus);
   ASSERT_GT(dialogue, 0);
   ASSERT_EQ(::kill(dialogue, SIGKILL), 0);
   const auto r = split.get();
-  sub.unsubscribe();
   EXPECT_NE(r.output.find("refused a message on dubravka/" + kiosk + "/dialogue.state"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("split: component dialogue killed by signal 9; restarting in 500 ms"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("dubravka component dialogue: resuming from the dialogue state saved at step "), std::string::npos)
@@ -207,11 +211,8 @@ TEST(MqttSplit, TheBrokerRestartedMidSessionClientsReconnectLossesAreCountedAndT
   auto split = std::async(std::launch::async, [&] {
     return test::run("replay " + kSessions + "welcome_second_visitor --quick --check --transcript --split --bus " + bus);
   });
-  pid_t inputs = -1;
-  for (int i = 0; i < 600 && inputs < 0; ++i, std::this_thread::sleep_for(std::chrono::milliseconds(100)))
-    inputs = component_pid("inputs", bus);
-  ASSERT_GT(inputs, 0) << "the inputs component did not start";
-  std::this_thread::sleep_for(std::chrono::seconds(8));
+  ASSERT_TRUE(greeting_heard(broker, "split-broker-restart")) << "the greeting never came";
+  std::this_thread::sleep_for(std::chrono::seconds(1));
   broker.stop();
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   broker.start();
