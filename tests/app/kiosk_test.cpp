@@ -149,26 +149,31 @@ TEST(Kiosk, ADialogueResumedFromASavedStateDoesNotGreetTheVisitorAgain) {
   auto greets = [&](const std::string& resume, std::vector<std::string>* warnings, std::string* saved) {
     LocalBus bus;
     VirtualClock clock(TimePoint{} + from_seconds(5));
+    std::size_t bml = 0;
+    SubscribeOptions now;
+    now.delivery = Delivery::Inline;
+    auto sub = bus.subscribe("output.bml", [&](const Message&) { ++bml; }, now);
     auto kiosk = kiosk_on(resume, bus, clock);
     if (warnings) *warnings = kiosk->warnings();
     bus.publish(make_message(one_visitor_left(), "test", clock.now(), clock));
     kiosk->tick();
     if (saved) *saved = kiosk->dialogue_snapshot();
-    return kiosk->spoken_count();
+    sub.unsubscribe();
+    return bml;  // the BML she sent for the visitor
   };
   std::string saved;
   // The first kiosk's line is published when its speech starts, which needs a realizer; the BML is
   // enough here: a greeting is a dialogue.utterance waiting for its speech in the adapter's state.
-  greets("", nullptr, &saved);
+  ASSERT_GE(greets("", nullptr, &saved), 1u);
   ASSERT_NE(saved.find("Hello and welcome"), std::string::npos) << saved;
-  // On the saved state the same picture is nothing new: no greeting is even planned.
+  // On the saved state the same picture is nothing new: nothing is sent, the state stays as saved.
   std::string after;
-  greets(saved, nullptr, &after);
+  EXPECT_EQ(greets(saved, nullptr, &after), 0u);
   EXPECT_EQ(after, saved);
   for (const std::string& bad : {std::string("{not json"), std::string(R"({"format":"dubravka.dialogue.adapter/1"})")}) {
     std::vector<std::string> warnings;
     std::string fresh;
-    greets(bad, &warnings, &fresh);
+    EXPECT_GE(greets(bad, &warnings, &fresh), 1u);
     ASSERT_EQ(warnings.size(), 1u) << bad;
     EXPECT_NE(warnings[0].find("the saved dialogue state cannot be used ("), std::string::npos) << warnings[0];
     EXPECT_NE(warnings[0].find("): the dialogue starts afresh"), std::string::npos) << warnings[0];
