@@ -2,6 +2,11 @@
 // session read by the process that perceives and recognizes them; it holds the session clock and, with
 // --lockstep, waits for the dialogue to settle each step (split_messages.hpp), so a replay through
 // separate processes decides what one process decides.
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
 #include <condition_variable>
 #include <iostream>
 #include <mutex>
@@ -27,6 +32,8 @@ bool is_source_role(const std::string& role) { return role == "inputs" || role =
 
 namespace {
 
+constexpr std::chrono::seconds kAskAgain{2};
+
 // What the session reader publishes goes here: after each frame, and after each audio block that made
 // the inputs say something, one lockstep step.
 class SteppingBus final : public Bus {
@@ -44,6 +51,16 @@ class SteppingBus final : public Bus {
     }, now);
   }
   ~SteppingBus() override { sub_.unsubscribe(); }
+  // A dialogue restarted mid-session never saw the step in progress: it gets it again.
+  void resend() {
+    std::unique_lock lock(mutex_);
+    if (n_ == 0 || settled_ >= n_) return;
+    const SplitStep again = last_;
+    lock.unlock();
+    spdlog::warn("split: the dialogue is back: step {} sent again", again.n);
+    link_.send_step(again);
+  }
+  std::uint64_t step_now() const { return n_; }
 
   bool publish(Message message) override {
     const bool frame = message.type == types::kCameraFrame;
@@ -58,11 +75,26 @@ class SteppingBus final : public Bus {
   // One step and its settling (the end of input: as the one-process replay's last tick).
   void step(bool frame) {
     SplitStep s;
-    s.n = ++n_;
     s.frame = frame;
+    {
+      std::lock_guard lock(mutex_);
+      s.n = ++n_;
+      last_ = s;
+    }
     link_.send_step(s);
     std::unique_lock lock(mutex_);
-    if (!changed_.wait_for(lock, std::chrono::duration<double>(wait_s_), [&] { return settled_ >= n_ || g_component_stop; }))
+    // A step or its answer lost (a broker that went away and came back): asked again every 2 s; the
+    // others answer a step they have done without doing it again (split_stages.cpp).
+    auto done = [&] { return settled_ >= n_ || g_component_stop; };
+    const int asks = std::max(1, static_cast<int>(std::ceil(wait_s_ / static_cast<double>(kAskAgain.count()))));
+    for (int ask = 1; ask <= asks; ++ask) {
+      if (changed_.wait_for(lock, kAskAgain, done) || ask == asks) break;
+      lock.unlock();
+      spdlog::warn("split: step {} not settled within {} s: sent again", s.n, kAskAgain.count());
+      link_.send_step(s);
+      lock.lock();
+    }
+    if (!done())
       throw std::runtime_error("the dialogue did not settle step " + std::to_string(n_) + " within " +
                                std::to_string(static_cast<int>(wait_s_)) + " s (is `dubravka component dialogue` running?)");
     if (g_component_stop) throw std::runtime_error("stopped");
@@ -83,7 +115,8 @@ class SteppingBus final : public Bus {
   std::mutex mutex_;
   std::condition_variable changed_;
   std::uint64_t settled_ = 0;
-  std::uint64_t n_ = 0;
+  std::atomic<std::uint64_t> n_{0};
+  SplitStep last_;  // the step in progress
 };
 
 }  // namespace
@@ -101,6 +134,13 @@ int run_input_component(const ComponentOptions& o) {
   SystemClock wall;
   std::unique_ptr<SplitLink> link = connect_or_say(o.bus, o.name, clock, who);
   if (!link) return 2;
+  SteppingBus stepping(*link, o.lockstep, o.wait_s);
+  // This run's name: a dialogue restarted in it resumes from its state saved in it, not another's.
+  const std::string run = std::to_string(::getpid()) + "-" + std::to_string(to_ns(wall.now()));
+  auto hello = [&] {
+    return nlohmann::json{{"start_ns", to_ns(session.start)}, {"session", session.name}, {"run", run},
+                          {"step", stepping.step_now()}};
+  };
   // The agent's voice, from the realizer: the ASR tells the loudspeaker from a visitor with it.
   SubscribeOptions now;
   now.delivery = Delivery::Inline;
@@ -119,10 +159,11 @@ int run_input_component(const ComponentOptions& o) {
     const auto* c = m.get<SplitControl>();
     if (c && c->what == "join") {  // a component restarted mid-session: it needs the session's start
       spdlog::info("split: {} joins", c->from);
-      link->send_control("hello", {{"start_ns", to_ns(session.start)}, {"session", session.name}});
+      link->send_control("hello", hello());
       return;
     }
     if (!c || c->what != "ready") return;
+    if (c->from == "dialogue" && c->detail.value("rejoined", false)) stepping.resend();
     std::lock_guard lock(mutex);
     ready.insert(c->from);
     changed.notify_all();
@@ -148,13 +189,12 @@ int run_input_component(const ComponentOptions& o) {
         return 1;
       }
       lock.unlock();
-      link->send_control("hello", {{"start_ns", to_ns(session.start)}, {"session", session.name}});
+      link->send_control("hello", hello());
       lock.lock();
       changed.wait_for(lock, std::chrono::milliseconds(300));
     }
   }
   link->start_probes();
-  SteppingBus stepping(*link, o.lockstep, o.wait_s);
   ReplayOptions options;
   options.reader.audio_block = std::chrono::milliseconds(o.block_ms);
   options.speed = o.speed;
@@ -185,6 +225,7 @@ int run_input_component(const ComponentOptions& o) {
   for (const auto& d : stats.problems) std::cerr << d.to_string() << "\n";
   link->shutdown();
   for (auto& s : subs) s.unsubscribe();
+  link->report(std::cerr, who);
   std::cerr << who << ": " << stats.frames << " frames, " << stats.audio_blocks << " audio blocks, " << stepping.steps()
             << " lockstep steps\n";
   return status != 0 ? status : stats.problems.empty() ? 0 : 1;

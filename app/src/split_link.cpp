@@ -22,6 +22,10 @@ SplitLink::SplitLink(const std::string& url, std::string role, VirtualClock& clo
   // Lockstep keeps the queues short; a long session still sends its poses and voice without a drop.
   options.queue_capacity = 1 << 16;
   options.retained.insert(std::string(mqtt::ClockSkew::kType));
+  if (role_ == "dialogue") {  // its saved state: what a restarted dialogue goes on from (split_stages.cpp)
+    options.retained.insert(std::string(mqtt::DialogueSnapshot::kType));
+    options.resume_always.insert(std::string(mqtt::DialogueSnapshot::kType));
+  }
   bus_ = std::make_unique<mqtt::MqttBus>(std::move(options), mqtt::split_registry());
   SubscribeOptions now;
   now.name = "split clock probes";
@@ -109,7 +113,8 @@ void SplitLink::follow(std::set<std::string> roles) {
 bool SplitLink::publish(Message message) {
   std::lock_guard lock(mutex_);
   const bool crosses = !local_only_.count(message.type);
-  const bool own = message.type.rfind("split.", 0) == 0;
+  // The dialogue's saved state is bookkeeping too: it asks the realizer for no round.
+  const bool own = message.type.rfind("split.", 0) == 0 || message.type == mqtt::DialogueSnapshot::kType;
   const TimePoint now = clock_.now();
   if (crosses && message.type != mqtt::ClockTick::kType && (!announced_ || now != announced_at_)) {
     announced_ = true;
@@ -138,6 +143,12 @@ void SplitLink::shutdown() {
 }
 
 BusStats SplitLink::stats() const { return bus_->stats(); }
+
+void SplitLink::report(std::ostream& out, const std::string& who) const {
+  const mqtt::MqttStats s = bus_->mqtt_stats();
+  out << who << ": mqtt: " << s.sent << " sent, " << s.received << " received, " << s.lost << " lost (gaps), "
+      << s.unconfirmed << " unconfirmed, " << s.queue_dropped << " dropped, " << s.connects << " connection(s)\n";
+}
 
 std::uint64_t SplitLink::take_sent() {
   std::lock_guard lock(mutex_);

@@ -15,6 +15,7 @@
 #include "dubravka/core/speech_messages.hpp"
 #include "dubravka/core/time.hpp"
 #include "dubravka/kiosk/kiosk.hpp"
+#include "dubravka/mqtt/split_messages.hpp"
 #include "split_component.hpp"
 #include "split_link.hpp"
 
@@ -35,7 +36,31 @@ struct StageState {
   // The dialogue: the step it passed to the realizer and has no answer to yet, sent again to a
   // realizer that was restarted (it says ready again).
   std::optional<SplitStep> with_realizer;
+  // The last answer sent (the dialogue's to the inputs, the realizer's to the dialogue): a step that
+  // comes again (its answer lost with a broker that went away, split_inputs.cpp) gets it again.
+  std::optional<SplitStep> answered;
+  // The dialogue's saved state (retained, dialogue.state): the one found on the broker at the start,
+  // and the last one sent. `run` and `joined_at` come from the inputs' hello.
+  std::string run;
+  std::uint64_t joined_at = 0;
+  std::optional<mqtt::DialogueSnapshot> found;
+  std::string saved;
 };
+
+// A dialogue started mid-run goes on from the state it saved in this run (issue 20: she does not
+// greet the visitors a second time); any other is named and left alone.
+void resume_from_saved(StageState& st, kiosk::KioskOptions& ko, const std::string& who) {
+  if (!st.found) return;
+  if (st.found->run != st.run || st.run.empty()) {
+    std::cerr << who << ": the dialogue state on the broker is from another run (" << st.found->run << "): not used\n";
+    return;
+  }
+  ko.resume_dialogue = st.found->state.dump();
+  st.saved = ko.resume_dialogue;
+  std::cerr << who << ": resuming from the dialogue state saved at step " << st.found->step << " round "
+            << st.found->round << "\n";
+}
+
 
 }  // namespace
 
@@ -51,6 +76,18 @@ int run_stage_component(const ComponentOptions& o) {
     link->follow({"dialogue"});
   StageState st;
   std::unique_ptr<kiosk::Kiosk> kiosk;
+  // Started mid-session (the inputs were past step 0): the inputs send the step in progress again.
+  auto send_ready = [&] {
+    link->send_control("ready", st.joined_at > 0 ? nlohmann::json{{"rejoined", true}} : nlohmann::json::object());
+  };
+  // After each answer, before it goes out: the dialogue's state when it has changed (retained).
+  auto save = [&](const SplitStep& answer) {
+    std::string now_state = kiosk->dialogue_snapshot();
+    if (now_state == st.saved) return;
+    st.saved = std::move(now_state);
+    link->publish(make_message(mqtt::DialogueSnapshot{st.run, answer.n, answer.round, nlohmann::json::parse(st.saved)},
+                               o.name, clock.now(), clock));
+  };
   std::vector<Subscription> subs;
   SubscribeOptions now;
   now.delivery = Delivery::Inline;
@@ -62,10 +99,12 @@ int run_stage_component(const ComponentOptions& o) {
     if (c->what == "hello" && is_source_role(c->from)) {
       if (!st.start_ns) {
         st.start_ns = c->detail.value("start_ns", std::int64_t{0});
+        st.run = c->detail.value("run", std::string());
+        st.joined_at = c->detail.value("step", std::uint64_t{0});
         st.changed.notify_all();
       } else if (st.built) {
         lock.unlock();
-        link->send_control("ready");  // the inputs ask until everyone has answered
+        send_ready();  // the inputs ask until everyone has answered
       }
     } else if (c->what == "ready" && is_dialogue && c->from == "realizer" && st.with_realizer) {
       SplitStep again = *st.with_realizer;
@@ -108,29 +147,59 @@ int run_stage_component(const ComponentOptions& o) {
     answer.n = s->n;
     answer.frame = s->frame;
     answer.round = s->round;
+    auto again = [&](const SplitStep& last) {
+      spdlog::warn("split: step {} round {} came again: answer sent again", s->n, s->round);
+      link->send_step(last);
+    };
     if (!is_dialogue) {
       if (s->from != "dialogue") return;
+      if (st.answered && st.answered->n == s->n && st.answered->round == s->round) return again(*st.answered);
       if (s->frame && s->round == 0) kiosk->tick();  // the realizer's update and the poses of this frame
+      st.answered = answer;
       link->send_step(answer);
       return;
     }
-    if (is_source_role(s->from)) {
+    if (is_source_role(s->from) && s->n <= st.step) {
+      if (s->n < st.step) return;
+      // The inputs did not hear the end of this step: the realizer's round or the settled answer again.
+      std::unique_lock lock(st.mutex);
+      const std::optional<SplitStep> pending = st.with_realizer;
+      lock.unlock();
+      if (pending) return again(*pending);
+      if (st.answered) again(*st.answered);
+    } else if (is_source_role(s->from)) {
       st.step = s->n;
       if (s->frame) kiosk->tick();  // the script's timers
       // Only what the dialogue said, or a frame's realizer update, needs the realizer's round.
       answer.settled = link->take_sent() == 0 && !s->frame;
       remember(answer);
+      save(answer);
+      st.answered = answer;
       link->send_step(answer);
     } else if (s->from == "realizer" && s->n == st.step) {
+      {
+        std::lock_guard lock(st.mutex);  // only the answer to the round asked for (not one sent again)
+        if (!st.with_realizer || st.with_realizer->n != s->n || st.with_realizer->round != s->round) return;
+      }
       // The realizer's feedback may have made the dialogue say more: then one more round.
       answer.round = s->round + 1;
       answer.frame = false;
       answer.settled = link->take_sent() == 0;
       remember(answer);
+      save(answer);
+      st.answered = answer;
       link->send_step(answer);
     }
   }, now));
 
+  if (is_dialogue) {
+    now.name = "split saved dialogue";
+    subs.push_back(link->subscribe(std::string(mqtt::DialogueSnapshot::kType), [&](const Message& m) {
+      std::lock_guard lock(st.mutex);
+      if (const auto* d = m.get<mqtt::DialogueSnapshot>(); d && !st.built) st.found = *d;
+    }, now));
+    link->mqtt().take_retained();  // the state a dialogue of this kiosk saved last, if any
+  }
   std::cerr << who << ": waiting for the inputs' hello on " << link->mqtt().prefix() << "\n";
   {
     std::unique_lock lock(st.mutex);
@@ -153,6 +222,10 @@ int run_stage_component(const ComponentOptions& o) {
   ko.dialogue = is_dialogue;
   ko.realizer = !is_dialogue;
   ko.pose_fps = is_dialogue ? 0 : 25;
+  if (is_dialogue) {
+    std::lock_guard lock(st.mutex);
+    resume_from_saved(st, ko, who);
+  }
   try {
     kiosk = std::make_unique<kiosk::Kiosk>(*link, clock, ko);
   } catch (const InputError& e) {
@@ -165,7 +238,7 @@ int run_stage_component(const ComponentOptions& o) {
   }
   for (const std::string& w : kiosk->warnings()) std::cerr << who << ": " << w << "\n";
   st.built = true;
-  link->send_control("ready");
+  send_ready();
   link->start_probes();
   {
     std::unique_lock lock(st.mutex);
@@ -173,6 +246,7 @@ int run_stage_component(const ComponentOptions& o) {
   }
   link->shutdown();
   for (auto& s : subs) s.unsubscribe();
+  link->report(std::cerr, who);
   std::cerr << who << ": done";
   if (is_dialogue) std::cerr << ", " << kiosk->spoken_count() << " utterance(s), state " << kiosk->dialogue_state();
   std::cerr << "\n";

@@ -32,7 +32,7 @@ void MqttBus::Impl::on_connect(int rc) {
     ++stats.connects;
   }
   changed.notify_all();
-  if (again) spdlog::info("MQTT: {} connected again to {}", client_id, broker);
+  if (again) spdlog::warn("MQTT: {} connected again to {}", client_id, broker);  // a recovery: in the journal too
 }
 
 void MqttBus::Impl::on_disconnect(int rc) {
@@ -92,7 +92,7 @@ void MqttBus::Impl::on_message(const mosquitto_message& msg) {
     }
     return;
   }
-  if (msg.retain && !options.resume_retained) {
+  if (msg.retain && !options.resume_retained && !options.resume_always.count(topic.substr(prefix.size()))) {
     std::lock_guard lock(mutex);
     ++stats.retained_skipped;
     return;

@@ -130,3 +130,56 @@ TEST_F(KioskTest, AnInterruptedTourStopResumesFromTheSentenceThatWasCutOff) {
 
 }  // namespace
 }  // namespace dubravka::kiosk
+
+namespace dubravka::kiosk {
+namespace {
+
+// A dialogue restarted mid-session (docs/mqtt.md): a kiosk started on the state another one saved goes
+// on without greeting the visitor again; a saved state that cannot be used is named and she starts afresh.
+TEST(Kiosk, ADialogueResumedFromASavedStateDoesNotGreetTheVisitorAgain) {
+  auto kiosk_on = [](const std::string& resume, LocalBus& bus, VirtualClock& clock) {
+    KioskOptions options;
+    options.script = kTests / "../scripts/dubrovnik.aiml";
+    options.timing = "estimated";
+    options.realizer = false;
+    options.pose_fps = 0;
+    options.resume_dialogue = resume;
+    return std::make_unique<Kiosk>(bus, clock, options);
+  };
+  auto greets = [&](const std::string& resume, std::vector<std::string>* warnings, std::string* saved) {
+    LocalBus bus;
+    VirtualClock clock(TimePoint{} + from_seconds(5));
+    std::size_t bml = 0;
+    SubscribeOptions now;
+    now.delivery = Delivery::Inline;
+    auto sub = bus.subscribe("output.bml", [&](const Message&) { ++bml; }, now);
+    auto kiosk = kiosk_on(resume, bus, clock);
+    if (warnings) *warnings = kiosk->warnings();
+    bus.publish(make_message(one_visitor_left(), "test", clock.now(), clock));
+    kiosk->tick();
+    if (saved) *saved = kiosk->dialogue_snapshot();
+    sub.unsubscribe();
+    return bml;  // the BML she sent for the visitor
+  };
+  std::string saved;
+  // The first kiosk's line is published when its speech starts, which needs a realizer; the BML is
+  // enough here: a greeting is a dialogue.utterance waiting for its speech in the adapter's state.
+  ASSERT_GE(greets("", nullptr, &saved), 1u);
+  ASSERT_NE(saved.find("Hello and welcome"), std::string::npos) << saved;
+  // On the saved state the same picture is nothing new: nothing is sent, the state stays as saved.
+  std::string after;
+  EXPECT_EQ(greets(saved, nullptr, &after), 0u);
+  EXPECT_EQ(after, saved);
+  for (const std::string& bad : {std::string("{not json"), std::string(R"({"format":"dubravka.dialogue.adapter/1"})")}) {
+    std::vector<std::string> warnings;
+    std::string fresh;
+    EXPECT_GE(greets(bad, &warnings, &fresh), 1u);
+    ASSERT_EQ(warnings.size(), 1u) << bad;
+    EXPECT_NE(warnings[0].find("the saved dialogue state cannot be used ("), std::string::npos) << warnings[0];
+    EXPECT_NE(warnings[0].find("): the dialogue starts afresh"), std::string::npos) << warnings[0];
+    EXPECT_NE(fresh.find("Hello and welcome"), std::string::npos) << "a fresh start greets: " << bad;
+  }
+}
+
+}  // namespace
+}  // namespace dubravka::kiosk

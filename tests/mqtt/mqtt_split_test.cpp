@@ -5,8 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <signal.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cstdlib>
 #include <filesystem>
 #include <future>
 #include <thread>
@@ -18,6 +21,8 @@
 
 #include "broker.hpp"
 #include "cli_support.hpp"
+#include "dubravka/core/behaviour_messages.hpp"
+#include "dubravka/mqtt/split_messages.hpp"
 
 namespace dubravka {
 namespace {
@@ -54,7 +59,9 @@ std::map<std::string, std::vector<std::string>> decided(const std::filesystem::p
 }
 
 void expect_same_decisions(const std::string& session, const std::string& bus, const std::string& options = "") {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("dubravka-split-" + session);
+  // With the process id: another checkout's tests may run beside these on the same machine.
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("dubravka-split-" + session + "-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string replay = "replay " + kSessions + session + " --quick --check --transcript " + options;
   const auto one = test::run(replay + " --log " + (dir / "one.jsonl").string());
@@ -102,6 +109,24 @@ pid_t component_pid(const std::string& name, const std::string& bus) {
   return -1;
 }
 
+// Waits until the greeting has been said on this kiosk's broker (a far client hears its utterance), so a
+// fault comes mid-session however slowly the components start on a loaded machine.
+bool greeting_heard(const Broker& broker, const std::string& kiosk) {
+  mqtt::MqttBusOptions far = broker.client(kiosk);
+  far.resume_retained = false;
+  mqtt::MqttBus listener(far, mqtt::split_registry());
+  std::atomic<bool> greeted{false};
+  SubscribeOptions now;
+  now.delivery = Delivery::Inline;
+  auto sub = listener.subscribe("dialogue.utterance", [&](const Message& m) {
+    if (const auto* u = m.get<Utterance>(); u && u->text.find("Hello and welcome") != std::string::npos) greeted = true;
+  }, now);
+  for (int i = 0; i < 1800 && !greeted; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  sub.unsubscribe();
+  listener.shutdown();
+  return greeted;
+}
+
 // Supervision: the realizer killed mid-session is started again (logged, with backoff); it asks for the
 // session's start, the dialogue sends it the step it was working on again, and the session goes on to
 // its end. (What the dead realizer was saying is lost: verdicts are not compared here.)
@@ -111,12 +136,9 @@ TEST(MqttSplit, TheRealizerKilledMidSessionIsRestartedAndTheSessionGoesOnToItsEn
   auto replay = std::async(std::launch::async, [&] {
     return test::run("replay " + kSessions + "welcome_second_visitor --quick --split --bus " + bus);
   });
-  // Once the inputs have run a while (the realizer is speaking the welcome by then).
-  pid_t inputs = -1;
-  for (int i = 0; i < 600 && inputs < 0; ++i, std::this_thread::sleep_for(std::chrono::milliseconds(100)))
-    inputs = component_pid("inputs", bus);
-  ASSERT_GT(inputs, 0) << "the inputs component did not start";
-  std::this_thread::sleep_for(std::chrono::seconds(8));
+  // While the realizer speaks the welcome (an 8 s sleep once killed it before the session began at load 14).
+  ASSERT_TRUE(greeting_heard(broker, "split-kill")) << "the greeting never came";
+  std::this_thread::sleep_for(std::chrono::seconds(1));
   const pid_t realizer = component_pid("realizer", bus);
   ASSERT_GT(realizer, 0);
   ASSERT_EQ(::kill(realizer, SIGKILL), 0);
@@ -126,6 +148,88 @@ TEST(MqttSplit, TheRealizerKilledMidSessionIsRestartedAndTheSessionGoesOnToItsEn
   EXPECT_NE(r.output.find("dubravka component inputs: 520 frames"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("dubravka component realizer: done"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("restarts: dialogue 0, realizer 1, inputs 0"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace dubravka
+
+namespace dubravka {
+namespace {
+
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+// The dialogue SIGKILLed mid-session, after the greeting: restarted, it goes on from the state it saved
+// on the broker (retained dialogue.state), asks the inputs for the step in progress, and the visitor
+// is not greeted twice. A bad retained state left from before (here: not even JSON) is refused with a
+// message and the first dialogue starts afresh.
+TEST(MqttSplit, TheDialogueKilledAfterTheGreetingResumesFromItsSavedStateAndGreetsNobodyTwice) {
+  Broker broker;
+  const std::string kiosk = "split-dialogue-kill";
+  const std::string bus = broker.url(kiosk);
+  const std::string pub = "mosquitto_pub -h 127.0.0.1 -p " + std::to_string(broker.port()) + " -r -q 1 -t dubravka/" +
+                          kiosk + "/dialogue.state -m 'not a state'";
+  ASSERT_EQ(std::system(pub.c_str()), 0) << pub;
+  const std::string replay = "replay " + kSessions + "welcome_second_visitor --quick --check --transcript";
+  const auto one = test::run(replay);
+  ASSERT_EQ(one.status, 0) << one.output;
+  auto split = std::async(std::launch::async, [&] { return test::run(replay + " --split --bus " + bus); });
+  // Once the greeting has been said, and a moment more.
+  ASSERT_TRUE(greeting_heard(broker, kiosk)) << "the greeting never came";
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  const pid_t dialogue = component_pid("dialogue", bus);
+  ASSERT_GT(dialogue, 0);
+  ASSERT_EQ(::kill(dialogue, SIGKILL), 0);
+  const auto r = split.get();
+  EXPECT_NE(r.output.find("refused a message on dubravka/" + kiosk + "/dialogue.state"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("split: component dialogue killed by signal 9; restarting in 500 ms"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("dubravka component dialogue: resuming from the dialogue state saved at step "), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("split: the dialogue is back: step "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("restarts: dialogue 1, realizer 0, inputs 0"), std::string::npos) << r.output;
+  EXPECT_EQ(count_of(r.output, "Hello and welcome to Dubrovnik"), 1u) << r.output;
+  // What was decided after the restart is what one process decides.
+  EXPECT_EQ(decisions(r.output), decisions(one.output)) << r.output;
+  EXPECT_NE(r.output.find("all expectations met"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace dubravka
+
+namespace dubravka {
+namespace {
+
+// The broker stopped and started again mid-session: every client reconnects (with backoff), what was
+// lost on the way is counted and logged, a step or an answer lost is asked for again, nothing crashes
+// and the replay ends. (What it decides may differ from one process when a decision message was lost.)
+TEST(MqttSplit, TheBrokerRestartedMidSessionClientsReconnectLossesAreCountedAndTheReplayEnds) {
+  Broker broker;
+  const std::string bus = broker.url("split-broker-restart");
+  auto split = std::async(std::launch::async, [&] {
+    return test::run("replay " + kSessions + "welcome_second_visitor --quick --check --transcript --split --bus " + bus);
+  });
+  ASSERT_TRUE(greeting_heard(broker, "split-broker-restart")) << "the greeting never came";
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  broker.stop();
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  broker.start();
+  const auto r = split.get();
+  for (const std::string role : {"inputs", "dialogue", "realizer"}) {
+    EXPECT_NE(r.output.find("dubravka-split-broker-restart-" + role), std::string::npos) << role << r.output;
+    EXPECT_NE(r.output.find("dubravka component " + role + ": mqtt: "), std::string::npos) << role << r.output;
+  }
+  EXPECT_NE(r.output.find("lost the broker 127.0.0.1:" + std::to_string(broker.port())), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("connected again to 127.0.0.1:" + std::to_string(broker.port())), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("2 connection(s)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("dubravka component inputs: 520 frames"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("dubravka component realizer: done"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("restarts: dialogue 0, realizer 0, inputs 0"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("agent: "), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("did not settle"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("the components did not finish"), std::string::npos) << r.output;
 }
 
 }  // namespace
