@@ -165,11 +165,19 @@ void MqttBus::shutdown() {
     std::unique_lock lock(s.mutex);
     s.stopping = true;
     s.changed.notify_all();
-    // What is queued is sent while the broker is there (up to 30 s on a loaded machine); a broker that
-    // is away gets 3 s to come back for it.
-    for (int waited_ms = 0, away_ms = 0; !s.queue.empty() && waited_ms < 30000 && away_ms < 3000; waited_ms += 100) {
-      s.changed.wait_for(lock, std::chrono::milliseconds(100));
-      away_ms = s.connected ? 0 : away_ms + 100;
+    // What is queued is sent while the broker is there and takes it (up to 30 s without progress on a
+    // loaded machine); a broker that is away gets 3 s to come back for it. Only waits that time out count:
+    // every message written wakes this loop, and counting wake-ups gave up a burst after 300 of them.
+    std::size_t left = s.queue.size();
+    for (int still_ms = 0, away_ms = 0; !s.queue.empty() && still_ms < 30000 && away_ms < 3000;) {
+      const bool timed_out = s.changed.wait_for(lock, std::chrono::milliseconds(100)) == std::cv_status::timeout;
+      if (s.queue.size() < left) {
+        left = s.queue.size();
+        still_ms = 0;
+      } else if (timed_out) {
+        still_ms += 100;
+      }
+      away_ms = s.connected ? 0 : away_ms + (timed_out ? 100 : 0);
     }
     s.abandon = true;
   }
@@ -188,6 +196,25 @@ void MqttBus::shutdown() {
       s.stats.queue_dropped += s.queue.size();
       spdlog::warn("MQTT: {} message(s) never sent: the broker {} is away", s.queue.size(), s.broker);
       s.queue.clear();
+    }
+  }
+  // A QoS 0 message counts as sent once written to our socket. Our own messages come back to us, and
+  // closing a socket with some of them unread resets the connection: the broker drops what it has not
+  // read from us yet (the last messages of a replay never reached the far clients). A QoS 1 marker's
+  // acknowledgement says the broker has read everything before it (one TCP stream, read in order).
+  bool connected = false;
+  {
+    std::lock_guard lock(s.mutex);
+    connected = s.connected;
+  }
+  if (connected) {
+    const std::string topic = s.sync_topic();
+    int mid = 0;
+    if (mosquitto_publish(s.mosq, &mid, topic.c_str(), 0, nullptr, 1, false) == MOSQ_ERR_SUCCESS) {
+      std::unique_lock lock(s.mutex);
+      if (!s.changed.wait_for(lock, std::chrono::seconds(10), [&] { return s.early.count(mid) != 0 || !s.connected; }))
+        spdlog::warn("MQTT: the broker {} did not confirm it read our last messages", s.broker);
+      s.early.erase(mid);
     }
   }
   mosquitto_disconnect(s.mosq);

@@ -211,6 +211,34 @@ TEST(Mqtt, ABurstOfMixedQosArrivesWholeWithoutFalseLosses) {
     }
 }
 
+// A client that stops right after a burst: its QoS 0 messages count as published once written to its
+// socket, and the broker may not have read them yet. The client's own messages come back to it
+// (it subscribes to its kiosk); closing a socket with those unread resets the connection, and the broker
+// would drop what it had not read: the last messages of a replay never reached the far clients.
+TEST(Mqtt, AClientThatStopsRightAfterABurstLosesNothingOnTheWay) {
+  Broker broker;
+  MqttBus a(broker.client("k1"));
+  MqttBus b(broker.client("k1"));
+  Collector got;
+  SubscribeOptions inline_options;
+  inline_options.delivery = Delivery::Inline;
+  auto s = b.subscribe("*", got.handler(), inline_options);
+  constexpr int kCount = 8000;  // under the outgoing queue's capacity
+  for (int i = 0; i < kCount; ++i) {
+    MotionArea m;
+    m.activity = i;
+    m.area = std::string(400, 'x');
+    a.publish(sample(m, i));
+  }
+  a.shutdown();
+  const mqtt::MqttStats sent = a.mqtt_stats();
+  EXPECT_EQ(sent.sent, static_cast<std::uint64_t>(kCount));
+  EXPECT_EQ(sent.queue_dropped, 0u);
+  EXPECT_TRUE(got.wait_for(kCount, std::chrono::seconds(30))) << got.size();
+  b.shutdown();
+  EXPECT_EQ(b.mqtt_stats().received, static_cast<std::uint64_t>(kCount));
+}
+
 int mosquitto_pub(const Broker& broker, const std::string& topic, const std::string& data) {
   const std::string cmd = "mosquitto_pub -h 127.0.0.1 -p " + std::to_string(broker.port()) + " -q 1 -t '" + topic +
                           "' -m '" + data + "'";
