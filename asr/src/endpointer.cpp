@@ -9,6 +9,7 @@
 namespace dubravka::asr {
 namespace {
 constexpr std::int64_t kFrameNs = 10'000'000;  // 10 ms
+constexpr double kEchoStepDb = 3.0;            // the most one frame may raise the echo estimate by
 int frames_of(double seconds) { return std::max(1, static_cast<int>(std::lround(seconds * 100.0))); }
 }  // namespace
 
@@ -110,8 +111,8 @@ void Endpointer::push_reference(TimePoint time, int sample_rate, std::span<const
   while (reference_.size() > 100000) reference_.erase(reference_.begin());
 }
 
-double Endpointer::reference_level(std::int64_t g) const {
-  const std::int64_t from = g - frames_of(options_.echo_window);
+double Endpointer::reference_level(std::int64_t g, double window) const {
+  const std::int64_t from = g - frames_of(window);
   double best = -120;
   for (auto it = reference_.lower_bound(from); it != reference_.end() && it->first <= g; ++it) best = std::max(best, it->second);
   return best;
@@ -156,8 +157,12 @@ void Endpointer::analyse(std::int64_t g, std::vector<EndpointEvent>& out) {
     auto it = channels_[c].frames.find(g);
     if (it != channels_[c].frames.end()) frame[c] = &it->second;
   }
-  const double ref = reference_level(g);
+  const double ref = reference_level(g, options_.echo_window);
   const bool ref_active = ref > -55.0;
+  // The coupling is learned against what she says now (the acoustic delay, not the reverberation):
+  // right after she stops, the window's loud past would make the quiet microphone look like a weak echo.
+  const double ref_now = reference_level(g, options_.echo_delay);
+  const bool ref_now_active = ref_now > -55.0;
   std::vector<bool> cand(n, false), own(n, false);
   for (std::size_t c = 0; c < n; ++c) {
     auto& ch = channels_[c];
@@ -175,10 +180,18 @@ void Endpointer::analyse(std::int64_t g, std::vector<EndpointEvent>& out) {
     }
     ch.noise = std::max(ch.noise, -100.0);
     ++ch.noise_frames;
-    // Echo coupling: learned from frames the loudspeaker explains.
-    if (ref_active && !cand[c] && !ch.speaking) {
-      const double d = std::clamp(e - ref, -60.0, 20.0);
-      ch.coupling += (d > ch.coupling ? 0.3 : 0.03) * (d - ch.coupling);
+    // Echo coupling: learned from frames the loudspeaker explains, as an upper envelope. It starts high
+    // (the gate closed to her voice) and falls to what the microphone shows. A visitor speaking over her
+    // must not raise it, or the gate learns him as her echo and closes on him: frames at the noise floor
+    // (an echo under the noise is not heard: they only bound it from above), frames far above the
+    // estimate and frames soon after one that stood out of the echo (double talk) do not raise it.
+    if (cand[c]) ch.double_talk = frames_of(options_.double_talk_hold);
+    else if (ch.double_talk > 0) --ch.double_talk;
+    if (ref_now_active && !cand[c] && !ch.speaking && ch.double_talk == 0) {
+      const double d = std::clamp(e - ref_now, -60.0, 20.0);
+      const bool heard = e >= ch.noise + options_.hold_db;
+      if (d < ch.coupling) ch.coupling += 0.03 * (d - ch.coupling);
+      else if (heard && d <= ch.coupling + kEchoStepDb) ch.coupling += 0.3 * (d - ch.coupling);
     }
   }
   for (std::size_t c = 0; c < n; ++c) {
@@ -381,3 +394,4 @@ std::vector<EndpointEvent> Endpointer::flush() {
 }
 
 }  // namespace dubravka::asr
+

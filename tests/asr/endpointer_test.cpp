@@ -164,12 +164,13 @@ TEST(Endpointer, SimultaneousSpeechIsACollision) {
 }
 
 TEST(Endpointer, TheAgentsOwnVoiceDoesNotTrigger) {
-  // The loudspeaker plays the agent's speech; each microphone hears it 6 dB down, 5 ms later.
+  // The loudspeaker plays the agent's speech; each microphone hears it 6 dB down (or as loud), 5 ms later.
   Samples agent = pad(voice_of(3), 0.5, 0.2);
   Samples agent2 = voice_of(6);
   agent.insert(agent.end(), agent2.begin(), agent2.end());
   agent = pad(agent, 0, 1.0);
-  Samples heard = add_noise(mix(Samples(agent.size(), 0), agent, -6, 0.005), 30, 4);
+  for (double echo_db : {-6.0, 0.0}) {
+  Samples heard = add_noise(mix(Samples(agent.size(), 0), agent, echo_db, 0.005), 30, 4);
   for (bool reference : {true, false}) {
     Endpointer ep;
     ep.add_channel("left", "left");
@@ -177,10 +178,11 @@ TEST(Endpointer, TheAgentsOwnVoiceDoesNotTrigger) {
     auto ev = feed(ep, {heard});
     if (reference) {
       EXPECT_EQ(count(ev, EndpointEvent::Kind::SpeechStart), 0) << "self-voice suppressed";
-      EXPECT_LT(ep.echo_coupling_db(0), -2.0);
+      EXPECT_LT(ep.echo_coupling_db(0), echo_db + 4.0);
     } else {
       EXPECT_GE(count(ev, EndpointEvent::Kind::SpeechStart), 1) << "without the reference the agent is heard";
     }
+  }
   }
 }
 
@@ -193,6 +195,37 @@ TEST(Endpointer, AVisitorTalkingOverTheAgentIsHeard) {
   ep.push_reference(at(0.0), 16000, agent);
   auto ev = feed(ep, {heard});
   EXPECT_GE(count(ev, EndpointEvent::Kind::Utterance), 1);
+}
+
+TEST(Endpointer, AVisitorCuttingInWhileSheSpeaksIsHeardWholeWithOrWithoutEcho) {
+  // She talks for several seconds (sentences with pauses, as she does); the visitor cuts in at 3 s, a
+  // 8 dB under her loudspeaker level (as in the recorded sessions), and speaks his whole question over her. The gate learns her
+  // echo while she speaks alone; it must not learn his voice as her echo and close on him (it did:
+  // the coupling rose to his level within 0.2 s and the question was never heard). Rooms: no echo at all
+  // (the recorded sessions), a quiet one (-20 dB) and a loud one (-10 dB, the visitor then at her level).
+  Samples agent = pad(voice_of(6), 0.3, 0.3);
+  for (int k : {1, 3, 5, 2}) {
+    Samples more = pad(voice_of(k), 0, 0.3);
+    agent.insert(agent.end(), more.begin(), more.end());
+  }
+  const Samples question = voice_of(0);
+  const double start = 3.0, length = static_cast<double>(question.size()) / 16000;
+  ASSERT_GT(static_cast<double>(agent.size()) / 16000, start + length + 0.5);
+  for (auto [echo_db, visitor_db] : {std::pair{-90.0, -8.0}, {-20.0, -8.0}, {-10.0, 0.0}}) {
+    Samples user = pad(scale(question, visitor_db), start, static_cast<double>(agent.size()) / 16000 - start - length);
+    Samples heard = add_noise(mix(user, agent, echo_db, 0.005), 30, 8);
+    Endpointer ep;
+    ep.add_channel("left", "left");
+    ep.push_reference(at(0.0), 16000, agent);
+    auto ev = feed(ep, {heard});
+    const Utterance* u = nullptr;
+    for (auto& e : ev)
+      if (e.utterance && e.kind == EndpointEvent::Kind::Utterance) u = &*e.utterance;
+    EXPECT_EQ(count(ev, EndpointEvent::Kind::Utterance), 1) << "echo " << echo_db << " dB";
+    ASSERT_NE(u, nullptr) << "echo " << echo_db << " dB: the visitor was not heard";
+    EXPECT_NEAR(seconds(u->start), start, 0.2) << "echo " << echo_db << " dB";
+    EXPECT_NEAR(seconds(u->end), start + length, 0.3) << "echo " << echo_db << " dB";
+  }
 }
 
 TEST(Endpointer, AFailedChannelEndsItsUtteranceAndTheOtherGoesOn) {

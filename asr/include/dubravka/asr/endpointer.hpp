@@ -38,6 +38,8 @@ struct EndpointerOptions {
   double collision_overlap = 0.2;  // s of simultaneous own speech on both channels for a collision
   double echo_margin_db = 8.0;     // speech must stand this far above the agent's echo
   double echo_window = 0.15;       // s of loudspeaker history the echo estimate looks back on
+  double echo_delay = 0.05;        // s: the echo follows her voice by at most this (the coupling is learned on it)
+  double double_talk_hold = 0.3;   // s after a frame above the echo during which the echo is not learned
   double max_skew = 0.5;           // s a channel may lag the other before it is taken as silent
   // s of silence after the last speech frame at which a Tentative event hands on the utterance as it
   // would end if nobody spoke again (0: never). At `tail` the samples are already those the final
@@ -111,7 +113,8 @@ class Endpointer {
     // analysis state
     double noise = -120;
     int noise_frames = 0;
-    double coupling = 0.0;          // echo level relative to the loudspeaker signal, dB
+    double coupling = 10.0;         // echo level relative to the loudspeaker signal, dB (from above)
+    int double_talk = 0;            // frames left in which the coupling is not learned
     std::deque<std::vector<std::int16_t>> history;  // recent frames (lead-in)
     bool speaking = false;
     int run = 0;                    // consecutive own-speech frames while idle
@@ -132,7 +135,7 @@ class Endpointer {
   void finish_closing(std::int64_t g, std::vector<EndpointEvent>& out);
   TimePoint frame_time(std::int64_t g) const;
   std::int64_t frame_at(TimePoint t) const;
-  double reference_level(std::int64_t g) const;
+  double reference_level(std::int64_t g, double window) const;
 
   EndpointerOptions options_;
   std::vector<Channel> channels_;
