@@ -34,12 +34,13 @@ const std::map<std::string, std::map<std::string, std::string>> kNotYet = {
     // Held out: "Excuse me, is the old pharmacy still open?" is heard over her now, but misheard ("excuse
     // me evening old are you with the feel open"): she asks to repeat, so no 1317 and no prompt resumption.
     {"interruption", {{"expected.json:49", "utterance right 1317 54.69-57.69 s"}, {"expected.json:62", "utterance right As I was saying 57.69-69.69 s"}}},
-    // Recognition: "No, I have been here before" rejected, the question misheard, then rejected.
-    {"question_repeat", {{"expected.json:68", "utterance Welcome back 31.79-34.79 s"}, {"expected.json:74", "utterance right repeat 46.35-49.35 s"}}},
+    // Recognition: "No, I have been here before" rejected.
+    {"question_repeat", {{"expected.json:68", "utterance Welcome back 31.79-34.79 s"}}},
     // Recognition: the visitors' answers and questions rejected or misheard.
     {"tour_two_visitors", {{"expected.json:88", "utterance Welcome back 31.89-34.89 s"}, {"expected.json:94", "utterance Pile Gate 34.89-40.89 s"}}},
-    // "Who made you" rejected; the dialogue says nothing to 16 s of "away"; "Carry on" taken for non-speech.
-    {"turned_away_stays", {{"expected.json:50", "utterance left not interested 30-50 s"}, {"expected.json:57", "utterance left carry on 46.1-49.1 s"}, {"expected.json:64", "answer_latency max_s=0.7 45-50 s"}}},
+    // "No, I have been here before" rejected; "No, thanks" taken for non-speech by the recognizer's
+    // speech likeness, so no "carry on".
+    {"turned_away_stays", {{"expected.json:57", "utterance left carry on 46.1-49.1 s"}, {"expected.json:64", "answer_latency max_s=0.7 45-50 s"}}},
 };
 
 std::string slurp(const fs::path& p) {

@@ -1,4 +1,6 @@
 // States, events, timers, built-in variables, addressees and interruption bookkeeping.
+#include <tuple>
+
 #include "test_support.hpp"
 
 namespace dubravka::dialogue::testing {
@@ -137,6 +139,76 @@ TEST(Interruptions, AnArrivalInterruptsAndTheStoryResumesAfterwards) {
   ASSERT_EQ(resumed.size(), 1u);
   EXPECT_EQ(resumed[0].utterance.text, "As I was saying: The walls are almost two kilometres long.");
   EXPECT_EQ(h.engine().variable("Interrupted"), "false");
+}
+
+TEST(Interruptions, AnAnswerCutOffByTheNextQuestionIsNotResumed) {
+  // The next question is answered instead: saying the old answer again after it would be out of place.
+  Harness h(kInterrupts);
+  h.send(EventKind::Arrive, "left");
+  h.send(EventKind::Finished, "", "", "bml1");
+  auto story = h.send(EventKind::Speech, "left", "tell");
+  ASSERT_EQ(story.size(), 1u);
+  auto next = h.send(EventKind::Speech, "left", "tell");
+  ASSERT_EQ(next.size(), 1u);
+  EXPECT_EQ(next[0].bml.priority, BmlPriority::Interrupt);
+  EXPECT_EQ(h.engine().variable("Interrupted"), "false");
+  EXPECT_TRUE(h.send(EventKind::Finished, "", "", next[0].utterance.bml_id).empty());
+}
+
+TEST(Interruptions, ASentenceMostlySaidIsNotSaidAgain) {
+  const std::string script = aiml(R"(
+    <category><d:event on="arrive"/><template d:if="UserNumber == 1">Hello and welcome to Dubrovnik! I am Dubravka. Is this your first time here?</template><template>Welcome!</template></category>
+    <category><d:event on="finished"/><template d:if="Interrupted == true">As I was asking: <d:resume/></template></category>)");
+  // Cut off 1.2 s into its first sentence (five words, about 1.75 s at her pace): resumed from the next.
+  // Cut off 0.3 s into it: that sentence again. Cut off well into its last one: nothing to resume.
+  for (auto [reached, into, resumed] : {std::tuple{std::size_t{0}, 1.2, std::string("As I was asking: I am Dubravka. Is this your first time here?")},
+                                        {std::size_t{0}, 0.3, std::string("As I was asking: Hello and welcome to Dubrovnik! I am Dubravka. Is this your first time here?")},
+                                        {std::size_t{8}, 1.5, std::string()}}) {
+    Harness h(script);
+    auto greeting = h.send(EventKind::Arrive, "left");
+    ASSERT_EQ(greeting.size(), 1u);
+    h.advance(0.5);
+    h.engine().progress(greeting[0].utterance.bml_id, reached, TimePoint{} + from_seconds(0.5));
+    h.advance(into);
+    auto welcome = h.send(EventKind::Arrive, "right");
+    ASSERT_EQ(welcome.size(), 1u);
+    EXPECT_EQ(welcome[0].bml.priority, BmlPriority::Interrupt);
+    auto after = h.send(EventKind::Finished, "", "", welcome[0].utterance.bml_id);
+    EXPECT_EQ(after.empty() ? std::string() : after[0].utterance.text, resumed) << "cut off " << into << " s into word " << reached;
+  }
+}
+
+TEST(Attention, AVisitorAwayWhenANewStateBeginsIsHeardThere) {
+  // He looked away while she greeted him (no question about it there); when the tour begins he is
+  // still away, and the tour's "not interested" question comes then, once.
+  Harness h(aiml(R"(
+    <d:state name="Greeting" initial="true">
+      <category><d:event on="arrive"/><template><d:timer name="answer" after="20s"/>Hello!</template></category>
+      <category><d:event on="timer" name="answer"/><template><d:goto state="Tour"/>Let us go.</template></category>
+    </d:state>
+    <d:state name="Tour">
+      <category><d:event on="attention" value="away"/><template><d:goto state="Choice"/>Seems you are not interested.</template></category>
+    </d:state>
+    <d:state name="Choice"><category><pattern>NO</pattern><template>Carry on.</template></category></d:state>)"));
+  h.send(EventKind::Arrive, "left");
+  EXPECT_TRUE(h.send(EventKind::Attention, "left", "", "away").empty());
+  auto outs = h.wait(20);
+  ASSERT_EQ(outs.size(), 2u);
+  EXPECT_EQ(outs[0].utterance.text, "Let us go.");
+  EXPECT_EQ(outs[1].utterance.text, "Seems you are not interested.");
+  EXPECT_EQ(h.engine().state(), "Choice");
+  // A visitor who speaks is with her: his look away is not asked about when a state begins.
+  Harness spoke(aiml(R"(
+    <d:state name="Greeting" initial="true">
+      <category><d:event on="arrive"/><template>Hello!</template></category>
+      <category><pattern>GO</pattern><template><d:goto state="Tour"/>Let us go.</template></category>
+    </d:state>
+    <d:state name="Tour">
+      <category><d:event on="attention" value="away"/><template>Seems you are not interested.</template></category>
+    </d:state>)"));
+  spoke.send(EventKind::Arrive, "left");
+  spoke.send(EventKind::Attention, "left", "", "away");
+  EXPECT_EQ(spoke.send(EventKind::Speech, "left", "go").size(), 1u);
 }
 
 TEST(Interruptions, ATemplateWithoutWordsCutsNothingOff) {

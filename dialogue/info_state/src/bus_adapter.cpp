@@ -115,6 +115,7 @@ void BusAdapter::dispatch(const Message& m) {
     // A sentence began: "<block>:speech1:w<index>" (the marks the engine's BML puts at sentence starts).
     if (f->kind == "syncPointProgress" && f->id == f->block + ":speech1:start") {
       agent_speaking_[f->block] = true;
+      engine_.progress(f->block, 0, m.origin);
       // Said when its first sample plays: the feedback's origin is the speech's planned start.
       if (auto it = unspoken_.find(f->block); it != unspoken_.end()) {
         bus_.publish(make_message(std::move(it->second), source_, m.origin, clock_));
@@ -124,7 +125,7 @@ void BusAdapter::dispatch(const Message& m) {
     const std::string mark = f->block + ":speech1:w";
     if (f->kind == "syncPointProgress" && f->id.rfind(mark, 0) == 0) {
       try {
-        engine_.progress(f->block, std::stoul(f->id.substr(mark.size())));
+        engine_.progress(f->block, std::stoul(f->id.substr(mark.size())), m.origin);
       } catch (const std::exception&) {
         // a mark of the author's own with another name: not a sentence start
       }

@@ -24,22 +24,33 @@ struct Spoken {
   std::string text;         // what d:resume says again: for a resumed utterance, only the resumed part
   std::string full_text;    // the words of its BML speech, which the realizer's progress counts
   std::size_t reached = 0;  // index of the word starting the last sentence the realizer began to say
+  std::optional<TimePoint> reached_at;  // when that sentence began (its first sample), when reported
+  bool reply = false;       // an answer to a visitor: a newer question replaces it, it is not resumed
 
-  // After an interruption: the sentence that was cut off and all after it. A sentence not yet begun
-  // (reached 0) resumes the whole resumable part.
-  std::string rest() const {
-    if (reached == 0) return text;
+  // After an interruption at `cut`: the sentence that was cut off and all after it. A sentence cut off
+  // once most of it was said (by the time its words take at her pace) counts as said: the rest starts
+  // after it, and "" when that was the last one. A sentence not yet begun resumes the whole part.
+  std::string rest(TimePoint cut) const {
     auto words = split_words(full_text);
     if (reached >= words.size()) return text;
     // The realizer reports every mark it passes, beats on single words too: back to the sentence's start.
     auto ends_sentence = [](const std::string& w) { return !w.empty() && (w.back() == '.' || w.back() == '?' || w.back() == '!'); };
     std::size_t from = reached;
     while (from > 0 && !ends_sentence(words[from - 1])) --from;
-    if (from == 0) return text;
+    // The resumable part is the end of full_text (a resumed utterance also says "As I was saying: ").
+    const std::size_t resumable_from = words.size() - std::min(words.size(), split_words(text).size());
+    if (reached_at) {
+      std::size_t to = reached;
+      while (to < words.size() && !ends_sentence(words[to])) ++to;
+      const double said = to_seconds(cut - *reached_at), takes = kSecondsPerWord * static_cast<double>(to + 1 - from);
+      if (said >= 0.5 * takes) from = to + 1;
+    }
+    if (from <= resumable_from) return text;
     std::string out;
     for (std::size_t i = from; i < words.size(); ++i) out += (out.empty() ? "" : " ") + words[i];
     return out;
   }
+  static constexpr double kSecondsPerWord = 0.35;  // her voice's pace (espeak-ng at 175 words a minute)
 };
 
 struct PendingTimer {
@@ -130,10 +141,12 @@ struct Engine::Impl {
         bool here = e.kind == EventKind::Arrive;
         (e.area == "left" ? left_present : right_present) = here;
         (e.area == "left" ? left_away : right_away) = false;
+        away_heard.erase(e.area);
         break;
       }
       case EventKind::Attention:
         (e.area == "left" ? left_away : right_away) = e.value == "away";
+        if (!reraising) away_heard.erase(e.area);
         break;
       case EventKind::Speech:
         vars["SpeechInput"] = e.text;
@@ -442,6 +455,12 @@ struct Engine::Impl {
     if (e.kind == EventKind::Speech) choice = understand(normalise_input(e.text));
     else choice = choose_event(e);
     if (!choice) return;
+    // The answer to a look away is for everyone looking away; a visitor who speaks is with her anyway.
+    if (e.kind == EventKind::Attention && e.value == "away") {
+      if (left_away) away_heard.insert("left");
+      if (right_away) away_heard.insert("right");
+    }
+    if (e.kind == EventKind::Speech || e.kind == EventKind::Unrecognized) away_heard.insert(e.area);
     answer_ids.clear();
     if (!choice->category->id.empty()) answer_ids.push_back(choice->category->id);
     std::string state_before = state;
@@ -455,6 +474,7 @@ struct Engine::Impl {
     if (e.kind == EventKind::Speech) reset_after_speech();
     if (text.empty() && t.author_bml.empty()) {  // effects only: nothing is cut off
       bind_timers("", {});
+      reraise_attention(e, state_before, outs);
       return;
     }
     auto priority = t.priority.value_or(default_priority(e, !text.empty()));
@@ -462,9 +482,12 @@ struct Engine::Impl {
     if (priority == BmlPriority::Interrupt && !queue.empty()) {
       // Keep what was cut off for d:resume, unless an older interruption still waits or the
       // template moved to another state (then it no longer belongs to the conversation).
-      if (!interrupted && state == state_before) {
+      // An answer cut off by the next question is not resumed: that question is answered instead.
+      const bool superseded = queue.front().reply && (e.kind == EventKind::Speech || e.kind == EventKind::Unrecognized);
+      std::string rest = queue.front().rest(e.time);
+      if (!interrupted && state == state_before && !superseded && !rest.empty()) {
         interrupted = queue.front();
-        interrupted->text = interrupted->rest();
+        interrupted->text = std::move(rest);
         vars["Interrupted"] = "true";
       }
       for (const Spoken& s : queue) cut_off.push_back(s.bml_id);
@@ -484,7 +507,8 @@ struct Engine::Impl {
     out.bml.priority = priority;
     out.bml.xml = build_bml({out.utterance.bml_id, text, addressee, priority, t.author_bml});
     if (!text.empty()) {
-      queue.push_back({out.utterance.bml_id, resumed_text.value_or(text), text, 0});
+      const bool reply = e.kind == EventKind::Speech || e.kind == EventKind::Unrecognized;
+      queue.push_back({out.utterance.bml_id, resumed_text.value_or(text), text, 0, std::nullopt, reply});
       bind_timers(out.utterance.bml_id, cut_off);
       last_text = text;
       that = normalise_input(last_sentence(text));
@@ -495,6 +519,27 @@ struct Engine::Impl {
     }
     if (text.empty()) bind_timers("", cut_off);
     outs.push_back(std::move(out));
+    reraise_attention(e, state_before, outs);
+  }
+
+  // A visitor who looked away while no state had an answer for it is still away when the conversation
+  // reaches a new state: that state hears it as if it happened now (its "not interested" question),
+  // once per look away.
+  void reraise_attention(const InputEvent& cause, const std::string& state_before, std::vector<Output>& outs) {
+    if (state == state_before || reraising) return;
+    for (const char* area : {"left", "right"}) {
+      const bool here = area == std::string_view("left") ? left_present && left_away : right_present && right_away;
+      if (!here || away_heard.count(area)) continue;
+      InputEvent again;
+      again.kind = EventKind::Attention;
+      again.area = area;
+      again.value = "away";
+      again.time = cause.time;
+      reraising = true;
+      run(again, outs);
+      reraising = false;
+      return;
+    }
   }
 
   // While a visitor speaks the timers stand still: a silence is not counted while someone talks.
@@ -548,6 +593,8 @@ struct Engine::Impl {
   std::vector<PendingTimer> timers;
   std::uint64_t timer_order = 0;
   std::optional<TimePoint> held_since;  // timers held while a visitor speaks
+  bool reraising = false;               // running an attention event again for a new state
+  std::set<std::string> away_heard;     // areas whose look away some state answered already
   int bml_count = 0;
   TimePoint now{};
   std::vector<std::string> warnings;
@@ -578,6 +625,18 @@ std::vector<Output> Engine::poll() {
 void Engine::progress(const std::string& bml_id, std::size_t word_index) {
   for (Spoken& s : impl_->queue)
     if (s.bml_id == bml_id) s.reached = std::max(s.reached, word_index);
+}
+
+void Engine::progress(const std::string& bml_id, std::size_t word_index, TimePoint at) {
+  for (Spoken& s : impl_->queue)
+    if (s.bml_id == bml_id && (word_index > s.reached || !s.reached_at)) {
+      s.reached = std::max(s.reached, word_index);
+      // Only a sentence's start times it (a beat's mark inside a sentence is not where it began).
+      const auto words = split_words(s.full_text);
+      const bool starts = word_index == 0 || (word_index < words.size() && !words[word_index - 1].empty() &&
+                                              std::string_view(".?!").find(words[word_index - 1].back()) != std::string_view::npos);
+      if (starts) s.reached_at = at;
+    }
 }
 
 void Engine::hold_timers(bool hold) { impl_->hold_timers(hold, impl_->clock.now()); }

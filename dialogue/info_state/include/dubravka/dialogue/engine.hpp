@@ -66,6 +66,9 @@ class Engine {
   // (its syncPointProgress for the mark "w<index>" that every sentence start carries). An interrupted
   // utterance is resumed from the sentence that was cut off, not from its beginning.
   void progress(const std::string& bml_id, std::size_t word_index);
+  // The same, with when that sentence began (its first sample; index 0: the speech's start): a sentence
+  // cut off once most of it was said is then not said again.
+  void progress(const std::string& bml_id, std::size_t word_index, TimePoint at);
 
   // While a visitor speaks, the script's timers stand still (true); they go on from where they were
   // when the speech ends (false). A timer started by a template that speaks runs from the end of that
