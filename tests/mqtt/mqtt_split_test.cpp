@@ -80,15 +80,16 @@ void expect_same_decisions(const std::string& session, const std::string& bus, c
   std::filesystem::remove_all(dir);
 }
 
+// With the speech timed by the word-timing network (`--timing predicted`): with `exact` timing a line
+// can last up to 81 ms longer in the realizer's own process than in the one-process kiosk, because there
+// espeak-ng (one engine per process) also serves the recognizer's pronunciations and its state then changes
+// the agent's speech (core/espeak_engine.hpp): in welcome_second_visitor her "As I was saying" then
+// starts one step (0.1 s) later split. Split, the realizer's speech no longer depends on the recognizer.
 TEST(MqttSplit, TheBundledSessionThroughSeparateProcessesOnABrokerDecidesAsOneProcess) {
   Broker broker;
-  expect_same_decisions("welcome_second_visitor", broker.url("split-welcome"));
+  expect_same_decisions("welcome_second_visitor", broker.url("split-welcome"), "--timing predicted");
 }
 
-// With the speech timed by the word-timing network: with `exact` timing one line here lasts 81 ms longer
-// in the realizer's own process than in the one-process kiosk, because there espeak-ng (one engine per
-// process) also serves the recognizer's pronunciations and its state then changes the agent's speech
-// (core/espeak_engine.hpp). Split, the realizer's speech no longer depends on what the recognizer did.
 TEST(MqttSplit, TwoVisitorsAndAPasserBehind_OnItsOwnPrivateBroker_DecideAsOneProcess) {
   expect_same_decisions("passer_behind", "", "--timing predicted");
 }
@@ -173,7 +174,7 @@ TEST(MqttSplit, TheDialogueKilledAfterTheGreetingResumesFromItsSavedStateAndGree
   const std::string pub = "mosquitto_pub -h 127.0.0.1 -p " + std::to_string(broker.port()) + " -r -q 1 -t dubravka/" +
                           kiosk + "/dialogue.state -m 'not a state'";
   ASSERT_EQ(std::system(pub.c_str()), 0) << pub;
-  const std::string replay = "replay " + kSessions + "welcome_second_visitor --quick --check --transcript";
+  const std::string replay = "replay " + kSessions + "welcome_second_visitor --quick --check --transcript --timing predicted";
   const auto one = test::run(replay);
   ASSERT_EQ(one.status, 0) << one.output;
   auto split = std::async(std::launch::async, [&] { return test::run(replay + " --split --bus " + bus); });

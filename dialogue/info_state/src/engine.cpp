@@ -99,10 +99,12 @@ struct Engine::Impl : EngineMemory {
         bool here = e.kind == EventKind::Arrive;
         (e.area == "left" ? left_present : right_present) = here;
         (e.area == "left" ? left_away : right_away) = false;
+        away_heard.erase(e.area);
         break;
       }
       case EventKind::Attention:
         (e.area == "left" ? left_away : right_away) = e.value == "away";
+        if (!reraising) away_heard.erase(e.area);
         break;
       case EventKind::Speech:
         vars["SpeechInput"] = e.text;
@@ -411,6 +413,12 @@ struct Engine::Impl : EngineMemory {
     if (e.kind == EventKind::Speech) choice = understand(normalise_input(e.text));
     else choice = choose_event(e);
     if (!choice) return;
+    // The answer to a look away is for everyone looking away; a visitor who speaks is with her anyway.
+    if (e.kind == EventKind::Attention && e.value == "away") {
+      if (left_away) away_heard.insert("left");
+      if (right_away) away_heard.insert("right");
+    }
+    if (e.kind == EventKind::Speech || e.kind == EventKind::Unrecognized) away_heard.insert(e.area);
     answer_ids.clear();
     if (!choice->category->id.empty()) answer_ids.push_back(choice->category->id);
     std::string state_before = state;
@@ -424,6 +432,7 @@ struct Engine::Impl : EngineMemory {
     if (e.kind == EventKind::Speech) reset_after_speech();
     if (text.empty() && t.author_bml.empty()) {  // effects only: nothing is cut off
       bind_timers("", {});
+      reraise_attention(e, state_before, outs);
       return;
     }
     auto priority = t.priority.value_or(default_priority(e, !text.empty()));
@@ -431,9 +440,12 @@ struct Engine::Impl : EngineMemory {
     if (priority == BmlPriority::Interrupt && !queue.empty()) {
       // Keep what was cut off for d:resume, unless an older interruption still waits or the
       // template moved to another state (then it no longer belongs to the conversation).
-      if (!interrupted && state == state_before) {
+      // An answer cut off by the next question is not resumed: that question is answered instead.
+      const bool superseded = queue.front().reply && (e.kind == EventKind::Speech || e.kind == EventKind::Unrecognized);
+      std::string rest = queue.front().rest(e.time);
+      if (!interrupted && state == state_before && !superseded && !rest.empty()) {
         interrupted = queue.front();
-        interrupted->text = interrupted->rest();
+        interrupted->text = std::move(rest);
         vars["Interrupted"] = "true";
       }
       for (const Spoken& s : queue) cut_off.push_back(s.bml_id);
@@ -453,7 +465,8 @@ struct Engine::Impl : EngineMemory {
     out.bml.priority = priority;
     out.bml.xml = build_bml({out.utterance.bml_id, text, addressee, priority, t.author_bml});
     if (!text.empty()) {
-      queue.push_back({out.utterance.bml_id, resumed_text.value_or(text), text, 0});
+      const bool reply = e.kind == EventKind::Speech || e.kind == EventKind::Unrecognized;
+      queue.push_back({out.utterance.bml_id, resumed_text.value_or(text), text, 0, std::nullopt, reply});
       bind_timers(out.utterance.bml_id, cut_off);
       last_text = text;
       that = normalise_input(last_sentence(text));
@@ -464,6 +477,27 @@ struct Engine::Impl : EngineMemory {
     }
     if (text.empty()) bind_timers("", cut_off);
     outs.push_back(std::move(out));
+    reraise_attention(e, state_before, outs);
+  }
+
+  // A visitor who looked away while no state had an answer for it is still away when the conversation
+  // reaches a new state: that state hears it as if it happened now (its "not interested" question),
+  // once per look away.
+  void reraise_attention(const InputEvent& cause, const std::string& state_before, std::vector<Output>& outs) {
+    if (state == state_before || reraising) return;
+    for (const char* area : {"left", "right"}) {
+      const bool here = area == std::string_view("left") ? left_present && left_away : right_present && right_away;
+      if (!here || away_heard.count(area)) continue;
+      InputEvent again;
+      again.kind = EventKind::Attention;
+      again.area = area;
+      again.value = "away";
+      again.time = cause.time;
+      reraising = true;
+      run(again, outs);
+      reraising = false;
+      return;
+    }
   }
 
   // While a visitor speaks the timers stand still: a silence is not counted while someone talks.
@@ -506,6 +540,7 @@ struct Engine::Impl : EngineMemory {
   std::map<std::string, Graphmaster> tries;
   std::optional<std::string> resumed_text;  // set by d:resume in the running template
   std::set<std::string> assigned;     // variables the running template set
+  bool reraising = false;               // running an attention event again for a new state
   std::vector<std::string> warnings;
   Retriever retriever;
   std::vector<std::string> answer_ids;  // of the running template's categories
@@ -534,6 +569,18 @@ std::vector<Output> Engine::poll() {
 void Engine::progress(const std::string& bml_id, std::size_t word_index) {
   for (Spoken& s : impl_->queue)
     if (s.bml_id == bml_id) s.reached = std::max(s.reached, word_index);
+}
+
+void Engine::progress(const std::string& bml_id, std::size_t word_index, TimePoint at) {
+  for (Spoken& s : impl_->queue)
+    if (s.bml_id == bml_id && (word_index > s.reached || !s.reached_at)) {
+      s.reached = std::max(s.reached, word_index);
+      // Only a sentence's start times it (a beat's mark inside a sentence is not where it began).
+      const auto words = split_words(s.full_text);
+      const bool starts = word_index == 0 || (word_index < words.size() && !words[word_index - 1].empty() &&
+                                              std::string_view(".?!").find(words[word_index - 1].back()) != std::string_view::npos);
+      if (starts) s.reached_at = at;
+    }
 }
 
 void Engine::hold_timers(bool hold) { impl_->hold_timers(hold, impl_->clock.now()); }

@@ -1,11 +1,13 @@
 #pragma once
 // What an Engine has learned and still waits for, apart from its script: the part a restarted dialogue
 // must get back to continue as if it had never stopped (engine_state.cpp saves and restores it).
+#include <algorithm>
 #include <cstdint>
 #include <deque>
 #include <map>
 #include <optional>
 #include <random>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -21,22 +23,33 @@ struct Spoken {
   std::string text;         // what d:resume says again: for a resumed utterance, only the resumed part
   std::string full_text;    // the words of its BML speech, which the realizer's progress counts
   std::size_t reached = 0;  // index of the word starting the last sentence the realizer began to say
+  std::optional<TimePoint> reached_at;  // when that sentence began (its first sample), when reported
+  bool reply = false;       // an answer to a visitor: a newer question replaces it, it is not resumed
 
-  // After an interruption: the sentence that was cut off and all after it. A sentence not yet begun
-  // (reached 0) resumes the whole resumable part.
-  std::string rest() const {
-    if (reached == 0) return text;
+  // After an interruption at `cut`: the sentence that was cut off and all after it. A sentence cut off
+  // once most of it was said (by the time its words take at her pace) counts as said: the rest starts
+  // after it, and "" when that was the last one. A sentence not yet begun resumes the whole part.
+  std::string rest(TimePoint cut) const {
     auto words = split_words(full_text);
     if (reached >= words.size()) return text;
     // The realizer reports every mark it passes, beats on single words too: back to the sentence's start.
     auto ends_sentence = [](const std::string& w) { return !w.empty() && (w.back() == '.' || w.back() == '?' || w.back() == '!'); };
     std::size_t from = reached;
     while (from > 0 && !ends_sentence(words[from - 1])) --from;
-    if (from == 0) return text;
+    // The resumable part is the end of full_text (a resumed utterance also says "As I was saying: ").
+    const std::size_t resumable_from = words.size() - std::min(words.size(), split_words(text).size());
+    if (reached_at) {
+      std::size_t to = reached;
+      while (to < words.size() && !ends_sentence(words[to])) ++to;
+      const double said = to_seconds(cut - *reached_at), takes = kSecondsPerWord * static_cast<double>(to + 1 - from);
+      if (said >= 0.5 * takes) from = to + 1;
+    }
+    if (from <= resumable_from) return text;
     std::string out;
     for (std::size_t i = from; i < words.size(); ++i) out += (out.empty() ? "" : " ") + words[i];
     return out;
   }
+  static constexpr double kSecondsPerWord = 0.35;  // her voice's pace (espeak-ng at 175 words a minute)
 };
 
 struct PendingTimer {
@@ -61,6 +74,7 @@ struct EngineMemory {
   std::vector<PendingTimer> timers;
   std::uint64_t timer_order = 0;
   std::optional<TimePoint> held_since;  // timers held while a visitor speaks
+  std::set<std::string> away_heard;     // areas whose look away some state answered already
   int bml_count = 0;
   TimePoint now{};
 };

@@ -13,12 +13,23 @@ namespace {
 constexpr const char* kFormat = "dubravka.dialogue.engine/1";
 
 nlohmann::json spoken_json(const Spoken& s) {
-  return {{"bml_id", s.bml_id}, {"text", s.text}, {"full_text", s.full_text}, {"reached", s.reached}};
+  return {{"bml_id", s.bml_id},
+          {"text", s.text},
+          {"full_text", s.full_text},
+          {"reached", s.reached},
+          {"reached_at_ns", s.reached_at ? nlohmann::json(to_ns(*s.reached_at)) : nlohmann::json()},
+          {"reply", s.reply}};
 }
 
 Spoken spoken_of(const nlohmann::json& j) {
-  return {j.at("bml_id").get<std::string>(), j.at("text").get<std::string>(), j.at("full_text").get<std::string>(),
-          j.at("reached").get<std::size_t>()};
+  Spoken s;
+  s.bml_id = j.at("bml_id").get<std::string>();
+  s.text = j.at("text").get<std::string>();
+  s.full_text = j.at("full_text").get<std::string>();
+  s.reached = j.at("reached").get<std::size_t>();
+  if (!j.at("reached_at_ns").is_null()) s.reached_at = from_ns(j.at("reached_at_ns").get<std::int64_t>());
+  s.reply = j.at("reply").get<bool>();
+  return s;
 }
 
 nlohmann::json script_json(const Script& script) {
@@ -51,6 +62,7 @@ nlohmann::json save_memory(const EngineMemory& m, const Script& script) {
                            {"length_ns", t.length.count()}});
   j["timer_order"] = m.timer_order;
   j["held_since_ns"] = m.held_since ? nlohmann::json(to_ns(*m.held_since)) : nlohmann::json();
+  j["away_heard"] = m.away_heard;
   j["bml_count"] = m.bml_count;
   j["now_ns"] = to_ns(m.now);
   std::ostringstream random;
@@ -92,6 +104,7 @@ EngineMemory restore_memory(const nlohmann::json& j, const Script& script, const
     }
     m.timer_order = j.at("timer_order").get<std::uint64_t>();
     if (!j.at("held_since_ns").is_null()) m.held_since = from_ns(j.at("held_since_ns").get<std::int64_t>());
+    m.away_heard = j.at("away_heard").get<std::set<std::string>>();
     m.bml_count = j.at("bml_count").get<int>();
     m.now = from_ns(j.at("now_ns").get<std::int64_t>());
     std::istringstream random(j.at("random").get<std::string>());
