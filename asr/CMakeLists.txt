@@ -35,6 +35,7 @@ dubravka_module(dubravka_asr
     src/pass_scoring.cpp
     src/pronunciation.cpp
     src/recognizer.cpp
+    src/recognizer_lm.cpp
     src/recognizer_options.cpp
     src/recognizer_support.cpp
     src/session_source.cpp

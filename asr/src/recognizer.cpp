@@ -36,6 +36,7 @@
 #include "dubravka/asr/jsgf.hpp"
 #include "language_model.hpp"
 #include "pass_scoring.hpp"
+#include "recognizer_impl.hpp"
 #include "recognizer_support.hpp"
 #include "speech_likeness.hpp"
 #include "dubravka/asr/pronunciation.hpp"
@@ -69,153 +70,13 @@ void install_logging() {
   });
 }
 
-std::string take_errors() {
+}  // namespace
+
+std::string detail::take_errors() {
   std::string s;
   s.swap(sphinx_errors);
   return s;
 }
-
-// Most HMMs a frame a search keeps (-maxhmmpf): fixed sentences, and the costlier word loops.
-constexpr int kSentenceMaxHmms = 3000;
-constexpr int kWordLoopMaxHmms = 1000;
-
-struct Pass {
-  std::string search;  // pocketsphinx search name
-  double factor = 1.0;
-  const char* label = "closed";
-  int max_hmms = kSentenceMaxHmms;  // -maxhmmpf while this pass is searched
-};
-
-}  // namespace
-
-struct Recognizer::Impl {
-  RecognizerOptions options;
-  ps_decoder_t* ps = nullptr;        // grammars and keywords, searched on the phone loop's scores
-  ps_decoder_t* phone_ps = nullptr;  // the phone loop; computes the senone scores and logs them
-  std::filesystem::path score_dir;   // where phone_ps logs each utterance's senone scores
-  std::filesystem::path model;
-  std::string grammar_name;
-  bool has_grammar = false;
-  std::vector<Pass> passes;
-  std::string kws_search;
-  bool open_vocabulary = false;    // the grammar in force has sentences (a language-model pass)
-  std::set<std::string> anchors;   // words an accepted language-model hypothesis must contain one of
-  std::set<std::string> fixed_sentences;  // the sentences without a wildcard: accepted whole
-  std::vector<CommonWord> general; // common words with a pronunciation (built on first use)
-  bool has_lm = false;
-  int generation = 0;
-  // Each distinct grammar's searches, made once: pocketsphinx 5prealpha never frees what
-  // ps_set_jsgf_string parsed (about 33 KB a grammar), and a kiosk goes back and forth between a few
-  // dialogue states all day (the tour has four). Bounded: past kMaxPrepared the least recently used goes.
-  struct Prepared {
-    std::vector<Pass> passes;
-    std::string kws;
-    std::set<std::string> anchors;
-    std::uint64_t used = 0;
-  };
-  static constexpr std::size_t kMaxPrepared = 8;
-  std::map<std::string, Prepared> prepared;
-  std::string current;  // the key of the grammar in force
-  std::uint64_t uses = 0;
-  std::vector<std::pair<std::string, std::string>> added;
-  std::multimap<std::string, std::string> extra;
-
-  ~Impl() {
-    if (ps) ps_free(ps);
-    if (phone_ps) ps_free(phone_ps);
-    std::error_code ec;
-    if (!score_dir.empty()) std::filesystem::remove_all(score_dir, ec);
-  }
-
-  // The phone loop on the audio itself. A fresh stream (frame numbers from 0) and the whole utterance
-  // at once, so that cepstral mean normalisation uses this utterance alone: every decode is
-  // independent of the ones before. Returns the senone score log of this utterance.
-  std::vector<Segment> run_phone_loop(std::span<const std::int16_t> samples, std::filesystem::path* scores) {
-    std::error_code ec;
-    std::filesystem::create_directories(score_dir, ec);  // again, should a temp cleaner have taken it
-    for (auto& e : std::filesystem::directory_iterator(score_dir, ec)) std::filesystem::remove(e.path(), ec);
-    const double t0 = thread_cpu_seconds();
-    select(phone_ps, "_phone");
-    ps_start_utt(phone_ps);
-    ps_process_raw(phone_ps, samples.data(), samples.size(), FALSE, TRUE);
-    ps_end_utt(phone_ps);
-    if (std::getenv("DUBRAVKA_ASR_DEBUG")) std::fprintf(stderr, "_phone: %.1f ms CPU\n", (thread_cpu_seconds() - t0) * 1e3);
-    scores->clear();
-    for (auto& e : std::filesystem::directory_iterator(score_dir, ec)) *scores = e.path();
-    return segments(phone_ps, "_phone", nullptr);
-  }
-
-  // A grammar, keyword or language-model search over senone scores already computed: the scores are
-  // the same for every search (all senones, one reference), so they are computed once per utterance.
-  // pocketsphinx reads -maxhmmpf from the shared configuration when a search runs, not when it is
-  // created, so the cap of each pass is set here.
-  std::vector<Segment> run(const std::string& search, std::FILE* scores, std::string* hyp_out, int max_hmms = kSentenceMaxHmms) {
-    const double t0 = thread_cpu_seconds();
-    cmd_ln_set_int32_r(ps_get_config(ps), "-maxhmmpf", max_hmms);
-    select(ps, search);
-    std::rewind(scores);
-    ps_decode_senscr(ps, scores);
-    if (std::getenv("DUBRAVKA_ASR_DEBUG")) std::fprintf(stderr, "%s: %.1f ms CPU\n", search.c_str(), (thread_cpu_seconds() - t0) * 1e3);
-    return segments(ps, search, hyp_out);
-  }
-
-  static void select(ps_decoder_t* decoder, const std::string& search) {
-    if (ps_set_search(decoder, search.c_str()) < 0) throw std::runtime_error("pocketsphinx: no search '" + search + "': " + take_errors());
-    ps_start_stream(decoder);
-  }
-
-  static std::vector<Segment> segments(ps_decoder_t* ps, const std::string& search, std::string* hyp_out) {
-    std::vector<Segment> segs;
-    int32 score = 0;
-    const char* hyp = ps_get_hyp(ps, &score);
-    if (hyp_out) *hyp_out = hyp ? hyp : "";
-    if (!hyp) return segs;
-    for (ps_seg_t* s = ps_seg_iter(ps); s; s = ps_seg_next(s)) {
-      Segment g;
-      g.word = ps_seg_word(s);
-      ps_seg_frames(s, &g.start, &g.end);
-      int32 ascr = 0, lscr = 0, lback = 0;
-      ps_seg_prob(s, &ascr, &lscr, &lback);
-      g.ascr = ascr;
-      if (g.end >= g.start) segs.push_back(std::move(g));
-    }
-    if (std::getenv("DUBRAVKA_ASR_DEBUG")) {
-      std::fprintf(stderr, "%s: %s\n  ", search.c_str(), hyp);
-      for (auto& g : segs) std::fprintf(stderr, "[%s %d-%d %.0f] ", g.word.c_str(), g.start, g.end, g.ascr);
-      std::fprintf(stderr, "\n");
-    }
-    return segs;
-  }
-
-  // A known word keeps cmudict's pronunciations and gets the project dictionary's as variants
-  // (British vowels, non-rhotic endings); a word cmudict lacks comes from the project dictionary or,
-  // failing that, from espeak-ng's rules.
-  void add_word(const std::string& word) {
-    std::set<std::string> known;
-    for (int i = 1;; ++i) {
-      char* p = ps_lookup_word(ps, (i == 1 ? word : word + "(" + std::to_string(i) + ")").c_str());
-      if (!p) break;
-      known.insert(p);
-      ckd_free(p);
-    }
-    std::vector<std::string> prons;
-    auto range = extra.equal_range(word);
-    for (auto it = range.first; it != range.second; ++it)
-      if (!known.count(it->second)) prons.push_back(it->second);
-    if (known.empty() && prons.empty()) {
-      std::string guess = guess_pronunciation(word);
-      if (!guess.empty()) prons.push_back(guess);
-    }
-    if (known.empty() && prons.empty()) throw InputError(Diagnostic{"grammar", 0, 0, "no pronunciation for the word '" + word + "'"});
-    std::size_t n = known.size();
-    for (auto& pron : prons) {
-      const std::string name = ++n == 1 ? word : word + "(" + std::to_string(n) + ")";
-      if (ps_add_word(ps, name.c_str(), pron.c_str(), FALSE) < 0)
-        throw InputError(Diagnostic{"grammar", 0, 0, "cannot add '" + word + "' (" + pron + ") to the dictionary: " + take_errors()});
-      added.emplace_back(word, pron);
-    }
-  }
-};
 
 Recognizer::Recognizer(RecognizerOptions options) : impl_(std::make_unique<Impl>()) {
   install_logging();
@@ -294,78 +155,7 @@ bool Recognizer::has_grammar() const { return impl_->has_grammar; }
 const std::string& Recognizer::grammar_name() const { return impl_->grammar_name; }
 std::vector<std::pair<std::string, std::string>> Recognizer::added_words() const { return impl_->added; }
 
-namespace {
 
-// The open-vocabulary pass: a bigram built from the state's sentences and the general model's
-// commonest words (language_model.hpp), as a pocketsphinx n-gram search named `search`.
-void add_language_model(Recognizer::Impl& d, const std::string& search, const std::vector<std::string>& sentences,
-                        const std::filesystem::path& source, std::set<std::string>* anchors) {
-  if (d.general.empty() && d.options.common_words > 0) {
-    for (auto& c : common_words(d.model / "en-us.lm.bin", d.options.common_words)) {
-      char* p = ps_lookup_word(d.ps, c.word.c_str());
-      if (!p) continue;
-      ckd_free(p);
-      d.general.push_back(c);
-    }
-  }
-  std::set<std::string> frequent;
-  for (std::size_t i = 0; i < d.general.size() && static_cast<double>(i) < d.options.lm_anchor_rank; ++i) frequent.insert(d.general[i].word);
-  std::set<std::string> unsayable;  // an example's word that no pronunciation could be found for
-  for (auto& w : sentence_words(sentences)) {
-    try {
-      d.add_word(w);
-    } catch (const InputError&) {
-      unsayable.insert(w);
-      continue;
-    }
-    if (!frequent.count(w)) anchors->insert(w);
-  }
-  std::vector<std::string> sayable = sentences;
-  if (!unsayable.empty())
-    for (auto& s : sayable) s = replace_words(s, unsayable, "*");  // it stays a gap of any words
-  const std::string arpa = build_arpa(sayable, d.general, {d.options.lm_script_bigram, d.options.lm_script_unigram});
-  if (const char* dump = std::getenv("DUBRAVKA_ASR_LM_DUMP")) std::ofstream(dump) << arpa;
-  char tmpl[] = "/tmp/dubravka_lm_XXXXXX";
-  const int fd = mkstemp(tmpl);
-  if (fd < 0) throw std::runtime_error("cannot create a temporary language-model file");
-  close(fd);
-  {
-    std::ofstream out(tmpl);
-    out << arpa;
-  }
-  cmd_ln_set_float_r(ps_get_config(d.ps), "-wip", d.options.lm_wip);
-  cmd_ln_set_float_r(ps_get_config(d.ps), "-lw", d.options.lm_weight);
-  // The words heard are the second (flat-lexicon) pass's, which weighs the language model by -fwdflatlw
-  // (pocketsphinx scales the first pass's scores by fwdflatlw / lw): that is the weight that counts.
-  cmd_ln_set_float_r(ps_get_config(d.ps), "-fwdflatlw", d.options.lm_flat_weight);
-  const int rc = ps_set_lm_file(d.ps, search.c_str(), tmpl);
-  cmd_ln_set_float_r(ps_get_config(d.ps), "-lw", 6.5);  // the grammars' default
-  std::filesystem::remove(tmpl);
-  if (rc < 0) throw InputError(Diagnostic{source, 0, 0, "pocketsphinx refused the language model: " + take_errors()});
-}
-
-}  // namespace
-
-namespace {
-
-// What ps_set_jsgf_string does, and then frees the parsed grammar: Debian's pocketsphinx
-// (0.8+5prealpha) never does (upstream fixed it later), about 33 KB lost per grammar.
-int set_jsgf(ps_decoder_t* ps, const std::string& name, const std::string& text) {
-  jsgf_t* jsgf = jsgf_parse_string(text.c_str(), nullptr);
-  if (!jsgf) return -1;
-  int result = -1;
-  if (jsgf_rule_t* rule = jsgf_get_public_rule(jsgf)) {
-    fsg_model_t* fsg = jsgf_build_fsg(jsgf, rule, ps_get_logmath(ps), cmd_ln_float32_r(ps_get_config(ps), "-lw"));
-    if (fsg) {
-      result = ps_set_fsg(ps, name.c_str(), fsg);  // the search keeps its own reference
-      fsg_model_free(fsg);
-    }
-  }
-  jsgf_grammar_free(jsgf);
-  return result;
-}
-
-}  // namespace
 
 void Recognizer::set_grammar(const RecognitionGrammar& grammar) {
   auto& d = *impl_;
@@ -582,9 +372,9 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
   };
   std::vector<Scored> scored;
   scored.reserve(d.passes.size());
-  for (auto& pass : d.passes) {
-    std::string hyp;
-    Scored x{&pass, d.run(pass.search, scores.get(), &hyp, pass.max_hmms), {}, false};
+  // Scores a search's segments and decides whether its hypothesis passes the tests.
+  auto judge = [&](Scored& x) {
+    const Pass& pass = *x.pass;
     // A sentence start laid over audio in the middle of an utterance ("<s> 103-112 18242") comes out of
     // the n-gram search with its language score taken from the acoustic one: a positive acoustic score,
     // which no path has. Scored as fitting that audio only as well as the utterance test allows, so it
@@ -597,7 +387,7 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
       g.ascr = phone - d.options.max_utterance_llr * (g.end - g.start + 1);
     }
     x.score = score_pass(x.segs, phone_frame, sounding);
-    if (x.score.words.empty()) continue;
+    if (x.score.words.empty()) return;
     const bool lm = std::string_view(pass.label) == "lm";
     const PassScore& sc = x.score;
     // The language model's words must hold an uncommon script word, or be one of the script's
@@ -612,6 +402,39 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
     const double left_out = lm ? d.options.lm_max_speech_left_out : d.options.max_speech_left_out;
     x.accept = sc.utterance_llr <= d.options.max_utterance_llr * pass.factor && sc.worst_word_llr <= d.options.max_word_llr * pass.factor &&
                sc.whole_llr <= d.options.max_whole_llr * pass.factor && sc.speech_left_out <= left_out && anchored;
+  };
+  auto has_anchor = [&](const std::string& text) {
+    std::istringstream in(text);
+    for (std::string w; in >> w;)
+      if (d.anchors.count(w)) return true;
+    return d.fixed_sentences.count(text) > 0;
+  };
+  for (auto& pass : d.passes) {
+    std::string hyp;
+    Scored x{&pass, d.run(pass.search, scores.get(), &hyp, pass.max_hmms), {}, false};
+    judge(x);
+    const bool lm = std::string_view(pass.label) == "lm";
+    // The language model's best path refused (most often: right but for the one uncommon word, "how
+    // old is the so"): its lattice's other word sequences that hold an anchor, best first, each aligned
+    // on the audio and put to the same tests; the first that passes is what the model heard.
+    // Not when a fixed sentence passed: another reading would only refuse it ("what is the pile gate"
+    // lost to "what is the pile the i").
+    const bool sentence_heard = std::any_of(scored.begin(), scored.end(), [](const Scored& s) { return s.accept; });
+    if (lm && !x.accept && !sentence_heard && d.options.lm_alternatives > 0) {
+      std::size_t tried = 0;
+      for (auto& alt : lm_nbest(d, static_cast<std::size_t>(d.options.lm_nbest), static_cast<int>(d.options.lm_nbest_paths))) {
+        if (alt == x.score.text || !has_anchor(alt)) continue;
+        if (tried++ >= static_cast<std::size_t>(d.options.lm_alternatives)) break;
+        Scored y{&pass, align_words(d, alt, scores.get()), {}, false};
+        judge(y);
+        if (y.accept) {
+          out.alternatives.push_back(x.score.text);
+          x = std::move(y);
+          break;
+        }
+      }
+    }
+    if (x.score.words.empty()) continue;
     scored.push_back(std::move(x));
     if (scored.back().accept && !d.open_vocabulary && !d.options.try_every_pass) break;
   }

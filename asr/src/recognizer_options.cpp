@@ -18,7 +18,9 @@ std::map<std::string, double*> known_options(RecognizerOptions& o) {
           {"whole", &o.max_whole_llr},               {"utt", &o.max_utterance_llr},
           {"word", &o.max_word_llr},                 {"open_factor", &o.open_factor},
           {"closed_extra_words", &o.closed_extra_words}, {"rejected_extra_words", &o.rejected_extra_words},
-          {"lm_anchor_rank", &o.lm_anchor_rank},         {"lm_flat_weight", &o.lm_flat_weight}};
+          {"lm_anchor_rank", &o.lm_anchor_rank},         {"lm_flat_weight", &o.lm_flat_weight},
+          {"lm_alternatives", &o.lm_alternatives},       {"lm_nbest", &o.lm_nbest},
+          {"lm_nbest_paths", &o.lm_nbest_paths}};
 }
 
 }  // namespace

@@ -59,7 +59,13 @@ struct RecognizerOptions {
   // A language-model hypothesis needs this SpeechLikeness::hiss_fraction: generated buzzes and door
   // thumps have none, nearly every spoken question some (16 of 384 author-half items had none).
   double lm_min_hiss_fraction = 0.01;
-  double lm_max_hmms = 1000;            // -maxhmmpf while the language model is searched
+  double lm_max_hmms = 1000;
+  // When the language model's best path fails its tests: up to `lm_alternatives` other word sequences
+  // of its lattice that hold an anchor (of the first `lm_nbest` distinct ones, `lm_nbest_paths` paths
+  // looked at) are aligned on the audio and tested; the first that passes is heard. 0 = off.
+  double lm_alternatives = 3;
+  double lm_nbest = 20;
+  double lm_nbest_paths = 200;            // -maxhmmpf while the language model is searched
   // A fixed sentence accepted in an open-vocabulary state is refused when the language model's
   // hypothesis (other words) fits the whole utterance better than it fits, less this margin (per frame):
   // "how long are the city walls" for "how tall are the city walls", "what is the pile gate" for "what
@@ -124,6 +130,7 @@ struct Decoded {
   double hiss_fraction = 0.0;
   bool non_speech = false;              // rejected before decoding as not speech
   std::vector<DecodeAttempt> attempts;  // the grammar passes tried, in order
+  std::vector<std::string> alternatives;  // other readings of the utterance, best first (see lm_alternatives)
   double audio_seconds = 0.0;
   double cpu_seconds = 0.0;             // CPU spent decoding (both decoder threads)
 };
