@@ -39,7 +39,7 @@ class SpokenHearing {
  public:
   SpokenHearing(std::filesystem::path script, realizer::speech::Voice voice, const EvalArgs& args)
       : script_(std::move(script)), voice_(std::move(voice)), quiet_(args.quiet), decisions_(args.decisions), recognizer_(args.recognizer) {}
-  std::optional<std::string> operator()(const std::string& question, const dialogue::Engine& engine) {
+  std::optional<dialogue::HeardText> operator()(const std::string& question, const dialogue::Engine& engine) {
     const realizer::speech::Synthesis said = realizer::speech::Tts::instance().say(question, voice_);
     realizer::speech::AudioBuffer audio = realizer::speech::resample({said.sample_rate, said.samples}, 16000);
     std::vector<std::int16_t> padded(8000, 0);
@@ -52,7 +52,7 @@ class SpokenHearing {
     if (!quiet_ && decisions_)
       for (auto& d : heard.decisions) std::printf("    %s\n", d.c_str());
     if (heard.text.empty()) return std::nullopt;
-    return heard.text;
+    return dialogue::HeardText(heard.text, heard.alternatives);
   }
 
  private:

@@ -319,6 +319,7 @@ struct AsrPipeline::Impl {
       r.duration = duration;
       r.confidence = d.confidence;
       r.grammar = d.grammar;
+      r.alternatives = d.alternatives;
       publish(std::move(r), u.start);
     } else if (d.non_speech) {
       // A cough, a door, a tone: nobody said anything, so the dialogue hears nothing (no "sorry?"),

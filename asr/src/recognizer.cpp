@@ -416,22 +416,21 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
     const bool lm = std::string_view(pass.label) == "lm";
     // The language model's best path refused (most often: right but for the one uncommon word, "how
     // old is the so"): its lattice's other word sequences that hold an anchor, best first, each aligned
-    // on the audio and put to the same tests; the first that passes is what the model heard.
+    // on the audio and put to the same tests; the first that passes is what the model heard, the
+    // others that pass go on the bus as alternatives (the dialogue may prefer one it understands).
     // Not when a fixed sentence passed: another reading would only refuse it ("what is the pile gate"
     // lost to "what is the pile the i").
     const bool sentence_heard = std::any_of(scored.begin(), scored.end(), [](const Scored& s) { return s.accept; });
-    if (lm && !x.accept && !sentence_heard && d.options.lm_alternatives > 0) {
+    if (lm && (!x.accept || d.options.lm_alternatives_always) && !sentence_heard && d.options.lm_alternatives > 0) {
       std::size_t tried = 0;
       for (auto& alt : lm_nbest(d, static_cast<std::size_t>(d.options.lm_nbest), static_cast<int>(d.options.lm_nbest_paths))) {
         if (alt == x.score.text || !has_anchor(alt)) continue;
         if (tried++ >= static_cast<std::size_t>(d.options.lm_alternatives)) break;
         Scored y{&pass, align_words(d, alt, scores.get()), {}, false};
         judge(y);
-        if (y.accept) {
-          out.alternatives.push_back(x.score.text);
-          x = std::move(y);
-          break;
-        }
+        if (!y.accept) continue;
+        if (x.accept) out.alternatives.push_back(y.score.text);
+        else x = std::move(y);
       }
     }
     if (x.score.words.empty()) continue;

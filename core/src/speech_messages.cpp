@@ -24,6 +24,7 @@ void from_json(const nlohmann::json& j, RecognizedWord& w) {
 void to_json(nlohmann::json& j, const SpeechRecognized& r) {
   j = {{"area", r.area},         {"text", r.text},           {"words", r.words},
        {"duration", r.duration}, {"confidence", r.confidence}, {"grammar", r.grammar}};
+  if (!r.alternatives.empty()) j["alternatives"] = r.alternatives;
 }
 void from_json(const nlohmann::json& j, SpeechRecognized& r) {
   j.at("area").get_to(r.area);
@@ -32,6 +33,7 @@ void from_json(const nlohmann::json& j, SpeechRecognized& r) {
   r.duration = j.value("duration", 0.0);
   r.confidence = j.value("confidence", 0.0);
   r.grammar = j.value("grammar", "");
+  r.alternatives = j.value("alternatives", std::vector<std::string>{});
 }
 
 void to_json(nlohmann::json& j, const SpeechUnrecognized& u) {

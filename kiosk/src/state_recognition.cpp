@@ -37,6 +37,7 @@ std::string describe(const asr::Decoded& d) {
     std::snprintf(buf, sizeof buf, "%.1f/%.1f/%.1f %.2fs", a.utterance_llr, a.worst_word_llr, a.whole_llr, a.speech_left_out);
     out += " | " + a.pass + " '" + a.text + "' " + buf + (a.accepted ? " accepted" : " rejected");
   }
+  for (auto& a : d.alternatives) out += " | or '" + a + "'";
   return out;
 }
 
@@ -116,6 +117,7 @@ Heard StateHearing::hear(std::span<const std::int16_t> samples_16k) {
     h.decisions.push_back(describe(d));
     if (!d.recognized) continue;
     ++h.recognized;
+    h.alternatives = h.recognized == 1 ? d.alternatives : std::vector<std::string>{};
     h.text += (h.text.empty() ? "" : " ") + d.text;
     h.words.insert(h.words.end(), d.words.begin(), d.words.end());
   }

@@ -90,6 +90,7 @@ void BusAdapter::dispatch(const Message& m) {
     e.kind = EventKind::Speech;
     e.area = r->area;
     e.text = r->text;
+    e.alternatives = r->alternatives;
     result_for(r->area);
     handle(e);
   } else if (const auto* u = m.get<SpeechUnrecognized>()) {

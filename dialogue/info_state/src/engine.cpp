@@ -240,6 +240,34 @@ struct Engine::Impl {
     return choice;
   }
 
+  // How surely the engine would answer these words with a category of its own: 1 for a pattern that
+  // is not broad, the retrieval's confidence when it places a broad match, nothing when only a broad
+  // pattern or a request to say it again answers. Changes nothing (unlike understand).
+  std::optional<double> understood(const std::vector<std::string>& input) const {
+    auto choice = choose_speech(input);
+    if (!choice) return std::nullopt;
+    auto routing = retriever.reroute(static_cast<std::size_t>(choice->category - script->categories.data()), input,
+                                     state, that, topic_words());
+    if (routing.confidence && !routing.category) return std::nullopt;
+    const Category& c = routing.category ? script->categories[*routing.category] : *choice->category;
+    if (c.id == "clarify" || retriever.is_broad(c)) return std::nullopt;
+    return routing.confidence.value_or(1.0);
+  }
+
+  // The recognizer's reading of an utterance when the engine understands it; else the alternative it
+  // understands most surely (the first of equals: they come best first).
+  std::string reading(const InputEvent& e) const {
+    if (e.alternatives.empty() || understood(normalise_input(e.text))) return e.text;
+    const std::string* best = &e.text;
+    double surest = -1;
+    for (auto& a : e.alternatives)
+      if (auto sure = understood(normalise_input(a)); sure && *sure > surest) {
+        surest = *sure;
+        best = &a;
+      }
+    return *best;
+  }
+
   std::optional<Choice> choose_event(const InputEvent& e) const {
     const std::vector<std::size_t>* scopes[2] = {nullptr, &script->global_categories};
     if (auto* st = script->find_state(state)) scopes[0] = &st->categories;
@@ -565,6 +593,12 @@ Engine::~Engine() = default;
 
 std::vector<Output> Engine::handle(const InputEvent& event) {
   auto outs = poll();
+  if (event.kind == EventKind::Speech && !event.alternatives.empty()) {
+    InputEvent chosen = event;
+    chosen.text = impl_->reading(event);
+    impl_->run(chosen, outs);
+    return outs;
+  }
   impl_->run(event, outs);
   return outs;
 }

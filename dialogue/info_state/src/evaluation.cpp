@@ -44,7 +44,7 @@ const char* to_string(Verdict v) {
   return "?";
 }
 
-std::optional<std::string> hear_typed(const std::string& question, const Engine&) { return question; }
+std::optional<HeardText> hear_typed(const std::string& question, const Engine&) { return HeardText(question); }
 
 namespace {
 
@@ -64,11 +64,12 @@ Judged ask(const std::shared_ptr<const Script>& script, const CorpusQuestion& q,
   TimePoint start{};
   VirtualClock clock(start);
   Engine engine(script, clock);
-  auto at = [&](double s, EventKind kind, std::string text) {
+  auto at = [&](double s, EventKind kind, std::string text, std::vector<std::string> alternatives = {}) {
     InputEvent e;
     e.kind = kind;
     e.area = "left";
     e.text = std::move(text);
+    e.alternatives = std::move(alternatives);
     e.time = start + from_seconds(s);
     clock.set(e.time);
     return engine.handle(e);
@@ -77,13 +78,14 @@ Judged ask(const std::shared_ptr<const Script>& script, const CorpusQuestion& q,
   at(3, EventKind::Speech, "yes");
   Judged j;
   j.question = q;
-  j.heard = hear(q.question, engine);
+  const std::optional<HeardText> heard = hear(q.question, engine);
+  if (heard) j.heard = heard->text;
   if (!j.heard) {
     auto outs = at(6, EventKind::Unrecognized, "");
     for (auto& o : outs) j.reply += (j.reply.empty() ? "" : " ") + o.utterance.text;
     j.answer_ids = {kClarifyId};
   } else {
-    for (auto& o : at(6, EventKind::Speech, *j.heard)) {
+    for (auto& o : at(6, EventKind::Speech, *j.heard, heard->alternatives)) {
       j.reply += (j.reply.empty() ? "" : " ") + o.utterance.text;
       j.answer_ids.insert(j.answer_ids.end(), o.answer_ids.begin(), o.answer_ids.end());
       if (o.confidence) j.confidence = o.confidence;

@@ -65,7 +65,8 @@ struct RecognizerOptions {
   // looked at) are aligned on the audio and tested; the first that passes is heard. 0 = off.
   double lm_alternatives = 3;
   double lm_nbest = 20;
-  double lm_nbest_paths = 200;            // -maxhmmpf while the language model is searched
+  double lm_nbest_paths = 200;
+  double lm_alternatives_always = 0;  // non-zero: look for alternatives when the best path passes too            // -maxhmmpf while the language model is searched
   // A fixed sentence accepted in an open-vocabulary state is refused when the language model's
   // hypothesis (other words) fits the whole utterance better than it fits, less this margin (per frame):
   // "how long are the city walls" for "how tall are the city walls", "what is the pile gate" for "what

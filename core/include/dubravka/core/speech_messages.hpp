@@ -39,6 +39,10 @@ struct SpeechRecognized {
   double duration = 0.0;     // seconds of speech
   double confidence = 0.0;   // 0..1
   std::string grammar;       // name of the grammar / dialogue state it was decoded against
+  // Other readings of the same utterance that passed the recognizer's tests, best first (the
+  // language model's N-best; in the JSON only when there are some). The dialogue may take one it
+  // understands better than `text`; the recognizer knows nothing of what the words mean.
+  std::vector<std::string> alternatives;
 };
 void to_json(nlohmann::json& j, const SpeechRecognized& r);
 void from_json(const nlohmann::json& j, SpeechRecognized& r);

@@ -24,6 +24,8 @@ RecognitionGrammar state_recognition(const std::filesystem::path& script, const 
 struct Heard {
   std::string text;                   // the recognized utterances' words, joined; "" when none
   std::vector<RecognizedWord> words;  // with per-word confidences
+  // Other readings that passed the recognizer's tests (one utterance heard: its alternatives).
+  std::vector<std::string> alternatives;
   int utterances = 0;                 // found by the endpointer
   int recognized = 0;
   // Per utterance, how it was decided: each pass tried ("lm 'where is it' 41.2/97.0/35.3 0.10 s

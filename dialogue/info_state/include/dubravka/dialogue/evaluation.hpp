@@ -33,9 +33,15 @@ inline constexpr const char* kClarifyId = "clarify";
 enum class Verdict { Appropriate, Clarification, Wrong };
 const char* to_string(Verdict v);
 
+// What the engine gets for a question: the words, and the recognizer's other readings (spoken).
+struct HeardText {
+  HeardText(std::string words = {}, std::vector<std::string> others = {}) : text(std::move(words)), alternatives(std::move(others)) {}
+  std::string text;
+  std::vector<std::string> alternatives;
+};
 // What the engine gets for a question in the current conversation (the engine's state at hand).
-using Hearing = std::function<std::optional<std::string>(const std::string& question, const Engine& engine)>;
-std::optional<std::string> hear_typed(const std::string& question, const Engine& engine);
+using Hearing = std::function<std::optional<HeardText>(const std::string& question, const Engine& engine)>;
+std::optional<HeardText> hear_typed(const std::string& question, const Engine& engine);
 
 struct Judged {
   CorpusQuestion question;

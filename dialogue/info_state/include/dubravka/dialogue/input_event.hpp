@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -27,6 +28,9 @@ struct InputEvent {
   EventKind kind = EventKind::Speech;
   std::string area;   // "left", "right" or "" when it concerns nobody in particular
   std::string text;   // Speech only
+  // Speech: the recognizer's other readings of the utterance, best first; the engine takes the first
+  // it understands when it does not understand `text` (SpeechRecognized::alternatives).
+  std::vector<std::string> alternatives;
   std::string value;  // Attention: "away"/"toward"; Timer: timer name; Finished: BML id
   TimePoint time{};  // when it happened, on the engine's clock (script timers start from it)
 };
