@@ -4,6 +4,7 @@
 
 #include <malloc.h>
 
+#include <algorithm>
 #include <set>
 #include <sstream>
 
@@ -156,4 +157,26 @@ TEST(OpenVocabulary, TheLanguageModelsWordsLieOnTheUtterancesFrames) {
     EXPECT_TRUE(a.accepted) << a.text << " " << a.utterance_llr << "/" << a.worst_word_llr << "/" << a.whole_llr;
   }
   EXPECT_TRUE(seen) << "the language model is searched on every utterance of an open-vocabulary state";
+}
+
+// The language model's lattice read back: its other readings that hold a script word are aligned on
+// the audio and tested; those that pass go on as alternatives for the dialogue to choose from ("how
+// old is this town" heard as "how old is the stone", the right words second). Without it, none.
+TEST(OpenVocabulary, TheLanguageModelsOtherReadingsGoOnAsAlternatives) {
+  RecognizerOptions off;
+  off.lm_alternatives = 0;
+  Listener with({}, RecognizerOptions{}), without({}, off);
+  with.set_grammar(kiosk::state_recognition(kScript, "Tour"));
+  without.set_grammar(kiosk::state_recognition(kScript, "Tour"));
+  const Samples audio = question("how old is this town");
+  const auto a = with.listen(audio), b = without.listen(audio);
+  ASSERT_EQ(a.size(), 1u);
+  ASSERT_EQ(b.size(), 1u);
+  ASSERT_TRUE(a[0].recognized);
+  EXPECT_EQ(a[0].text, b[0].text) << "the best reading that passes is heard either way";
+  const auto& alts = a[0].alternatives;
+  EXPECT_NE(std::find(alts.begin(), alts.end(), "how old is this town"), alts.end()) << ::testing::PrintToString(alts);
+  EXPECT_LE(alts.size(), 3u);
+  for (auto& x : alts) EXPECT_NE(x, a[0].text);
+  EXPECT_TRUE(b[0].alternatives.empty());
 }

@@ -25,6 +25,29 @@ TEST(RobustMatching, ExamplesRouteFreePhrasingsToTheirCategory) {
   EXPECT_EQ(h.say("where is a good pizza place"), "pardon?");
 }
 
+// Spoken input may carry the recognizer's other readings (best first): when the engine does not
+// understand the best one, it takes the one it understands most surely; a reading it understands
+// stands, and a reading that a pattern holds only through its wildcard ("pardon *") counts for little.
+TEST(RobustMatching, TheEngineTakesTheReadingItUnderstandsAmongTheRecognizers) {
+  Harness h(aiml(kCatchAll + R"(
+    <category><pattern>PARDON *</pattern><template>I said it</template></category>
+    <category d:id="walls.height"><pattern>HOW HIGH ARE THE WALLS</pattern><d:example>are the walls high</d:example><template>25 metres</template></category>
+    <category d:id="walls.length"><pattern>HOW LONG ARE THE WALLS</pattern><template>two kilometres</template></category>)"));
+  auto say = [&](const std::string& text, std::vector<std::string> alternatives) {
+    InputEvent e;
+    e.kind = EventKind::Speech;
+    e.area = "left";
+    e.text = text;
+    e.alternatives = std::move(alternatives);
+    auto outs = h.engine().handle(e);
+    return outs.empty() ? std::string() : outs.back().utterance.text;
+  };
+  EXPECT_EQ(say("are the walls really car i", {}), "pardon?");
+  EXPECT_EQ(say("are the walls really car i", {"pardon walls really hi", "are the walls really high"}), "25 metres");
+  EXPECT_EQ(say("how long are the walls", {"are the walls really high"}), "two kilometres") << "the best reading is understood";
+  EXPECT_EQ(say("and the car i", {"and car i"}), "pardon?") << "no reading understood: the catch-all asks";
+}
+
 TEST(RobustMatching, SynonymsAndStemmingJoinDifferentWords) {
   std::string script = aiml(kCatchAll + R"(
     <d:synonyms>cable car, gondola</d:synonyms>

@@ -240,8 +240,8 @@ struct Engine::Impl {
     return choice;
   }
 
-  // How surely the engine would answer these words with a category of its own: 1 for a pattern that
-  // is not broad, the retrieval's confidence when it places a broad match, nothing when only a broad
+  // How surely the engine would answer these words with a category of its own: for a pattern that is
+  // not broad, the share of the words it holds; the retrieval's confidence when it places a broad match, nothing when only a broad
   // pattern or a request to say it again answers. Changes nothing (unlike understand).
   std::optional<double> understood(const std::vector<std::string>& input) const {
     auto choice = choose_speech(input);
@@ -251,7 +251,12 @@ struct Engine::Impl {
     if (routing.confidence && !routing.category) return std::nullopt;
     const Category& c = routing.category ? script->categories[*routing.category] : *choice->category;
     if (c.id == "clarify" || retriever.is_broad(c)) return std::nullopt;
-    return routing.confidence.value_or(1.0);
+    if (routing.confidence) return routing.confidence;
+    // A pattern: as sure as the share of the words its fixed words matched ("pardon walls really hi"
+    // holds little of PARDON *).
+    std::size_t loose = 0;
+    for (auto& star : choice->captures.stars) loose += split_words(star).size();
+    return input.empty() ? 0.0 : 1.0 - static_cast<double>(std::min(loose, input.size())) / static_cast<double>(input.size());
   }
 
   // The recognizer's reading of an utterance when the engine understands it; else the alternative it

@@ -59,14 +59,17 @@ struct RecognizerOptions {
   // A language-model hypothesis needs this SpeechLikeness::hiss_fraction: generated buzzes and door
   // thumps have none, nearly every spoken question some (16 of 384 author-half items had none).
   double lm_min_hiss_fraction = 0.01;
-  double lm_max_hmms = 1000;
-  // When the language model's best path fails its tests: up to `lm_alternatives` other word sequences
-  // of its lattice that hold an anchor (of the first `lm_nbest` distinct ones, `lm_nbest_paths` paths
-  // looked at) are aligned on the audio and tested; the first that passes is heard. 0 = off.
+  double lm_max_hmms = 1000;            // -maxhmmpf while the language model is searched
+  // The language model's lattice read back (N-best): up to `lm_alternatives` other word sequences that
+  // hold an anchor (of its first `lm_nbest` distinct ones, `lm_nbest_paths` paths looked at) are
+  // aligned on the audio and put to the same tests. When the best path fails, the first that passes
+  // is heard; the others that pass are Decoded::alternatives (the dialogue may prefer one). Not when a
+  // fixed sentence passed. 0 = off. Author half, en-us: 3 gave 75.0 / 16.1 / 8.9 %, 5: 74.4 / 14.3 / 11.3 %.
   double lm_alternatives = 3;
   double lm_nbest = 20;
   double lm_nbest_paths = 200;
-  double lm_alternatives_always = 0;  // non-zero: look for alternatives when the best path passes too            // -maxhmmpf while the language model is searched
+  // Non-zero: look for them when the best path passes too (0: author 72.0 / 19.0 / 8.9 %).
+  double lm_alternatives_always = 1;
   // A fixed sentence accepted in an open-vocabulary state is refused when the language model's
   // hypothesis (other words) fits the whole utterance better than it fits, less this margin (per frame):
   // "how long are the city walls" for "how tall are the city walls", "what is the pile gate" for "what
