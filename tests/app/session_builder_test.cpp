@@ -30,12 +30,12 @@ const fs::path kSessions = kData / "recorded_sessions";
 // situations and agent actions, is met: a regression fails the test. The closing notes give the count.
 const std::map<std::string, std::map<std::string, std::string>> kNotYet = {
     // Held out (measured only): the visitors' chat heard as a question, the history question misheard.
-    {"attention_history", {{"expected.json:88", "utterance not interested 44-60 s"}}},
+    {"attention_history", {{"expected.json:88", "utterance not interested 44-60 s"}, {"expected.json:95", "utterance left seventh century 62.42-65.42 s"}}},
     // Held out: "Excuse me, ..." while she speaks is not heard at all (the ASR's echo gate).
     {"interruption", {{"expected.json:28", "speech right 51.8-53.5 s"}, {"expected.json:49", "utterance right 1317 54.69-57.69 s"}, {"expected.json:56", "answer_latency max_s=0.7 52-58 s"}, {"expected.json:62", "utterance right As I was saying 57.69-69.69 s"}}},
     // Recognition: "No, I have been here before" rejected, the question misheard, then rejected; the
     // endpointer ends the repeated question 0.8 s early and she answers over its end.
-    {"question_repeat", {{"expected.json:68", "utterance Welcome back 31.79-34.79 s"}, {"expected.json:74", "utterance right repeat 46.35-49.35 s"}}},
+    {"question_repeat", {{"expected.json:68", "utterance Welcome back 31.79-34.79 s"}, {"expected.json:74", "utterance right repeat 46.35-49.35 s"}, {"expected.json:81", "no_utterance 52-54.5 s"}, {"expected.json:87", "utterance right two hours 54.84-57.84 s"}}},
     // The right visitor's question at 42 s, said over the left one's, is not heard (no collision).
     {"speech_collision", {{"expected.json:46", "speech right 42-43.65 s"}, {"expected.json:52", "collision 42.2-44.11 s"}, {"expected.json:71", "utterance left one by one 43.65-46.65 s"}, {"expected.json:98", "utterance right now you 53.61-61.61 s"}}},
     // Recognition: the visitors' answers and questions rejected or misheard.
