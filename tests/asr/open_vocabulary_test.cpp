@@ -163,9 +163,10 @@ TEST(OpenVocabulary, TheLanguageModelsWordsLieOnTheUtterancesFrames) {
 // the audio and tested; those that pass go on as alternatives for the dialogue to choose from ("how
 // old is this town" heard as "how old is the stone", the right words second). Without it, none.
 TEST(OpenVocabulary, TheLanguageModelsOtherReadingsGoOnAsAlternatives) {
-  RecognizerOptions off;
+  RecognizerOptions on, off;
+  on.lm_alternatives = 3;  // off by default (asr/README.md)
   off.lm_alternatives = 0;
-  Listener with({}, RecognizerOptions{}), without({}, off);
+  Listener with({}, on), without({}, off);
   with.set_grammar(kiosk::state_recognition(kScript, "Tour"));
   without.set_grammar(kiosk::state_recognition(kScript, "Tour"));
   const Samples audio = question("how old is this town");

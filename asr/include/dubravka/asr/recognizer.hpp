@@ -64,8 +64,10 @@ struct RecognizerOptions {
   // hold an anchor (of its first `lm_nbest` distinct ones, `lm_nbest_paths` paths looked at) are
   // aligned on the audio and put to the same tests. When the best path fails, the first that passes
   // is heard; the others that pass are Decoded::alternatives (the dialogue may prefer one). Not when a
-  // fixed sentence passed. 0 = off. Author half, en-us: 3 gave 75.0 / 16.1 / 8.9 %, 5: 74.4 / 14.3 / 11.3 %.
-  double lm_alternatives = 3;
+  // fixed sentence passed. 0 = off (the default): author half, en-us, 3 gave 75.0 / 16.1 / 8.9 % (off:
+  // 66.7 / 25.6 / 7.7), but wrong answers rose past 8 % there and on the held-out half (58.5 / 28.2 /
+  // 13.3 % against 53.3 / 38.5 / 8.2; out of scope answered 13.3 % against 6.7): see asr/README.md.
+  double lm_alternatives = 0;
   double lm_nbest = 20;
   double lm_nbest_paths = 200;
   // Non-zero: look for them when the best path passes too (0: author 72.0 / 19.0 / 8.9 %).
