@@ -133,5 +133,7 @@ TEST(RecognizerOptions, AreSetByNameAndBadItemsAreRefused) {
     }
   }
   EXPECT_DOUBLE_EQ(o.closed_margin, -9.0);
-  EXPECT_EQ(recognizer_option_names().size(), 20u);
+  set_recognizer_option(o, "lm_alternatives=3");  // the N-best readings, off by default
+  EXPECT_DOUBLE_EQ(o.lm_alternatives, 3.0);
+  EXPECT_EQ(recognizer_option_names().size(), 24u);
 }
