@@ -60,6 +60,18 @@ struct RecognizerOptions {
   // thumps have none, nearly every spoken question some (16 of 384 author-half items had none).
   double lm_min_hiss_fraction = 0.01;
   double lm_max_hmms = 1000;            // -maxhmmpf while the language model is searched
+  // The language model's lattice read back (N-best): up to `lm_alternatives` other word sequences that
+  // hold an anchor (of its first `lm_nbest` distinct ones, `lm_nbest_paths` paths looked at) are
+  // aligned on the audio and put to the same tests. When the best path fails, the first that passes
+  // is heard; the others that pass are Decoded::alternatives (the dialogue may prefer one). Not when a
+  // fixed sentence passed. 0 = off (the default): author half, en-us, 3 gave 75.0 / 16.1 / 8.9 % (off:
+  // 66.7 / 25.6 / 7.7), but wrong answers rose past 8 % there and on the held-out half (58.5 / 28.2 /
+  // 13.3 % against 53.3 / 38.5 / 8.2; out of scope answered 13.3 % against 6.7): see asr/README.md.
+  double lm_alternatives = 0;
+  double lm_nbest = 20;
+  double lm_nbest_paths = 200;
+  // Non-zero: look for them when the best path passes too (0: author 72.0 / 19.0 / 8.9 %).
+  double lm_alternatives_always = 1;
   // A fixed sentence accepted in an open-vocabulary state is refused when the language model's
   // hypothesis (other words) fits the whole utterance better than it fits, less this margin (per frame):
   // "how long are the city walls" for "how tall are the city walls", "what is the pile gate" for "what
@@ -124,6 +136,7 @@ struct Decoded {
   double hiss_fraction = 0.0;
   bool non_speech = false;              // rejected before decoding as not speech
   std::vector<DecodeAttempt> attempts;  // the grammar passes tried, in order
+  std::vector<std::string> alternatives;  // other readings of the utterance, best first (see lm_alternatives)
   double audio_seconds = 0.0;
   double cpu_seconds = 0.0;             // CPU spent decoding (both decoder threads)
 };
