@@ -12,6 +12,7 @@ dubravka_module(dubravka_core
     src/local_bus.cpp
     src/media.cpp
     src/message_registry.cpp
+    src/mosquitto.cpp
     src/origin_reorderer.cpp
     src/paths.cpp
     src/perception_messages.cpp

@@ -189,9 +189,7 @@ int run_replay(const ReplayArgs& args) {
             << line.utterance.text << "\n";
     std::lock_guard lock(gaze_mutex);
     const kiosk::SpeakingGaze gaze = kiosk::speaking_gaze(gaze_messages);
-    if (gaze.utterances > 0)
-      out << "gaze: on the addressee " << std::round(1000 * gaze.share()) / 10 << " % of "
-          << std::round(10 * gaze.speaking_s) / 10 << " s spoken to one visitor (" << gaze.utterances << " line(s))\n";
+    report_speaking_gaze(gaze, out);
   }
   if (log) out << "event log: " << log->written() << " messages in " << args.log << "\n";
   int status = 0;
@@ -236,6 +234,12 @@ std::optional<Session> load_session_or_say(const std::string& path, const Sessio
     print_problems(e.diagnostics());
     return std::nullopt;
   }
+}
+
+void report_speaking_gaze(const kiosk::SpeakingGaze& gaze, std::ostream& out) {
+  if (gaze.utterances > 0)
+    out << "gaze: on the addressee " << std::round(1000 * gaze.share()) / 10 << " % of "
+        << std::round(10 * gaze.speaking_s) / 10 << " s spoken to one visitor (" << gaze.utterances << " line(s))\n";
 }
 
 int report_check_and_timeline(const Session& session, const ReplayArgs& args, kiosk::SessionCheck* check,

@@ -42,28 +42,24 @@ using kiosk::KioskOptions;
 namespace {
 
 struct RunArgs {
+  RunArgs() {
+    replay.speed = 1;          // a replay in real time unless --speed says otherwise
+    replay.transcript = true;
+  }
   std::vector<std::string> cameras;  // camera specs (see perception::make_source)
   std::vector<std::string> mics;     // "left=DEVICE[:CHANNEL]"
   std::string areas;                 // user areas of the (first) camera
-  std::string session;               // replay this instead of live devices
   double seconds = 0;                // live: stop after this long (0: until Ctrl-C)
-  double speed = 1;                  // replay speed (0: as fast as possible)
-  std::string script;
   std::string audio_device;
   bool no_audio = false;
-  std::string log;
-  bool transcript = true;
-  std::string voice = "en+f3";
-  std::string audio_out;             // replay: the agent's voice as a WAV
-  std::string timeline;              // replay: the timeline page (default: beside the log)
   bool headless = false;             // never a window: replays go into a video
   std::string config;                // --config kiosk.json
   bool check_config = false;         // print what would be opened and exit
   double health_interval = 5;        // seconds between health reports (the configuration's when given)
-  std::vector<int> fail_utterances;  // fault drill: these utterances' speech synthesis fails
-  ReplayArgs drawn;                  // the view: --out, --window, --fullscreen, --inset, --size ...
-  std::string bus = "local";         // --bus: local or mqtt://host:port/kiosk-name
-  bool split = false;                // --split: the components as processes (split_replay.cpp)
+  // What live runs share with a replay: --session (replay it instead of live devices), --speed, --script,
+  // --log, --voice, --bus, --split, --fail-utterance (fault drill), --audio-out, --timeline (replay; default
+  // beside the log) and the view: --out, --window, --fullscreen, --inset, --size ...
+  ReplayArgs replay;
 };
 
 int split_live_not_done() {
@@ -99,26 +95,26 @@ std::vector<std::filesystem::path> video_devices() {
 // for a bad option.
 bool config_from_args(const RunArgs& args, const std::vector<std::string>& camera_specs, kiosk::KioskConfig& config, std::string& error) {
   if (!devices_from_args({camera_specs, args.mics, args.areas}, config, error)) return false;
-  if (!args.drawn.view.monitor.empty() && !kiosk::valid_monitor(args.drawn.view.monitor)) {
-    error = "--monitor '" + args.drawn.view.monitor + "': must be primary, a number from 1 (1: the primary) or a part of the monitor's name";
+  if (!args.replay.view.monitor.empty() && !kiosk::valid_monitor(args.replay.view.monitor)) {
+    error = "--monitor '" + args.replay.view.monitor + "': must be primary, a number from 1 (1: the primary) or a part of the monitor's name";
     return false;
   }
   config.loudspeaker = !args.no_audio;
   config.loudspeaker_device = args.audio_device;
-  config.screen = args.headless ? "none" : args.drawn.fullscreen ? "fullscreen" : "window";
-  config.size = args.drawn.view.size;
-  config.inset = args.drawn.view.inset;
-  config.health_overlay = args.drawn.view.health_overlay;
-  if (!args.drawn.view.monitor.empty()) config.monitor = args.drawn.view.monitor;
-  config.voice = args.voice;
+  config.screen = args.headless ? "none" : args.replay.fullscreen ? "fullscreen" : "window";
+  config.size = args.replay.view.size;
+  config.inset = args.replay.view.inset;
+  config.health_overlay = args.replay.view.health_overlay;
+  if (!args.replay.view.monitor.empty()) config.monitor = args.replay.view.monitor;
+  config.voice = args.replay.voice;
   config.health_interval_s = args.health_interval;
-  config.script = args.script.empty() ? project_dir() / "scripts/dubrovnik.aiml" : std::filesystem::path(args.script);
+  config.script = args.replay.script.empty() ? project_dir() / "scripts/dubrovnik.aiml" : std::filesystem::path(args.replay.script);
   return true;
 }
 
 bool window_wanted(const RunArgs& args) {
-  if (args.drawn.window) return true;
-  if (args.headless || !args.drawn.video_out.empty()) return false;
+  if (args.replay.window) return true;
+  if (args.headless || !args.replay.video_out.empty()) return false;
   static const bool display = kiosk::display_available();  // opens a hidden window once
   return display;
 }
@@ -152,11 +148,11 @@ void report_log_state(const EventLogWriter& log, bool& failing, Bus& bus, const 
 
 int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
   SystemClock clock;
-  std::unique_ptr<Bus> bus_holder = make_bus_or_say(args.bus, false, "dubravka run");
+  std::unique_ptr<Bus> bus_holder = make_bus_or_say(args.replay.bus, false, "dubravka run");
   if (!bus_holder) return 2;
   Bus& bus = *bus_holder;
   std::unique_ptr<EventLogWriter> log;
-  std::string log_file = args.log;
+  std::string log_file = args.replay.log;
   if (log_file.empty() && !config.log_folder.empty()) log_file = log_in(config.log_folder, clock.now()).string();
   if (!log_file.empty()) {
     try {
@@ -166,7 +162,7 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
       return 2;
     }
     log->keep_going();  // a full or read-only log folder must not stop the kiosk: reported below
-    attach_log(*log, bus, args.log.empty());
+    attach_log(*log, bus, args.replay.log.empty());
   }
   // Cameras (the first is "front": its user areas are the kiosk's left and right) and microphones.
   std::unique_ptr<LiveDevices> devices;
@@ -203,7 +199,7 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
     options.character = config.character;
     options.play_audio = config.loudspeaker;
     options.audio_device = config.loudspeaker_device;
-    options.fail_utterances = args.fail_utterances;
+    options.fail_utterances = args.replay.fail_utterances;
     options.keep_lines = 100;  // the transcript is printed as it goes and is in the event log
     kiosk = std::make_unique<Kiosk>(bus, clock, options);
   } catch (const InputError& e) {
@@ -242,7 +238,7 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
       kiosk->tick();
       health.heartbeat();
       // A new event log every day (UTC): old days can be compressed and removed (packaging/).
-      if (log && args.log.empty() && format_iso8601(clock.now()).substr(0, 10) != log_day) {
+      if (log && args.replay.log.empty() && format_iso8601(clock.now()).substr(0, 10) != log_day) {
         log_day = format_iso8601(clock.now()).substr(0, 10);
         try {
           auto next = std::make_unique<EventLogWriter>(log_in(config.log_folder, clock.now()));
@@ -265,16 +261,16 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
   // With a display she is drawn at its rate on this thread, the pipeline on its own.
   bool drawn = false;
   if (config.screen != "none" && window_wanted(args)) {
-    kiosk::ViewOptions view = args.drawn.view;
+    kiosk::ViewOptions view = args.replay.view;
     view.size = config.size;
     view.inset = config.inset;
-    view.health_overlay = config.health_overlay || args.drawn.view.health_overlay;
-    view.monitor = args.drawn.view.monitor.empty() ? config.monitor : args.drawn.view.monitor;
+    view.health_overlay = config.health_overlay || args.replay.view.health_overlay;
+    view.monitor = args.replay.view.monitor.empty() ? config.monitor : args.replay.view.monitor;
     view.rig = config.character;
     view.cameras = cameras;
     view.on_frame = [&health] { health.frame_drawn(); };  // the render rate in kiosk.health
     try {
-      kiosk::show_in_window(bus, view, config.screen == "fullscreen", pipeline, [] { g_stop = true; }, args.drawn.screenshot);
+      kiosk::show_in_window(bus, view, config.screen == "fullscreen", pipeline, [] { g_stop = true; }, args.replay.screenshot);
       drawn = true;
     } catch (const std::exception& e) {
       std::cerr << "dubravka run: no window (" << e.what() << "): running without a picture\n";
@@ -297,7 +293,7 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
 }
 
 int run_with_config(const RunArgs& args) {
-  if (!args.cameras.empty() || !args.mics.empty() || !args.session.empty()) {
+  if (!args.cameras.empty() || !args.mics.empty() || !args.replay.session.empty()) {
     std::cerr << "dubravka run: --config names the cameras and microphones; leave out --camera, --mic and --session\n";
     return 2;
   }
@@ -316,19 +312,19 @@ int run_with_config(const RunArgs& args) {
     std::cout << (problems.empty() ? "configuration ok\n" : "configuration ok; " + std::to_string(problems.size()) + " warning(s) about this machine\n");
     return 0;
   }
-  if (args.split) return split_live_not_done();
+  if (args.replay.split) return split_live_not_done();
   return run_live(args, config);
 }
 
 int run_kiosk(const RunArgs& args) {
   if (!args.config.empty()) return run_with_config(args);
   std::vector<std::string> cameras = args.cameras;
-  if (cameras.empty() && args.session.empty())
+  if (cameras.empty() && args.replay.session.empty())
     for (const auto& d : video_devices()) {
       cameras.push_back(d.string());
       if (cameras.size() == 2) break;  // the kiosk has two cameras at most
     }
-  if ((!cameras.empty() && args.session.empty()) || args.check_config) {
+  if ((!cameras.empty() && args.replay.session.empty()) || args.check_config) {
     kiosk::KioskConfig config;
     std::string error;
     if (!config_from_args(args, cameras, config, error)) {
@@ -339,30 +335,18 @@ int run_kiosk(const RunArgs& args) {
       std::cout << (cameras.empty() ? "no camera: the bundled session would be replayed\n" : kiosk::describe(config));
       return 0;
     }
-    if (args.split) return split_live_not_done();
+    if (args.replay.split) return split_live_not_done();
   return run_live(args, config);
   }
-  ReplayArgs replay;
-  replay.session = args.session.empty() ? (project_dir() / "tests/recorded_sessions/welcome_second_visitor").string() : args.session;
-  if (args.session.empty())
+  ReplayArgs replay = args.replay;
+  if (args.replay.session.empty()) {
+    replay.session = (project_dir() / "tests/recorded_sessions/welcome_second_visitor").string();
     std::cerr << "dubravka run: no camera found: replaying the bundled session " << replay.session << "\n";
-  replay.speed = args.speed;
-  replay.script = args.script;
-  replay.transcript = args.transcript;
-  replay.log = args.log;
-  replay.voice = args.voice;
-  replay.fail_utterances = args.fail_utterances;
-  replay.audio_out = args.audio_out;
-  replay.timeline = !args.timeline.empty() ? args.timeline : args.log.empty() ? "" : timeline_beside(args.log);
+  }
+  if (replay.timeline.empty() && !replay.log.empty()) replay.timeline = timeline_beside(replay.log);
   replay.check = true;
-  replay.bus = args.bus;
-  replay.split = args.split;
   // Seen and heard: in a window when there is a display, else offscreen into build/kiosk.mp4.
-  replay.video_out = args.drawn.video_out;
   replay.window = window_wanted(args);
-  replay.fullscreen = args.drawn.fullscreen;
-  replay.screenshot = args.drawn.screenshot;
-  replay.view = args.drawn.view;
   if (replay.split) {  // not drawn: no render component yet
     replay.window = false;
     replay.video_out.clear();
@@ -381,28 +365,28 @@ void add_run_command(CLI::App& root, int& exit_code) {
   cmd->add_option("--camera", args->cameras, "Camera (repeatable): /dev/video0, v4l2:/dev/video0, libcamera:, device:0, file:clip.mp4 (a video file as a camera, at its own rate), loop:clip.mp4 (the same, looping)");
   cmd->add_option("--mic", args->mics, "Microphone per user area (repeatable): AREA=DEVICE[:CHANNEL] (default left=default:0, right=default:1); AREA=file:F.wav or AREA=loop:F.wav: a WAV file as the microphone, in real time");
   cmd->add_option("--areas", args->areas, "User areas of the first camera (see dubravka perceive --help)");
-  cmd->add_option("--session", args->session, "Replay this recorded session instead of using devices");
+  cmd->add_option("--session", args->replay.session, "Replay this recorded session instead of using devices");
   cmd->add_option("--seconds", args->seconds, "Live: stop after this many seconds (default: until Ctrl-C)")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--speed", args->speed, "Replay speed: 1 real time (default), 0 as fast as possible")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--script", args->script, "Dialogue script (default scripts/dubrovnik.aiml)");
+  cmd->add_option("--speed", args->replay.speed, "Replay speed: 1 real time (default), 0 as fast as possible")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--script", args->replay.script, "Dialogue script (default scripts/dubrovnik.aiml)");
   cmd->add_option("--audio-device", args->audio_device, "Loudspeaker: PortAudio device name or index (default device)");
   cmd->add_flag("--no-audio", args->no_audio, "Live: do not play the agent's voice");
-  cmd->add_option("--log", args->log, "Write the bus traffic as JSON lines to FILE");
-  cmd->add_option("--bus", args->bus, kBusOptionHelp)->capture_default_str();
-  cmd->add_flag("--split", args->split,
+  cmd->add_option("--log", args->replay.log, "Write the bus traffic as JSON lines to FILE");
+  cmd->add_option("--bus", args->replay.bus, kBusOptionHelp)->capture_default_str();
+  cmd->add_flag("--split", args->replay.split,
                 "The components (inputs, dialogue, realizer) as supervised processes on the broker of --bus, or on a "
                 "private mosquitto on loopback (docs/mqtt.md); replays only so far");
-  cmd->add_option("--voice", args->voice, "espeak-ng voice of the agent")->capture_default_str();
-  cmd->add_option("--audio-out", args->audio_out, "Replay: write the agent's voice to FILE.wav");
-  cmd->add_option("--timeline", args->timeline, "Replay: write the session timeline page to FILE (default: beside --log, e.g. build/kiosk-timeline.html)");
+  cmd->add_option("--voice", args->replay.voice, "espeak-ng voice of the agent")->capture_default_str();
+  cmd->add_option("--audio-out", args->replay.audio_out, "Replay: write the agent's voice to FILE.wav");
+  cmd->add_option("--timeline", args->replay.timeline, "Replay: write the session timeline page to FILE (default: beside --log, e.g. build/kiosk-timeline.html)");
   cmd->add_flag("--headless", args->headless, "Never open a window: a replay is drawn into --out (default build/kiosk.mp4)");
   cmd->add_option("--config", args->config, "Kiosk configuration file (JSON, see config/kiosk.example.json): devices, screen, script, logs, recording");
   cmd->add_option("--health-interval", args->health_interval, "Live: seconds between kiosk.health reports")->check(CLI::Range(0.5, 3600.0))->capture_default_str();
   cmd->add_flag("--check-config", args->check_config, "Check the configuration (or the options), print what would be opened, and exit");
-  cmd->add_option("--fail-utterance", args->fail_utterances,
+  cmd->add_option("--fail-utterance", args->replay.fail_utterances,
                   "Fault drill (repeatable): the speech synthesis of the agent's Nth utterance fails (1: the first); she goes on with the next")
       ->check(CLI::PositiveNumber);
-  add_view_options(*cmd, args->drawn);
+  add_view_options(*cmd, args->replay);
   cmd->callback([args, &exit_code] { exit_code = run_kiosk(*args); });
 }
 

@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "dubravka/core/session.hpp"
+#include "dubravka/kiosk/gaze_share.hpp"
 #include "dubravka/kiosk/kiosk_view.hpp"
 
 namespace dubravka::kiosk {
@@ -63,5 +64,8 @@ std::optional<Session> load_session_or_say(const std::string& path, const Sessio
 // cannot be written sets `status` to 1.
 int report_check_and_timeline(const Session& session, const ReplayArgs& args, kiosk::SessionCheck* check,
                               kiosk::TimelineRecorder* timeline, std::ostream& out, int& status);
+
+// "gaze: on the addressee N % of S s spoken to one visitor (K line(s))", when she spoke to one visitor.
+void report_speaking_gaze(const kiosk::SpeakingGaze& gaze, std::ostream& out);
 
 }  // namespace dubravka::app

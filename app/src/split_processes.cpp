@@ -1,93 +1,32 @@
 #include "split_processes.hpp"
 
-#include <arpa/inet.h>
-#include <fcntl.h>
-#include <netinet/in.h>
 #include <signal.h>
-#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include <spdlog/spdlog.h>
 
+#include "dubravka/core/mosquitto.hpp"
+
 namespace dubravka::app {
-
-namespace {
-
-sockaddr_in loopback(int port) {
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  a.sin_port = htons(static_cast<std::uint16_t>(port));
-  return a;
-}
-
-int free_port() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a = loopback(0);
-  socklen_t len = sizeof a;
-  const bool ok = fd >= 0 && ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 &&
-                  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0;
-  if (fd >= 0) ::close(fd);
-  if (!ok) throw std::runtime_error("no free port on 127.0.0.1 for the private broker");
-  return ntohs(a.sin_port);
-}
-
-bool accepts(int port) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a = loopback(port);
-  const bool ok = fd >= 0 && ::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
-  if (fd >= 0) ::close(fd);
-  return ok;
-}
-
-std::string read_all(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-}  // namespace
 
 PrivateBroker::PrivateBroker() {
   std::string templ = (std::filesystem::temp_directory_path() / "dubravka-broker-XXXXXX").string();
   if (!::mkdtemp(templ.data())) throw std::runtime_error("cannot make a folder for the private broker");
   dir_ = templ;
-  port_ = free_port();
+  port_ = core::free_loopback_port();
+  if (port_ == 0) throw std::runtime_error("no free port on 127.0.0.1 for the private broker");
   {
     std::ofstream conf(dir_ / "mosquitto.conf");
     conf << "listener " << port_ << " 127.0.0.1\nallow_anonymous true\nset_tcp_nodelay true\npersistence false\n"
          << "max_queued_messages 100000\n";
     if (::geteuid() == 0) conf << "user root\n";  // mosquitto would become `mosquitto`, who cannot read this folder
   }
-  const std::string conf = (dir_ / "mosquitto.conf").string(), log = (dir_ / "mosquitto.log").string();
-  pid_ = ::fork();
-  if (pid_ < 0) throw std::runtime_error("fork failed for the private broker");
-  if (pid_ == 0) {
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0600);
-    if (fd >= 0) {
-      ::dup2(fd, 1);
-      ::dup2(fd, 2);
-    }
-    ::execlp("mosquitto", "mosquitto", "-c", conf.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  for (int i = 0; i < 500; ++i) {
-    if (accepts(port_)) return;
-    int status = 0;
-    if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-      pid_ = -1;
-      throw std::runtime_error("mosquitto exited at start (is the Debian package mosquitto installed?):\n" + read_all(log));
-    }
-    ::usleep(10000);
-  }
-  throw std::runtime_error("mosquitto does not listen on 127.0.0.1:" + std::to_string(port_) + ":\n" + read_all(log));
+  pid_ = core::start_mosquitto(dir_ / "mosquitto.conf", dir_ / "mosquitto.log", port_);
 }
 
 PrivateBroker::~PrivateBroker() {

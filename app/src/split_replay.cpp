@@ -181,9 +181,7 @@ int run_replay_split(const ReplayArgs& args) {
       for (const auto& [time, u] : spoken)
         out << "  [" << to_seconds(time - session.start) << " s] to " << u.addressee << ": " << u.text << "\n";
     const kiosk::SpeakingGaze gaze = kiosk::speaking_gaze(gaze_messages);
-    if (gaze.utterances > 0)
-      out << "gaze: on the addressee " << std::round(1000 * gaze.share()) / 10 << " % of "
-          << std::round(10 * gaze.speaking_s) / 10 << " s spoken to one visitor (" << gaze.utterances << " line(s))\n";
+    report_speaking_gaze(gaze, out);
   }
   if (log) out << "event log: " << log->written() << " messages in " << args.log << "\n";
   int status = 0;

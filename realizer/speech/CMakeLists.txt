@@ -19,6 +19,7 @@ target_sources(dubravka_realizer PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/corpus.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/word_timing.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/timing_features.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/timing_phonemes.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/timing_network.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/timing_training.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/thesis_networks.cpp

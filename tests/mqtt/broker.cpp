@@ -1,10 +1,8 @@
 #include "broker.hpp"
 
-#include <arpa/inet.h>
-#include <fcntl.h>
-#include <netinet/in.h>
+#include "dubravka/core/mosquitto.hpp"
+
 #include <signal.h>
-#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -12,44 +10,15 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 namespace dubravka::testing {
-
-namespace {
-
-int free_port() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  a.sin_port = 0;
-  socklen_t len = sizeof a;
-  if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
-      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) != 0)
-    throw std::runtime_error("no free port on 127.0.0.1");
-  ::close(fd);
-  return ntohs(a.sin_port);
-}
-
-bool accepts(int port) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  a.sin_port = htons(static_cast<std::uint16_t>(port));
-  const bool ok = ::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
-  ::close(fd);
-  return ok;
-}
-
-}  // namespace
 
 Broker::Broker(Options options) : options_(std::move(options)) {
   std::string templ = (std::filesystem::temp_directory_path() / "dubravka-mqtt-XXXXXX").string();
   if (!::mkdtemp(templ.data())) throw std::runtime_error("cannot make a temporary folder");
   dir_ = templ;
-  port_ = free_port();
+  port_ = core::free_loopback_port();
+  if (port_ == 0) throw std::runtime_error("no free port on 127.0.0.1");
   std::ofstream conf(dir_ / "mosquitto.conf");
   conf << "listener " << port_ << " 127.0.0.1\n"
        << "set_tcp_nodelay true\n"
@@ -83,29 +52,7 @@ Broker::~Broker() {
 
 void Broker::start() {
   if (pid_ > 0) return;
-  const std::string conf = (dir_ / "mosquitto.conf").string();
-  const std::string log = (dir_ / "mosquitto.log").string();
-  pid_ = ::fork();
-  if (pid_ < 0) throw std::runtime_error("fork failed");
-  if (pid_ == 0) {
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0600);
-    if (fd >= 0) {
-      ::dup2(fd, 1);
-      ::dup2(fd, 2);
-    }
-    ::execlp("mosquitto", "mosquitto", "-c", conf.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  for (int i = 0; i < 500; ++i) {
-    if (accepts(port_)) return;
-    int status = 0;
-    if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-      pid_ = -1;
-      throw std::runtime_error("mosquitto exited at start:\n" + this->log());
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  throw std::runtime_error("mosquitto does not listen on port " + std::to_string(port_) + ":\n" + this->log());
+  pid_ = core::start_mosquitto(dir_ / "mosquitto.conf", dir_ / "mosquitto.log", port_);
 }
 
 void Broker::stop() {

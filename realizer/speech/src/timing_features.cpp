@@ -34,7 +34,7 @@ std::vector<TimingNetwork::Phoneme> TimingNetwork::parse_phonemes(const std::str
   while (i < mnemonics.size()) {
     char c = mnemonics[i];
     if (c == ' ') { ++word, ++i; continue; }
-    if (c == '_') { ++i; continue; }
+    if (c == '_' || c == '#') { ++i; continue; }  // '#': a pause after the token (pauses_after())
     std::size_t j = i;
     while (j < mnemonics.size() && mnemonics[j] != '_' && mnemonics[j] != ' ') ++j;
     std::string_view m(mnemonics.data() + i, j - i);
@@ -64,11 +64,13 @@ TimingNetwork::Sentence::Sentence(const std::vector<std::string>& w, const std::
   letters.reserve(w.size());
   punct.reserve(w.size());
   phonemes.reserve(w.size());
+  pauses.reserve(w.size());
   for (std::size_t i = 0; i < w.size(); ++i) {
     letters.push_back(code_points(core_word(w[i])));
     // espeak-ng does not end a clause at a full stop before a lower-case word ("Man. manual"): no pause.
     punct.push_back(i + 1 < w.size() && dot_before_lower_case(w[i], w[i + 1]) ? 0 : punctuation_class(w[i]));
     phonemes.push_back(i < ph.size() ? parse_phonemes(ph[i]) : std::vector<Phoneme>{});
+    pauses.push_back(i < ph.size() ? pauses_after(ph[i]) : 0);
   }
 }
 
@@ -187,6 +189,13 @@ TimingNetwork::Features TimingNetwork::features(const Sentence& sentence, std::s
       add(mix(mix(ph[k].code, static_cast<std::uint32_t>(ph[k].stress)), end_kind + static_cast<std::uint32_t>(k - from) * 0x1000u));
     add(mix(whole, end_kind));
   }
+  // espeak's own pause before the next word inside the clause ($pause words: "and", "which"...).
+  const int pause = sentence.pauses[i];
+  if (pause > 0) {
+    add(mix(0xa00u, static_cast<std::uint32_t>(pause)));
+    if (!ph.empty()) add(mix(mix(ph.back().code, 0xa10u), static_cast<std::uint32_t>(pause)));
+    if (!next.empty()) add(hash_ngram(next.data(), static_cast<int>(next.size()), 0xa20u));
+  }
   if (!ph.empty()) {
     add(mix(whole, 0x300u));
     add(mix(mix(ph.back().code, 0x400u), static_cast<std::uint32_t>(punct)));  // the last sound before a pause
@@ -280,6 +289,8 @@ TimingNetwork::Features TimingNetwork::features(const Sentence& sentence, std::s
   d[56] = i + 1 < n && starts_lower_case(words[i + 1]);
   d[57] = i + 1 < n && !sentence.letters[i + 1].empty() && sentence.letters[i + 1].front() < 128 &&
           std::isdigit(static_cast<int>(sentence.letters[i + 1].front()));
+  d[58] = static_cast<float>(pause) / 2.0f;
+  d[59] = i > 0 && sentence.pauses[i - 1] > 0;  // the word after such a pause
   return f;
 }
 

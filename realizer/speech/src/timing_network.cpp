@@ -46,7 +46,7 @@ double TimingNetwork::duration(const std::vector<std::string>& words, std::size_
 }
 
 std::vector<std::string> TimingNetwork::phonemize(const std::vector<std::string>& words) const {
-  return Tts::instance().phonemes(words, voice);
+  return phonemes_in_context(Tts::instance().phonemes(words, voice), Tts::instance().phoneme_stream(words, voice));
 }
 
 std::vector<double> TimingNetwork::durations(const std::vector<std::string>& words, int rate) const {

@@ -219,6 +219,25 @@ std::vector<std::string> Tts::phonemes(const std::vector<std::string>& tokens, c
   return out;
 }
 
+std::string Tts::phoneme_stream(const std::vector<std::string>& tokens, const std::string& voice) {
+  std::string text, out;
+  for (const std::string& t : tokens) text += (text.empty() ? "" : " ") + t;
+  if (!available() || text.empty()) return out;
+  std::lock_guard lock(engine_mutex());
+  Synthesis ignored;
+  Voice v = current_ ? *current_ : Voice{};
+  v.name = voice;
+  if (!apply_voice(v, ignored)) return out;
+  const void* p = text.c_str();
+  // One call a clause; a clause of no sounds ("--") gives nothing and the next one follows.
+  for (std::size_t guard = 0; p && guard <= tokens.size() + 1; ++guard) {
+    const char* clause = espeak_TextToPhonemes(&p, espeakCHARS_UTF8, '|' << 8);
+    if (!clause) break;
+    if (*clause) out += (out.empty() ? "" : " ") + std::string(clause);
+  }
+  return out;
+}
+
 std::vector<std::string> Tts::voices() {
   std::vector<std::string> out;
   if (!available()) return out;

@@ -78,11 +78,11 @@ TEST(TimingNetwork, TrainsSavesAndLoads) {
   TimingEval e = evaluate(net, data, 0.5, 175);
   EXPECT_GT(e.handled, 5u);
   // A damaged file is refused with a message.
-  std::ofstream(f, std::ios::binary | std::ios::trunc) << "DBVTNET3garbage";
+  std::ofstream(f, std::ios::binary | std::ios::trunc) << "DBVTNET4garbage";
   EXPECT_FALSE(back.load(f, &error));
   EXPECT_NE(error.find("damaged"), std::string::npos) << error;
   // Weights of the earlier layout are refused with what to do about it.
-  std::ofstream(f, std::ios::binary | std::ios::trunc) << "DBVTNET2garbage";
+  std::ofstream(f, std::ios::binary | std::ios::trunc) << "DBVTNET3garbage";
   EXPECT_FALSE(back.load(f, &error));
   EXPECT_NE(error.find("train-timing"), std::string::npos) << error;
   fs::remove(f);
@@ -108,6 +108,27 @@ TEST(TimingNetwork, ReadsEspeakPhonemes) {
   // The sentences of an utterance: not after a title's full stop or an initial.
   std::vector<std::string> w = {"Mr.", "Smith", "met", "J.", "Doe.", "Then", "he", "left!", "Why?"};
   EXPECT_EQ(TimingNetwork::sentence_starts(w), (std::vector<std::size_t>{0, 5, 8, 9}));
+}
+
+// The phonemes as espeak-ng reads the whole text: a word's stress in its clause, and the pause it makes
+// before "and" inside a long clause (a dictionary flag no word alone shows), cut back into the tokens.
+TEST(TimingNetwork, ReadsPhonemesInContextWithEspeaksPauses) {
+  std::vector<std::string> w = {"I", "like", "cats", "and", "dogs", "in", "the", "1516", "town."};
+  std::vector<std::string> alone = Tts::instance().phonemes(w, "en+f3");
+  std::vector<std::string> ph = TimingNetwork::phonemes_in_context(alone, Tts::instance().phoneme_stream(w, "en+f3"));
+  ASSERT_EQ(ph.size(), w.size());
+  for (std::size_t i = 0; i < w.size(); ++i) EXPECT_FALSE(ph[i].empty()) << w[i];
+  EXPECT_GT(TimingNetwork::pauses_after(ph[2]), 0) << ph[2];  // "cats _: and"
+  for (std::size_t i : {0u, 1u, 3u, 4u, 5u, 6u, 7u}) EXPECT_EQ(TimingNetwork::pauses_after(ph[i]), 0) << w[i] << " " << ph[i];
+  EXPECT_EQ(TimingNetwork::pauses_after(alone[2]), 0) << alone[2];
+  // "I" alone is stressed, unstressed in the clause; "in the" is read as one word, each keeps its sounds.
+  EXPECT_NE(alone[0].find('\''), std::string::npos) << alone[0];
+  EXPECT_EQ(ph[0].find('\''), std::string::npos) << ph[0];
+  EXPECT_EQ(TimingNetwork::parse_phonemes(ph[5]).size(), 2u) << ph[5];
+  EXPECT_EQ(TimingNetwork::parse_phonemes(ph[6]).size(), 2u) << ph[6];
+  EXPECT_EQ(TimingNetwork::parse_phonemes(ph[7]).back().word, 3) << ph[7];
+  // Nothing to align: the words alone.
+  EXPECT_EQ(TimingNetwork::phonemes_in_context(alone, ""), alone);
 }
 
 // Phonemizing goes through the one shared engine and changes nothing of the speech that follows it

@@ -90,6 +90,11 @@ class Tts {
   // ASCII mnemonics with stress marks, '_' between phonemes, ' ' between the words a token is read as
   // ("1516" is four). No audio is made; the shared engine's lock is taken once for all the tokens.
   std::vector<std::string> phonemes(const std::vector<std::string>& tokens, const std::string& voice);
+  // The tokens read together as one text, as espeak-ng says them: its phonemes in context (a word's
+  // stress within the clause, "the" before a vowel, words run together) and its pauses inside clauses
+  // (before "and", "which"...: a dictionary flag); '|' between phonemes, ' ' between words, clause after
+  // clause. TimingNetwork::phonemes_in_context() gives each token its part.
+  std::string phoneme_stream(const std::vector<std::string>& tokens, const std::string& voice);
 
   // Installed espeak-ng voices (file identifiers such as "gmw/en", and their language names).
   std::vector<std::string> voices();

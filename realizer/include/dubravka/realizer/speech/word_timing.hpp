@@ -86,15 +86,15 @@ struct RateTable {
 class TimingNetwork final : public DurationModel {
  public:
   static constexpr int kBuckets = 16384;  // hashed sparse features
-  static constexpr int kDense = 58;       // dense features
+  static constexpr int kDense = 60;       // dense features
   static constexpr int kReferenceRate = 175;
 
   TimingNetwork() = default;
 
   // Phonemizes the words with espeak-ng (phonemize()), then predict().
   std::vector<double> durations(const std::vector<std::string>& words, int rate) const override;
-  // espeak-ng's phonemes of each word alone in the network's voice (Tts::phonemes): the slow part
-  // (about 25-50 us a word), done once per utterance text.
+  // espeak-ng's phonemes of each word as it reads the whole text, in the network's voice, with its pauses
+  // inside clauses (phonemes_in_context()): the slow part, done once per utterance text.
   std::vector<std::string> phonemize(const std::vector<std::string>& words) const;
   // The prediction step: durations from the words and their phonemes (phonemize()), the utterance read
   // sentence by sentence.
@@ -127,6 +127,11 @@ class TimingNetwork final : public DurationModel {
     int word = 0;
   };
   static std::vector<Phoneme> parse_phonemes(const std::string& mnemonics);
+  // Each token's part of espeak-ng's reading of the whole text (Tts::phoneme_stream), found by aligning
+  // it with the tokens read alone (Tts::phonemes); "_#" after a token for each pause espeak makes before
+  // the next one inside a clause. Same format as `alone`, which it gives back if nothing aligns.
+  static std::vector<std::string> phonemes_in_context(const std::vector<std::string>& alone, const std::string& stream);
+  static int pauses_after(const std::string& mnemonics);  // the "_#" marks
   // The letters, punctuation and phonemes of every word of a sentence, found once for all its words.
   // `first` / `followed`: the sentence starts the utterance / another sentence follows it.
   struct Sentence {
@@ -136,6 +141,7 @@ class TimingNetwork final : public DurationModel {
     std::vector<std::vector<std::uint32_t>> letters;  // code points of core_word()
     std::vector<int> punct;                           // punctuation_class()
     std::vector<std::vector<Phoneme>> phonemes;       // parse_phonemes()
+    std::vector<int> pauses;                          // pauses_after()
   };
   static Features features(const Sentence& sentence, std::size_t i);
   // An utterance's sentences (as espeak-ng ends them: . ? ! but not after "Mr." or a single capital, nor
