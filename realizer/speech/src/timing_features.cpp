@@ -168,7 +168,6 @@ TimingNetwork::Features TimingNetwork::features(const Sentence& sentence, std::s
     const Phoneme& p = ph[k];
     add(mix(p.code, 0x100u + static_cast<std::uint32_t>(p.stress)));
     if (k > 0) add(mix(mix(ph[k - 1].code, p.code), 0x200u + static_cast<std::uint32_t>(p.stress)));
-    if (k > 1) add(mix(mix(mix(ph[k - 2].code, ph[k - 1].code), p.code), 0xb00u + static_cast<std::uint32_t>(ph[k - 1].stress)));
     whole = mix(whole, p.code * 3u + static_cast<std::uint32_t>(p.stress));
     vowels += p.vowel, primary += p.stress == 2, secondary += p.stress == 1, long_vowels += p.long_vowel;
   }
@@ -180,25 +179,12 @@ TimingNetwork::Features TimingNetwork::features(const Sentence& sentence, std::s
   if (next_lead) add(mix(next_lead, 0x710u));
   // A clause's last word is lengthened from its last vowel on: its sounds there, by how the clause ends.
   const bool clause_final = punct != 0 || i + 1 == n;
-  // The word's last syllable (its last vowel, what follows, and the sound before it) as one unit: how
-  // long espeak makes a vowel depends on the consonants after it, and at a clause's end on both.
-  std::size_t last_vowel = ph.size();
-  for (std::size_t k = ph.size(); k-- > 0;)
-    if (ph[k].vowel) { last_vowel = k; break; }
-  const std::size_t from = last_vowel == ph.size() ? 0 : last_vowel;
-  std::uint32_t rhyme = 0x5151u;
-  for (std::size_t k = from; k < ph.size(); ++k) rhyme = mix(rhyme, ph[k].code * 3u + static_cast<std::uint32_t>(ph[k].stress));
-  const std::uint32_t syllable = from > 0 ? mix(rhyme, ph[from - 1].code) : rhyme;
-  if (!ph.empty()) {
-    add(mix(rhyme, 0xc00u + static_cast<std::uint32_t>(punct)));
-    add(mix(syllable, 0xc40u + static_cast<std::uint32_t>(punct)));
-    if (!next_ph.empty() && punct == 0) add(mix(mix(rhyme, next_ph.front().code), 0xc80u));
-  }
   if (clause_final && !ph.empty()) {
     const std::uint32_t end_kind = i + 1 == n ? (sentence.followed ? 0x810u : 0x820u) : 0x830u + written % 64u;
-    add(mix(rhyme, end_kind ^ 0xd000u));
-    add(mix(syllable, end_kind ^ 0xe000u));
-    if (!next_ph.empty()) add(mix(mix(end_kind, next_ph.front().code), 0xf00u));  // the next clause's first sound
+    std::size_t last_vowel = ph.size();
+    for (std::size_t k = ph.size(); k-- > 0;)
+      if (ph[k].vowel) { last_vowel = k; break; }
+    const std::size_t from = last_vowel == ph.size() ? 0 : last_vowel;
     for (std::size_t k = from; k < ph.size(); ++k)
       add(mix(mix(ph[k].code, static_cast<std::uint32_t>(ph[k].stress)), end_kind + static_cast<std::uint32_t>(k - from) * 0x1000u));
     add(mix(whole, end_kind));

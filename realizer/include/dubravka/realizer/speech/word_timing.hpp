@@ -6,8 +6,8 @@
 // TimingNetwork (ours): one small network for every word. Inputs: hashed letter 1- to 4-grams of the
 // word with its boundaries, the whole word, the word with its punctuation and the words around it, and
 // espeak-ng's own phonemes for the word as it reads the whole text (phonemize(): each phoneme with its
-// stress in the clause, pairs, triples, the whole string, the last syllable, the sounds from the last
-// vowel on when a clause ends there, the edges next to the neighbours, espeak's pause before "and",
+// stress in the clause, pairs, the whole string, the sounds from the last vowel on when a clause ends
+// there, the edges next to the neighbours, espeak's pause before "and",
 // "which"... inside a clause; numbers are read as espeak-ng says them), the punctuation as written (a sparse bag, an embedding sum,
 // plus a direct additive weight per bucket), and dense features: length, vowel groups, digits,
 // capitals, phoneme, vowel and stress counts, the punctuation after it, position in the sentence and in
