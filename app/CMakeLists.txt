@@ -12,6 +12,7 @@ dubravka_module(dubravka_app
     src/split_inputs.cpp
     src/split_link.cpp
     src/split_processes.cpp
+    src/split_render.cpp
     src/split_replay.cpp
     src/split_stages.cpp
     src/command_perceive.cpp

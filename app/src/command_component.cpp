@@ -1,7 +1,8 @@
 // `dubravka component NAME --bus mqtt://host:port/kiosk`: one part of a kiosk as its own process on
 // the kiosk's MQTT bus. `log`: what crosses the broker for this kiosk, into an event log (on a machine
 // other than the kiosk's, or beside it), until Ctrl-C, --seconds or --idle. inputs, perception, asr,
-// dialogue, realizer: the kiosk's stages (split_component.hpp).
+// dialogue, realizer: the kiosk's stages (split_component.hpp). render: her poses and voice into a
+// video (split_render.cpp).
 #include <atomic>
 #include <csignal>
 #include <iostream>
@@ -38,6 +39,8 @@ int run_component(ComponentArgs& args) {
   std::signal(SIGTERM, on_signal);
   args.stage.name = args.name;
   args.stage.bus = args.bus;
+  args.stage.seconds = args.seconds;
+  if (args.name == "render") return run_render_component(args.stage);
   if (args.name == "dialogue" || args.name == "realizer") return run_stage_component(args.stage);
   return run_input_component(args.stage);
 }
@@ -89,9 +92,9 @@ void add_component_command(CLI::App& root, int& exit_code) {
   CLI::App* cmd = root.add_subcommand("component", "Run one part of a kiosk as its own process on the kiosk's MQTT bus");
   cmd->add_option("name", args->name,
                   "Which part: log (the kiosk's traffic into an event log); inputs (perception and ASR of a "
-                  "session's cameras and microphones), perception, asr, dialogue, realizer (docs/mqtt.md)")
+                  "session's cameras and microphones), perception, asr, dialogue, realizer, render (her poses and voice into a video) (docs/mqtt.md)")
       ->required()
-      ->check(CLI::IsMember({"log", "inputs", "perception", "asr", "dialogue", "realizer"}));
+      ->check(CLI::IsMember({"log", "inputs", "perception", "asr", "dialogue", "realizer", "render"}));
   cmd->add_option("--bus", args->bus, kBusOptionHelp)->required();
   cmd->add_option("--log", args->log, "log: the event log to write (JSON lines, docs/recording-format.md)");
   cmd->add_option("--seconds", args->seconds, "Stop after this many seconds (default: until Ctrl-C)")->check(CLI::NonNegativeNumber);
@@ -107,6 +110,15 @@ void add_component_command(CLI::App& root, int& exit_code) {
   cmd->add_option("--script", st.script, "dialogue: the script (default scripts/dubrovnik.aiml)");
   cmd->add_option("--voice", st.voice, "realizer: espeak-ng voice")->capture_default_str();
   cmd->add_option("--timing", st.timing, "realizer: speech timing")->capture_default_str();
+  cmd->add_option("--await", st.await, "inputs: also wait for this component's ready before the first step (e.g. render)")
+      ->check(CLI::IsMember({"render"}));
+  cmd->add_option("--out", st.out, "render: the mp4 to write, her voice as its sound track (the voice also beside it as .wav)");
+  cmd->add_option("--size", st.view.size, "render: video size WIDTHxHEIGHT")->capture_default_str();
+  cmd->add_option("--fps", st.view.fps, "render: video frames per second")->check(CLI::Range(1.0, 240.0))->capture_default_str();
+  cmd->add_option("--quality", st.view.quality, "render: drawing quality: fast, full or auto")
+      ->check(CLI::IsMember({"auto", "full", "fast"}))->capture_default_str();
+  cmd->add_option("--framing", st.view.framing, "render: camera preset: full, upper or face")
+      ->check(CLI::IsMember({"full", "upper", "face"}))->capture_default_str();
   cmd->add_option("--wait", st.wait_s, "Seconds to wait for the other components (start, each step)")->check(CLI::PositiveNumber);
   cmd->callback([args, &exit_code] { exit_code = args->name == "log" ? run_log_component(*args) : run_component(*args); });
 }

@@ -1,8 +1,11 @@
 #pragma once
-// `dubravka component inputs|perception|asr|dialogue|realizer`: one part of the kiosk as its own process
+// `dubravka component inputs|perception|asr|dialogue|realizer|render`: one part of the kiosk as its own process
 // on the kiosk's MQTT bus (docs/mqtt.md, "Components as processes").
 #include <atomic>
 #include <string>
+#include <vector>
+
+#include "dubravka/kiosk/kiosk_view.hpp"
 
 namespace dubravka::app {
 
@@ -18,6 +21,10 @@ struct ComponentOptions {
   std::string voice = "en+f3";
   std::string timing = "exact";
   double wait_s = 120;    // how long to wait for the others (start) and for each step
+  std::vector<std::string> await;  // inputs: components whose ready is also waited for (e.g. render)
+  std::string out;        // render: the video to write
+  kiosk::ViewOptions view;  // render: its size, rate, framing, quality
+  double seconds = 0;     // render: stop after this long (0: at the session's end)
 };
 
 // Set by SIGINT and SIGTERM: the component stops.
@@ -25,6 +32,7 @@ extern std::atomic<bool> g_component_stop;
 
 int run_input_component(const ComponentOptions& options);  // split_inputs.cpp
 int run_stage_component(const ComponentOptions& options);  // split_stages.cpp
+int run_render_component(const ComponentOptions& options);  // split_render.cpp
 
 // The roles that read a recording or devices (their ticks are the session clock).
 bool is_source_role(const std::string& role);

@@ -183,9 +183,15 @@ int run_input_component(const ComponentOptions& o) {
     // The dialogue and the realizer build their stages on the session's start, then say ready.
     const TimePoint until = wall.now() + from_seconds(o.wait_s);
     std::unique_lock lock(mutex);
-    while (!(ready.count("dialogue") && ready.count("realizer"))) {
+    auto all_ready = [&] {
+      return ready.count("dialogue") && ready.count("realizer") &&
+             std::all_of(o.await.begin(), o.await.end(), [&](const std::string& c) { return ready.count(c) != 0; });
+    };
+    while (!all_ready()) {
       if (g_component_stop || wall.now() > until) {
-        std::cerr << who << ": the dialogue and the realizer did not say ready within " << o.wait_s << " s\n";
+        std::cerr << who << ": the dialogue and the realizer";
+        for (const std::string& c : o.await) std::cerr << " and the " << c;
+        std::cerr << " did not say ready within " << o.wait_s << " s\n";
         return 1;
       }
       lock.unlock();

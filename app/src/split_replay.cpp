@@ -49,8 +49,9 @@ int run_replay_split(const ReplayArgs& args) {
   std::optional<Session> loaded = load_session_or_say(args.session, load, "dubravka replay");
   if (!loaded) return 2;
   Session& session = *loaded;
-  if (!args.video_out.empty() || args.window)
-    std::cerr << who << ": not drawn (the render component is not done: docs/mqtt.md)\n";
+  if (args.window) std::cerr << who << ": not drawn in a window (the render component writes --out only: docs/mqtt.md)\n";
+  // --out: the render component draws her poses and voice into the video; the inputs wait for its ready.
+  const bool render = !args.video_out.empty() && !args.no_dialogue;
   if (args.check && !session.expected) {
     std::cerr << "dubravka replay: --check: session " << session.name << " has no expected.json\n";
     return 2;
@@ -118,10 +119,15 @@ int run_replay_split(const ReplayArgs& args) {
   }
   std::vector<std::string> in = {exe, "component", inputs_role, "--bus", url, "--session", session.dir.string(),
                                  "--speed", number(args.speed), "--block-ms", std::to_string(args.block_ms)};
+  if (render) {
+    supervisor.start("render", {exe, "component", "render", "--bus", url, "--out", args.video_out, "--size", args.view.size,
+                                "--fps", number(args.view.fps), "--quality", args.view.quality, "--framing", args.view.framing});
+    in.insert(in.end(), {"--await", "render"});
+  }
   if (!args.no_dialogue) in.push_back("--lockstep");
   if (args.no_faces) in.push_back("--no-faces");
   supervisor.start(inputs_role, in);
-  std::cerr << who << ": components " << (args.no_dialogue ? "" : "dialogue, realizer, ") << inputs_role
+  std::cerr << who << ": components " << (args.no_dialogue ? "" : "dialogue, realizer, ") << (render ? "render, " : "") << inputs_role
             << " as processes on " << url << "\n";
   // Ctrl-C or SIGTERM: the children are stopped, then this process reports and ends.
   std::signal(SIGINT, [](int) { g_component_stop = true; });
@@ -129,7 +135,7 @@ int run_replay_split(const ReplayArgs& args) {
   bool complete = false;
   {
     std::unique_lock lock(mutex);
-    while (!(complete = ends.count(last) != 0)) {
+    while (!(complete = ends.count(last) != 0 && (!render || ends.count("render") != 0))) {
       if (!supervisor.given_up().empty() || supervisor.all_finished() || g_component_stop) break;
       changed.wait_for(lock, std::chrono::milliseconds(200));
     }
@@ -185,6 +191,19 @@ int run_replay_split(const ReplayArgs& args) {
   }
   if (log) out << "event log: " << log->written() << " messages in " << args.log << "\n";
   int status = 0;
+  if (render && ends.count("render")) {
+    const nlohmann::json& v = ends["render"];
+    const double drawn = v.value("draw_seconds", 0.0);
+    const int frames = v.value("frames", 0);
+    if (v.contains("error")) {
+      std::cerr << "dubravka replay: --out " << args.video_out << ": " << v.value("error", std::string()) << "\n";
+      status = 1;
+    } else {
+      out << "video: " << frames << " frames drawn in " << drawn << " s (" << (drawn > 0 ? frames / drawn : 0.0)
+          << " frames/s), " << v.value("video", std::string()) << (v.value("muxed", false) ? " with her voice" : "") << "\n";
+      if (!v.value("muxed", false)) status = 1;
+    }
+  }
   if (!complete) {
     std::cerr << who << ": the components did not finish (" << (supervisor.given_up().empty() ? "they exited" : supervisor.given_up() + " kept failing") << ")\n";
     status = 1;
