@@ -109,3 +109,9 @@ dubravka_test(mqtt_split_tests
   DEPS dubravka_core dubravka_mqtt nlohmann_json::nlohmann_json
   TIMEOUT 300)
 add_dependencies(mqtt_split_tests dubravka)
+# The render component (GL offscreen in its own process; see GL_DRIVER above): each test replays a session split.
+dubravka_test(mqtt_render_tests GL_DRIVER
+  SOURCES mqtt/broker.cpp mqtt/mqtt_render_test.cpp
+  DEPS dubravka_core dubravka_mqtt
+  TIMEOUT 300)
+add_dependencies(mqtt_render_tests dubravka)
