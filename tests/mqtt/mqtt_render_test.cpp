@@ -79,6 +79,19 @@ TEST(MqttRender, ReplaySplitOutStartsTheRenderComponent) {
   std::filesystem::remove_all(dir);
 }
 
+// run --split draws her as the one-process run does: into the video, by the render component.
+TEST(MqttRender, RunSplitDrawsHerIntoTheVideo) {
+  const auto dir = scratch("run");
+  const auto video = dir / "kiosk.mp4";
+  const auto r = run("run --split --headless --speed 0 --session " + kSession + " --out " + video.string() + " --log " +
+                     (dir / "events.jsonl").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("components dialogue, realizer, render, inputs as processes"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("Dubravka seen and heard: " + video.string()), std::string::npos) << r.output;
+  expect_video_of_the_session(video);
+  std::filesystem::remove_all(dir);
+}
+
 // A bus that cannot be used: the same message as every other component's, exit 2.
 TEST(MqttRender, ABadBusIsNamedAsForTheOtherComponents) {
   const auto render = run("component render --bus bogus://x --out /nonexistent/kiosk.mp4");
