@@ -88,6 +88,12 @@ std::string Broker::log() const {
   return s.str();
 }
 
+Subscription Collector::collect(Bus& bus) {
+  SubscribeOptions inline_options;
+  inline_options.delivery = Delivery::Inline;
+  return bus.subscribe("*", handler(), inline_options);
+}
+
 Handler Collector::handler() {
   return [this](const Message& m) {
     {

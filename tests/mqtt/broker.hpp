@@ -51,6 +51,8 @@ class Broker {
 class Collector {
  public:
   Handler handler();
+  // Collects every message of `bus`, delivered inline (in the bus's own thread, in order).
+  Subscription collect(Bus& bus);
   // True when at least `n` messages arrived within `timeout`.
   bool wait_for(std::size_t n, std::chrono::milliseconds timeout = std::chrono::seconds(5));
   std::vector<Message> messages() const;

@@ -106,10 +106,8 @@ TEST(Mqtt, EveryRegisteredTypeCrossesTheBrokerIntactAndRawMediaStayLocal) {
   MqttBus a(broker.client("k1"));
   MqttBus b(broker.client("k1"));
   Collector at_a, at_b;
-  SubscribeOptions inline_options;
-  inline_options.delivery = Delivery::Inline;
-  auto sa = a.subscribe("*", at_a.handler(), inline_options);
-  auto sb = b.subscribe("*", at_b.handler(), inline_options);
+  auto sa = at_a.collect(a);
+  auto sb = at_b.collect(b);
   const std::vector<Sample> samples = every_type();
   ASSERT_EQ(samples.size(), 18u);  // every type MessageRegistry::with_core_types() knows
   std::size_t crossing = 0;
@@ -180,9 +178,7 @@ TEST(Mqtt, ABurstOfMixedQosArrivesWholeWithoutFalseLosses) {
   MqttBus a(broker.client("k1"));
   MqttBus b(broker.client("k1"));
   Collector got;
-  SubscribeOptions inline_options;
-  inline_options.delivery = Delivery::Inline;
-  auto s = b.subscribe("*", got.handler(), inline_options);
+  auto s = got.collect(b);
   constexpr int kCount = 3000;
   for (int i = 0; i < kCount; ++i) {
     if (i % 3 == 0) {
@@ -220,9 +216,7 @@ TEST(Mqtt, AClientThatStopsRightAfterABurstLosesNothingOnTheWay) {
   MqttBus a(broker.client("k1"));
   MqttBus b(broker.client("k1"));
   Collector got;
-  SubscribeOptions inline_options;
-  inline_options.delivery = Delivery::Inline;
-  auto s = b.subscribe("*", got.handler(), inline_options);
+  auto s = got.collect(b);
   constexpr int kCount = 8000;  // under the outgoing queue's capacity
   for (int i = 0; i < kCount; ++i) {
     MotionArea m;

@@ -102,9 +102,7 @@ TEST(MqttFaults, BrokerRestartedMidStreamEverythingIsAccountedFor) {
   MqttBus sender(sender_options);
   MqttBus receiver(broker.client("k1"));
   Collector got;
-  SubscribeOptions inline_options;
-  inline_options.delivery = Delivery::Inline;
-  auto s = receiver.subscribe("*", got.handler(), inline_options);
+  auto s = got.collect(receiver);
 
   std::atomic<bool> stop{false};
   std::atomic<int> published{0};

@@ -15,6 +15,26 @@ struct Run {
   double speech_start = -1;
 };
 
+// A realizer on a virtual clock from time 0 with exact speech timing, as the player tests need.
+struct ExactRealizer {
+  static RealizerOptions from_zero() {
+    RealizerOptions options;
+    options.epoch = TimePoint{};
+    return options;
+  }
+  VirtualClock clock{TimePoint{}};
+  std::shared_ptr<SpeechCache> cache = std::make_shared<SpeechCache>();
+  std::unique_ptr<SpeechTiming> timing = make_speech_timing(TimingMode::Exact, Voice{}, cache);
+  Realizer realizer{clock, *timing, from_zero()};
+
+  void run_to_end() {
+    while (auto next = realizer.next_event_time()) {
+      clock.set(*next);
+      realizer.update();
+    }
+  }
+};
+
 // One block: speech with a mark before word `mark`, a beat gesture whose stroke is on the mark.
 Run realize(const std::vector<std::string>& words, std::size_t mark, TimingMode mode) {
   std::string text;
@@ -117,22 +137,15 @@ TEST(SpeechPlayer, RecordedSpeechUsesTheFileAndItsMarks) {
   std::string wav = std::string(DUBRAVKA_SHARED_SPEECH) + "/librispeech/i_tell_you.wav";
   std::string bml = "<bml xmlns=\"http://www.bml-initiative.org/bml/bml-1.0\" id=\"bml1\"><speech id=\"s1\"><file ref=\"" + wav +
                     "\"/><text>I tell you it is <sync id=\"p\"/>not poison she cried</text></speech></bml>";
-  VirtualClock clock{TimePoint{}};
-  auto cache = std::make_shared<SpeechCache>();
-  auto timing = make_speech_timing(TimingMode::Exact, Voice{}, cache);
-  RealizerOptions options;
-  options.epoch = TimePoint{};
-  Realizer realizer(clock, *timing, options);
-  SpeechPlayer player(realizer, {Voice{}, TimingMode::Exact, true}, cache);
+  ExactRealizer rig;
+  Realizer& realizer = rig.realizer;
+  SpeechPlayer player(realizer, {Voice{}, TimingMode::Exact, true}, rig.cache);
   double mark = -1;
   realizer.add_observer([&](const Feedback& f) {
     if (f.id == "bml1:s1:p") mark = f.global_time;
   });
   realizer.submit(bml);
-  while (auto next = realizer.next_event_time()) {
-    clock.set(*next);
-    realizer.update();
-  }
+  rig.run_to_end();
   auto spoken = player.spoken();
   ASSERT_EQ(spoken.size(), 1u);
   ASSERT_TRUE(spoken[0].recording);
@@ -147,18 +160,11 @@ TEST(SpeechPlayer, RecordedSpeechUsesTheFileAndItsMarks) {
 TEST(SpeechPlayer, UnreadableRecordingIsAWarningNotACrash) {
   std::string bml = "<bml xmlns=\"http://www.bml-initiative.org/bml/bml-1.0\" id=\"bml1\"><speech id=\"s1\"><file ref=\"/nonexistent/x.wav\"/>"
                     "<text>nothing to hear</text></speech></bml>";
-  VirtualClock clock{TimePoint{}};
-  auto cache = std::make_shared<SpeechCache>();
-  auto timing = make_speech_timing(TimingMode::Exact, Voice{}, cache);
-  RealizerOptions options;
-  options.epoch = TimePoint{};
-  Realizer realizer(clock, *timing, options);
-  SpeechPlayer player(realizer, {Voice{}, TimingMode::Exact, true}, cache);
+  ExactRealizer rig;
+  Realizer& realizer = rig.realizer;
+  SpeechPlayer player(realizer, {Voice{}, TimingMode::Exact, true}, rig.cache);
   realizer.submit(bml);
-  while (auto next = realizer.next_event_time()) {
-    clock.set(*next);
-    realizer.update();
-  }
+  rig.run_to_end();
   EXPECT_TRUE(player.spoken().empty());
   ASSERT_FALSE(player.warnings().empty());
   EXPECT_NE(player.warnings()[0].find("/nonexistent/x.wav"), std::string::npos) << player.warnings()[0];
@@ -168,23 +174,16 @@ TEST(SpeechPlayer, UnreadableRecordingIsAWarningNotACrash) {
 // A kiosk that speaks for months with a recording gone warns at every line: the player keeps only the
 // recent warnings and counts the others.
 TEST(SpeechPlayer, KeepsOnlyTheRecentWarnings) {
-  VirtualClock clock{TimePoint{}};
-  auto cache = std::make_shared<SpeechCache>();
-  auto timing = make_speech_timing(TimingMode::Exact, Voice{}, cache);
-  RealizerOptions options;
-  options.epoch = TimePoint{};
-  Realizer realizer(clock, *timing, options);
+  ExactRealizer rig;
+  Realizer& realizer = rig.realizer;
   SpeechPlayer::Options player_options{Voice{}, TimingMode::Exact, false};
   player_options.keep_warnings = 5;
-  SpeechPlayer player(realizer, player_options, cache);
+  SpeechPlayer player(realizer, player_options, rig.cache);
   for (int i = 1; i <= 12; ++i) {
     realizer.submit("<bml xmlns=\"http://www.bml-initiative.org/bml/bml-1.0\" id=\"b" + std::to_string(i) +
                     "\" composition=\"APPEND\"><speech id=\"s1\"><file ref=\"/nonexistent/" + std::to_string(i) +
                     ".wav\"/><text>nothing to hear</text></speech></bml>");
-    while (auto next = realizer.next_event_time()) {
-      clock.set(*next);
-      realizer.update();
-    }
+    rig.run_to_end();
   }
   const std::vector<std::string> warnings = player.warnings();
   ASSERT_EQ(warnings.size(), 6u);
@@ -196,22 +195,18 @@ TEST(SpeechPlayer, KeepsOnlyTheRecentWarnings) {
 // A kiosk speaks for months: the player keeps only its recent lines (each holds lip sync and audio),
 // while the mouth still follows the line being spoken.
 TEST(SpeechPlayer, KeepsOnlyTheRecentUtterances) {
-  VirtualClock clock{TimePoint{}};
-  auto cache = std::make_shared<SpeechCache>();
-  auto timing = make_speech_timing(TimingMode::Exact, Voice{}, cache);
-  RealizerOptions options;
-  options.epoch = TimePoint{};
-  Realizer realizer(clock, *timing, options);
+  ExactRealizer rig;
+  Realizer& realizer = rig.realizer;
   SpeechPlayer::Options po{Voice{}, TimingMode::Exact, false};
   po.keep_spoken = 3;
-  SpeechPlayer player(realizer, po, cache);
+  SpeechPlayer player(realizer, po, rig.cache);
   const int lines = 8;
   for (int i = 1; i <= lines; ++i) {
     const std::string id = "bml" + std::to_string(i);
     realizer.submit("<bml xmlns=\"http://www.bml-initiative.org/bml/bml-1.0\" id=\"" + id + "\" composition=\"APPEND\">"
                     "<speech id=\"s1\"><text>Line " + std::to_string(i) + " of the tour.</text></speech></bml>");
     while (auto next = realizer.next_event_time()) {
-      if (*next > clock.now()) clock.set(*next);
+      if (*next > rig.clock.now()) rig.clock.set(*next);
       realizer.update();
     }
   }
