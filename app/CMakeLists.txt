@@ -9,6 +9,7 @@ dubravka_module(dubravka_app
     src/command_check.cpp
     src/command_component.cpp
     src/command_monitor.cpp
+    src/monitor_frame.cpp
     src/split_inputs.cpp
     src/split_link.cpp
     src/split_processes.cpp

@@ -101,7 +101,8 @@ endforeach()
 # message to the far clients (2 of 4 CI runs on 24 December; never alone): not found yet.
 dubravka_test(mqtt_tests SERIAL
   SOURCES mqtt/broker.cpp mqtt/mqtt_bus_test.cpp mqtt/mqtt_faults_test.cpp mqtt/mqtt_replay_test.cpp mqtt/mqtt_monitor_test.cpp
-  DEPS dubravka_core dubravka_mqtt dubravka_kiosk)
+          mqtt/mqtt_snapshot_test.cpp
+  DEPS dubravka_core dubravka_mqtt dubravka_kiosk dubravka_camera)
 add_dependencies(mqtt_tests dubravka)
 # The components as processes: each test replays a session twice (one process, then split), minutes on a loaded machine.
 dubravka_test(mqtt_split_tests

@@ -11,6 +11,7 @@
 #include "dubravka/core/clock.hpp"
 #include "dubravka/core/time.hpp"
 #include "dubravka/mqtt/monitor.hpp"
+#include "monitor_frame.hpp"
 
 namespace dubravka::app {
 
@@ -21,6 +22,8 @@ struct MonitorArgs {
   double interval = 2;
   double seconds = 0;
   bool once = false;
+  bool frame = false;
+  FrameRequestArgs frame_args;
 };
 
 std::atomic<bool> g_monitor_stop{false};
@@ -76,7 +79,21 @@ void add_monitor_command(CLI::App& root, int& exit_code) {
   cmd->add_option("--interval", args->interval, "Seconds between refreshes")->check(CLI::Range(0.2, 3600.0))->capture_default_str();
   cmd->add_option("--seconds", args->seconds, "Stop after this many seconds (default: until Ctrl-C)")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--once", args->once, "Print what the broker holds now and exit");
-  cmd->callback([args, &exit_code] { exit_code = run_monitor(*args); });
+  FrameRequestArgs& f = args->frame_args;
+  cmd->add_option("--frame", f.camera, "Ask the kiosk of --bus for its camera's newest frame (a camera id; empty: the first) "
+                  "and write it to --out as a JPEG, then exit")->expected(0, 1)->trigger_on_parse();
+  cmd->add_option("--out", f.out, "--frame: the JPEG to write");
+  cmd->add_option("--quality", f.quality, "--frame: JPEG quality")->check(CLI::Range(1, 100))->capture_default_str();
+  cmd->add_option("--width", f.max_width, "--frame: scaled down to at most this width (0: as the camera delivers it)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--wait", f.wait_s, "--frame: seconds to wait for the answer")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->callback([args, cmd, &exit_code] {
+    if (cmd->count("--frame") > 0) {
+      args->frame_args.bus = args->bus;
+      exit_code = request_frame(args->frame_args);
+      return;
+    }
+    exit_code = run_monitor(*args);
+  });
 }
 
 }  // namespace dubravka::app

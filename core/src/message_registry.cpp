@@ -20,6 +20,8 @@ MessageRegistry MessageRegistry::with_core_types() {
   registry.add<VideoFrame>();
   registry.add<AudioBlock>();
   registry.add<SourceStatus>();
+  registry.add<CameraSnapshotRequest>();
+  registry.add<CameraSnapshot>();
   registry.add<BmlRequest>();
   registry.add<Utterance>();
   registry.add<RealizerFeedback>();

@@ -11,6 +11,7 @@
 #include "dubravka/perception/camera_fusion.hpp"
 #include "dubravka/perception/face_detector.hpp"
 #include "dubravka/perception/pipeline.hpp"
+#include "dubravka/perception/snapshot.hpp"
 #include "dubravka/perception/user_areas.hpp"
 
 namespace dubravka::kiosk {
@@ -28,6 +29,8 @@ struct KioskInputs::Stages {
   }
   void attach_fused(perception::PerceptionPipeline& p, Bus& bus, const Clock& clock, Delivery delivery);
   void attach_status(Bus& bus, const Clock& clock);
+  // Frames on request (the frames themselves stay in this process); declared last, so gone first.
+  std::unique_ptr<perception::SnapshotServer> snapshots;
 };
 
 void KioskInputs::Stages::attach_fused(perception::PerceptionPipeline& p, Bus& bus, const Clock& clock, Delivery delivery) {
@@ -103,6 +106,7 @@ KioskInputs::KioskInputs(Bus& bus, Clock& clock, const std::vector<CameraSpec>& 
       stages_->attach_status(bus, clock);
       for (auto& p : stages_->cameras) stages_->attach_fused(*p, bus, clock, delivery);
     }
+    stages_->snapshots = std::make_unique<perception::SnapshotServer>(bus, clock);
   }
   if (options.asr && !microphones.empty()) {
     asr::AsrOptions asr_options;

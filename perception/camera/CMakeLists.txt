@@ -10,6 +10,7 @@ dubravka_module(dubravka_camera
     src/frame_source.cpp
     src/libcamera_source.cpp
     src/session_source.cpp
+    src/snapshot.cpp
     src/v4l2_source.cpp
     src/video_capture_source.cpp
   PUBLIC_DEPS dubravka_core dubravka_opencv
