@@ -12,6 +12,8 @@ dubravka_module(dubravka_app
     src/monitor_frame.cpp
     src/split_inputs.cpp
     src/split_link.cpp
+    src/split_live.cpp
+    src/split_live_run.cpp
     src/split_processes.cpp
     src/split_render.cpp
     src/split_replay.cpp

@@ -119,6 +119,15 @@ void add_component_command(CLI::App& root, int& exit_code) {
       ->check(CLI::IsMember({"auto", "full", "fast"}))->capture_default_str();
   cmd->add_option("--framing", st.view.framing, "render: camera preset: full, upper or face")
       ->check(CLI::IsMember({"full", "upper", "face"}))->capture_default_str();
+  cmd->add_option("--camera", st.cameras, "inputs, perception live: a camera (repeatable; as `dubravka run --camera`)");
+  cmd->add_option("--mic", st.mics, "inputs, asr live: a microphone AREA=DEVICE (repeatable; as `dubravka run --mic`)");
+  cmd->add_option("--areas", st.areas, "inputs, perception live: the first camera's user areas");
+  cmd->add_option("--config", st.config, "inputs live: the cameras and microphones of this kiosk configuration");
+  cmd->add_flag("--live", st.live, "dialogue, realizer, render: a live kiosk's (the wall clock; no recorded session)");
+  cmd->add_flag("--no-audio", st.no_audio, "realizer live: do not play her voice");
+  cmd->add_option("--audio-device", st.audio_device, "realizer live: the loudspeaker (PortAudio name or index)");
+  cmd->add_flag("--window", st.window, "render live: draw her in a window instead of --out");
+  cmd->add_flag("--fullscreen", st.fullscreen, "render live: the window full screen");
   cmd->add_option("--wait", st.wait_s, "Seconds to wait for the other components (start, each step)")->check(CLI::PositiveNumber);
   cmd->callback([args, &exit_code] { exit_code = args->name == "log" ? run_log_component(*args) : run_component(*args); });
 }

@@ -32,6 +32,7 @@
 #include "bus_option.hpp"
 #include "live_devices.hpp"
 #include "replay.hpp"
+#include "split_live_run.hpp"
 
 namespace dubravka::app {
 
@@ -61,12 +62,6 @@ struct RunArgs {
   // beside the log) and the view: --out, --window, --fullscreen, --inset, --size ...
   ReplayArgs replay;
 };
-
-int split_live_not_done() {
-  std::cerr << "dubravka run: --split runs a replay's components as processes; live devices as components are not "
-               "done yet (docs/mqtt.md)\n";
-  return 2;
-}
 
 // build/kiosk-events.jsonl -> build/kiosk-timeline.html (any other log: kiosk-timeline.html beside it).
 std::string timeline_beside(const std::string& log) {
@@ -292,6 +287,26 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
   return 0;
 }
 
+// --split with devices: the components as processes, each the part it is in `run_live`.
+int split_live_kiosk(const RunArgs& args, const kiosk::KioskConfig& config, std::vector<std::string> devices) {
+  LiveSplitArgs split;
+  split.bus = args.replay.bus;
+  split.devices = std::move(devices);
+  split.script = config.script.string();
+  split.voice = config.voice;
+  split.no_audio = !config.loudspeaker;
+  split.audio_device = config.loudspeaker_device;
+  split.seconds = args.seconds;
+  split.log = args.replay.log;
+  split.window = config.screen != "none" && window_wanted(args);
+  split.fullscreen = config.screen == "fullscreen";
+  split.view = args.replay.view;
+  split.video_out = args.replay.video_out.empty() ? (project_dir() / "build/kiosk.mp4").string() : args.replay.video_out;
+  const int status = run_live_split(split);
+  if (!split.window && std::filesystem::exists(split.video_out)) std::cout << "Dubravka seen and heard: " << split.video_out << std::endl;
+  return status;
+}
+
 int run_with_config(const RunArgs& args) {
   if (!args.cameras.empty() || !args.mics.empty() || !args.replay.session.empty()) {
     std::cerr << "dubravka run: --config names the cameras and microphones; leave out --camera, --mic and --session\n";
@@ -312,7 +327,7 @@ int run_with_config(const RunArgs& args) {
     std::cout << (problems.empty() ? "configuration ok\n" : "configuration ok; " + std::to_string(problems.size()) + " warning(s) about this machine\n");
     return 0;
   }
-  if (args.replay.split) return split_live_not_done();
+  if (args.replay.split) return split_live_kiosk(args, config, {"--config", args.config});
   return run_live(args, config);
 }
 
@@ -335,8 +350,14 @@ int run_kiosk(const RunArgs& args) {
       std::cout << (cameras.empty() ? "no camera: the bundled session would be replayed\n" : kiosk::describe(config));
       return 0;
     }
-    if (args.replay.split) return split_live_not_done();
-  return run_live(args, config);
+    if (args.replay.split) {
+      std::vector<std::string> devices;
+      for (const auto& c : cameras) devices.insert(devices.end(), {"--camera", c});
+      for (const auto& m : args.mics) devices.insert(devices.end(), {"--mic", m});
+      if (!args.areas.empty()) devices.insert(devices.end(), {"--areas", args.areas});
+      return split_live_kiosk(args, config, devices);
+    }
+    return run_live(args, config);
   }
   ReplayArgs replay = args.replay;
   if (args.replay.session.empty()) {
@@ -374,7 +395,7 @@ void add_run_command(CLI::App& root, int& exit_code) {
   cmd->add_option("--bus", args->replay.bus, kBusOptionHelp)->capture_default_str();
   cmd->add_flag("--split", args->replay.split,
                 "The components (inputs, dialogue, realizer) as supervised processes on the broker of --bus, or on a "
-                "private mosquitto on loopback (docs/mqtt.md); replays only so far");
+                "private mosquitto on loopback (docs/mqtt.md), live or replaying");
   cmd->add_option("--voice", args->replay.voice, "espeak-ng voice of the agent")->capture_default_str();
   cmd->add_option("--audio-out", args->replay.audio_out, "Replay: write the agent's voice to FILE.wav");
   cmd->add_option("--timeline", args->replay.timeline, "Replay: write the session timeline page to FILE (default: beside --log, e.g. build/kiosk-timeline.html)");

@@ -24,7 +24,18 @@ struct ComponentOptions {
   std::vector<std::string> await;  // inputs: components whose ready is also waited for (e.g. render)
   std::string out;        // render: the video to write
   kiosk::ViewOptions view;  // render: its size, rate, framing, quality
-  double seconds = 0;     // render: stop after this long (0: at the session's end)
+  double seconds = 0;     // render: stop after this long (0: at the session's end); inputs live: likewise
+  // Live (split_live.cpp): the inputs read devices instead of a session; the others run on the wall clock
+  // and tick themselves.
+  bool live = false;                 // dialogue, realizer, render
+  std::vector<std::string> cameras;  // inputs live: --camera specs (as `run`)
+  std::vector<std::string> mics;     // inputs live: --mic AREA=DEVICE
+  std::string areas;                 // inputs live: the first camera's user areas
+  std::string config;                // inputs live: the kiosk configuration's devices instead
+  bool no_audio = false;             // realizer live: her voice not played
+  std::string audio_device;          // realizer live: the loudspeaker
+  bool window = false;               // render live: in a window instead of --out
+  bool fullscreen = false;
 };
 
 // Set by SIGINT and SIGTERM: the component stops.
@@ -33,6 +44,8 @@ extern std::atomic<bool> g_component_stop;
 int run_input_component(const ComponentOptions& options);  // split_inputs.cpp
 int run_stage_component(const ComponentOptions& options);  // split_stages.cpp
 int run_render_component(const ComponentOptions& options);  // split_render.cpp
+int run_live_inputs(const ComponentOptions& options);  // split_live.cpp
+int run_live_stage(const ComponentOptions& options);   // split_live.cpp
 
 // The roles that read a recording or devices (their ticks are the session clock).
 bool is_source_role(const std::string& role);

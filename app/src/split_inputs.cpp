@@ -123,8 +123,9 @@ class SteppingBus final : public Bus {
 
 int run_input_component(const ComponentOptions& o) {
   const std::string who = "dubravka component " + o.name;
+  if (o.session.empty() && (!o.cameras.empty() || !o.mics.empty() || !o.config.empty())) return run_live_inputs(o);
   if (o.session.empty()) {
-    std::cerr << who << ": --session DIR is required (live devices as a component are not done yet: docs/mqtt.md)\n";
+    std::cerr << who << ": --session DIR, or live devices (--camera, --mic or --config), is required\n";
     return 2;
   }
   std::optional<Session> loaded = load_session_or_say(o.session, {}, who);

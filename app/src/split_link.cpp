@@ -12,8 +12,8 @@
 
 namespace dubravka::app {
 
-SplitLink::SplitLink(const std::string& url, std::string role, VirtualClock& clock, bool resume_retained)
-    : role_(std::move(role)), clock_(clock) {
+SplitLink::SplitLink(const std::string& url, std::string role, Clock& clock, bool resume_retained)
+    : role_(std::move(role)), clock_(clock), virtual_(dynamic_cast<VirtualClock*>(&clock)) {
   mqtt::MqttBusOptions options = mqtt::parse_bus_url(url);
   options.resume_retained = resume_retained;
   // With the process id: a restarted component is a new sender (its sequence numbers start again).
@@ -96,12 +96,14 @@ void SplitLink::start_probes(std::chrono::milliseconds interval) {
 void SplitLink::follow(std::set<std::string> roles) {
   followed_ = std::move(roles);
   SubscribeOptions now;
-  now.name = "split clock";
   now.delivery = Delivery::Inline;
-  subscriptions_.push_back(bus_->subscribe(std::string(mqtt::ClockTick::kType), [this](const Message& m) {
-    const auto* t = m.get<mqtt::ClockTick>();
-    if (t && followed_.count(t->from) && m.origin > clock_.now()) clock_.set(m.origin);
-  }, now));
+  if (virtual_) {  // live, every clock is the wall's: no ticks
+    now.name = "split clock";
+    subscriptions_.push_back(bus_->subscribe(std::string(mqtt::ClockTick::kType), [this](const Message& m) {
+      const auto* t = m.get<mqtt::ClockTick>();
+      if (t && followed_.count(t->from) && m.origin > virtual_->now()) virtual_->set(m.origin);
+    }, now));
+  }
   now.name = "split end of stream";
   subscriptions_.push_back(bus_->subscribe(std::string(mqtt::SplitControl::kType), [this](const Message& m) {
     const auto* c = m.get<mqtt::SplitControl>();
@@ -116,7 +118,7 @@ bool SplitLink::publish(Message message) {
   // The dialogue's saved state is bookkeeping too: it asks the realizer for no round.
   const bool own = message.type.rfind("split.", 0) == 0 || message.type == mqtt::DialogueSnapshot::kType;
   const TimePoint now = clock_.now();
-  if (crosses && message.type != mqtt::ClockTick::kType && (!announced_ || now != announced_at_)) {
+  if (virtual_ && crosses && message.type != mqtt::ClockTick::kType && (!announced_ || now != announced_at_)) {
     announced_ = true;
     announced_at_ = now;
     bus_->publish(make_message(mqtt::ClockTick{role_}, role_, now, clock_));
@@ -166,9 +168,10 @@ void SplitLink::send_step(mqtt::SplitStep step) {
   publish(make_message(std::move(step), role_, clock_.now(), clock_));
 }
 
-std::unique_ptr<SplitLink> connect_or_say(const std::string& url, const std::string& role, VirtualClock& clock, const std::string& who) {
+std::unique_ptr<SplitLink> connect_or_say(const std::string& url, const std::string& role, Clock& clock, const std::string& who,
+                                          bool resume_retained) {
   try {
-    return std::make_unique<SplitLink>(url, role, clock, false);
+    return std::make_unique<SplitLink>(url, role, clock, resume_retained);
   } catch (const std::exception& e) {
     std::cerr << who << ": --bus: " << e.what() << "\n";
     return nullptr;

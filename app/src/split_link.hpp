@@ -24,7 +24,9 @@ class SplitLink final : public Bus {
  public:
   // Connects to the broker at `url` (mqtt://host:port/kiosk) as component `role`; `resume_retained`
   // false in a replay. Throws mqtt::MqttError / std::runtime_error when the broker cannot be used.
-  SplitLink(const std::string& url, std::string role, VirtualClock& clock, bool resume_retained);
+  // A live component (cameras and microphones, no recording) passes the system clock: its origins are
+  // wall times, nothing follows ticks and none are sent.
+  SplitLink(const std::string& url, std::string role, Clock& clock, bool resume_retained);
   ~SplitLink() override;
 
   // The clock follows the split.tick messages of these roles (and end_of_stream they forward).
@@ -54,12 +56,13 @@ class SplitLink final : public Bus {
 
   const std::string& role() const { return role_; }
   mqtt::MqttBus& mqtt() { return *bus_; }
-  VirtualClock& clock() { return clock_; }
+  bool live() const { return virtual_ == nullptr; }
 
  private:
   std::unique_ptr<mqtt::MqttBus> bus_;
   std::string role_;
-  VirtualClock& clock_;
+  Clock& clock_;
+  VirtualClock* virtual_;  // null: live
   std::set<std::string, std::less<>> local_only_;
   std::recursive_mutex mutex_;  // a publish and its tick go out together, whichever thread publishes
   bool announced_ = false;
@@ -79,6 +82,7 @@ class SplitLink final : public Bus {
 
 // A component's link to the broker (no retained messages: a replay's); null after printing
 // "<who>: --bus: <reason>" when the broker cannot be used.
-std::unique_ptr<SplitLink> connect_or_say(const std::string& url, const std::string& role, VirtualClock& clock, const std::string& who);
+std::unique_ptr<SplitLink> connect_or_say(const std::string& url, const std::string& role, Clock& clock, const std::string& who,
+                                          bool resume_retained = false);
 
 }  // namespace dubravka::app

@@ -48,8 +48,8 @@ void mix(RenderState& st, const mqtt::AgentPcm& a, TimePoint origin) {
 
 int run_render_component(const ComponentOptions& o) {
   const std::string who = "dubravka component render";
-  if (o.out.empty()) {
-    std::cerr << who << ": --out FILE.mp4 is required\n";
+  if (o.out.empty() && !(o.live && o.window)) {
+    std::cerr << who << ": --out FILE.mp4 is required (or --live --window)\n";
     return 2;
   }
   try {
@@ -58,7 +58,10 @@ int run_render_component(const ComponentOptions& o) {
     std::cerr << who << ": " << e.what() << "\n";
     return 2;
   }
-  VirtualClock clock;
+  // Live (split_live.cpp): the wall clock, her poses drawn as they come.
+  VirtualClock session_clock;
+  SystemClock wall;
+  Clock& clock = o.live ? static_cast<Clock&>(wall) : session_clock;
   std::unique_ptr<SplitLink> link = connect_or_say(o.bus, "render", clock, who);
   if (!link) return 2;
   link->follow({"realizer"});
@@ -101,7 +104,12 @@ int run_render_component(const ComponentOptions& o) {
     std::lock_guard lock(st.mutex);
     st.newest = std::max(st.newest, m.origin);
   }, now));
-  std::cerr << who << ": waiting for the inputs' hello on " << link->mqtt().prefix() << "\n";
+  if (o.live) {
+    std::lock_guard lock(st.mutex);
+    st.start_ns = to_ns(wall.now());
+  } else {
+    std::cerr << who << ": waiting for the inputs' hello on " << link->mqtt().prefix() << "\n";
+  }
   {
     std::unique_lock lock(st.mutex);
     for (int i = 0; !st.start_ns && !g_component_stop; ++i) {
@@ -115,31 +123,49 @@ int run_render_component(const ComponentOptions& o) {
     if (g_component_stop) return 0;
   }
   const TimePoint start = from_ns(*st.start_ns);
-  clock.set(start);
+  if (!o.live) session_clock.set(start);
   kiosk::ViewOptions view = o.view;
   std::unique_ptr<kiosk::VideoView> video;
-  try {
-    video = std::make_unique<kiosk::VideoView>(*link, start, o.out, view);
-  } catch (const std::exception& e) {
-    std::cerr << who << ": --out " << o.out << ": " << e.what() << "\n";
-    return 2;
+  if (!o.window) {
+    try {
+      video = std::make_unique<kiosk::VideoView>(*link, start, o.out, view);
+    } catch (const std::exception& e) {
+      std::cerr << who << ": --out " << o.out << ": " << e.what() << "\n";
+      return 2;
+    }
   }
   {
     std::lock_guard lock(st.mutex);
     st.built = true;
   }
   link->send_control("ready");  // the inputs (with --await render) start only now: no frame is missed
-  SystemClock wall;
   const TimePoint began = wall.now();
-  {
+  auto until_the_end = [&] {
     std::unique_lock lock(st.mutex);
     while (!st.realizer_done && !g_component_stop) {
       if (o.seconds > 0 && wall.now() - began >= from_seconds(o.seconds)) break;
       st.changed.wait_for(lock, std::chrono::milliseconds(100));
     }
+  };
+  if (o.window) {
+    int status = 0;
+    try {
+      const kiosk::WindowResult w = kiosk::show_in_window(*link, view, o.fullscreen, until_the_end, [] { g_component_stop = true; });
+      std::cerr << who << ": window: " << w.frames << " frames in " << w.seconds << " s\n";
+    } catch (const std::exception& e) {
+      std::cerr << who << ": no window: " << e.what() << "\n";
+      status = 2;
+    }
+    link->send_control("end", {{"window", status == 0}});
+    link->shutdown();
+    for (auto& s : subs) s.unsubscribe();
+    return status;
   }
+  until_the_end();
   std::unique_lock lock(st.mutex);
-  const TimePoint end = st.played_ns && st.realizer_done ? start + Duration(*st.played_ns) : std::max(st.newest, start);
+  const TimePoint end = o.live                              ? std::max(wall.now(), start)
+                        : st.played_ns && st.realizer_done ? start + Duration(*st.played_ns)
+                                                            : std::max(st.newest, start);
   const std::vector<std::int16_t> voice = st.voice;
   const int rate = st.sample_rate > 0 ? st.sample_rate : 22050;
   lock.unlock();

@@ -65,6 +65,7 @@ void resume_from_saved(StageState& st, kiosk::KioskOptions& ko, const std::strin
 }  // namespace
 
 int run_stage_component(const ComponentOptions& o) {
+  if (o.live) return run_live_stage(o);
   const std::string who = "dubravka component " + o.name;
   const bool is_dialogue = o.name == "dialogue";
   VirtualClock clock;

@@ -1,0 +1,239 @@
+// A live kiosk's components as processes (`dubravka run --split` with cameras, docs/mqtt.md): the inputs
+// open the cameras and microphones (or files standing in for them) and perceive and recognize beside
+// them; the dialogue and the realizer run on the wall clock and tick themselves, as `run` does in one
+// process. No lockstep: origin times are wall times, compared across machines by the clock probes.
+#include <unistd.h>
+
+#include <condition_variable>
+#include <iostream>
+#include <mutex>
+#include <optional>
+#include <set>
+
+#include <spdlog/spdlog.h>
+
+#include "dubravka/core/diagnostic.hpp"
+#include "dubravka/core/paths.hpp"
+#include "dubravka/core/speech_messages.hpp"
+#include "dubravka/core/time.hpp"
+#include "dubravka/kiosk/config.hpp"
+#include "dubravka/kiosk/kiosk.hpp"
+#include "dubravka/kiosk/kiosk_inputs.hpp"
+#include "live_devices.hpp"
+#include "split_component.hpp"
+#include "split_link.hpp"
+
+namespace dubravka::app {
+
+using mqtt::SplitControl;
+
+namespace {
+
+// The components that answer "ready" to a hello, and the ones whose "end" ends this one.
+struct Roster {
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::set<std::string> ready;
+  bool ended = false;
+  std::optional<TimePoint> started;  // when the inputs' devices started
+};
+
+bool wait_ready(Roster& roster, SplitLink& link, const std::vector<std::string>& needed, const nlohmann::json& hello,
+                double wait_s, const std::string& who) {
+  SystemClock wall;
+  const TimePoint until = wall.now() + from_seconds(wait_s);
+  std::unique_lock lock(roster.mutex);
+  auto all = [&] {
+    return std::all_of(needed.begin(), needed.end(), [&](const std::string& c) { return roster.ready.count(c) != 0; });
+  };
+  while (!all()) {
+    if (g_component_stop) return false;
+    if (wall.now() > until) {
+      std::cerr << who << ": not ready within " << wait_s << " s:";
+      for (const std::string& c : needed)
+        if (!roster.ready.count(c)) std::cerr << " " << c;
+      std::cerr << "\n";
+      return false;
+    }
+    lock.unlock();
+    link.send_control("hello", hello);
+    lock.lock();
+    roster.changed.wait_for(lock, std::chrono::milliseconds(300));
+  }
+  return true;
+}
+
+}  // namespace
+
+int run_live_inputs(const ComponentOptions& o) {
+  const std::string who = "dubravka component " + o.name;
+  kiosk::KioskConfig config;
+  if (!o.config.empty()) {
+    try {
+      config = kiosk::load_kiosk_config(o.config);
+    } catch (const InputError& e) {
+      std::cerr << who << ": the configuration cannot be used:\n";
+      for (const auto& d : e.diagnostics()) std::cerr << d.to_string() << "\n";
+      return 2;
+    }
+  } else if (std::string error; !devices_from_args({o.cameras, o.mics, o.areas}, config, error)) {
+    std::cerr << who << ": " << error << "\n";
+    return 2;
+  }
+  SystemClock clock;
+  std::unique_ptr<SplitLink> link = connect_or_say(o.bus, o.name, clock, who);
+  if (!link) return 2;
+  std::unique_ptr<LiveDevices> devices;
+  std::unique_ptr<kiosk::KioskInputs> inputs;
+  try {
+    devices = std::make_unique<LiveDevices>(config, *link, clock);
+    kiosk::KioskInputOptions io;
+    io.deterministic = false;
+    io.perception = o.name != "asr";
+    io.asr = o.name != "perception";
+    io.faces = !o.no_faces;
+    inputs = std::make_unique<kiosk::KioskInputs>(*link, clock, devices->cameras(), devices->microphones(), io);
+  } catch (const std::exception& e) {
+    std::cerr << who << ": " << e.what() << "\n";
+    return 2;
+  }
+  const TimePoint start = clock.now();
+  const std::string run = std::to_string(::getpid()) + "-" + std::to_string(to_ns(start));
+  const nlohmann::json hello = {{"live", true}, {"start_ns", to_ns(start)}, {"session", "live"}, {"run", run}, {"step", 0}};
+  Roster roster;
+  std::vector<Subscription> subs;
+  SubscribeOptions now;
+  now.delivery = Delivery::Inline;
+  now.name = "split agent voice in";  // the loudspeaker's voice, told apart from a visitor's by the ASR
+  subs.push_back(link->subscribe(std::string(mqtt::AgentPcm::kType), [&](const Message& m) {
+    if (const auto* a = m.get<mqtt::AgentPcm>())
+      link->publish(make_message(AgentAudio{a->sample_rate, a->samples}, m.source, m.origin, clock));
+  }, now));
+  now.name = "split control";
+  subs.push_back(link->subscribe(std::string(SplitControl::kType), [&](const Message& m) {
+    const auto* c = m.get<SplitControl>();
+    if (c && c->what == "join") link->send_control("hello", hello);  // a component (re)started later
+    if (!c || c->what != "ready") return;
+    std::lock_guard lock(roster.mutex);
+    roster.ready.insert(c->from);
+    roster.changed.notify_all();
+  }, now));
+  // The cameras start once the dialogue and the realizer can answer: the first visitor is not missed.
+  std::vector<std::string> needed = {"dialogue", "realizer"};
+  needed.insert(needed.end(), o.await.begin(), o.await.end());
+  if (!wait_ready(roster, *link, needed, hello, o.wait_s, who)) return g_component_stop ? 0 : 1;
+  link->start_probes();
+  devices->start();
+  link->send_control("started", {{"start_ns", to_ns(clock.now())}});  // the transcript's times count from here
+  std::cerr << who << ": live with " << devices->cameras().size() << " camera(s) and " << devices->microphones().size()
+            << " microphone(s)\n";
+  while (!g_component_stop && (o.seconds <= 0 || clock.now() - start < from_seconds(o.seconds)))
+    clock.sleep_until(std::min(clock.now() + std::chrono::milliseconds(100), start + from_seconds(o.seconds > 0 ? o.seconds : 1e9)));
+  devices->stop();
+  inputs->finish();
+  const kiosk::KioskInputStats in = inputs->stats();
+  link->send_control("end", {{"played_ns", (clock.now() - start).count()},
+                             {"perceived", in.frames},
+                             {"utterances", in.utterances},
+                             {"recognized", in.recognized},
+                             {"unrecognized", in.unrecognized},
+                             {"collisions", in.collisions},
+                             {"clock", mqtt::ClockSkew{o.name, link->skew()}}});
+  link->shutdown();
+  for (auto& s : subs) s.unsubscribe();
+  link->report(std::cerr, who);
+  std::cerr << who << ": " << in.frames << " frames perceived, " << in.utterances << " utterance(s), " << in.recognized
+            << " recognized\n";
+  return 0;
+}
+
+int run_live_stage(const ComponentOptions& o) {
+  const std::string who = "dubravka component " + o.name;
+  const bool is_dialogue = o.name == "dialogue";
+  SystemClock clock;
+  // The dialogue takes the retained users: restarted, it knows who is there.
+  std::unique_ptr<SplitLink> link = connect_or_say(o.bus, o.name, clock, who, is_dialogue);
+  if (!link) return 2;
+  link->follow(is_dialogue ? std::set<std::string>{"inputs", "perception", "asr"} : std::set<std::string>{"dialogue"});
+  kiosk::KioskOptions ko;
+  ko.script = o.script.empty() ? project_dir() / "scripts/dubrovnik.aiml" : std::filesystem::path(o.script);
+  ko.voice = o.voice;
+  ko.timing = o.timing;
+  ko.dialogue = is_dialogue;
+  ko.realizer = !is_dialogue;
+  ko.pose_fps = is_dialogue ? 0 : 25;
+  ko.play_audio = !is_dialogue && !o.no_audio;
+  ko.audio_device = o.audio_device;
+  ko.keep_lines = 100;
+  std::unique_ptr<kiosk::Kiosk> kiosk;
+  try {
+    kiosk = std::make_unique<kiosk::Kiosk>(*link, clock, ko);
+  } catch (const InputError& e) {
+    std::cerr << who << ": the dialogue script cannot be used:\n";
+    for (const auto& d : e.diagnostics()) std::cerr << d.to_string() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << who << ": " << e.what() << "\n";
+    return 2;
+  }
+  for (const std::string& w : kiosk->warnings()) std::cerr << who << ": " << w << "\n";
+  Roster roster;
+  std::vector<Subscription> subs;
+  SubscribeOptions now;
+  now.delivery = Delivery::Inline;
+  if (!is_dialogue) {
+    now.name = "split agent voice";  // to the inputs' echo suppression and the render's sound track
+    subs.push_back(link->subscribe(std::string(AgentAudio::kType), [&](const Message& m) {
+      if (const auto* a = m.get<AgentAudio>()) link->publish(make_message(mqtt::AgentPcm{a->sample_rate, a->samples}, m.source, m.origin, clock));
+    }, now));
+  }
+  now.name = "split control";
+  subs.push_back(link->subscribe(std::string(SplitControl::kType), [&](const Message& m) {
+    const auto* c = m.get<SplitControl>();
+    if (!c) return;
+    if (c->what == "hello" && is_source_role(c->from)) link->send_control("ready", {{"live", true}});
+    if (c->what == "started" && is_source_role(c->from)) {
+      std::lock_guard lock(roster.mutex);
+      roster.started = from_ns(c->detail.value("start_ns", std::int64_t{0}));
+    }
+    if (c->what == "end" && (is_dialogue ? is_source_role(c->from) : c->from == "dialogue")) {
+      std::lock_guard lock(roster.mutex);
+      roster.ended = true;
+    }
+  }, now));
+  link->send_control("ready", {{"live", true}});
+  if (is_dialogue) link->mqtt().take_retained();
+  link->start_probes();
+  const TimePoint built = clock.now();
+  std::size_t printed = 0;
+  auto ended = [&] {
+    std::lock_guard lock(roster.mutex);
+    return roster.ended;
+  };
+  while (!g_component_stop && !ended()) {
+    kiosk->tick();
+    // The transcript as `run` prints it (the supervisor's terminal shows it).
+    if (is_dialogue && kiosk->spoken_count() > printed) {
+      TimePoint start = built;
+      {
+        std::lock_guard lock(roster.mutex);
+        if (roster.started) start = *roster.started;
+      }
+      for (const auto& line : kiosk->spoken_from(printed, &printed))
+        std::cout << "[" << to_seconds(line.time - start) << " s] to " << line.utterance.addressee << ": " << line.utterance.text << std::endl;
+    }
+    clock.sleep_until(clock.now() + std::chrono::milliseconds(20));
+  }
+  nlohmann::json detail = {{"clock", mqtt::ClockSkew{o.name, link->skew()}}};
+  if (is_dialogue) detail.update({{"state", kiosk->dialogue_state()}, {"utterances", kiosk->spoken_count()}});
+  link->send_control("end", detail);
+  link->shutdown();
+  for (auto& s : subs) s.unsubscribe();
+  link->report(std::cerr, who);
+  std::cerr << who << ": done";
+  if (is_dialogue) std::cerr << ", " << kiosk->spoken_count() << " utterance(s), state " << kiosk->dialogue_state();
+  std::cerr << "\n";
+  return 0;
+}
+
+}  // namespace dubravka::app

@@ -1,0 +1,143 @@
+// `dubravka run --split` live: inputs (cameras and microphones), dialogue, realizer and render as child
+// processes, supervised (a component that dies is restarted, split_processes.hpp). The dialogue prints
+// the transcript; this process watches the broker, keeps the event log, and reports how each ended.
+#include "split_live_run.hpp"
+
+#include <unistd.h>
+
+#include <condition_variable>
+#include <csignal>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include "dubravka/core/event_log.hpp"
+#include "dubravka/mqtt/mqtt_bus.hpp"
+#include "dubravka/mqtt/split_messages.hpp"
+#include "split_component.hpp"
+#include "split_processes.hpp"
+
+namespace dubravka::app {
+
+namespace {
+
+std::string number(double v) {  // 15, not 15.000000
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+int run_live_split(const LiveSplitArgs& args) {
+  const std::string who = "dubravka run --split";
+  std::unique_ptr<PrivateBroker> broker;
+  std::string url = args.bus;
+  std::unique_ptr<mqtt::MqttBus> bus;
+  try {
+    if (url.empty() || url == "local") {
+      broker = std::make_unique<PrivateBroker>();
+      url = "mqtt://127.0.0.1:" + std::to_string(broker->port()) + "/kiosk";
+    }
+    mqtt::MqttBusOptions options = mqtt::parse_bus_url(url);
+    options.resume_retained = false;
+    options.queue_capacity = 1 << 16;
+    options.client_id = "dubravka-" + options.kiosk + "-run-" + std::to_string(::getpid());
+    bus = std::make_unique<mqtt::MqttBus>(std::move(options), mqtt::split_registry());
+  } catch (const std::exception& e) {
+    std::cerr << who << ": " << e.what() << "\n";
+    return 2;
+  }
+  std::unique_ptr<EventLogWriter> log;
+  if (!args.log.empty()) {
+    try {
+      log = std::make_unique<EventLogWriter>(args.log);
+    } catch (const InputError& e) {
+      std::cerr << who << ": " << e.diagnostics().front().to_string() << "\n";
+      return 2;
+    }
+    log->keep_going();
+    log->attach(*bus);
+  }
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::map<std::string, nlohmann::json> ends;
+  SubscribeOptions now;
+  now.delivery = Delivery::Inline;
+  now.name = "split ends";
+  Subscription end_sub = bus->subscribe(std::string(mqtt::SplitControl::kType), [&](const Message& m) {
+    const auto* c = m.get<mqtt::SplitControl>();
+    if (!c || c->what != "end") return;
+    std::lock_guard lock(mutex);
+    ends[c->from] = c->detail;
+    changed.notify_all();
+  }, now);
+
+  const std::string exe = self_executable();
+  Supervisor supervisor;
+  std::vector<std::string> render = {exe, "component", "render", "--bus", url, "--live", "--size", args.view.size,
+                                     "--fps", number(args.view.fps), "--quality", args.view.quality,
+                                     "--framing", args.view.framing};
+  if (args.window) {
+    render.push_back("--window");
+    if (args.fullscreen) render.push_back("--fullscreen");
+  } else {
+    render.insert(render.end(), {"--out", args.video_out});
+  }
+  supervisor.start("render", render);
+  std::vector<std::string> realizer = {exe, "component", "realizer", "--bus", url, "--live", "--voice", args.voice};
+  if (args.no_audio) realizer.push_back("--no-audio");
+  if (!args.no_audio && !args.audio_device.empty()) realizer.insert(realizer.end(), {"--audio-device", args.audio_device});
+  supervisor.start("realizer", realizer);
+  supervisor.start("dialogue", {exe, "component", "dialogue", "--bus", url, "--live", "--script", args.script});
+  std::vector<std::string> inputs = {exe, "component", "inputs", "--bus", url, "--await", "render"};
+  inputs.insert(inputs.end(), args.devices.begin(), args.devices.end());
+  if (args.seconds > 0) inputs.insert(inputs.end(), {"--seconds", number(args.seconds)});
+  supervisor.start("inputs", inputs);
+  std::cerr << who << ": live; inputs, dialogue, realizer and render as processes on " << url << "; "
+            << (args.seconds > 0 ? "stops after " + number(args.seconds) + " s or " : std::string()) << "Ctrl-C ends\n";
+  std::signal(SIGINT, [](int) { g_component_stop = true; });
+  std::signal(SIGTERM, [](int) { g_component_stop = true; });
+  // Each ends after the one before it (inputs, dialogue, realizer, render): the video is closed last.
+  {
+    std::unique_lock lock(mutex);
+    while (!ends.count("render") && supervisor.given_up().empty() && !supervisor.all_finished() && !g_component_stop)
+      changed.wait_for(lock, std::chrono::milliseconds(200));
+  }
+  const bool interrupted = g_component_stop;
+  supervisor.stop(std::chrono::seconds(60));  // the render may still be drawing the last frames
+  end_sub.unsubscribe();
+  bus->shutdown();
+  if (log) log->close();
+  std::lock_guard lock(mutex);
+  const nlohmann::json in = ends.count("inputs") ? ends["inputs"] : nlohmann::json::object();
+  const nlohmann::json dialogue = ends.count("dialogue") ? ends["dialogue"] : nlohmann::json::object();
+  std::cerr << who << ": inputs: " << in.value("perceived", 0) << " frames perceived, " << in.value("utterances", 0)
+            << " utterance(s) (" << in.value("recognized", 0) << " recognized); agent: " << dialogue.value("utterances", 0)
+            << " utterance(s), dialogue state " << dialogue.value("state", std::string("?")) << "; restarts: inputs "
+            << supervisor.restarts("inputs") << ", dialogue " << supervisor.restarts("dialogue") << ", realizer "
+            << supervisor.restarts("realizer") << ", render " << supervisor.restarts("render") << "\n";
+  if (log) std::cerr << who << ": event log: " << log->written() << " messages in " << args.log << "\n";
+  int status = 0;
+  if (!supervisor.given_up().empty()) {
+    std::cerr << who << ": " << supervisor.given_up() << " kept failing\n";
+    status = 1;
+  }
+  if (ends.count("render") && !args.window) {
+    const nlohmann::json& v = ends["render"];
+    if (v.contains("error")) {
+      std::cerr << who << ": --out " << args.video_out << ": " << v.value("error", std::string()) << "\n";
+      status = 1;
+    } else {
+      std::cerr << who << ": video: " << v.value("frames", 0) << " frames, " << v.value("video", std::string())
+                << (v.value("muxed", false) ? " with her voice" : "") << "\n";
+    }
+  } else if (!interrupted && status == 0 && !args.window) {
+    std::cerr << who << ": the render component did not finish its video\n";
+    status = 1;
+  }
+  return status;
+}
+
+}  // namespace dubravka::app
