@@ -36,6 +36,9 @@ struct Roster {
   std::set<std::string> ready;
   bool ended = false;
   std::optional<TimePoint> started;  // when the inputs' devices started
+  std::string run;                   // the inputs' run (their hello)
+  std::optional<mqtt::DialogueSnapshot> found;  // the dialogue's state saved on the broker
+  bool built = false;
 };
 
 bool wait_ready(Roster& roster, SplitLink& link, const std::vector<std::string>& needed, const nlohmann::json& hello,
@@ -151,11 +154,49 @@ int run_live_stage(const ComponentOptions& o) {
   const std::string who = "dubravka component " + o.name;
   const bool is_dialogue = o.name == "dialogue";
   SystemClock clock;
-  // The dialogue takes the retained users: restarted, it knows who is there.
-  std::unique_ptr<SplitLink> link = connect_or_say(o.bus, o.name, clock, who, is_dialogue);
+  std::unique_ptr<SplitLink> link = connect_or_say(o.bus, o.name, clock, who);
   if (!link) return 2;
   link->follow(is_dialogue ? std::set<std::string>{"inputs", "perception", "asr"} : std::set<std::string>{"dialogue"});
+  Roster roster;
+  std::vector<Subscription> subs;
+  SubscribeOptions now;
+  now.delivery = Delivery::Inline;
+  now.name = "split control";
+  subs.push_back(link->subscribe(std::string(SplitControl::kType), [&](const Message& m) {
+    const auto* c = m.get<SplitControl>();
+    if (!c) return;
+    std::unique_lock lock(roster.mutex);
+    if (c->what == "hello" && is_source_role(c->from)) {
+      roster.run = c->detail.value("run", std::string());
+      roster.changed.notify_all();
+      const bool built = roster.built;
+      lock.unlock();
+      if (built) link->send_control("ready", {{"live", true}});
+      return;
+    }
+    if (c->what == "started" && is_source_role(c->from)) roster.started = from_ns(c->detail.value("start_ns", std::int64_t{0}));
+    if (c->what == "end" && (is_dialogue ? is_source_role(c->from) : c->from == "dialogue")) roster.ended = true;
+  }, now));
   kiosk::KioskOptions ko;
+  if (is_dialogue) {
+    // Restarted mid-run, the dialogue goes on from the state it saved (retained dialogue.state) rather
+    // than greeting the visitors again; the inputs' hello names the run it must come from.
+    now.name = "split saved dialogue";
+    subs.push_back(link->subscribe(std::string(mqtt::DialogueSnapshot::kType), [&](const Message& m) {
+      std::lock_guard lock(roster.mutex);
+      if (const auto* d = m.get<mqtt::DialogueSnapshot>(); d && !roster.built) roster.found = *d;
+    }, now));
+    link->mqtt().take_retained();
+    link->send_control("join");
+    std::unique_lock lock(roster.mutex);
+    roster.changed.wait_for(lock, std::chrono::milliseconds(1500), [&] { return !roster.run.empty(); });
+    if (roster.found && !roster.run.empty() && roster.found->run == roster.run) {
+      ko.resume_dialogue = roster.found->state.dump();
+      std::cerr << who << ": resuming from the dialogue state saved in this run\n";
+    } else if (roster.found) {
+      std::cerr << who << ": the dialogue state on the broker is from another run (" << roster.found->run << "): not used\n";
+    }
+  }
   ko.script = o.script.empty() ? project_dir() / "scripts/dubrovnik.aiml" : std::filesystem::path(o.script);
   ko.voice = o.voice;
   ko.timing = o.timing;
@@ -177,35 +218,22 @@ int run_live_stage(const ComponentOptions& o) {
     return 2;
   }
   for (const std::string& w : kiosk->warnings()) std::cerr << who << ": " << w << "\n";
-  Roster roster;
-  std::vector<Subscription> subs;
-  SubscribeOptions now;
-  now.delivery = Delivery::Inline;
   if (!is_dialogue) {
     now.name = "split agent voice";  // to the inputs' echo suppression and the render's sound track
     subs.push_back(link->subscribe(std::string(AgentAudio::kType), [&](const Message& m) {
       if (const auto* a = m.get<AgentAudio>()) link->publish(make_message(mqtt::AgentPcm{a->sample_rate, a->samples}, m.source, m.origin, clock));
     }, now));
   }
-  now.name = "split control";
-  subs.push_back(link->subscribe(std::string(SplitControl::kType), [&](const Message& m) {
-    const auto* c = m.get<SplitControl>();
-    if (!c) return;
-    if (c->what == "hello" && is_source_role(c->from)) link->send_control("ready", {{"live", true}});
-    if (c->what == "started" && is_source_role(c->from)) {
-      std::lock_guard lock(roster.mutex);
-      roster.started = from_ns(c->detail.value("start_ns", std::int64_t{0}));
-    }
-    if (c->what == "end" && (is_dialogue ? is_source_role(c->from) : c->from == "dialogue")) {
-      std::lock_guard lock(roster.mutex);
-      roster.ended = true;
-    }
-  }, now));
+  {
+    std::lock_guard lock(roster.mutex);
+    roster.built = true;
+  }
   link->send_control("ready", {{"live", true}});
-  if (is_dialogue) link->mqtt().take_retained();
   link->start_probes();
   const TimePoint built = clock.now();
   std::size_t printed = 0;
+  std::string saved = ko.resume_dialogue;
+  TimePoint next_save = built;
   auto ended = [&] {
     std::lock_guard lock(roster.mutex);
     return roster.ended;
@@ -221,6 +249,19 @@ int run_live_stage(const ComponentOptions& o) {
       }
       for (const auto& line : kiosk->spoken_from(printed, &printed))
         std::cout << "[" << to_seconds(line.time - start) << " s] to " << line.utterance.addressee << ": " << line.utterance.text << std::endl;
+    }
+    if (is_dialogue && clock.now() >= next_save) {  // the state when it has changed, ten times a second at most
+      next_save = clock.now() + std::chrono::milliseconds(100);
+      std::string state = kiosk->dialogue_snapshot();
+      std::string run;
+      {
+        std::lock_guard lock(roster.mutex);
+        run = roster.run;
+      }
+      if (state != saved && !run.empty()) {
+        saved = std::move(state);
+        link->publish(make_message(mqtt::DialogueSnapshot{run, 0, 0, nlohmann::json::parse(saved)}, o.name, clock.now(), clock));
+      }
     }
     clock.sleep_until(clock.now() + std::chrono::milliseconds(20));
   }

@@ -1,12 +1,18 @@
 #include "broker.hpp"
 
+#include "dubravka/core/behaviour_messages.hpp"
 #include "dubravka/core/mosquitto.hpp"
+#include "dubravka/mqtt/split_messages.hpp"
 
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cstdlib>
+#include <filesystem>
+#include <thread>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -117,6 +123,37 @@ std::vector<Message> Collector::messages() const {
 std::size_t Collector::size() const {
   std::lock_guard lock(mutex_);
   return got_.size();
+}
+
+pid_t component_pid(const std::string& name, const std::string& bus) {
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    std::ifstream in(entry.path() / "cmdline");
+    std::string cmdline((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
+    if (cmdline.find("component " + name + " --bus " + bus + " ") != std::string::npos) {
+      try {
+        return static_cast<pid_t>(std::stol(entry.path().filename().string()));
+      } catch (const std::exception&) {
+      }
+    }
+  }
+  return -1;
+}
+
+bool greeting_heard(const Broker& broker, const std::string& kiosk) {
+  mqtt::MqttBusOptions far = broker.client(kiosk);
+  far.resume_retained = false;
+  mqtt::MqttBus listener(far, mqtt::split_registry());
+  std::atomic<bool> greeted{false};
+  SubscribeOptions now;
+  now.delivery = Delivery::Inline;
+  auto sub = listener.subscribe("dialogue.utterance", [&](const Message& m) {
+    if (const auto* u = m.get<Utterance>(); u && u->text.find("Hello and welcome") != std::string::npos) greeted = true;
+  }, now);
+  for (int i = 0; i < 1800 && !greeted; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  sub.unsubscribe();
+  listener.shutdown();
+  return greeted;
 }
 
 }  // namespace dubravka::testing

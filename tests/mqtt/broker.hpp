@@ -64,4 +64,10 @@ class Collector {
   std::vector<Message> got_;
 };
 
+// The process of `dubravka component NAME` on this kiosk's bus, or -1.
+pid_t component_pid(const std::string& name, const std::string& bus);
+// Waits (up to 3 minutes) until the greeting has been said on this kiosk's broker (a far client hears its
+// utterance), so a fault comes mid-session however slowly the components start on a loaded machine.
+bool greeting_heard(const Broker& broker, const std::string& kiosk);
+
 }  // namespace dubravka::testing

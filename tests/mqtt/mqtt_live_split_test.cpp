@@ -1,14 +1,20 @@
 // `dubravka run --split` live: a video file and two WAV files stand in for the camera and microphones
 // (this machine has none); inputs, dialogue, realizer and render run as processes on a private broker.
-// The visitor who walks in is seen, greeted by name of her area, and the render writes her with voice.
+// The visitor who walks in is seen and greeted, the render writes her with her voice; the dialogue
+// killed after the greeting is restarted and goes on from the state it saved, greeting nobody twice.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
 
+#include <signal.h>
+
 #include <filesystem>
+#include <future>
+#include <thread>
 #include <set>
 #include <string>
 
+#include "broker.hpp"
 #include "cli_support.hpp"
 #include "dubravka/core/behaviour_messages.hpp"
 #include "dubravka/core/event_log.hpp"
@@ -25,35 +31,57 @@ using test::run_command;
 
 const std::filesystem::path kSession = std::filesystem::path(DUBRAVKA_TEST_DATA) / "recorded_sessions/welcome_second_visitor";
 
-TEST(MqttRender, RunSplitLiveWithDevicesAsComponentsSeesTheVisitorGreetsHerAndDrawsHerWithHerVoice) {
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+TEST(MqttRender, RunSplitLiveWithDevicesAsComponentsGreetsTheVisitorOnceThoughTheDialogueIsKilledAndDrawsHer) {
+  testing::Broker broker;
+  const std::string bus = broker.url("live-split");
   const auto dir = std::filesystem::temp_directory_path() / ("dubravka-live-split-" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const auto video = dir / "kiosk.mp4";
   const auto log = dir / "events.jsonl";
-  const auto r = run("run --split --headless --no-audio --seconds 14 --camera device:" + (kSession / "camera_front.mp4").string() +
+  auto running = std::async(std::launch::async, [&] {
+    return run("run --split --bus " + bus + " --headless --no-audio --camera device:" + (kSession / "camera_front.mp4").string() +
                      " --mic left=file:" + (kSession / "mic_left.wav").string() + " --mic right=file:" +
-                     (kSession / "mic_right.wav").string() + " --size 320x180 --fps 12 --out " + video.string() + " --log " + log.string());
+                     (kSession / "mic_right.wav").string() + " --size 320x180 --fps 12 --seconds 27 --out " + video.string() + " --log " + log.string());
+  });
+  if (!testing::greeting_heard(broker, "live-split")) FAIL() << "the greeting never came: " << running.get().output;
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  const pid_t dialogue = testing::component_pid("dialogue", bus);
+  ASSERT_GT(dialogue, 0);
+  ASSERT_EQ(::kill(dialogue, SIGKILL), 0);
+  const auto r = running.get();
   ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("dubravka component dialogue: resuming from the dialogue state saved in this run"), std::string::npos) << r.output;
+  EXPECT_EQ(count_of(r.output, "Hello and welcome to Dubrovnik"), 1u) << r.output;
+  // The conversation goes on where it was: her question's answer ("yes", about 15 s after it) is taken
+  // up, which a dialogue started afresh (no visitor, no question asked) would not do.
+  EXPECT_NE(r.output.find("to left: Then you are in for a treat"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("inputs, dialogue, realizer and render as processes"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("to left: Hello and welcome to Dubrovnik"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("restarts: inputs 0, dialogue 0, realizer 0, render 0"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("restarts: inputs 0, dialogue 1, realizer 0, render 0"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("with her voice"), std::string::npos) << r.output;
 
   const MessageRegistry registry = mqtt::split_registry();  // the reader keeps a reference
   EventLogReader reader(log, registry);
-  bool arrival = false, greeted = false, spoke = false;
+  bool arrival = false, spoke = false;
+  int greeted = 0;
   std::set<std::string> ended;
   while (const std::optional<Message> next = reader.next()) {
     const Message& m = *next;
     EXPECT_NE(m.type, VideoFrame::kType);  // frames stay beside the camera
     if (const auto* u = m.get<Users>(); u && u->event == "arrival" && u->area == "left") arrival = true;
-    if (const auto* u = m.get<Utterance>(); u && u->addressee == "left" && u->text.rfind("Hello and welcome", 0) == 0) greeted = true;
+    if (const auto* u = m.get<Utterance>(); u && u->addressee == "left" && u->text.rfind("Hello and welcome", 0) == 0) ++greeted;
     if (const auto* f = m.get<RealizerFeedback>(); f && f->kind == "blockProgress") spoke = true;
     if (const auto* c = m.get<mqtt::SplitControl>(); c && c->what == "end") ended.insert(c->from);
   }
   EXPECT_TRUE(arrival) << "the visitor who walks in at 3 s was never seen";
-  EXPECT_TRUE(greeted);
+  EXPECT_EQ(greeted, 1);
   EXPECT_TRUE(spoke) << "the realizer never reported speaking";
   EXPECT_EQ(ended, (std::set<std::string>{"inputs", "dialogue", "realizer", "render"}));
   // The video: about the run's length, with a sound track.
@@ -61,7 +89,7 @@ TEST(MqttRender, RunSplitLiveWithDevicesAsComponentsSeesTheVisitorGreetsHerAndDr
   EXPECT_NE(streams.output.find("video"), std::string::npos) << streams.output;
   EXPECT_NE(streams.output.find("audio"), std::string::npos) << streams.output;
   const auto duration = run_command("ffprobe -v error -show_entries format=duration -of csv=p=0 " + video.string());
-  EXPECT_GT(std::stod(duration.output), 10.0) << duration.output;
+  EXPECT_GT(std::stod(duration.output), 15.0) << duration.output;
   std::filesystem::remove_all(dir);
 }
 

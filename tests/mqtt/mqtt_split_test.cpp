@@ -28,6 +28,8 @@ namespace dubravka {
 namespace {
 
 using testing::Broker;
+using testing::component_pid;
+using testing::greeting_heard;
 
 const std::string kSessions = std::string(DUBRAVKA_TEST_DATA) + "/recorded_sessions/";
 
@@ -92,40 +94,6 @@ TEST(MqttSplit, TheBundledSessionThroughSeparateProcessesOnABrokerDecidesAsOnePr
 
 TEST(MqttSplit, TwoVisitorsAndAPasserBehind_OnItsOwnPrivateBroker_DecideAsOneProcess) {
   expect_same_decisions("passer_behind", "", "--timing predicted");
-}
-
-// The process of `dubravka component NAME` on this kiosk's bus, or -1.
-pid_t component_pid(const std::string& name, const std::string& bus) {
-  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
-    std::ifstream in(entry.path() / "cmdline");
-    std::string cmdline((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
-    if (cmdline.find("component " + name + " --bus " + bus + " ") != std::string::npos) {
-      try {
-        return static_cast<pid_t>(std::stol(entry.path().filename().string()));
-      } catch (const std::exception&) {
-      }
-    }
-  }
-  return -1;
-}
-
-// Waits until the greeting has been said on this kiosk's broker (a far client hears its utterance), so a
-// fault comes mid-session however slowly the components start on a loaded machine.
-bool greeting_heard(const Broker& broker, const std::string& kiosk) {
-  mqtt::MqttBusOptions far = broker.client(kiosk);
-  far.resume_retained = false;
-  mqtt::MqttBus listener(far, mqtt::split_registry());
-  std::atomic<bool> greeted{false};
-  SubscribeOptions now;
-  now.delivery = Delivery::Inline;
-  auto sub = listener.subscribe("dialogue.utterance", [&](const Message& m) {
-    if (const auto* u = m.get<Utterance>(); u && u->text.find("Hello and welcome") != std::string::npos) greeted = true;
-  }, now);
-  for (int i = 0; i < 1800 && !greeted; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  sub.unsubscribe();
-  listener.shutdown();
-  return greeted;
 }
 
 // Supervision: the realizer killed mid-session is started again (logged, with backoff); it asks for the
