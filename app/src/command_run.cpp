@@ -368,8 +368,6 @@ int run_kiosk(const RunArgs& args) {
   replay.check = true;
   // Seen and heard: in a window when there is a display, else offscreen into build/kiosk.mp4.
   replay.window = window_wanted(args);
-  // Split, she is drawn by the render component into the video; a window from it is not done yet.
-  if (replay.split) replay.window = false;
   if (!replay.window && replay.video_out.empty()) replay.video_out = (project_dir() / "build/kiosk.mp4").string();
   const int status = run_replay(replay);
   if (!replay.video_out.empty() && std::filesystem::exists(replay.video_out))

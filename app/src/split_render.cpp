@@ -48,8 +48,8 @@ void mix(RenderState& st, const mqtt::AgentPcm& a, TimePoint origin) {
 
 int run_render_component(const ComponentOptions& o) {
   const std::string who = "dubravka component render";
-  if (o.out.empty() && !(o.live && o.window)) {
-    std::cerr << who << ": --out FILE.mp4 is required (or --live --window)\n";
+  if (o.out.empty() && !o.window) {
+    std::cerr << who << ": --out FILE.mp4 or --window is required\n";
     return 2;
   }
   try {
@@ -149,14 +149,16 @@ int run_render_component(const ComponentOptions& o) {
   };
   if (o.window) {
     int status = 0;
+    long frames = 0;
     try {
       const kiosk::WindowResult w = kiosk::show_in_window(*link, view, o.fullscreen, until_the_end, [] { g_component_stop = true; });
+      frames = w.frames;
       std::cerr << who << ": window: " << w.frames << " frames in " << w.seconds << " s\n";
     } catch (const std::exception& e) {
       std::cerr << who << ": no window: " << e.what() << "\n";
       status = 2;
     }
-    link->send_control("end", {{"window", status == 0}});
+    link->send_control("end", {{"window", status == 0}, {"frames", frames}});
     link->shutdown();
     for (auto& s : subs) s.unsubscribe();
     return status;

@@ -49,9 +49,9 @@ int run_replay_split(const ReplayArgs& args) {
   std::optional<Session> loaded = load_session_or_say(args.session, load, "dubravka replay");
   if (!loaded) return 2;
   Session& session = *loaded;
-  if (args.window) std::cerr << who << ": not drawn in a window (the render component writes --out only: docs/mqtt.md)\n";
-  // --out: the render component draws her poses and voice into the video; the inputs wait for its ready.
-  const bool render = !args.video_out.empty() && !args.no_dialogue;
+  // --out: the render component draws her poses and voice into the video (--window: in a window, as the
+  // replay goes); the inputs wait for its ready.
+  const bool render = (!args.video_out.empty() || args.window) && !args.no_dialogue;
   if (args.check && !session.expected) {
     std::cerr << "dubravka replay: --check: session " << session.name << " has no expected.json\n";
     return 2;
@@ -120,8 +120,15 @@ int run_replay_split(const ReplayArgs& args) {
   std::vector<std::string> in = {exe, "component", inputs_role, "--bus", url, "--session", session.dir.string(),
                                  "--speed", number(args.speed), "--block-ms", std::to_string(args.block_ms)};
   if (render) {
-    supervisor.start("render", {exe, "component", "render", "--bus", url, "--out", args.video_out, "--size", args.view.size,
-                                "--fps", number(args.view.fps), "--quality", args.view.quality, "--framing", args.view.framing});
+    std::vector<std::string> draw = {exe, "component", "render", "--bus", url, "--size", args.view.size, "--fps", number(args.view.fps),
+                                     "--quality", args.view.quality, "--framing", args.view.framing};
+    if (args.window) {
+      draw.push_back("--window");
+      if (args.fullscreen) draw.push_back("--fullscreen");
+    } else {
+      draw.insert(draw.end(), {"--out", args.video_out});
+    }
+    supervisor.start("render", draw);
     in.insert(in.end(), {"--await", "render"});
   }
   if (!args.no_dialogue) in.push_back("--lockstep");
@@ -191,7 +198,11 @@ int run_replay_split(const ReplayArgs& args) {
   }
   if (log) out << "event log: " << log->written() << " messages in " << args.log << "\n";
   int status = 0;
-  if (render && ends.count("render")) {
+  if (render && args.window && ends.count("render")) {
+    const nlohmann::json& v = ends["render"];
+    out << "window: " << v.value("frames", 0) << " frames drawn\n";
+    if (!v.value("window", false)) status = 1;
+  } else if (render && ends.count("render")) {
     const nlohmann::json& v = ends["render"];
     const double drawn = v.value("draw_seconds", 0.0);
     const int frames = v.value("frames", 0);

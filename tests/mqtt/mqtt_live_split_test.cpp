@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <future>
 #include <thread>
+#include <regex>
 #include <set>
 #include <string>
 
@@ -100,6 +101,29 @@ TEST(MqttRender, AnInputsComponentWithNothingToReadIsToldWhatItNeeds) {
   const auto bad = run("component inputs --bus mqtt://127.0.0.1:1/k --mic nowhere");
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.output.find("nowhere"), std::string::npos) << bad.output;
+}
+
+}  // namespace
+}  // namespace dubravka
+
+namespace dubravka {
+namespace {
+
+bool have(const std::string& program) { return test::run_command("command -v " + program).status == 0; }
+
+// With a display (here a private X server) the live split kiosk draws her in a window, from the render
+// component; a split replay's `--window` takes the same path.
+TEST(MqttRender, RunSplitLiveWithADisplayDrawsHerInAWindow) {
+  if (!have("xvfb-run")) GTEST_SKIP() << "no xvfb-run";
+  const auto r = test::run_command("xvfb-run -a -s '-screen 0 640x480x24' " + std::string(DUBRAVKA_DUBRAVKA_EXE) +
+                                   " run --split --no-audio --seconds 6 --size 320x180 --camera device:" +
+                                   (kSession / "camera_front.mp4").string() + " --mic left=file:" +
+                                   (kSession / "mic_left.wav").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.output, m, std::regex("component render: window: (\\d+) frames"))) << r.output;
+  EXPECT_GT(std::stoi(m[1]), 30) << r.output;
+  EXPECT_EQ(r.output.find("Dubravka seen and heard"), std::string::npos) << "a window, not a video: " << r.output;
 }
 
 }  // namespace
