@@ -78,9 +78,32 @@ TEST(BmlRealizeAudioOut, WordsInTheWavAreWhereTheFeedbackSaysWithin20ms) {
   fs::remove(wav);
 }
 
+// espeak-ng's synthesis of a text, its words' starts and the samples, as `speech say` gives them in a
+// process of its own. Not Tts::instance() here: espeak-ng's waveform generator carries its state from one
+// synthesis to the next (the same text said twice in one process comes out with other samples and word
+// times some ms apart), so only a first synthesis in a fresh process is comparable with the command's.
+struct FreshSynthesis {
+  std::vector<double> starts;
+  std::optional<AudioBuffer> audio;
+};
+FreshSynthesis say_in_own_process(const std::string& text, const std::string& voice) {
+  FreshSynthesis out;
+  fs::path wav = temp("fresh.wav");
+  auto r = run_stdout("speech say --voice " + voice + " --out " + wav.string() + " '" + text + "'");
+  if (r.status != 0) return out;
+  std::istringstream lines(r.output);
+  for (std::string line; std::getline(lines, line);) {
+    nlohmann::json j = nlohmann::json::parse(line);
+    if (j["type"] == "word") out.starts.push_back(j["start"]);
+  }
+  out.audio = read_wav(wav);
+  fs::remove(wav);
+  return out;
+}
+
 // The measurement without the aligner's 20-50 ms blur: the WAV is espeak-ng's own audio of the text, sample
 // for sample, placed where the feedback says the speech started, and every syncPointProgress is espeak's word
-// event for that word (to the millisecond the feedback prints).
+// event for that word (to the millisecond the feedback and `speech say` print).
 TEST(BmlRealizeAudioOut, TheWavIsTheSynthesisAndTheFeedbackItsWordEvents) {
   const std::vector<std::string> words = {"Welcome", "to", "Dubrovnik.", "The", "walls", "are", "very", "famous."};
   std::string text, plain;
@@ -98,17 +121,19 @@ TEST(BmlRealizeAudioOut, TheWavIsTheSynthesisAndTheFeedbackItsWordEvents) {
   ASSERT_TRUE(marks.count("start")) << r.output;
   std::optional<AudioBuffer> written = read_wav(wav);
   ASSERT_TRUE(written);
-  Synthesis own = Tts::instance().say(plain, voice);
-  ASSERT_EQ(own.words.size(), words.size());
-  ASSERT_EQ(written->sample_rate, own.sample_rate);
-  const auto offset = static_cast<std::size_t>(std::lround(marks["start"] * own.sample_rate));
-  ASSERT_GE(written->samples.size(), offset + own.samples.size());
+  FreshSynthesis own = say_in_own_process(plain, voice.name);
+  ASSERT_TRUE(own.audio);
+  ASSERT_EQ(own.starts.size(), words.size());
+  ASSERT_EQ(written->sample_rate, own.audio->sample_rate);
+  const std::vector<std::int16_t>& samples = own.audio->samples;
+  const auto offset = static_cast<std::size_t>(std::lround(marks["start"] * own.audio->sample_rate));
+  ASSERT_GE(written->samples.size(), offset + samples.size());
   std::size_t same = 0;
-  for (std::size_t k = 0; k < own.samples.size(); ++k) same += written->samples[offset + k] == own.samples[k];
-  EXPECT_GE(same * 1000, own.samples.size() * 999);  // a few samples at the very end may be cut or faded
+  for (std::size_t k = 0; k < samples.size(); ++k) same += written->samples[offset + k] == samples[k];
+  EXPECT_GE(same * 1000, samples.size() * 999);  // a few samples at the very end may be cut or faded
   for (std::size_t i = 0; i < words.size(); ++i) {
     ASSERT_TRUE(marks.count("w" + std::to_string(i)));
-    EXPECT_NEAR(marks["w" + std::to_string(i)] - marks["start"], own.words[i].start, 0.0015) << words[i];
+    EXPECT_NEAR(marks["w" + std::to_string(i)] - marks["start"], own.starts[i], 0.0015) << words[i];
   }
   fs::remove(bml);
   fs::remove(wav);
