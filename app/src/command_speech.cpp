@@ -66,6 +66,7 @@ struct TrainArgs {
   int thesis_epochs = 40;
   int hidden1 = 96, hidden2 = TrainOptions{}.hidden2;  // the committed en+f3 weights (issue 21)
   std::size_t max_utterances = 8000;
+  double onset_weight = TrainOptions{}.onset_weight;
   std::string cache_dir;
   std::string script;
   bool quiet = false;
@@ -138,6 +139,7 @@ int run_train(const TrainArgs& a) {
     options.epochs = a.epochs;
     options.hidden1 = a.hidden1;
     options.hidden2 = a.hidden2;
+    options.onset_weight = a.onset_weight;
     net.train(net_data, options, progress);
     bar.finish();
     ThesisNetworks thesis;
@@ -440,6 +442,7 @@ void add_speech_command(CLI::App& root, int& exit_code) {
   t->add_option("--hidden", train->hidden1, "Units in our network's first hidden layer");
   t->add_option("--hidden2", train->hidden2, "Units in our network's second hidden layer");
   t->add_option("--cache", train->cache_dir, "Folder keeping the espeak-ng measurements between runs (<voice>.train.tsv)");
+  t->add_option("--onset-weight", train->onset_weight, "Weight of the onsets' errors (the running sums) against the words' own");
   t->add_option("--max-utterances", train->max_utterances, "Whole utterances joined from the training sentences (0: sentences only)");
   t->add_option("--script", train->script, "Dialogue script whose training-side utterances are learned whole (default scripts/dubrovnik.aiml; English)");
   t->add_flag("--quiet", train->quiet, "No progress bar");

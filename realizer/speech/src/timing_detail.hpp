@@ -114,9 +114,9 @@ struct Reader {
   }
 };
 
-// 4: 16384 buckets, a direct path per bucket, 60 dense features, phonemes read in context with espeak's
-// pauses inside clauses, read sentence by sentence
-inline constexpr char kMagicOurs[8] = {'D', 'B', 'V', 'T', 'N', 'E', 'T', '4'};
+// 5: 16384 buckets, a direct path per bucket, 60 dense features, phonemes read in context with espeak's
+// pauses inside clauses, read sentence by sentence; a clause's rhyme and the sound after its pause
+inline constexpr char kMagicOurs[8] = {'D', 'B', 'V', 'T', 'N', 'E', 'T', '5'};
 inline constexpr char kMagicThesis[8] = {'D', 'B', 'V', 'T', 'H', 'S', 'S', '1'};
 
 inline bool open_writer(Writer& w, const std::filesystem::path& file, const char (&magic)[8], std::string* error) {

@@ -131,6 +131,7 @@ std::vector<TimingNetwork::Features> TimingNetwork::utterance_features(const std
     std::vector<std::string> p;
     if (phonemes.size() == words.size()) p.assign(phonemes.begin() + a, phonemes.begin() + b);
     Sentence sentence(w, p, s == 0, s + 2 < starts.size());
+    if (sentence.followed && phonemes.size() == words.size()) sentence.following = parse_phonemes(phonemes[starts[s + 1]]);
     for (std::size_t i = 0; i < w.size(); ++i) out.push_back(features(sentence, i));
   }
   return out;
@@ -188,6 +189,20 @@ TimingNetwork::Features TimingNetwork::features(const Sentence& sentence, std::s
     for (std::size_t k = from; k < ph.size(); ++k)
       add(mix(mix(ph[k].code, static_cast<std::uint32_t>(ph[k].stress)), end_kind + static_cast<std::uint32_t>(k - from) * 0x1000u));
     add(mix(whole, end_kind));
+    // The rhyme as one unit (its sounds from the last vowel on): lengthened together, shared by many words.
+    std::uint32_t rhyme = 0x1f00u;
+    for (std::size_t k = from; k < ph.size(); ++k) rhyme = mix(rhyme, ph[k].code * 3u + static_cast<std::uint32_t>(ph[k].stress));
+    add(mix(rhyme, end_kind));
+    add(mix(rhyme, 0x1f10u + static_cast<std::uint32_t>(punct)));
+    // The sound after the pause: a voiceless stop starts ~35 ms later than a voiced one, a vowel earlier.
+    const std::vector<Phoneme>& after = i + 1 < n ? next_ph : sentence.following;
+    if (!after.empty()) {
+      const std::uint32_t first = after.front().code;
+      add(mix(first, 0xb00u + static_cast<std::uint32_t>(punct)));
+      add(mix(mix(first, written), 0xb10u));
+      add(mix(mix(ph.back().code, first), 0xb20u + static_cast<std::uint32_t>(punct)));
+      if (after.size() > 1) add(mix(mix(first, after[1].code), 0xb30u + static_cast<std::uint32_t>(punct)));
+    }
   }
   // espeak's own pause before the next word inside the clause ($pause words: "and", "which"...).
   const int pause = sentence.pauses[i];

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -78,11 +79,11 @@ TEST(TimingNetwork, TrainsSavesAndLoads) {
   TimingEval e = evaluate(net, data, 0.5, 175);
   EXPECT_GT(e.handled, 5u);
   // A damaged file is refused with a message.
-  std::ofstream(f, std::ios::binary | std::ios::trunc) << "DBVTNET4garbage";
+  std::ofstream(f, std::ios::binary | std::ios::trunc) << "DBVTNET5garbage";
   EXPECT_FALSE(back.load(f, &error));
   EXPECT_NE(error.find("damaged"), std::string::npos) << error;
   // Weights of the earlier layout are refused with what to do about it.
-  std::ofstream(f, std::ios::binary | std::ios::trunc) << "DBVTNET3garbage";
+  std::ofstream(f, std::ios::binary | std::ios::trunc) << "DBVTNET4garbage";
   EXPECT_FALSE(back.load(f, &error));
   EXPECT_NE(error.find("train-timing"), std::string::npos) << error;
   fs::remove(f);
@@ -238,6 +239,27 @@ TEST(CommittedWeights, TimeWholeTourUtterances) {
               e.within80 * 100, e.largest * 1000);
   EXPECT_GT(e.handled, 200u);
   EXPECT_GE(e.within80, 0.75);
+}
+
+// After a pause espeak-ng starts a word on a voiceless stop later than one on a voiced stop (its closure):
+// "Tell me why, tupelos / bogwoods grow here." 26 ms apart after the comma and after a full stop alike
+// (`speech say`, each text in a fresh process; within one process espeak's word event after a pause moves
+// by 32 ms with what was synthesized before, so the difference is not measured here). The network sees
+// the sound after the pause, also across a sentence end; the v4 network put them 4 and 0 ms apart.
+TEST(CommittedWeights, TheSoundAfterAPauseMovesTheNextOnset) {
+  TimingNetwork net;
+  std::string error;
+  if (!net.load(timing_weights_path("en+f3"), &error)) GTEST_FAIL() << error;
+  for (const std::string stop : {"why,", "why."}) {
+    auto onset = [&](std::string next) {
+      if (stop.back() == '.') next[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(next[0])));
+      return net.starts({"Tell", "me", stop, next, "grow", "here."}, 175).at(3);
+    };
+    const double later = onset("tupelos") - onset("bogwoods");
+    std::printf("%s: ours %.1f ms later before the voiceless stop (espeak-ng 26 ms)\n", stop.c_str(), later * 1000);
+    EXPECT_GT(later, 0.015) << stop;
+    EXPECT_LT(later, 0.040) << stop;
+  }
 }
 
 }  // namespace

@@ -143,6 +143,9 @@ class TimingNetwork final : public DurationModel {
     std::vector<int> punct;                           // punctuation_class()
     std::vector<std::vector<Phoneme>> phonemes;       // parse_phonemes()
     std::vector<int> pauses;                          // pauses_after()
+    // The first word's phonemes of the sentence that follows (when `followed`): espeak's pause and the
+    // sentence's last word lead into its first sound (a voiceless stop ~35 ms later than a voiced one).
+    std::vector<Phoneme> following;
   };
   static Features features(const Sentence& sentence, std::size_t i);
   // An utterance's sentences (as espeak-ng ends them: . ? ! but not after "Mr." or a single capital, nor
