@@ -79,9 +79,10 @@ TEST(BmlRealizeAudioOut, WordsInTheWavAreWhereTheFeedbackSaysWithin20ms) {
 }
 
 // espeak-ng's synthesis of a text, its words' starts and the samples, as `speech say` gives them in a
-// process of its own. Not Tts::instance() here: espeak-ng's waveform generator carries its state from one
-// synthesis to the next (the same text said twice in one process comes out with other samples and word
-// times some ms apart), so only a first synthesis in a fresh process is comparable with the command's.
+// process of its own. Not Tts::instance() here: espeak-ng carries state from one synthesis to the next
+// (libespeak-ng alone: the same text said twice gives other samples every time, and durations can follow
+// the text said before: "Tell me why, ..." 32 ms longer at its comma after a text with "grow"), so only a
+// first synthesis in a fresh process is comparable with the command's.
 struct FreshSynthesis {
   std::vector<double> starts;
   std::optional<AudioBuffer> audio;
