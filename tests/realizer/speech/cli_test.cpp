@@ -81,7 +81,7 @@ TEST(BmlRealizeAudioOut, WordsInTheWavAreWhereTheFeedbackSaysWithin20ms) {
 // espeak-ng's synthesis of a text, its words' starts and the samples, as `speech say` gives them in a
 // process of its own. Not Tts::instance() here: espeak-ng carries state from one synthesis to the next
 // (libespeak-ng alone: the same text said twice gives other samples every time, and durations can follow
-// the text said before: "Tell me why, ..." 32 ms longer at its comma after a text with "grow"), so only a
+// the text said before: "Tell me why, ..." 32 ms longer at its comma after "bogwoods grow"), so only a
 // first synthesis in a fresh process is comparable with the command's.
 struct FreshSynthesis {
   std::vector<double> starts;
