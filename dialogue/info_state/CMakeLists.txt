@@ -7,7 +7,9 @@ dubravka_module(dubravka_info_state
     src/bus_adapter_state.cpp
     src/condition.cpp
     src/engine.cpp
+    src/engine_choice.cpp
     src/engine_state.cpp
+    src/engine_template.cpp
     src/evaluation.cpp
     src/example_checks.cpp
     src/grammar.cpp
