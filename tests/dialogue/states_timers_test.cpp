@@ -178,6 +178,60 @@ TEST(Interruptions, ASentenceMostlySaidIsNotSaidAgain) {
   }
 }
 
+// d:resumable="false": "could you repeat?" cut off by a newcomer's welcome is not asked again as
+// "As I was saying: Sorry, ..." (speech_collision said "As I was saying: Never mind, ..." three times);
+// the story that request had itself cut off still is.
+const std::string kNotResumable = aiml(R"(
+  <category><d:event on="arrive"/><template d:if="UserNumber == 1">The walls are almost two kilometres long.</template><template>Welcome!</template></category>
+  <category><d:event on="unrecognized"/><template d:resumable="false">Sorry, could you repeat that?</template></category>
+  <category><d:event on="finished"/><template d:if="Interrupted == true">As I was saying: <d:resume/></template></category>)");
+
+TEST(Interruptions, ALineMarkedNotResumableIsNotSaidAgainAfterAnInterruption) {
+  Harness h(kNotResumable);
+  auto story = h.send(EventKind::Arrive, "left");
+  h.send(EventKind::Finished, "", "", story.at(0).utterance.bml_id);
+  auto sorry = h.send(EventKind::Unrecognized, "left");
+  ASSERT_EQ(sorry.size(), 1u);
+  EXPECT_EQ(sorry[0].bml.priority, BmlPriority::Normal);  // nothing was being said
+  auto welcome = h.send(EventKind::Arrive, "right");
+  ASSERT_EQ(welcome.size(), 1u);
+  EXPECT_EQ(welcome[0].bml.priority, BmlPriority::Interrupt);
+  EXPECT_EQ(h.engine().variable("Interrupted"), "false");
+  auto after = h.send(EventKind::Finished, "", "", welcome[0].utterance.bml_id);
+  EXPECT_TRUE(after.empty()) << after.at(0).utterance.text;
+}
+
+TEST(Interruptions, WhatANotResumableLineCutOffIsStillResumed) {
+  Harness h(kNotResumable);
+  auto story = h.send(EventKind::Arrive, "left");
+  ASSERT_EQ(story.size(), 1u);
+  auto sorry = h.send(EventKind::Unrecognized, "left");  // cuts the story off at its start
+  ASSERT_EQ(sorry.size(), 1u);
+  EXPECT_EQ(h.engine().variable("Interrupted"), "true");
+  auto welcome = h.send(EventKind::Arrive, "right");  // cuts the request off
+  ASSERT_EQ(welcome.size(), 1u);
+  auto after = h.send(EventKind::Finished, "", "", welcome[0].utterance.bml_id);
+  ASSERT_EQ(after.size(), 1u);
+  EXPECT_EQ(after[0].utterance.text, "As I was saying: The walls are almost two kilometres long.");
+  // A restarted dialogue keeps the mark of a line being said.
+  h.send(EventKind::Finished, "", "", after[0].utterance.bml_id);
+  auto again = h.send(EventKind::Unrecognized, "left");
+  ASSERT_EQ(again.size(), 1u);
+  Harness restarted(kNotResumable);
+  restarted.engine().restore(h.engine().save());
+  restarted.send(EventKind::Leave, "right");
+  auto hello = restarted.send(EventKind::Arrive, "right");
+  ASSERT_EQ(hello.size(), 1u);
+  EXPECT_EQ(restarted.engine().variable("Interrupted"), "false");
+}
+
+TEST(Interruptions, CheckRefusesAResumableMarkThatIsNotTrueOrFalse) {
+  const auto problems = problems_of(aiml(R"(<category><pattern>HI</pattern><template d:resumable="no">Hello.</template></category>)"));
+  EXPECT_NE(problems.find("bad.aiml:2:"), std::string::npos) << problems;
+  EXPECT_NE(problems.find("d:resumable='no' must be true or false"), std::string::npos) << problems;
+  EXPECT_EQ(problems_of(aiml(R"(<category><pattern>HI</pattern><template d:resumable="false">Hello.</template></category>)")), "");
+}
+
 TEST(Attention, AVisitorAwayWhenANewStateBeginsIsHeardThere) {
   // He looked away while she greeted him (no question about it there); when the tour begins he is
   // still away, and the tour's "not interested" question comes then, once.

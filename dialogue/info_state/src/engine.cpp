@@ -202,7 +202,8 @@ void Engine::Impl::run(const InputEvent& e, std::vector<Output>& outs) {
     // An answer cut off by the next question is not resumed: that question is answered instead.
     const bool superseded = queue.front().reply && (e.kind == EventKind::Speech || e.kind == EventKind::Unrecognized);
     std::string rest = queue.front().rest(e.time);
-    if (!interrupted && state == state_before && !superseded && !rest.empty()) {
+    // A line marked d:resumable="false" is dropped; an older interruption it cut off still waits.
+    if (!interrupted && state == state_before && !superseded && queue.front().resumable && !rest.empty()) {
       interrupted = queue.front();
       interrupted->text = std::move(rest);
       vars["Interrupted"] = "true";
@@ -225,7 +226,7 @@ void Engine::Impl::run(const InputEvent& e, std::vector<Output>& outs) {
   out.bml.xml = build_bml({out.utterance.bml_id, text, addressee, priority, t.author_bml});
   if (!text.empty()) {
     const bool reply = e.kind == EventKind::Speech || e.kind == EventKind::Unrecognized;
-    queue.push_back({out.utterance.bml_id, resumed_text.value_or(text), text, 0, std::nullopt, reply});
+    queue.push_back({out.utterance.bml_id, resumed_text.value_or(text), text, 0, std::nullopt, reply, t.resumable});
     bind_timers(out.utterance.bml_id, cut_off);
     last_text = text;
     that = normalise_input(last_sentence(text));

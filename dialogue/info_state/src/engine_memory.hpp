@@ -25,6 +25,7 @@ struct Spoken {
   std::size_t reached = 0;  // index of the word starting the last sentence the realizer began to say
   std::optional<TimePoint> reached_at;  // when that sentence began (its first sample), when reported
   bool reply = false;       // an answer to a visitor: a newer question replaces it, it is not resumed
+  bool resumable = true;    // false: its template says d:resumable="false", never resumed
 
   // After an interruption at `cut`: the sentence that was cut off and all after it. A sentence cut off
   // once most of it was said (by the time its words take at her pace) counts as said: the rest starts

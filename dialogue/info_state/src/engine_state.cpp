@@ -18,7 +18,8 @@ nlohmann::json spoken_json(const Spoken& s) {
           {"full_text", s.full_text},
           {"reached", s.reached},
           {"reached_at_ns", s.reached_at ? nlohmann::json(to_ns(*s.reached_at)) : nlohmann::json()},
-          {"reply", s.reply}};
+          {"reply", s.reply},
+          {"resumable", s.resumable}};
 }
 
 Spoken spoken_of(const nlohmann::json& j) {
@@ -29,6 +30,7 @@ Spoken spoken_of(const nlohmann::json& j) {
   s.reached = j.at("reached").get<std::size_t>();
   if (!j.at("reached_at_ns").is_null()) s.reached_at = from_ns(j.at("reached_at_ns").get<std::int64_t>());
   s.reply = j.at("reply").get<bool>();
+  s.resumable = j.value("resumable", true);  // a state saved before d:resumable: every line was
   return s;
 }
 

@@ -70,6 +70,9 @@ struct Template {
   std::string addressee;               // d:to ("" = the situation's default)
   std::optional<BmlPriority> priority;  // d:priority
   std::string author_bml;              // d:bml children as XML text
+  // d:resumable="false": a line that only makes sense where it was said ("Never mind, ...", "could you
+  // repeat?"): once cut off it is never said again by d:resume.
+  bool resumable = true;
   Position where;
 };
 

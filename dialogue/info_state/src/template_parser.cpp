@@ -276,6 +276,11 @@ Template parse_template(const pugi::xml_node& node, ParserContext& ctx) {
     else if (v == "interrupt") t.priority = BmlPriority::Interrupt;
     else ctx.error(node, "d:priority='" + v + "' must be normal, merge or interrupt");
   }
+  if (auto r = ctx.ext_attribute(node, "resumable")) {
+    std::string v = r.value();
+    if (v == "true" || v == "false") t.resumable = v == "true";
+    else ctx.error(node, "d:resumable='" + v + "' must be true or false");
+  }
   for (auto a : node.attributes()) {
     std::string n = a.name();
     if (n.rfind("xmlns", 0) == 0) continue;
@@ -283,7 +288,7 @@ Template parse_template(const pugi::xml_node& node, ParserContext& ctx) {
       ctx.error(node, "unknown attribute " + n + " on <template>");
     } else {
       auto local = n.substr(n.find(':') + 1);
-      if (local != "if" && local != "to" && local != "priority") ctx.error(node, "unknown attribute " + n + " on <template>");
+      if (local != "if" && local != "to" && local != "priority" && local != "resumable") ctx.error(node, "unknown attribute " + n + " on <template>");
     }
   }
   int bml_blocks = 0;
