@@ -23,6 +23,9 @@ void Realizer::end_now(Scheduled& b, const std::string& why) {
   }
   b.state = BlockState::Done;
   b.ended = now;
+  // What a high-priority block paused goes on when it ends, however it ends (a bmla:interrupt too).
+  if (b.high_priority)
+    for (auto& other : blocks_) set_unpaused(*other, false, b.plan.id());
 }
 
 void Realizer::set_paused(Scheduled& b, bool user, const std::string& suspended_by) {

@@ -137,6 +137,22 @@ TEST(Realizer, InterruptingTheHighPriorityBlockResumesTheOthers) {
   EXPECT_NEAR(h.time_of("blockProgress", "b1:end"), 12, kMs);
 }
 
+// Over the bus a high-priority block can only be ended by another block's bmla:interrupt (the kiosk's
+// dialogue pauses her that way while a visitor cuts in): what it paused must go on then too.
+TEST(Realizer, AHighPriorityBlockEndedByBmlaInterruptResumesTheOthers) {
+  Harness h;
+  h.realizer().submit(bml("b1", kLongNod));
+  h.run_until(1);
+  h.realizer().submit(bml("listen", kLongNod), BmlPriority::Interrupt);
+  h.run_until(3);
+  EXPECT_EQ(h.realizer().state("b1"), BlockState::Paused);
+  h.realizer().submit(bml("go_on", "", R"(xmlns:bmla="http://www.asap-project.org/bmla" bmla:interrupt="listen")"), BmlPriority::Merge);
+  EXPECT_EQ(h.realizer().state("b1"), BlockState::Running);
+  h.run_to_end();
+  EXPECT_NEAR(h.time_of("blockProgress", "listen:end"), 3, kMs);
+  EXPECT_NEAR(h.time_of("blockProgress", "b1:end"), 12, kMs);  // shifted by the 2 s pause
+}
+
 TEST(Realizer, SecondHighPriorityBlockIsRefused) {
   Harness h;
   h.realizer().submit(bml("u1", kLongNod), BmlPriority::Interrupt);
