@@ -61,7 +61,7 @@ dubravka_test(core_tests
 
 dubravka_test(app_tests
   SOURCES app/cli_test.cpp app/kiosk_test.cpp app/replay_check_test.cpp app/conversation_test.cpp app/view_test.cpp
-  DEPS dubravka_core dubravka_app)
+  DEPS dubravka_core dubravka_app dubravka_info_state)
 add_dependencies(app_tests dubravka)
 
 # Every recorded session replayed through the real pipeline: the tour takes minutes of wall time under load.

@@ -4,6 +4,7 @@ dubravka_module(dubravka_info_state
     src/bml_builder.cpp
     src/builtin_variables.cpp
     src/bus_adapter.cpp
+    src/bus_adapter_barge_in.cpp
     src/bus_adapter_state.cpp
     src/condition.cpp
     src/engine.cpp

@@ -10,6 +10,7 @@
 #include "dubravka/core/perception_messages.hpp"
 #include "dubravka/core/pose.hpp"
 #include "dubravka/core/speech_messages.hpp"
+#include "dubravka/dialogue/bus_adapter.hpp"
 #include "dubravka/kiosk/gaze_share.hpp"
 #include "dubravka/kiosk/kiosk.hpp"
 
@@ -32,7 +33,7 @@ class ConversationTest : public ::testing::Test {
   ConversationTest() : clock_(TimePoint{}) {
     SubscribeOptions now;
     now.delivery = Delivery::Inline;
-    for (const char* type : {"realizer.feedback", "realizer.pose", "dialogue.utterance"})
+    for (const char* type : {"realizer.feedback", "realizer.pose", "dialogue.utterance", "output.bml"})
       subs_.push_back(bus_.subscribe(type, [this](const Message& m) { seen_.push_back(m); }, now));
     KioskOptions options;
     options.script = kTests / "../scripts/dubrovnik.aiml";
@@ -254,6 +255,99 @@ TEST_F(ConversationTest, WhileSilentSheLooksAtAVisitorWhoSpeaks) {
   activity(speaker, true);
   run_until(t + 3);
   EXPECT_GE(gaze_share(seen_, TimePoint{} + from_seconds(t + 1), TimePoint{} + from_seconds(t + 3), speaker), 0.8);
+}
+
+// Barge-in (thesis 5.5 step 3, "the agent stops and listens"): she talked on over a visitor until his
+// recognition result came. The stop's second sentence begins; 0.2 s later the visitor starts a long
+// question (8 s; her next sentence would begin about 5 s into it).
+class BargeInTest : public ConversationTest {
+ protected:
+  // Returns the stop's block; `cut_in` is when the visitor began.
+  std::string cut_into_the_pile_gate_stop(double& cut_in) {
+    send(visitors(true, false));
+    run_until_quiet(30);
+    say("left", "yes", 1.0);
+    while (!line("We are standing at the Pile Gate") && now() < 90) run_until(now() + 0.1);
+    auto stop = line("We are standing at the Pile Gate");
+    if (!stop) return "";
+    const std::string block = stop->utterance.bml_id;
+    while (!reported(block, "speech1:w14") && now() < 120) run_until(now() + 0.1);
+    run_until(now() + 0.2);
+    cut_in = now();
+    activity("left", true);
+    return block;
+  }
+  // The block's sync points reported with an origin in [from, to].
+  std::vector<std::string> reported_between(const std::string& block, double from, double to) const {
+    std::vector<std::string> out;
+    for (const Message& m : seen_)
+      if (const auto* f = m.get<RealizerFeedback>();
+          f && f->block == block && f->kind == "syncPointProgress" && seconds(m.origin) >= from && seconds(m.origin) <= to)
+        out.push_back(f->id + "@" + std::to_string(seconds(m.origin)));
+    return out;
+  }
+  int pauses_sent() const {
+    int n = 0;
+    for (const Message& m : seen_)
+      if (const auto* b = m.get<BmlRequest>(); b && b->priority == BmlPriority::Interrupt) ++n;
+    return n;
+  }
+};
+
+TEST_F(BargeInTest, SheStopsOnceTheVisitorHasSpokenOverHerAWhileAndGoesOnWhenNothingIsToBeAnswered) {
+  double cut_in = 0;
+  const std::string block = cut_into_the_pile_gate_stop(cut_in);
+  ASSERT_FALSE(block.empty());
+  run_until(cut_in + 8);
+  activity("left", false);
+  run_until(now() + 0.5);
+  const double result = now();
+  ignored("left");
+  EXPECT_EQ(pauses_sent(), 1);
+  const double grace = dialogue::BusAdapterOptions::kBargeInGrace.count() / 1e9;
+  const auto during = reported_between(block, cut_in + grace + 0.15, result);
+  EXPECT_TRUE(during.empty()) << "she talked on over the visitor: " << during.front();
+  // Nothing to answer: the same line goes on where it stopped (no "As I was saying"), and ends.
+  run_until(now() + 30);
+  // Its next sentence was about 4 s away when she paused.
+  EXPECT_FALSE(reported_between(block, result, result + 6).empty()) << "her line did not go on at once";
+  EXPECT_TRUE(reported(block, "end"));
+  EXPECT_EQ(lines_with("saying"), 0);
+  EXPECT_EQ(lines_with("We are standing at the Pile Gate"), 1);
+}
+
+TEST_F(BargeInTest, HerPausedLineIsReplacedByTheAnswerAndResumedOnceAfterIt) {
+  double cut_in = 0;
+  const std::string block = cut_into_the_pile_gate_stop(cut_in);
+  ASSERT_FALSE(block.empty());
+  run_until(cut_in + 3);
+  activity("left", false);
+  run_until(now() + 0.5);
+  say("left", "how long are the walls", 3.0);
+  const double result = now();
+  run_until(now() + 60);
+  EXPECT_EQ(pauses_sent(), 1);
+  const double grace = dialogue::BusAdapterOptions::kBargeInGrace.count() / 1e9;
+  EXPECT_TRUE(reported_between(block, cut_in + grace + 0.15, now()).empty());
+  auto answer = line("nine hundred and forty");
+  ASSERT_TRUE(answer);
+  EXPECT_GE(seconds(answer->time), result - 1e-6);
+  EXPECT_EQ(lines_with("saying"), 1);
+  auto resumed = line("saying");
+  ASSERT_TRUE(resumed);
+  EXPECT_NE(resumed->utterance.text.find("saying: Around us run the city walls"), std::string::npos) << resumed->utterance.text;
+}
+
+TEST_F(BargeInTest, ACoughDoesNotStopHer) {
+  double cut_in = 0;
+  const std::string block = cut_into_the_pile_gate_stop(cut_in);
+  ASSERT_FALSE(block.empty());
+  run_until(cut_in + 0.6);
+  activity("left", false);
+  run_until(now() + 0.5);
+  ignored("left");
+  run_until(now() + 10);
+  EXPECT_EQ(pauses_sent(), 0);
 }
 
 TEST(GazeShare, ADirectionIsOnTheUserItPointsAt) {

@@ -21,7 +21,8 @@ BusAdapter::BusAdapter(Engine& engine, Bus& bus, Clock& clock, std::string sourc
     : BusAdapter(engine, bus, clock, BusAdapterOptions{std::move(source), false, {}}) {}
 
 BusAdapter::BusAdapter(Engine& engine, Bus& bus, Clock& clock, BusAdapterOptions options)
-    : engine_(engine), bus_(bus), clock_(clock), source_(std::move(options.source)), speaks_(options.speaks) {
+    : engine_(engine), bus_(bus), clock_(clock), source_(std::move(options.source)), speaks_(options.speaks),
+      barge_in_grace_(options.barge_in_grace) {
   if (!options.resume.is_null()) restore(options.resume);  // before anything is heard
   SubscribeOptions inline_delivery;
   inline_delivery.delivery = Delivery::Inline;
@@ -47,8 +48,10 @@ void BusAdapter::poll() {
       spdlog::warn("dialogue: no recognition result for the {} visitor's speech within {} s; going on", area,
                    std::chrono::duration_cast<std::chrono::seconds>(kResultWait).count());
       a.count = 0;
+      end_listening(area);
     }
   update_hold();
+  pause_for_barge_in();
   release_held();
   speak(engine_.poll());
   publish_grammar_if_changed();
@@ -94,15 +97,18 @@ void BusAdapter::dispatch(const Message& m) {
     e.alternatives = r->alternatives;
     result_for(r->area);
     handle(e);
+    end_listening(r->area);  // after the answer, which replaces the paused line
   } else if (const auto* u = m.get<SpeechUnrecognized>()) {
     e.kind = EventKind::Unrecognized;
     e.area = u->area;
     result_for(u->area);
     handle(e);
+    end_listening(u->area);
   } else if (const auto* i = m.get<SpeechIgnored>()) {
     result_for(i->area);
+    end_listening(i->area);  // nothing to answer: she goes on where she stopped
   } else if (const auto* a = m.get<SpeechActivity>()) {
-    on_activity(a->area, a->speaking);
+    on_activity(a->area, a->speaking, m.origin);
   } else if (m.get<SpeechCollision>()) {
     e.kind = EventKind::Collision;
     handle(e);
@@ -110,6 +116,7 @@ void BusAdapter::dispatch(const Message& m) {
     // The end of a block is the end of the utterance it carries.
     if (f->kind == "blockProgress" && f->id == f->block + ":end") {
       agent_speaking_.erase(f->block);
+      speech_since_.erase(f->block);
       e.kind = EventKind::Finished;
       e.value = f->block;
       handle(e);
@@ -117,6 +124,7 @@ void BusAdapter::dispatch(const Message& m) {
     // A sentence began: "<block>:speech1:w<index>" (the marks the engine's BML puts at sentence starts).
     if (f->kind == "syncPointProgress" && f->id == f->block + ":speech1:start") {
       agent_speaking_[f->block] = true;
+      speech_since_[f->block] = m.origin;
       engine_.progress(f->block, 0, m.origin);
       // Said when its first sample plays: the feedback's origin is the speech's planned start.
       if (auto it = unspoken_.find(f->block); it != unspoken_.end()) {
@@ -210,11 +218,13 @@ void BusAdapter::send_bml(const Output& out) {
   bus_.publish(make_message(std::move(request), source_, clock_.now(), clock_));
 }
 
-void BusAdapter::send_own_bml(const std::string& body) {
+void BusAdapter::send_own_bml(const std::string& body) { send_own_bml(body, BmlPriority::Merge, ""); }
+
+void BusAdapter::send_own_bml(const std::string& body, BmlPriority priority, const std::string& attributes) {
   BmlRequest request;
-  request.priority = BmlPriority::Merge;
+  request.priority = priority;
   request.xml = "<bml xmlns=\"http://www.bml-initiative.org/bml/bml-1.0\" id=\"dialogue" + std::to_string(++own_blocks_) +
-                "\" characterId=\"dubravka\" composition=\"MERGE\">" + body + "</bml>";
+                "\" characterId=\"dubravka\" composition=\"MERGE\"" + attributes + ">" + body + "</bml>";
   bus_.publish(make_message(std::move(request), source_, clock_.now(), clock_));
 }
 
@@ -235,8 +245,9 @@ void BusAdapter::result_for(const std::string& area) {
   update_hold();
 }
 
-void BusAdapter::on_activity(const std::string& area, bool speaking) {
+void BusAdapter::on_activity(const std::string& area, bool speaking, TimePoint origin) {
   talking_[area] = speaking;
+  if (speaking) voice_since_[area] = origin;
   if (!speaking) {
     Awaited& a = awaiting_[area];
     ++a.count;

@@ -9,6 +9,7 @@
 #include <deque>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,13 @@ struct BusAdapterOptions {
   // anything is heard or published (a dialogue process restarted mid-session). The constructor throws
   // std::invalid_argument naming what does not fit; the engine is then unchanged.
   nlohmann::json resume;
+  // A visitor who cuts in while she speaks: once his voice has lasted this long (from its start, or from
+  // her first sample when she began after him) she pauses and looks at him until his result comes, then
+  // answers or goes on where she stopped. Zero: she talks on until the result.
+  Duration barge_in_grace = kBargeInGrace;
+  // Chosen on the author sessions' voice activity: the longest non-speech sound lasted 0.92 s (a cough,
+  // a door, music, her echo: none may stop her), the shortest question 1.11 s (bus_adapter_barge_in.cpp).
+  static constexpr Duration kBargeInGrace = std::chrono::milliseconds(1000);
 };
 
 // When the adapter speaks:
@@ -43,6 +51,9 @@ struct BusAdapterOptions {
 // - Gaze while listening: when a visitor starts speaking while she is silent she turns to them, and a
 //   newcomer she does not greet at once gets a glance.
 // - The script's timers stand still while a visitor speaks (Engine::hold_timers).
+// - Barge-in: a visitor's voice over hers for BusAdapterOptions::barge_in_grace pauses her (a
+//   high-priority BML block looking at him); his result ends the pause: the answer replaces the paused
+//   line (which the engine resumes from its sentence), or, with no answer, the line goes on.
 class BusAdapter {
  public:
   // The adapter publishes dialogue.grammar at once (the first state) and whenever the state changes.
@@ -70,7 +81,10 @@ class BusAdapter {
   void speak(std::vector<Output> outs);
   void send_bml(const Output& out);
   void send_own_bml(const std::string& body);
-  void on_activity(const std::string& area, bool speaking);
+  void on_activity(const std::string& area, bool speaking, TimePoint origin);
+  void pause_for_barge_in();
+  void end_listening(const std::string& area);
+  void send_own_bml(const std::string& body, BmlPriority priority, const std::string& attributes);
   void release_held();
   bool visitor_turn() const;
   void result_for(const std::string& area);
@@ -112,6 +126,15 @@ class BusAdapter {
   bool timers_held_ = false;
   std::map<std::string, bool> agent_speaking_; // blocks whose speech has started and not ended
   int own_blocks_ = 0;
+  // Barge-in (bus_adapter_barge_in.cpp): when each visitor's speech and each block's speech began, and
+  // the pause she is in while a visitor speaks over her (its BML block and the visitor's area).
+  Duration barge_in_grace_;
+  std::map<std::string, TimePoint> voice_since_;
+  std::map<std::string, TimePoint> speech_since_;
+  struct Listening {
+    std::string block, area;
+  };
+  std::optional<Listening> listening_;
 };
 
 }  // namespace dubravka::dialogue

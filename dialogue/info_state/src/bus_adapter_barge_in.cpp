@@ -1,0 +1,59 @@
+// A visitor cutting in while she speaks (thesis 5.5, step 3: "the agent stops and listens to the user").
+//
+// Recognition comes only after the visitor has finished (plus the endpointer's end silence), so waiting
+// for it means talking over him for his whole question. Voice activity alone would stop her at every
+// cough, so she yields once his voice has lasted BusAdapterOptions::barge_in_grace over hers.
+//
+// The grace was chosen on the author sessions' replays (voice activity spans and what the ASR made of
+// them): non-speech (coughs, doors, music, a tone, her echo) lasted at most 0.92 s of voice activity,
+// questions at least 1.11 s; answers as short as "yes" (0.36-1.02 s) need no pause, their result is
+// there 0.5 s after they end. The held-out sessions were not looked at for it.
+//
+// The pause is realizer work, asked for in BML over the bus: a high-priority block (it pauses every other
+// block, RealActor's high-priority queue) that turns her head to the visitor and waits. His result ends
+// it with a block whose bmla:interrupt names it: the paused line then goes on where it stopped, unless
+// the answer replaced it first (the engine resumes a replaced line from the sentence that was cut off).
+// If no result ever comes the block's own wait ends the pause.
+#include <algorithm>
+
+#include <spdlog/spdlog.h>
+
+#include "dubravka/dialogue/bus_adapter.hpp"
+
+namespace dubravka::dialogue {
+
+namespace {
+// Longer than the adapter's wait for a result (10 s): the pause outlives no conversation.
+constexpr const char* kLongestPause = "12";
+}  // namespace
+
+void BusAdapter::pause_for_barge_in() {
+  if (!speaks_ || barge_in_grace_ <= Duration::zero() || listening_ || agent_speaking_.empty()) return;
+  // Her voice is heard from its first sample: a visitor who was already talking counts from then.
+  TimePoint hers = TimePoint::max();
+  for (const auto& [block, since] : speech_since_)
+    if (agent_speaking_.count(block)) hers = std::min(hers, since);
+  if (hers == TimePoint::max()) return;
+  const TimePoint now = clock_.now();
+  for (const auto& [area, speaking] : talking_) {
+    if (!speaking || (area != "left" && area != "right")) continue;
+    const auto since = voice_since_.find(area);
+    if (since == voice_since_.end() || now - std::max(since->second, hers) < barge_in_grace_) continue;
+    listening_ = Listening{"dialogue" + std::to_string(own_blocks_ + 1), area};
+    send_own_bml("<gazeShift id=\"listen\" target=\"user." + area + "\" influence=\"HEAD\"/><wait id=\"hold\" max-wait=\"" +
+                     kLongestPause + "\"/>",
+                 BmlPriority::Interrupt, "");
+    spdlog::debug("dialogue: the {} visitor speaks over her: she pauses ({})", area, listening_->block);
+    return;
+  }
+}
+
+void BusAdapter::end_listening(const std::string& area) {
+  if (!listening_ || listening_->area != area) return;
+  const std::string block = listening_->block;
+  listening_.reset();
+  send_own_bml("", BmlPriority::Merge,
+               " xmlns:bmla=\"http://www.asap-project.org/bmla\" bmla:interrupt=\"" + block + "\"");
+}
+
+}  // namespace dubravka::dialogue
