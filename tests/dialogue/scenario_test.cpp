@@ -133,6 +133,32 @@ TEST(DubrovnikSituations, CollisionGivesTheTurnToOneVisitorThenTheOther) {
   EXPECT_TRUE(says(it[4], "As I was saying: We are standing"));
 }
 
+// speech_collision: "one by one ... You can be the first one" ended, and at once (before the first
+// visitor had asked anything) she turned to the other: "And now you, please".
+TEST(DubrovnikSituations, AfterACollisionTheSecondVisitorIsAskedOnlyOnceTheFirstWasAnswered) {
+  VirtualClock clock;
+  Engine engine(dubrovnik(), clock);
+  std::istringstream in(R"({"t":0,"event":"arrive","area":"left"}
+{"t":1,"event":"arrive","area":"right"}
+{"t":12,"event":"finished"}
+{"t":14,"event":"speech","area":"left","text":"yes"}
+{"t":17,"event":"speech","area":"right","text":"no, I have been here before"}
+{"t":20,"event":"finished"}
+{"t":30,"event":"collision"}
+{"t":34,"event":"finished"}
+{"t":36,"event":"speech","area":"left","text":"How high are the walls?"}
+{"t":40,"event":"finished"}
+)");
+  auto run = run_events(engine, clock, in, "collision", TimePoint{}, std::chrono::seconds(5));
+  auto& outs = run.outputs;
+  auto it = std::find_if(outs.begin(), outs.end(), [](const Output& o) { return says(o, "one by one"); });
+  ASSERT_NE(it, outs.end());
+  ASSERT_GE(outs.end() - it, 3);
+  EXPECT_TRUE(says(it[1], "twenty-five metres high")) << it[1].utterance.text;
+  EXPECT_TRUE(says(it[2], "And now you, please")) << it[2].utterance.text;
+  EXPECT_EQ(it[2].time, TimePoint{} + std::chrono::seconds(40));
+}
+
 TEST(DubrovnikSituations, LowAttentionWaitsForTheSentenceThenOffersSomethingElse) {
   auto outs = run_scenario("05_decreased_attention");
   auto it = std::find_if(outs.begin(), outs.end(), [](const Output& o) { return says(o, "not interested"); });
