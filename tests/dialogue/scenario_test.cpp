@@ -159,6 +159,29 @@ TEST(DubrovnikSituations, AfterACollisionTheSecondVisitorIsAskedOnlyOnceTheFirst
   EXPECT_EQ(it[2].time, TimePoint{} + std::chrono::seconds(40));
 }
 
+// tour_two_visitors: "Never mind, let me simply show you around" cut off at once by speech that was
+// not understood; "could you repeat?" got no repeat, and she then stood silent for 40 s (nothing was
+// left to resume and no line was ending to take the tour on).
+TEST(DubrovnikSituations, NoRepeatAfterAnInterruptedNeverMindTakesTheTourOn) {
+  VirtualClock clock;
+  Engine engine(dubrovnik(), clock);
+  std::istringstream in(R"({"t":0,"event":"arrive","area":"left"}
+{"t":12,"event":"finished"}
+{"t":20.5,"event":"unrecognized","area":"left"}
+{"t":24,"event":"finished"}
+{"t":33,"event":"finished"}
+)");
+  auto run = run_events(engine, clock, in, "no repeat", TimePoint{}, std::chrono::seconds(5));
+  std::vector<std::string> said;
+  for (const Output& o : run.outputs) said.push_back(o.utterance.text.substr(0, 30));
+  ASSERT_EQ(said.size(), 5u) << ::testing::PrintToString(said);
+  EXPECT_TRUE(says(run.outputs[1], "Never mind"));
+  EXPECT_TRUE(says(run.outputs[2], "Could you repeat"));
+  EXPECT_TRUE(says(run.outputs[3], "go on with the tour"));
+  EXPECT_EQ(run.outputs[3].time, TimePoint{} + std::chrono::milliseconds(30500));
+  EXPECT_TRUE(says(run.outputs[4], "We are standing at the Pile Gate"));
+}
+
 TEST(DubrovnikSituations, LowAttentionWaitsForTheSentenceThenOffersSomethingElse) {
   auto outs = run_scenario("05_decreased_attention");
   auto it = std::find_if(outs.begin(), outs.end(), [](const Output& o) { return says(o, "not interested"); });
