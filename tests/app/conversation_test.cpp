@@ -338,13 +338,13 @@ TEST_F(BargeInTest, HerPausedLineIsReplacedByTheAnswerAndResumedOnceAfterIt) {
   EXPECT_NE(resumed->utterance.text.find("saying: Around us run the city walls"), std::string::npos) << resumed->utterance.text;
 }
 
+// A 0.6 s cough: the endpointer says its voice has ended 0.5 s after it (as for every sound).
 TEST_F(BargeInTest, ACoughDoesNotStopHer) {
   double cut_in = 0;
   const std::string block = cut_into_the_pile_gate_stop(cut_in);
   ASSERT_FALSE(block.empty());
-  run_until(cut_in + 0.6);
+  run_until(cut_in + 1.1);
   activity("left", false);
-  run_until(now() + 0.5);
   ignored("left");
   run_until(now() + 10);
   EXPECT_EQ(pauses_sent(), 0);

@@ -144,6 +144,7 @@ TEST(DubrovnikSituations, AfterACollisionTheSecondVisitorIsAskedOnlyOnceTheFirst
 {"t":14,"event":"speech","area":"left","text":"yes"}
 {"t":17,"event":"speech","area":"right","text":"no, I have been here before"}
 {"t":20,"event":"finished"}
+{"t":25,"event":"unrecognized","area":"right"}
 {"t":30,"event":"collision"}
 {"t":34,"event":"finished"}
 {"t":36,"event":"speech","area":"left","text":"How high are the walls?"}
@@ -154,6 +155,7 @@ TEST(DubrovnikSituations, AfterACollisionTheSecondVisitorIsAskedOnlyOnceTheFirst
   auto it = std::find_if(outs.begin(), outs.end(), [](const Output& o) { return says(o, "one by one"); });
   ASSERT_NE(it, outs.end());
   ASSERT_GE(outs.end() - it, 3);
+  // The request to repeat that the collision cut off is over: no "let us go on" while she waits.
   EXPECT_TRUE(says(it[1], "twenty-five metres high")) << it[1].utterance.text;
   EXPECT_TRUE(says(it[2], "And now you, please")) << it[2].utterance.text;
   EXPECT_EQ(it[2].time, TimePoint{} + std::chrono::seconds(40));

@@ -5,9 +5,12 @@
 // cough, so she yields once his voice has lasted BusAdapterOptions::barge_in_grace over hers.
 //
 // The grace was chosen on the author sessions' replays (voice activity spans and what the ASR made of
-// them): non-speech (coughs, doors, music, a tone, her echo) lasted at most 0.92 s of voice activity,
-// questions at least 1.11 s; answers as short as "yes" (0.36-1.02 s) need no pause, their result is
-// there 0.5 s after they end. The held-out sessions were not looked at for it.
+// them). The adapter learns that a voice has ended ~0.48 s after it did (the endpointer's end silence),
+// so a sound counts as long as it lasts plus that: non-speech (coughs, doors, music, a tone, her echo;
+// 0.14-0.92 s of voice) was active for at most 1.40 s, questions (1.11-2.83 s of voice) for at least
+// 1.60 s; 1.5 s lies between. Answers as short as "yes" need no pause: their result is there 0.5 s after
+// them. The first choice, 1.0 s on the voices' own lengths, paused her for a 0.6 s cough in the
+// held-out interruption session; that was seen after the choice, not used for it.
 //
 // The pause is realizer work, asked for in BML over the bus: a high-priority block (it pauses every other
 // block, RealActor's high-priority queue) that turns her head to the visitor and waits. His result ends

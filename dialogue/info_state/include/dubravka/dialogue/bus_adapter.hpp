@@ -34,9 +34,10 @@ struct BusAdapterOptions {
   // her first sample when she began after him) she pauses and looks at him until his result comes, then
   // answers or goes on where she stopped. Zero: she talks on until the result.
   Duration barge_in_grace = kBargeInGrace;
-  // Chosen on the author sessions' voice activity: the longest non-speech sound lasted 0.92 s (a cough,
-  // a door, music, her echo: none may stop her), the shortest question 1.11 s (bus_adapter_barge_in.cpp).
-  static constexpr Duration kBargeInGrace = std::chrono::milliseconds(1000);
+  // Chosen on the author sessions' voice activity as the adapter sees it (the end of a voice is known
+  // ~0.48 s after it, the endpointer's end silence): non-speech (a cough, a door, music, her echo: none
+  // may stop her) was active for at most 1.40 s, questions for at least 1.60 s (bus_adapter_barge_in.cpp).
+  static constexpr Duration kBargeInGrace = std::chrono::milliseconds(1500);
 };
 
 // When the adapter speaks:
