@@ -161,6 +161,7 @@ void SpeechPlayer::attach(Bus& bus, Clock& clock) {
 }
 
 void SpeechPlayer::on_feedback(const Feedback& f) {
+  if (f.kind == "blockProgress" && f.id == f.block + ":end") return cut_speech(f.block, f.global_time);
   if (f.kind != "syncPointProgress") return;
   const std::string suffix = ":start";
   if (f.id.size() <= f.block.size() + 1 + suffix.size() || f.id.compare(f.id.size() - suffix.size(), suffix.size(), suffix) != 0) return;
@@ -239,10 +240,33 @@ void SpeechPlayer::start_speech(const std::string& block, const std::string& beh
   }
 }
 
+// A block that ends before its speech does (REPLACE, an interrupt, stop) silences it then: the rest
+// leaves the timeline and the loudspeaker, and the mouth closes.
+void SpeechPlayer::cut_speech(const std::string& block, double global) {
+  std::lock_guard lock(mutex_);
+  for (SpokenSpeech& s : spoken_) {
+    // Only an early end: with predicted timing alone the plan's end may fall a little before the audio's.
+    const double slack = options_.mode == TimingMode::Predicted ? 0.5 : 1e-3;
+    if (s.block != block || s.cut || global >= s.start + s.duration() - slack) continue;
+    s.cut = global;
+    if (output_ && &s == &spoken_.back()) output_->stop();
+    const std::vector<std::int16_t>& samples = s.samples();
+    if (!options_.keep_timeline || samples.empty()) continue;
+    AudioBuffer piece{s.sample_rate(), samples};
+    if (piece.sample_rate != timeline_.sample_rate) piece = resample(piece, timeline_.sample_rate);
+    const auto at = static_cast<std::size_t>(std::max(0.0, s.start) * timeline_.sample_rate + 0.5);
+    const auto from = static_cast<std::size_t>(std::max(0.0, global - s.start) * timeline_.sample_rate + 0.5);
+    for (std::size_t i = from; i < piece.samples.size() && at + i < timeline_.samples.size(); ++i) {
+      int v = timeline_.samples[at + i] - piece.samples[i];
+      timeline_.samples[at + i] = static_cast<std::int16_t>(std::clamp(v, -32768, 32767));
+    }
+  }
+}
+
 MouthFrame SpeechPlayer::mouth(double t) const {
   std::lock_guard lock(mutex_);
   for (auto it = spoken_.rbegin(); it != spoken_.rend(); ++it)
-    if (t >= it->start && t <= it->start + it->duration() + LipSync::kBlend) return it->lips.at(t - it->start);
+    if (t >= it->start && t <= it->start + it->heard() + LipSync::kBlend) return it->lips.at(t - it->start);
   MouthFrame silent;
   silent.visemes[kSil] = 1;
   return silent;

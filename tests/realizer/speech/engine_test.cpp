@@ -157,6 +157,35 @@ TEST(SpeechPlayer, RecordedSpeechUsesTheFileAndItsMarks) {
   EXPECT_LT(f.visemes[kSil], 0.9f);
 }
 
+// Her voice went on to the end of a line whose block had been replaced (and under the line that
+// replaced it): in the WAV, the kiosk's video and the loudspeaker, with the mouth moving.
+TEST(SpeechPlayer, ALineCutOffByAnotherBlockIsSilencedThen) {
+  ExactRealizer rig;
+  Realizer& realizer = rig.realizer;
+  SpeechPlayer player(realizer, {Voice{}, TimingMode::Exact, true}, rig.cache);
+  realizer.submit("<bml xmlns=\"http://www.bml-initiative.org/bml/bml-1.0\" id=\"bml1\"><speech id=\"s1\"><text>We are standing at "
+                  "the Pile Gate, the western entrance to the old town. Around us run the city walls.</text></speech></bml>");
+  rig.clock.set(TimePoint{} + std::chrono::seconds(1));
+  realizer.update();
+  realizer.submit("<bml xmlns=\"http://www.bml-initiative.org/bml/bml-1.0\" id=\"bml2\" composition=\"REPLACE\"><speech id=\"s1\">"
+                  "<text>Yes?</text></speech></bml>");
+  rig.run_to_end();
+  const auto spoken = player.spoken();
+  ASSERT_EQ(spoken.size(), 2u);
+  ASSERT_TRUE(spoken[0].cut);
+  EXPECT_NEAR(*spoken[0].cut, 1.0, 1e-6);
+  EXPECT_GT(spoken[0].duration(), 4.0);
+  const double yes_end = spoken[1].start + spoken[1].duration();
+  const AudioBuffer timeline = player.timeline();
+  double energy = 0;
+  std::size_t n = 0;
+  for (auto i = static_cast<std::size_t>((yes_end + 0.05) * timeline.sample_rate); i < timeline.samples.size(); ++i, ++n)
+    energy += double(timeline.samples[i]) * timeline.samples[i];
+  EXPECT_GT(n, std::size_t(timeline.sample_rate));  // the first line would have gone on for seconds
+  EXPECT_EQ(energy, 0.0) << "her cut-off line is still heard after the line that replaced it";
+  EXPECT_EQ(player.mouth(yes_end + 0.5).visemes[kSil], 1.0f);
+}
+
 TEST(SpeechPlayer, UnreadableRecordingIsAWarningNotACrash) {
   std::string bml = "<bml xmlns=\"http://www.bml-initiative.org/bml/bml-1.0\" id=\"bml1\"><speech id=\"s1\"><file ref=\"/nonexistent/x.wav\"/>"
                     "<text>nothing to hear</text></speech></bml>";

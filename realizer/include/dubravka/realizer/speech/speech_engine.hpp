@@ -10,6 +10,7 @@
 //   predicted+corrected plan from the network; when the speech starts and the TTS gives its events,
 //                       Realizer::retime_speech() moves every sync point not yet reported
 //   estimated           the realizer core's syllable estimate (no speech module involved)
+#include <algorithm>
 #include <deque>
 #include <map>
 #include <memory>
@@ -92,6 +93,9 @@ struct SpokenSpeech {
   LipSync lips;
   SpeechTimes times;                          // the real word starts
   double duration() const { return lips.duration(); }
+  // Its block ended before the speech did (replaced, interrupted, stopped): heard until then only.
+  std::optional<double> cut;                  // realizer global seconds
+  double heard() const { return cut ? std::clamp(*cut - start, 0.0, duration()) : duration(); }
   const std::vector<std::int16_t>& samples() const;
   int sample_rate() const;
 };
@@ -134,6 +138,7 @@ class SpeechPlayer {
  private:
   void on_feedback(const Feedback& f);
   void start_speech(const std::string& block, const std::string& behaviour, double global);
+  void cut_speech(const std::string& block, double global);  // its block ended at `global`
   void keep_warnings(const std::vector<std::string>& warnings);  // mutex_ held
   Realizer& realizer_;
   Options options_;
