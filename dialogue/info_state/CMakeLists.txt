@@ -4,10 +4,13 @@ dubravka_module(dubravka_info_state
     src/bml_builder.cpp
     src/builtin_variables.cpp
     src/bus_adapter.cpp
+    src/bus_adapter_barge_in.cpp
     src/bus_adapter_state.cpp
     src/condition.cpp
     src/engine.cpp
+    src/engine_choice.cpp
     src/engine_state.cpp
+    src/engine_template.cpp
     src/evaluation.cpp
     src/example_checks.cpp
     src/grammar.cpp

@@ -133,6 +133,57 @@ TEST(DubrovnikSituations, CollisionGivesTheTurnToOneVisitorThenTheOther) {
   EXPECT_TRUE(says(it[4], "As I was saying: We are standing"));
 }
 
+// speech_collision: "one by one ... You can be the first one" ended, and at once (before the first
+// visitor had asked anything) she turned to the other: "And now you, please".
+TEST(DubrovnikSituations, AfterACollisionTheSecondVisitorIsAskedOnlyOnceTheFirstWasAnswered) {
+  VirtualClock clock;
+  Engine engine(dubrovnik(), clock);
+  std::istringstream in(R"({"t":0,"event":"arrive","area":"left"}
+{"t":1,"event":"arrive","area":"right"}
+{"t":12,"event":"finished"}
+{"t":14,"event":"speech","area":"left","text":"yes"}
+{"t":17,"event":"speech","area":"right","text":"no, I have been here before"}
+{"t":20,"event":"finished"}
+{"t":25,"event":"unrecognized","area":"right"}
+{"t":30,"event":"collision"}
+{"t":34,"event":"finished"}
+{"t":36,"event":"speech","area":"left","text":"How high are the walls?"}
+{"t":40,"event":"finished"}
+)");
+  auto run = run_events(engine, clock, in, "collision", TimePoint{}, std::chrono::seconds(5));
+  auto& outs = run.outputs;
+  auto it = std::find_if(outs.begin(), outs.end(), [](const Output& o) { return says(o, "one by one"); });
+  ASSERT_NE(it, outs.end());
+  ASSERT_GE(outs.end() - it, 3);
+  // The request to repeat that the collision cut off is over: no "let us go on" while she waits.
+  EXPECT_TRUE(says(it[1], "twenty-five metres high")) << it[1].utterance.text;
+  EXPECT_TRUE(says(it[2], "And now you, please")) << it[2].utterance.text;
+  EXPECT_EQ(it[2].time, TimePoint{} + std::chrono::seconds(40));
+}
+
+// tour_two_visitors: "Never mind, let me simply show you around" cut off at once by speech that was
+// not understood; "could you repeat?" got no repeat, and she then stood silent for 40 s (nothing was
+// left to resume and no line was ending to take the tour on).
+TEST(DubrovnikSituations, NoRepeatAfterAnInterruptedNeverMindTakesTheTourOn) {
+  VirtualClock clock;
+  Engine engine(dubrovnik(), clock);
+  std::istringstream in(R"({"t":0,"event":"arrive","area":"left"}
+{"t":12,"event":"finished"}
+{"t":20.5,"event":"unrecognized","area":"left"}
+{"t":24,"event":"finished"}
+{"t":33,"event":"finished"}
+)");
+  auto run = run_events(engine, clock, in, "no repeat", TimePoint{}, std::chrono::seconds(5));
+  std::vector<std::string> said;
+  for (const Output& o : run.outputs) said.push_back(o.utterance.text.substr(0, 30));
+  ASSERT_EQ(said.size(), 5u) << ::testing::PrintToString(said);
+  EXPECT_TRUE(says(run.outputs[1], "Never mind"));
+  EXPECT_TRUE(says(run.outputs[2], "Could you repeat"));
+  EXPECT_TRUE(says(run.outputs[3], "go on with the tour"));
+  EXPECT_EQ(run.outputs[3].time, TimePoint{} + std::chrono::milliseconds(30500));
+  EXPECT_TRUE(says(run.outputs[4], "We are standing at the Pile Gate"));
+}
+
 TEST(DubrovnikSituations, LowAttentionWaitsForTheSentenceThenOffersSomethingElse) {
   auto outs = run_scenario("05_decreased_attention");
   auto it = std::find_if(outs.begin(), outs.end(), [](const Output& o) { return says(o, "not interested"); });
