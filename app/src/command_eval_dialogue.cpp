@@ -29,6 +29,7 @@ struct EvalArgs {
   std::string voices = "en-us,en+m3,en+f2";  // espeak-ng voices[/rate], e.g. en-gb-x-rp/150
   bool quiet = false;                        // spoken: no line per question
   bool decisions = false;                    // spoken: each recognition pass's scores under its line
+  bool without_own_examples = false;         // each question without the d:example that is it
   std::vector<std::string> asr_options;      // NAME=VALUE (asr::set_recognizer_option)
   asr::RecognizerOptions recognizer;         // the defaults with asr_options applied
 };
@@ -106,7 +107,8 @@ int run_eval(EvalArgs& args) {
   }
   dialogue::Evaluation eval;
   if (!args.spoken) {
-    eval = dialogue::evaluate(load.script, asked, dialogue::hear_typed);
+    eval = args.without_own_examples ? dialogue::evaluate_without_own_examples(load.script, asked, dialogue::hear_typed)
+                                     : dialogue::evaluate(load.script, asked, dialogue::hear_typed);
   } else {
     std::vector<realizer::speech::Voice> voices;
     try {
@@ -121,8 +123,9 @@ int run_eval(EvalArgs& args) {
         return 2;
       }
       auto hearing = std::make_shared<SpokenHearing>(args.script, voice, args);
-      auto one = dialogue::evaluate(load.script, asked,
-                                    [hearing](const std::string& q, const dialogue::Engine& e) { return (*hearing)(q, e); });
+      auto hear = [hearing](const std::string& q, const dialogue::Engine& e) { return (*hearing)(q, e); };
+      auto one = args.without_own_examples ? dialogue::evaluate_without_own_examples(load.script, asked, hear)
+                                           : dialogue::evaluate(load.script, asked, hear);
       for (const char* half : {"author", "heldout"}) {
         if (args.half != "both" && args.half != half) continue;
         std::printf("voice %s/%d:\n", voice.name.c_str(), voice.rate);
@@ -163,6 +166,8 @@ void add_eval_dialogue_command(CLI::App& root, int& exit_code) {
   cmd->add_option("--voices", args->voices, "Spoken: espeak-ng voices, VOICE[/RATE] comma-separated")->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "Spoken: no line per question heard");
   cmd->add_flag("--decisions", args->decisions, "Spoken: print each recognition pass's hypothesis and scores under its line");
+  cmd->add_flag("--without-own-examples", args->without_own_examples,
+                "Ask each question of the script without the d:example that is that question (generalization, for tuning on the authoring half)");
   cmd->add_option("--asr-option", args->asr_options, "Spoken: a recognizer threshold NAME=VALUE (asr/README.md); repeatable");
   cmd->callback([args, &exit_code] { exit_code = run_eval(*args); });
 }

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "dubravka/core/diagnostic.hpp"
+#include "script_model.hpp"
 #include "text_util.hpp"
 
 namespace dubravka::dialogue {
@@ -114,6 +115,28 @@ Evaluation evaluate(const std::shared_ptr<const Script>& script, const std::vect
                     const Hearing& hear) {
   Evaluation e;
   for (auto& q : corpus) e.judged.push_back(ask(script, q, hear));
+  return e;
+}
+
+}  // namespace dubravka::dialogue
+
+namespace dubravka::dialogue {
+
+Evaluation evaluate_without_own_examples(const std::shared_ptr<const Script>& script,
+                                         const std::vector<CorpusQuestion>& corpus, const Hearing& hear) {
+  Evaluation e;
+  for (auto& q : corpus) {
+    const auto words = normalise_input(q.question);
+    auto copy = std::make_shared<Script>(*script);
+    bool removed = false;
+    for (auto& c : copy->categories) {
+      auto own = [&](const Category::Example& x) { return normalise_input(x.text) == words; };
+      const auto before = c.examples.size();
+      std::erase_if(c.examples, own);
+      removed = removed || c.examples.size() != before;
+    }
+    e.judged.push_back(ask(removed ? std::shared_ptr<const Script>(copy) : script, q, hear));
+  }
   return e;
 }
 

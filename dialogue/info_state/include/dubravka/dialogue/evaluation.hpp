@@ -70,4 +70,11 @@ struct Evaluation {
 Evaluation evaluate(const std::shared_ptr<const Script>& script, const std::vector<CorpusQuestion>& corpus,
                     const Hearing& hear = hear_typed);
 
+// The same, each question asked of a copy of the script without the d:example questions that are
+// that question (as normalised input): half the authoring questions are examples word for word, so
+// the plain figure says how well the script remembers them, this one how well it generalizes (a
+// tuning figure for the authoring half that needs no look at the held-out half).
+Evaluation evaluate_without_own_examples(const std::shared_ptr<const Script>& script,
+                                         const std::vector<CorpusQuestion>& corpus, const Hearing& hear = hear_typed);
+
 }  // namespace dubravka::dialogue
