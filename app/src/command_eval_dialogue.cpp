@@ -4,7 +4,13 @@
 // author (the held-out half's never are: it only measures). Typed, the engine gets the question;
 // spoken, each question is said by each espeak-ng voice and heard by the kiosk's recognition for the
 // state the conversation is in (kiosk::StateHearing), and the engine gets what was recognized.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <stdexcept>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -34,6 +40,60 @@ struct EvalArgs {
   asr::RecognizerOptions recognizer;         // the defaults with asr_options applied
 };
 
+// espeak-ng 1.51 keeps synthesis state from one utterance to the next that no call resets (wavegen's
+// pitch flutter index and wave phase, the C library's rand() for noise), so a question came out a few
+// samples longer or shorter, and sounded different, after other questions: the spoken figures changed
+// with the corpus's order. Each question is said in a child forked from this process, which itself
+// never synthesizes, so every question starts from the same engine state. nullopt: fork or pipe failed.
+std::optional<realizer::speech::AudioBuffer> say_afresh(const std::string& text, const realizer::speech::Voice& voice) {
+  int fds[2];
+  if (pipe(fds) != 0) return std::nullopt;
+  std::fflush(stdout);
+  const pid_t child = fork();
+  if (child < 0) {
+    close(fds[0]);
+    close(fds[1]);
+    return std::nullopt;
+  }
+  if (child == 0) {
+    close(fds[0]);
+    const realizer::speech::Synthesis said = realizer::speech::Tts::instance().say(text, voice);
+    const std::int64_t header[2] = {said.sample_rate, static_cast<std::int64_t>(said.samples.size())};
+    auto put = [&](const void* data, std::size_t n) {
+      for (auto* p = static_cast<const char*>(data); n > 0;) {
+        const ssize_t w = write(fds[1], p, n);
+        if (w <= 0) _exit(1);
+        p += w;
+        n -= static_cast<std::size_t>(w);
+      }
+    };
+    put(header, sizeof header);
+    put(said.samples.data(), said.samples.size() * sizeof(std::int16_t));
+    _exit(0);
+  }
+  close(fds[1]);
+  std::vector<char> bytes;
+  char buffer[65536];
+  for (ssize_t r; (r = read(fds[0], buffer, sizeof buffer)) != 0;) {
+    if (r < 0 && errno == EINTR) continue;
+    if (r < 0) break;
+    bytes.insert(bytes.end(), buffer, buffer + r);
+  }
+  close(fds[0]);
+  int status = 0;
+  while (waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  }
+  std::int64_t header[2];
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || bytes.size() < sizeof header) return std::nullopt;
+  std::memcpy(header, bytes.data(), sizeof header);
+  if (bytes.size() != sizeof header + static_cast<std::size_t>(header[1]) * sizeof(std::int16_t)) return std::nullopt;
+  realizer::speech::AudioBuffer out;
+  out.sample_rate = static_cast<int>(header[0]);
+  out.samples.resize(static_cast<std::size_t>(header[1]));
+  std::memcpy(out.samples.data(), bytes.data() + sizeof header, out.samples.size() * sizeof(std::int16_t));
+  return out;
+}
+
 // A question said by one voice, heard as the kiosk hears it in the conversation's state: 16 kHz with
 // half a second of silence either side (the endpointer needs the pause), one recognizer per state.
 class SpokenHearing {
@@ -41,8 +101,9 @@ class SpokenHearing {
   SpokenHearing(std::filesystem::path script, realizer::speech::Voice voice, const EvalArgs& args)
       : script_(std::move(script)), voice_(std::move(voice)), quiet_(args.quiet), decisions_(args.decisions), recognizer_(args.recognizer) {}
   std::optional<dialogue::HeardText> operator()(const std::string& question, const dialogue::Engine& engine) {
-    const realizer::speech::Synthesis said = realizer::speech::Tts::instance().say(question, voice_);
-    realizer::speech::AudioBuffer audio = realizer::speech::resample({said.sample_rate, said.samples}, 16000);
+    const std::optional<realizer::speech::AudioBuffer> said = say_afresh(question, voice_);
+    if (!said) throw std::runtime_error("could not say \"" + question + "\" in a child process");
+    realizer::speech::AudioBuffer audio = realizer::speech::resample(*said, 16000);
     std::vector<std::int16_t> padded(8000, 0);
     padded.insert(padded.end(), audio.samples.begin(), audio.samples.end());
     padded.resize(padded.size() + 8000, 0);
@@ -124,8 +185,14 @@ int run_eval(EvalArgs& args) {
       }
       auto hearing = std::make_shared<SpokenHearing>(args.script, voice, args);
       auto hear = [hearing](const std::string& q, const dialogue::Engine& e) { return (*hearing)(q, e); };
-      auto one = args.without_own_examples ? dialogue::evaluate_without_own_examples(load.script, asked, hear)
-                                           : dialogue::evaluate(load.script, asked, hear);
+      dialogue::Evaluation one;
+      try {
+        one = args.without_own_examples ? dialogue::evaluate_without_own_examples(load.script, asked, hear)
+                                        : dialogue::evaluate(load.script, asked, hear);
+      } catch (const std::runtime_error& e) {
+        std::cerr << "dubravka eval-dialogue: " << e.what() << "\n";
+        return 1;
+      }
       for (const char* half : {"author", "heldout"}) {
         if (args.half != "both" && args.half != half) continue;
         std::printf("voice %s/%d:\n", voice.name.c_str(), voice.rate);

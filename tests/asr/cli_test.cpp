@@ -4,6 +4,8 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <map>
+#include <sstream>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -23,10 +25,10 @@ struct Result {
   std::string out, err;
 };
 
-Result run(const std::string& args) {
+Result run(const std::string& args, const std::string& subcommand = "asr") {
   Result r;
   const std::string err_file = (std::filesystem::temp_directory_path() / ("dubravka_asr_cli_" + std::to_string(::getpid()) + ".err")).string();
-  const std::string command = std::string(DUBRAVKA_DUBRAVKA_EXE) + " asr " + args + " 2>" + err_file;
+  const std::string command = std::string(DUBRAVKA_DUBRAVKA_EXE) + " " + subcommand + " " + args + " 2>" + err_file;
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) return r;
   std::array<char, 4096> buf;
@@ -175,4 +177,38 @@ TEST(AsrCli, ScriptAndStateListenAsTheKioskDoes) {
   EXPECT_NE(r.err.find("in state 'Tour', not 'Choice'"), std::string::npos) << r.err;
   r = run("--wav " + f.path("q.wav") + " --state Tour");
   EXPECT_EQ(r.status, 2) << "--state needs --script";
+}
+
+// The spoken evaluation hears each question the same whatever came before it: espeak-ng carries
+// synthesis state from one utterance to the next (before: every question's audio, and so what was
+// heard, changed when the corpus was reversed).
+TEST(AsrCli, TheSpokenEvaluationDoesNotDependOnTheQuestionsOrder) {
+  Files f;
+  const std::string script = std::string(DUBRAVKA_TEST_DATA) + "/../../scripts/dubrovnik.aiml";
+  const std::vector<std::string> questions = {"hello", "thanks a lot", "hello dubravka", "goodbye"};
+  auto corpus = [&](const std::string& name, bool reversed) {
+    std::ofstream out(f.path(name));
+    for (std::size_t i = 0; i < questions.size(); ++i)
+      out << questions[reversed ? questions.size() - 1 - i : i] << "\tgreeting\tauthor\n";
+    return f.path(name);
+  };
+  auto heard = [&](const std::string& file) {
+    auto r = run("--spoken --voices en-us --decisions --script " + script + " --corpus " + file, "eval-dialogue");
+    EXPECT_EQ(r.status, 0) << r.err;
+    std::map<std::string, std::string> by_question;  // the "heard" line and its decisions
+    std::istringstream in(r.out);
+    std::string line, current;
+    while (std::getline(in, line)) {
+      if (line.rfind("heard ", 0) == 0) current = line.substr(line.find('"'));
+      if (!current.empty() && (line.rfind("heard ", 0) == 0 || line.rfind("    ", 0) == 0)) by_question[current.substr(0, current.find('"', 1) + 1)] += line + "\n";
+    }
+    return by_question;
+  };
+  const auto forward = heard(corpus("forward.tsv", false));
+  const auto backward = heard(corpus("backward.tsv", true));
+  ASSERT_EQ(forward.size(), questions.size());
+  for (auto& [question, lines] : forward) {
+    ASSERT_TRUE(backward.count(question)) << question;
+    EXPECT_EQ(lines, backward.at(question)) << question;
+  }
 }
