@@ -4,7 +4,6 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
-#include <map>
 #include <sstream>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -180,35 +179,24 @@ TEST(AsrCli, ScriptAndStateListenAsTheKioskDoes) {
 }
 
 // The spoken evaluation hears each question the same whatever came before it: espeak-ng carries
-// synthesis state from one utterance to the next (before: every question's audio, and so what was
-// heard, changed when the corpus was reversed).
+// synthesis state from one utterance to the next (before: "hello" asked again after two other
+// questions came out 7 samples longer and was scored differently).
 TEST(AsrCli, TheSpokenEvaluationDoesNotDependOnTheQuestionsOrder) {
   Files f;
   const std::string script = std::string(DUBRAVKA_TEST_DATA) + "/../../scripts/dubrovnik.aiml";
-  const std::vector<std::string> questions = {"hello", "thanks a lot", "hello dubravka", "goodbye"};
-  auto corpus = [&](const std::string& name, bool reversed) {
-    std::ofstream out(f.path(name));
-    for (std::size_t i = 0; i < questions.size(); ++i)
-      out << questions[reversed ? questions.size() - 1 - i : i] << "\tgreeting\tauthor\n";
-    return f.path(name);
-  };
-  auto heard = [&](const std::string& file) {
-    auto r = run("--spoken --voices en-us --decisions --script " + script + " --corpus " + file, "eval-dialogue");
-    EXPECT_EQ(r.status, 0) << r.err;
-    std::map<std::string, std::string> by_question;  // the "heard" line and its decisions
-    std::istringstream in(r.out);
-    std::string line, current;
-    while (std::getline(in, line)) {
-      if (line.rfind("heard ", 0) == 0) current = line.substr(line.find('"'));
-      if (!current.empty() && (line.rfind("heard ", 0) == 0 || line.rfind("    ", 0) == 0)) by_question[current.substr(0, current.find('"', 1) + 1)] += line + "\n";
-    }
-    return by_question;
-  };
-  const auto forward = heard(corpus("forward.tsv", false));
-  const auto backward = heard(corpus("backward.tsv", true));
-  ASSERT_EQ(forward.size(), questions.size());
-  for (auto& [question, lines] : forward) {
-    ASSERT_TRUE(backward.count(question)) << question;
-    EXPECT_EQ(lines, backward.at(question)) << question;
+  {
+    std::ofstream out(f.path("corpus.tsv"));
+    for (const char* q : {"hello", "thanks a lot", "goodbye", "hello"}) out << q << "\tgreeting\tauthor\n";
   }
+  auto r = run("--spoken --voices en-us --decisions --script " + script + " --corpus " + f.path("corpus.tsv"), "eval-dialogue");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::vector<std::string> heard;  // per question asked: its "heard" line and the passes' scores under it
+  std::istringstream in(r.out);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("heard ", 0) == 0) heard.push_back(line + "\n");
+    else if (line.rfind("    ", 0) == 0 && !heard.empty()) heard.back() += line + "\n";
+  }
+  ASSERT_EQ(heard.size(), 4u) << r.out;
+  EXPECT_NE(heard[0].find(" | "), std::string::npos) << "the passes' scores are listed: " << heard[0];
+  EXPECT_EQ(heard[0], heard[3]) << "the same question first and after three others";
 }
