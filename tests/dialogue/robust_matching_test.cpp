@@ -48,6 +48,26 @@ TEST(RobustMatching, TheEngineTakesTheReadingItUnderstandsAmongTheRecognizers) {
   EXPECT_EQ(say("and the car i", {"and car i"}), "pardon?") << "no reading understood: the catch-all asks";
 }
 
+// eval-dialogue --without-own-examples: a question that is an example word for word (as normalised
+// input) is asked of the script without that example, so only the rest of the script can answer it.
+TEST(RobustMatching, WithoutItsOwnExampleAQuestionIsAnsweredByTheRestOfTheScript) {
+  auto load = parse_script(aiml(kCatchAll + R"(
+    <category d:id="tower.height"><pattern>HOW HIGH IS THE TOWER</pattern><d:example>What is the height of the clock?</d:example><template>31 metres</template></category>
+    <category d:id="walls.length"><pattern>HOW LONG ARE THE WALLS</pattern><template>two kilometres</template></category>)"),
+                           "inline.aiml");
+  ASSERT_TRUE(load.usable());
+  const std::vector<CorpusQuestion> corpus = {{"what is the height of the clock", "tower.height", "author", 1},
+                                              {"how high is the tower", "tower.height", "author", 2}};
+  const auto plain = evaluate(load.script, corpus);
+  const auto without = evaluate_without_own_examples(load.script, corpus);
+  ASSERT_EQ(plain.judged.size(), 2u);
+  ASSERT_EQ(without.judged.size(), 2u);
+  EXPECT_EQ(plain.judged[0].verdict, Verdict::Appropriate) << "its example answers it";
+  EXPECT_EQ(without.judged[0].verdict, Verdict::Clarification) << without.judged[0].reply;
+  EXPECT_EQ(without.judged[1].verdict, Verdict::Appropriate) << "its pattern still answers it";
+  EXPECT_EQ(plain.judged[0].answer_ids, std::vector<std::string>{"tower.height"});
+}
+
 TEST(RobustMatching, SynonymsAndStemmingJoinDifferentWords) {
   std::string script = aiml(kCatchAll + R"(
     <d:synonyms>cable car, gondola</d:synonyms>
