@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -23,10 +24,10 @@ struct Result {
   std::string out, err;
 };
 
-Result run(const std::string& args) {
+Result run(const std::string& args, const std::string& subcommand = "asr") {
   Result r;
   const std::string err_file = (std::filesystem::temp_directory_path() / ("dubravka_asr_cli_" + std::to_string(::getpid()) + ".err")).string();
-  const std::string command = std::string(DUBRAVKA_DUBRAVKA_EXE) + " asr " + args + " 2>" + err_file;
+  const std::string command = std::string(DUBRAVKA_DUBRAVKA_EXE) + " " + subcommand + " " + args + " 2>" + err_file;
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) return r;
   std::array<char, 4096> buf;
@@ -175,4 +176,27 @@ TEST(AsrCli, ScriptAndStateListenAsTheKioskDoes) {
   EXPECT_NE(r.err.find("in state 'Tour', not 'Choice'"), std::string::npos) << r.err;
   r = run("--wav " + f.path("q.wav") + " --state Tour");
   EXPECT_EQ(r.status, 2) << "--state needs --script";
+}
+
+// The spoken evaluation hears each question the same whatever came before it: espeak-ng carries
+// synthesis state from one utterance to the next (before: "hello" asked again after two other
+// questions came out 7 samples longer and was scored differently).
+TEST(AsrCli, TheSpokenEvaluationDoesNotDependOnTheQuestionsOrder) {
+  Files f;
+  const std::string script = std::string(DUBRAVKA_TEST_DATA) + "/../../scripts/dubrovnik.aiml";
+  {
+    std::ofstream out(f.path("corpus.tsv"));
+    for (const char* q : {"hello", "thanks a lot", "goodbye", "hello"}) out << q << "\tgreeting\tauthor\n";
+  }
+  auto r = run("--spoken --voices en-us --decisions --script " + script + " --corpus " + f.path("corpus.tsv"), "eval-dialogue");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::vector<std::string> heard;  // per question asked: its "heard" line and the passes' scores under it
+  std::istringstream in(r.out);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("heard ", 0) == 0) heard.push_back(line + "\n");
+    else if (line.rfind("    ", 0) == 0 && !heard.empty()) heard.back() += line + "\n";
+  }
+  ASSERT_EQ(heard.size(), 4u) << r.out;
+  EXPECT_NE(heard[0].find(" | "), std::string::npos) << "the passes' scores are listed: " << heard[0];
+  EXPECT_EQ(heard[0], heard[3]) << "the same question first and after three others";
 }
