@@ -61,3 +61,7 @@ endif()
 if(DUBRAVKA_BUILD_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
+# After every target: the sources that stay out of unity batches (cmake/DubravkaUnity.cmake).
+if(CMAKE_UNITY_BUILD)
+  include(DubravkaUnity)
+endif()

@@ -103,6 +103,9 @@ dubravka_test(mqtt_tests SERIAL
   SOURCES mqtt/broker.cpp mqtt/mqtt_bus_test.cpp mqtt/mqtt_faults_test.cpp mqtt/mqtt_replay_test.cpp mqtt/mqtt_monitor_test.cpp
   DEPS dubravka_core dubravka_mqtt dubravka_kiosk)
 add_dependencies(mqtt_tests dubravka)
+# The sanitizer pass runs none of the split-process tests (the sanitize test preset leaves out MqttSplit.* and
+# MqttRender.*): their programs are not built there.
+if(NOT DUBRAVKA_SANITIZE)
 # The components as processes: each test replays a session twice (one process, then split), minutes on a loaded machine.
 dubravka_test(mqtt_split_tests
   SOURCES mqtt/broker.cpp mqtt/mqtt_split_test.cpp
@@ -115,3 +118,4 @@ dubravka_test(mqtt_render_tests GL_DRIVER
   DEPS dubravka_core dubravka_mqtt
   TIMEOUT 300)
 add_dependencies(mqtt_render_tests dubravka)
+endif()

@@ -20,6 +20,10 @@ using test::run_command;
 
 const std::string kSession = std::string(DUBRAVKA_TEST_DATA) + "/recorded_sessions/welcome_second_visitor";
 constexpr double kSessionSeconds = 52.04;  // its replay's session time ("over 52.04 s of session time")
+// A small, slow video: these tests prove the wiring (who draws, how long, her voice), not the picture, and
+// drawing 52 s at 640x360 and 25 frames/s cost each of them about 25 CPU seconds on llvmpipe. The size and
+// rate are checked in the video, so they also prove that --size and --fps reach the render component.
+const std::string kVideoOptions = " --size 160x90 --fps 5";
 
 std::filesystem::path scratch(const std::string& name) {
   // With the process id: another checkout's tests may run beside these on the same machine.
@@ -34,9 +38,13 @@ double number_after(const std::string& text, const std::string& key) {
   return at == std::string::npos ? -1000 : std::stod(text.substr(at + key.size()));
 }
 
-// The video lasts about the session, has a sound track, and her voice is heard in it.
+// The video lasts about the session at kVideoOptions' size and rate, has a sound track, and her voice is heard in it.
 void expect_video_of_the_session(const std::filesystem::path& video) {
   ASSERT_TRUE(std::filesystem::exists(video));
+  const auto picture = run_command("ffprobe -v error -select_streams v:0 -show_entries stream=width,height,r_frame_rate -of csv=p=0 " +
+                                   video.string());
+  ASSERT_EQ(picture.status, 0) << picture.output;
+  EXPECT_EQ(picture.output.substr(0, picture.output.find_last_not_of(" \n") + 1), "160,90,5/1") << picture.output;
   const auto duration = run_command("ffprobe -v error -show_entries format=duration -of csv=p=0 " + video.string());
   ASSERT_EQ(duration.status, 0) << duration.output;
   EXPECT_NEAR(std::stod(duration.output), kSessionSeconds, 1.0);
@@ -55,7 +63,8 @@ TEST(MqttRender, ARenderBesideASplitReplayWritesTheSessionWithHerVoice) {
   const std::string bus = broker.url("render-beside");
   const auto dir = scratch("beside");
   const auto video = dir / "kiosk.mp4";
-  auto render = std::async(std::launch::async, [&] { return run("component render --bus " + bus + " --out " + video.string()); });
+  auto render = std::async(std::launch::async,
+                           [&] { return run("component render --bus " + bus + " --out " + video.string() + kVideoOptions); });
   const auto replay = run("replay " + kSession + " --quick --split --bus " + bus);
   ASSERT_EQ(replay.status, 0) << replay.output;
   ASSERT_EQ(render.wait_for(std::chrono::seconds(120)), std::future_status::ready);
@@ -70,7 +79,7 @@ TEST(MqttRender, ARenderBesideASplitReplayWritesTheSessionWithHerVoice) {
 TEST(MqttRender, ReplaySplitOutStartsTheRenderComponent) {
   const auto dir = scratch("replay");
   const auto video = dir / "kiosk.mp4";
-  const auto replay = run("replay " + kSession + " --quick --split --out " + video.string());
+  const auto replay = run("replay " + kSession + " --quick --split --out " + video.string() + kVideoOptions);
   ASSERT_EQ(replay.status, 0) << replay.output;
   EXPECT_NE(replay.output.find("components dialogue, realizer, render, inputs as processes"), std::string::npos) << replay.output;
   EXPECT_NE(replay.output.find("with her voice"), std::string::npos) << replay.output;
@@ -83,7 +92,7 @@ TEST(MqttRender, ReplaySplitOutStartsTheRenderComponent) {
 TEST(MqttRender, RunSplitDrawsHerIntoTheVideo) {
   const auto dir = scratch("run");
   const auto video = dir / "kiosk.mp4";
-  const auto r = run("run --split --headless --speed 0 --session " + kSession + " --out " + video.string() + " --log " +
+  const auto r = run("run --split --headless --speed 0 --session " + kSession + " --out " + video.string() + kVideoOptions + " --log " +
                      (dir / "events.jsonl").string());
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("components dialogue, realizer, render, inputs as processes"), std::string::npos) << r.output;
