@@ -3,8 +3,8 @@
 # names why. Usually two files of one target define the same helper in an anonymous namespace, or a file
 # defines a class member of an anonymous-namespace type, which GCC's -Wsubobject-linkage rejects once the
 # file is #included into a batch. bash tools/unity-check.sh BUILD_DIR names every collision in one run.
-# CMake 3.25 (Debian 12) ignores SKIP_UNITY_BUILD_INCLUDE; it does leave out of the batches every source
-# with compile definitions of its own, so the file gets one that nothing reads.
+# SKIP_UNITY_BUILD_INCLUDE left the file in its batch with Debian 12's CMake 3.25.1 (tried); CMake does
+# leave out every source with compile definitions of its own, so the file gets one that nothing reads.
 function(dubravka_no_unity target)
   if(TARGET ${target})
     set_property(SOURCE ${ARGN} TARGET_DIRECTORY ${target} APPEND PROPERTY COMPILE_DEFINITIONS DUBRAVKA_OWN_UNIT)
@@ -32,8 +32,10 @@ dubravka_no_unity(asr_tests ${S}/tests/asr/cli_test.cpp ${S}/tests/asr/pipeline_
 dubravka_no_unity(dialogue_tests ${S}/tests/dialogue/commands_test.cpp)
 dubravka_no_unity(perception_tests ${S}/tests/perception/long_stand_test.cpp ${S}/tests/perception/pipeline_test.cpp
                   ${S}/tests/perception/two_cameras_test.cpp)
-dubravka_no_unity(realizer_tests ${S}/tests/realizer/realactor_test.cpp ${S}/tests/realizer/realizer_test.cpp
-                  ${S}/tests/realizer/shared_scripts_test.cpp)
+# The realizer's test files nearly all define their own kMs and bml(): that program is built file by file.
+if(TARGET realizer_tests)
+  set_target_properties(realizer_tests PROPERTIES UNITY_BUILD OFF)
+endif()
 dubravka_no_unity(realizer_speech_tests ${S}/tests/realizer/speech/cli_test.cpp)
 dubravka_no_unity(render_tests ${S}/tests/render/play_test.cpp)
 unset(S)

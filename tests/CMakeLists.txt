@@ -99,6 +99,8 @@ endforeach()
 # The bus over MQTT (issue 20): each test starts its own Mosquitto on 127.0.0.1 on a free port.
 # SERIAL: beside another test under ctest -j2, the bundled replay over the broker has lost its last
 # message to the far clients (2 of 4 CI runs on 24 December; never alone): not found yet.
+# Kept after the shutdown fix (be17793): 3 repeats beside two other test programs at load 11-15 all failed,
+# on the far logger's 110 s budget (--seconds 110) rather than a lost last message: not shown safe yet.
 dubravka_test(mqtt_tests SERIAL
   SOURCES mqtt/broker.cpp mqtt/mqtt_bus_test.cpp mqtt/mqtt_faults_test.cpp mqtt/mqtt_replay_test.cpp mqtt/mqtt_monitor_test.cpp
   DEPS dubravka_core dubravka_mqtt dubravka_kiosk)
