@@ -23,7 +23,8 @@ dubravka_no_unity(dubravka_kiosk ${S}/kiosk/src/kiosk_view.cpp)
 dubravka_no_unity(dubravka_info_state ${S}/dialogue/info_state/src/engine_state.cpp)
 dubravka_no_unity(dubravka_realizer ${S}/realizer/src/behaviour_model.cpp)
 dubravka_no_unity(dubravka_kiosk ${S}/kiosk/src/session_check_actions.cpp)
-dubravka_no_unity(dubravka_app ${S}/app/src/command_bml.cpp ${S}/app/src/command_perceive.cpp ${S}/app/src/command_speech.cpp)
+dubravka_no_unity(dubravka_app ${S}/app/src/command_bml.cpp ${S}/app/src/command_perceive.cpp ${S}/app/src/command_speech.cpp
+                  ${S}/app/src/split_replay.cpp)
 # Tests: each file's own helpers (temp, q, kGrammar, model, kFps ...) under the names a neighbour uses,
 # and bus_test.cpp's StuckSubscriber (-Wsubobject-linkage).
 dubravka_no_unity(core_tests ${S}/tests/core/bus_test.cpp)
@@ -38,4 +39,7 @@ if(TARGET realizer_tests)
 endif()
 dubravka_no_unity(realizer_speech_tests ${S}/tests/realizer/speech/cli_test.cpp)
 dubravka_no_unity(render_tests ${S}/tests/render/play_test.cpp)
+# On main after 5b1b7c5 (merged there): the snapshot and live-split tests' kSession is a path, not a string.
+dubravka_no_unity(mqtt_tests ${S}/tests/mqtt/mqtt_snapshot_test.cpp)
+dubravka_no_unity(mqtt_render_tests ${S}/tests/mqtt/mqtt_live_split_test.cpp)
 unset(S)
