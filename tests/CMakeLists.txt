@@ -99,11 +99,16 @@ endforeach()
 # The bus over MQTT (issue 20): each test starts its own Mosquitto on 127.0.0.1 on a free port.
 # SERIAL: beside another test under ctest -j2, the bundled replay over the broker has lost its last
 # message to the far clients (2 of 4 CI runs on 24 December; never alone): not found yet.
+# Kept after the shutdown fix (be17793): 3 repeats beside two other test programs at load 11-15 all failed,
+# on the far logger's 110 s budget (--seconds 110) rather than a lost last message: not shown safe yet.
 dubravka_test(mqtt_tests SERIAL
   SOURCES mqtt/broker.cpp mqtt/mqtt_bus_test.cpp mqtt/mqtt_faults_test.cpp mqtt/mqtt_replay_test.cpp mqtt/mqtt_monitor_test.cpp
           mqtt/mqtt_snapshot_test.cpp
   DEPS dubravka_core dubravka_mqtt dubravka_kiosk dubravka_camera)
 add_dependencies(mqtt_tests dubravka)
+# The sanitizer pass runs none of the split-process tests (the sanitize test preset leaves out MqttSplit.* and
+# MqttRender.*): their programs are not built there.
+if(NOT DUBRAVKA_SANITIZE)
 # The components as processes: each test replays a session twice (one process, then split), minutes on a loaded machine.
 dubravka_test(mqtt_split_tests
   SOURCES mqtt/broker.cpp mqtt/mqtt_split_test.cpp
@@ -116,3 +121,4 @@ dubravka_test(mqtt_render_tests GL_DRIVER
   DEPS dubravka_core dubravka_mqtt
   TIMEOUT 300)
 add_dependencies(mqtt_render_tests dubravka)
+endif()
