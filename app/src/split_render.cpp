@@ -76,11 +76,7 @@ int run_render_component(const ComponentOptions& o) {
     std::unique_lock lock(st.mutex);
     if (c->what == "hello" && is_source_role(c->from) && st.built) {
       lock.unlock();
-      {
-    std::lock_guard lock(st.mutex);
-    st.built = true;
-  }
-  link->send_control("ready");  // the inputs ask until everyone they wait for has answered
+      link->send_control("ready");  // the inputs ask until everyone they wait for has answered
       return;
     }
     if (c->what == "hello" && is_source_role(c->from) && !st.start_ns) {
