@@ -2,9 +2,13 @@
 // `dubravka component inputs|perception|asr|dialogue|realizer|render`: one part of the kiosk as its own process
 // on the kiosk's MQTT bus (docs/mqtt.md, "Components as processes").
 #include <atomic>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "dubravka/core/bus.hpp"
+#include "dubravka/core/clock.hpp"
+#include "dubravka/kiosk/kiosk.hpp"
 #include "dubravka/kiosk/kiosk_view.hpp"
 
 namespace dubravka::app {
@@ -46,6 +50,10 @@ int run_stage_component(const ComponentOptions& options);  // split_stages.cpp
 int run_render_component(const ComponentOptions& options);  // split_render.cpp
 int run_live_inputs(const ComponentOptions& options);  // split_live.cpp
 int run_live_stage(const ComponentOptions& options);   // split_live.cpp
+
+// The dialogue's or the realizer's stages on `bus`; null after printing why they cannot be built
+// (a script's problems with file:line, or the reason) prefixed by `who`.
+std::unique_ptr<kiosk::Kiosk> build_stage_or_say(Bus& bus, Clock& clock, const kiosk::KioskOptions& options, const std::string& who);
 
 // The roles that read a recording or devices (their ticks are the session clock).
 bool is_source_role(const std::string& role);

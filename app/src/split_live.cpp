@@ -207,17 +207,8 @@ int run_live_stage(const ComponentOptions& o) {
   ko.audio_device = o.audio_device;
   ko.keep_lines = 100;
   std::unique_ptr<kiosk::Kiosk> kiosk;
-  try {
-    kiosk = std::make_unique<kiosk::Kiosk>(*link, clock, ko);
-  } catch (const InputError& e) {
-    std::cerr << who << ": the dialogue script cannot be used:\n";
-    for (const auto& d : e.diagnostics()) std::cerr << d.to_string() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << who << ": " << e.what() << "\n";
-    return 2;
-  }
-  for (const std::string& w : kiosk->warnings()) std::cerr << who << ": " << w << "\n";
+  kiosk = build_stage_or_say(*link, clock, ko, who);
+  if (!kiosk) return 2;
   if (!is_dialogue) {
     now.name = "split agent voice";  // to the inputs' echo suppression and the render's sound track
     subs.push_back(link->subscribe(std::string(AgentAudio::kType), [&](const Message& m) {

@@ -20,35 +20,17 @@
 
 namespace dubravka::app {
 
-namespace {
-
-std::string number(double v) {  // 15, not 15.000000
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
-}  // namespace
-
 int run_live_split(const LiveSplitArgs& args) {
   const std::string who = "dubravka run --split";
-  std::unique_ptr<PrivateBroker> broker;
-  std::string url = args.bus;
-  std::unique_ptr<mqtt::MqttBus> bus;
+  SplitBus split;
   try {
-    if (url.empty() || url == "local") {
-      broker = std::make_unique<PrivateBroker>();
-      url = "mqtt://127.0.0.1:" + std::to_string(broker->port()) + "/kiosk";
-    }
-    mqtt::MqttBusOptions options = mqtt::parse_bus_url(url);
-    options.resume_retained = false;
-    options.queue_capacity = 1 << 16;
-    options.client_id = "dubravka-" + options.kiosk + "-run-" + std::to_string(::getpid());
-    bus = std::make_unique<mqtt::MqttBus>(std::move(options), mqtt::split_registry());
+    split = open_split_bus(args.bus, "kiosk", "run-" + std::to_string(::getpid()));
   } catch (const std::exception& e) {
     std::cerr << who << ": " << e.what() << "\n";
     return 2;
   }
+  const std::string& url = split.url;
+  std::unique_ptr<mqtt::MqttBus>& bus = split.bus;
   std::unique_ptr<EventLogWriter> log;
   if (!args.log.empty()) {
     try {
@@ -77,7 +59,7 @@ int run_live_split(const LiveSplitArgs& args) {
   const std::string exe = self_executable();
   Supervisor supervisor;
   std::vector<std::string> render = {exe, "component", "render", "--bus", url, "--live", "--size", args.view.size,
-                                     "--fps", number(args.view.fps), "--quality", args.view.quality,
+                                     "--fps", plain_number(args.view.fps), "--quality", args.view.quality,
                                      "--framing", args.view.framing};
   if (args.window) {
     render.push_back("--window");
@@ -93,10 +75,10 @@ int run_live_split(const LiveSplitArgs& args) {
   supervisor.start("dialogue", {exe, "component", "dialogue", "--bus", url, "--live", "--script", args.script});
   std::vector<std::string> inputs = {exe, "component", "inputs", "--bus", url, "--await", "render"};
   inputs.insert(inputs.end(), args.devices.begin(), args.devices.end());
-  if (args.seconds > 0) inputs.insert(inputs.end(), {"--seconds", number(args.seconds)});
+  if (args.seconds > 0) inputs.insert(inputs.end(), {"--seconds", plain_number(args.seconds)});
   supervisor.start("inputs", inputs);
   std::cerr << who << ": live; inputs, dialogue, realizer and render as processes on " << url << "; "
-            << (args.seconds > 0 ? "stops after " + number(args.seconds) + " s or " : std::string()) << "Ctrl-C ends\n";
+            << (args.seconds > 0 ? "stops after " + plain_number(args.seconds) + " s or " : std::string()) << "Ctrl-C ends\n";
   std::signal(SIGINT, [](int) { g_component_stop = true; });
   std::signal(SIGTERM, [](int) { g_component_stop = true; });
   // Each ends after the one before it (inputs, dialogue, realizer, render): the video is closed last.

@@ -6,11 +6,13 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include <spdlog/spdlog.h>
 
 #include "dubravka/core/mosquitto.hpp"
+#include "dubravka/mqtt/split_messages.hpp"
 
 namespace dubravka::app {
 
@@ -161,6 +163,27 @@ bool Supervisor::all_finished() const {
 std::string Supervisor::given_up() const {
   std::lock_guard lock(mutex_);
   return given_up_;
+}
+
+std::string plain_number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+SplitBus open_split_bus(const std::string& bus, const std::string& private_kiosk, const std::string& role) {
+  SplitBus out;
+  out.url = bus;
+  if (out.url.empty() || out.url == "local") {
+    out.broker = std::make_unique<PrivateBroker>();
+    out.url = "mqtt://127.0.0.1:" + std::to_string(out.broker->port()) + "/" + private_kiosk;
+  }
+  mqtt::MqttBusOptions options = mqtt::parse_bus_url(out.url);
+  options.resume_retained = false;
+  options.queue_capacity = 1 << 16;
+  options.client_id = "dubravka-" + options.kiosk + "-" + role;
+  out.bus = std::make_unique<mqtt::MqttBus>(std::move(options), mqtt::split_registry());
+  return out;
 }
 
 }  // namespace dubravka::app

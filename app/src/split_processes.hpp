@@ -7,10 +7,13 @@
 #include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "dubravka/mqtt/mqtt_bus.hpp"
 
 namespace dubravka::app {
 
@@ -71,5 +74,18 @@ class Supervisor {
 
 // This executable (/proc/self/exe), for the children.
 std::string self_executable();
+
+// A number for a child's command line: 15, not 15.000000.
+std::string plain_number(double v);
+
+// The supervising process's own link to the components' broker: the broker of `bus` ("" or "local": a
+// private one, its kiosk `private_kiosk`), this process's client `dubravka-<kiosk>-<role>`, no retained
+// messages taken. Throws std::exception with the reason.
+struct SplitBus {
+  std::unique_ptr<PrivateBroker> broker;
+  std::string url;
+  std::unique_ptr<mqtt::MqttBus> bus;
+};
+SplitBus open_split_bus(const std::string& bus, const std::string& private_kiosk, const std::string& role);
 
 }  // namespace dubravka::app

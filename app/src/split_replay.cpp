@@ -32,16 +32,6 @@
 
 namespace dubravka::app {
 
-namespace {
-
-std::string number(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
-}  // namespace
-
 int run_replay_split(const ReplayArgs& args) {
   const std::string who = "dubravka replay --split";
   SessionLoadOptions load;
@@ -56,23 +46,15 @@ int run_replay_split(const ReplayArgs& args) {
     std::cerr << "dubravka replay: --check: session " << session.name << " has no expected.json\n";
     return 2;
   }
-  std::unique_ptr<PrivateBroker> broker;
-  std::string url = args.bus;
-  std::unique_ptr<mqtt::MqttBus> bus;
+  SplitBus split;
   try {
-    if (url.empty() || url == "local") {
-      broker = std::make_unique<PrivateBroker>();
-      url = "mqtt://127.0.0.1:" + std::to_string(broker->port()) + "/split-" + std::to_string(::getpid());
-    }
-    mqtt::MqttBusOptions options = mqtt::parse_bus_url(url);
-    options.resume_retained = false;
-    options.queue_capacity = 1 << 16;
-    options.client_id = "dubravka-" + options.kiosk + "-replay";
-    bus = std::make_unique<mqtt::MqttBus>(std::move(options), mqtt::split_registry());
+    split = open_split_bus(args.bus, "split-" + std::to_string(::getpid()), "replay");
   } catch (const std::exception& e) {
     std::cerr << who << ": " << e.what() << "\n";
     return 2;
   }
+  const std::string& url = split.url;
+  std::unique_ptr<mqtt::MqttBus>& bus = split.bus;
   std::unique_ptr<EventLogWriter> log;
   if (!args.log.empty()) {
     log = std::make_unique<EventLogWriter>(args.log == "-" ? "/dev/stdout" : args.log);
@@ -118,9 +100,9 @@ int run_replay_split(const ReplayArgs& args) {
     supervisor.start("realizer", {exe, "component", "realizer", "--bus", url, "--voice", args.voice, "--timing", args.timing});
   }
   std::vector<std::string> in = {exe, "component", inputs_role, "--bus", url, "--session", session.dir.string(),
-                                 "--speed", number(args.speed), "--block-ms", std::to_string(args.block_ms)};
+                                 "--speed", plain_number(args.speed), "--block-ms", std::to_string(args.block_ms)};
   if (render) {
-    std::vector<std::string> draw = {exe, "component", "render", "--bus", url, "--size", args.view.size, "--fps", number(args.view.fps),
+    std::vector<std::string> draw = {exe, "component", "render", "--bus", url, "--size", args.view.size, "--fps", plain_number(args.view.fps),
                                      "--quality", args.view.quality, "--framing", args.view.framing};
     if (args.window) {
       draw.push_back("--window");

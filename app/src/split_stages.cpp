@@ -64,6 +64,20 @@ void resume_from_saved(StageState& st, kiosk::KioskOptions& ko, const std::strin
 
 }  // namespace
 
+std::unique_ptr<kiosk::Kiosk> build_stage_or_say(Bus& bus, Clock& clock, const kiosk::KioskOptions& options, const std::string& who) {
+  try {
+    auto stage = std::make_unique<kiosk::Kiosk>(bus, clock, options);
+    for (const std::string& w : stage->warnings()) std::cerr << who << ": " << w << "\n";
+    return stage;
+  } catch (const InputError& e) {
+    std::cerr << who << ": the dialogue script cannot be used:\n";
+    for (const auto& d : e.diagnostics()) std::cerr << d.to_string() << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << who << ": " << e.what() << "\n";
+  }
+  return nullptr;
+}
+
 int run_stage_component(const ComponentOptions& o) {
   if (o.live) return run_live_stage(o);
   const std::string who = "dubravka component " + o.name;
@@ -227,17 +241,8 @@ int run_stage_component(const ComponentOptions& o) {
     std::lock_guard lock(st.mutex);
     resume_from_saved(st, ko, who);
   }
-  try {
-    kiosk = std::make_unique<kiosk::Kiosk>(*link, clock, ko);
-  } catch (const InputError& e) {
-    std::cerr << who << ": the dialogue script cannot be used:\n";
-    for (const auto& d : e.diagnostics()) std::cerr << d.to_string() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << who << ": " << e.what() << "\n";
-    return 2;
-  }
-  for (const std::string& w : kiosk->warnings()) std::cerr << who << ": " << w << "\n";
+  kiosk = build_stage_or_say(*link, clock, ko, who);
+  if (!kiosk) return 2;
   st.built = true;
   send_ready();
   link->start_probes();
