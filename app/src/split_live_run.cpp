@@ -10,6 +10,7 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
 #include "dubravka/core/event_log.hpp"
@@ -82,10 +83,19 @@ int run_live_split(const LiveSplitArgs& args) {
   std::signal(SIGINT, [](int) { g_component_stop = true; });
   std::signal(SIGTERM, [](int) { g_component_stop = true; });
   // Each ends after the one before it (inputs, dialogue, realizer, render): the video is closed last.
+  // A component that never hears the one before it end (restarted just after that end) is stopped once
+  // the inputs have been done for 30 s: SIGTERM ends each cleanly, the render closing its video.
   {
     std::unique_lock lock(mutex);
-    while (!ends.count("render") && supervisor.given_up().empty() && !supervisor.all_finished() && !g_component_stop)
+    std::optional<std::chrono::steady_clock::time_point> inputs_done;
+    while (!ends.count("render") && supervisor.given_up().empty() && !supervisor.all_finished() && !g_component_stop) {
+      if (ends.count("inputs") && !inputs_done) inputs_done = std::chrono::steady_clock::now();
+      if (inputs_done && std::chrono::steady_clock::now() - *inputs_done > std::chrono::seconds(30)) {
+        std::cerr << who << ": the inputs ended 30 s ago and the others have not: stopping them\n";
+        break;
+      }
       changed.wait_for(lock, std::chrono::milliseconds(200));
+    }
   }
   const bool interrupted = g_component_stop;
   supervisor.stop(std::chrono::seconds(60));  // the render may still be drawing the last frames

@@ -47,7 +47,8 @@ TEST(MqttRender, RunSplitLiveWithDevicesAsComponentsGreetsTheVisitorOnceThoughTh
   const auto video = dir / "kiosk.mp4";
   const auto log = dir / "events.jsonl";
   auto running = std::async(std::launch::async, [&] {
-    return run("run --split --bus " + bus + " --headless --no-audio --camera device:" + (kSession / "camera_front.mp4").string() +
+    // Bounded: a run that does not end fails here with its output rather than at ctest's limit.
+    return run_command("timeout -s INT 240 " + std::string(DUBRAVKA_DUBRAVKA_EXE) + " run --split --bus " + bus + " --headless --no-audio --camera device:" + (kSession / "camera_front.mp4").string() +
                      " --mic left=file:" + (kSession / "mic_left.wav").string() + " --mic right=file:" +
                      (kSession / "mic_right.wav").string() + " --size 320x180 --fps 12 --seconds 27 --out " + video.string() + " --log " + log.string());
   });
