@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "dubravka/core/bus.hpp"
 #include "dubravka/core/clock.hpp"
 #include "dubravka/kiosk/kiosk.hpp"
@@ -54,6 +56,12 @@ int run_live_stage(const ComponentOptions& options);   // split_live.cpp
 // The dialogue's or the realizer's stages on `bus`; null after printing why they cannot be built
 // (a script's problems with file:line, or the reason) prefixed by `who`.
 std::unique_ptr<kiosk::Kiosk> build_stage_or_say(Bus& bus, Clock& clock, const kiosk::KioskOptions& options, const std::string& who);
+
+class SplitLink;
+// A dialogue's or realizer's stage component at its end: its "end" control's detail (the clock offsets;
+// the dialogue's state and utterance count) and its last line "<who>: done[, N utterance(s), state S]".
+nlohmann::json stage_end_detail(kiosk::Kiosk& kiosk, bool is_dialogue, SplitLink& link);
+void say_stage_done(kiosk::Kiosk& kiosk, bool is_dialogue, const std::string& who);
 
 // The roles that read a recording or devices (their ticks are the session clock).
 bool is_source_role(const std::string& role);

@@ -142,19 +142,11 @@ int run_input_component(const ComponentOptions& o) {
     return nlohmann::json{{"start_ns", to_ns(session.start)}, {"session", session.name}, {"run", run},
                           {"step", stepping.step_now()}};
   };
-  // The agent's voice, from the realizer: the ASR tells the loudspeaker from a visitor with it.
+  link->carry_agent_voice_in();
+  ReadyRoll roll;
+  std::vector<Subscription> subs;
   SubscribeOptions now;
   now.delivery = Delivery::Inline;
-  now.name = "split agent voice in";
-  std::vector<Subscription> subs;
-  subs.push_back(link->subscribe(std::string(mqtt::AgentPcm::kType), [&](const Message& m) {
-    if (const auto* a = m.get<mqtt::AgentPcm>())
-      link->publish(make_message(AgentAudio{a->sample_rate, a->samples}, m.source, m.origin, clock));
-  }, now));
-  std::mutex mutex;
-  std::condition_variable changed;
-  std::set<std::string> ready;
-  nlohmann::json ends = nlohmann::json::object();
   now.name = "split control";
   subs.push_back(link->subscribe(std::string(SplitControl::kType), [&](const Message& m) {
     const auto* c = m.get<SplitControl>();
@@ -165,9 +157,7 @@ int run_input_component(const ComponentOptions& o) {
     }
     if (!c || c->what != "ready") return;
     if (c->from == "dialogue" && c->detail.value("rejoined", false)) stepping.resend();
-    std::lock_guard lock(mutex);
-    ready.insert(c->from);
-    changed.notify_all();
+    roll.add(c->from);
   }, now));
   kiosk::KioskInputOptions io;
   io.perception = o.name != "asr";
@@ -182,24 +172,9 @@ int run_input_component(const ComponentOptions& o) {
   }
   if (o.lockstep) {
     // The dialogue and the realizer build their stages on the session's start, then say ready.
-    const TimePoint until = wall.now() + from_seconds(o.wait_s);
-    std::unique_lock lock(mutex);
-    auto all_ready = [&] {
-      return ready.count("dialogue") && ready.count("realizer") &&
-             std::all_of(o.await.begin(), o.await.end(), [&](const std::string& c) { return ready.count(c) != 0; });
-    };
-    while (!all_ready()) {
-      if (g_component_stop || wall.now() > until) {
-        std::cerr << who << ": the dialogue and the realizer";
-        for (const std::string& c : o.await) std::cerr << " and the " << c;
-        std::cerr << " did not say ready within " << o.wait_s << " s\n";
-        return 1;
-      }
-      lock.unlock();
-      link->send_control("hello", hello());
-      lock.lock();
-      changed.wait_for(lock, std::chrono::milliseconds(300));
-    }
+    std::vector<std::string> needed = {"dialogue", "realizer"};
+    needed.insert(needed.end(), o.await.begin(), o.await.end());
+    if (!await_ready(roll, *link, needed, hello, o.wait_s, g_component_stop, who)) return 1;
   }
   link->start_probes();
   ReplayOptions options;
@@ -230,9 +205,7 @@ int run_input_component(const ComponentOptions& o) {
                              {"problems", stats.problems.size()},
                              {"clock", mqtt::ClockSkew{o.name, link->skew()}}});
   for (const auto& d : stats.problems) std::cerr << d.to_string() << "\n";
-  link->shutdown();
-  for (auto& s : subs) s.unsubscribe();
-  link->report(std::cerr, who);
+  link->close(subs, std::cerr, who);
   std::cerr << who << ": " << stats.frames << " frames, " << stats.audio_blocks << " audio blocks, " << stepping.steps()
             << " lockstep steps\n";
   return status != 0 ? status : stats.problems.empty() ? 0 : 1;

@@ -8,6 +8,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "dubravka/core/speech_messages.hpp"
 #include "dubravka/core/time.hpp"
 
 namespace dubravka::app {
@@ -152,6 +153,30 @@ void SplitLink::report(std::ostream& out, const std::string& who) const {
       << s.unconfirmed << " unconfirmed, " << s.queue_dropped << " dropped, " << s.connects << " connection(s)\n";
 }
 
+void SplitLink::carry_agent_voice_out() {
+  SubscribeOptions now;
+  now.delivery = Delivery::Inline;
+  now.name = "split agent voice";
+  subscriptions_.push_back(bus_->subscribe(std::string(AgentAudio::kType), [this](const Message& m) {
+    if (const auto* a = m.get<AgentAudio>()) publish(make_message(mqtt::AgentPcm{a->sample_rate, a->samples}, m.source, m.origin, clock_));
+  }, now));
+}
+
+void SplitLink::carry_agent_voice_in() {
+  SubscribeOptions now;
+  now.delivery = Delivery::Inline;
+  now.name = "split agent voice in";
+  subscriptions_.push_back(bus_->subscribe(std::string(mqtt::AgentPcm::kType), [this](const Message& m) {
+    if (const auto* a = m.get<mqtt::AgentPcm>()) publish(make_message(AgentAudio{a->sample_rate, a->samples}, m.source, m.origin, clock_));
+  }, now));
+}
+
+void SplitLink::close(std::vector<Subscription>& subs, std::ostream& out, const std::string& who) {
+  shutdown();
+  for (auto& s : subs) s.unsubscribe();
+  report(out, who);
+}
+
 std::uint64_t SplitLink::take_sent() {
   std::lock_guard lock(mutex_);
   const std::uint64_t n = sent_;
@@ -166,6 +191,38 @@ void SplitLink::send_control(const std::string& what, nlohmann::json detail) {
 void SplitLink::send_step(mqtt::SplitStep step) {
   step.from = role_;
   publish(make_message(std::move(step), role_, clock_.now(), clock_));
+}
+
+void ReadyRoll::add(const std::string& who) {
+  std::lock_guard lock(mutex);
+  ready.insert(who);
+  changed.notify_all();
+}
+
+bool await_ready(ReadyRoll& roll, SplitLink& link, const std::vector<std::string>& needed,
+                 const std::function<nlohmann::json()>& hello, double wait_s, const std::atomic<bool>& stop,
+                 const std::string& who) {
+  SystemClock wall;  // how long to wait is the operator's time, whatever the session clock
+  const TimePoint until = wall.now() + from_seconds(wait_s);
+  std::unique_lock lock(roll.mutex);
+  auto all = [&] {
+    return std::all_of(needed.begin(), needed.end(), [&](const std::string& c) { return roll.ready.count(c) != 0; });
+  };
+  while (!all()) {
+    if (stop) return false;
+    if (wall.now() > until) {
+      std::cerr << who << ": not ready within " << wait_s << " s:";
+      for (const std::string& c : needed)
+        if (!roll.ready.count(c)) std::cerr << " " << c;
+      std::cerr << "\n";
+      return false;
+    }
+    lock.unlock();
+    link.send_control("hello", hello());
+    lock.lock();
+    roll.changed.wait_for(lock, std::chrono::milliseconds(300));
+  }
+  return true;
 }
 
 std::unique_ptr<SplitLink> connect_or_say(const std::string& url, const std::string& role, Clock& clock, const std::string& who,

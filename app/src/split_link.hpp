@@ -3,7 +3,10 @@
 // the session clock carried across it. What a component publishes goes through link.bus(), which sends
 // a split.tick before the first message at each new time of the component's clock; the component's own
 // clock follows the ticks of the role it listens to (never the wall clock in a replay).
+#include <atomic>
+#include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <deque>
 #include <ostream>
 #include <map>
@@ -12,6 +15,7 @@
 #include <mutex>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "dubravka/core/bus.hpp"
 #include "dubravka/core/clock.hpp"
@@ -54,6 +58,14 @@ class SplitLink final : public Bus {
   // that went away: messages unconfirmed, other senders' sequence gaps), at the component's end.
   void report(std::ostream& out, const std::string& who) const;
 
+  // Her voice across the broker: the realizer's AgentAudio out as mqtt::AgentPcm (to the inputs' echo
+  // suppression and the render's sound track), and at the inputs back in as AgentAudio, where the ASR
+  // tells the loudspeaker from a visitor with it. Both end with shutdown().
+  void carry_agent_voice_out();
+  void carry_agent_voice_in();
+  // A component's last lines: the link shut down, `subs` ended, what crossed the broker reported.
+  void close(std::vector<Subscription>& subs, std::ostream& out, const std::string& who);
+
   const std::string& role() const { return role_; }
   mqtt::MqttBus& mqtt() { return *bus_; }
   bool live() const { return virtual_ == nullptr; }
@@ -79,6 +91,20 @@ class SplitLink final : public Bus {
   std::map<std::string, mqtt::ClockSkew::Peer> reported_;
   Subscription probes_;
 };
+
+// The components that said "ready" (split.control) to a source's hello.
+struct ReadyRoll {
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::set<std::string> ready;
+  void add(const std::string& who);
+};
+
+// Sends `hello()` every 300 ms until each of `needed` is in `roll`: false when `stop` is set or after
+// `wait_s`, then printing "<who>: not ready within N s: <those missing>".
+bool await_ready(ReadyRoll& roll, SplitLink& link, const std::vector<std::string>& needed,
+                 const std::function<nlohmann::json()>& hello, double wait_s, const std::atomic<bool>& stop,
+                 const std::string& who);
 
 // A component's link to the broker (no retained messages: a replay's); null after printing
 // "<who>: --bus: <reason>" when the broker cannot be used.

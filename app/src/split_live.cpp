@@ -29,42 +29,16 @@ using mqtt::SplitControl;
 
 namespace {
 
-// The components that answer "ready" to a hello, and the ones whose "end" ends this one.
+// What a live stage hears of the others: the inputs' run and start, and the end of the one before it.
 struct Roster {
   std::mutex mutex;
   std::condition_variable changed;
-  std::set<std::string> ready;
   bool ended = false;
   std::optional<TimePoint> started;  // when the inputs' devices started
   std::string run;                   // the inputs' run (their hello)
   std::optional<mqtt::DialogueSnapshot> found;  // the dialogue's state saved on the broker
   bool built = false;
 };
-
-bool wait_ready(Roster& roster, SplitLink& link, const std::vector<std::string>& needed, const nlohmann::json& hello,
-                double wait_s, const std::string& who) {
-  SystemClock wall;
-  const TimePoint until = wall.now() + from_seconds(wait_s);
-  std::unique_lock lock(roster.mutex);
-  auto all = [&] {
-    return std::all_of(needed.begin(), needed.end(), [&](const std::string& c) { return roster.ready.count(c) != 0; });
-  };
-  while (!all()) {
-    if (g_component_stop) return false;
-    if (wall.now() > until) {
-      std::cerr << who << ": not ready within " << wait_s << " s:";
-      for (const std::string& c : needed)
-        if (!roster.ready.count(c)) std::cerr << " " << c;
-      std::cerr << "\n";
-      return false;
-    }
-    lock.unlock();
-    link.send_control("hello", hello);
-    lock.lock();
-    roster.changed.wait_for(lock, std::chrono::milliseconds(300));
-  }
-  return true;
-}
 
 }  // namespace
 
@@ -103,28 +77,21 @@ int run_live_inputs(const ComponentOptions& o) {
   const TimePoint start = clock.now();
   const std::string run = std::to_string(::getpid()) + "-" + std::to_string(to_ns(start));
   const nlohmann::json hello = {{"live", true}, {"start_ns", to_ns(start)}, {"session", "live"}, {"run", run}, {"step", 0}};
-  Roster roster;
+  ReadyRoll roll;
+  link->carry_agent_voice_in();
   std::vector<Subscription> subs;
   SubscribeOptions now;
   now.delivery = Delivery::Inline;
-  now.name = "split agent voice in";  // the loudspeaker's voice, told apart from a visitor's by the ASR
-  subs.push_back(link->subscribe(std::string(mqtt::AgentPcm::kType), [&](const Message& m) {
-    if (const auto* a = m.get<mqtt::AgentPcm>())
-      link->publish(make_message(AgentAudio{a->sample_rate, a->samples}, m.source, m.origin, clock));
-  }, now));
   now.name = "split control";
   subs.push_back(link->subscribe(std::string(SplitControl::kType), [&](const Message& m) {
     const auto* c = m.get<SplitControl>();
     if (c && c->what == "join") link->send_control("hello", hello);  // a component (re)started later
-    if (!c || c->what != "ready") return;
-    std::lock_guard lock(roster.mutex);
-    roster.ready.insert(c->from);
-    roster.changed.notify_all();
+    if (c && c->what == "ready") roll.add(c->from);
   }, now));
   // The cameras start once the dialogue and the realizer can answer: the first visitor is not missed.
   std::vector<std::string> needed = {"dialogue", "realizer"};
   needed.insert(needed.end(), o.await.begin(), o.await.end());
-  if (!wait_ready(roster, *link, needed, hello, o.wait_s, who)) return g_component_stop ? 0 : 1;
+  if (!await_ready(roll, *link, needed, [&] { return hello; }, o.wait_s, g_component_stop, who)) return g_component_stop ? 0 : 1;
   link->start_probes();
   devices->start();
   link->send_control("started", {{"start_ns", to_ns(clock.now())}});  // the transcript's times count from here
@@ -142,9 +109,7 @@ int run_live_inputs(const ComponentOptions& o) {
                              {"unrecognized", in.unrecognized},
                              {"collisions", in.collisions},
                              {"clock", mqtt::ClockSkew{o.name, link->skew()}}});
-  link->shutdown();
-  for (auto& s : subs) s.unsubscribe();
-  link->report(std::cerr, who);
+  link->close(subs, std::cerr, who);
   std::cerr << who << ": " << in.frames << " frames perceived, " << in.utterances << " utterance(s), " << in.recognized
             << " recognized\n";
   return 0;
@@ -209,12 +174,7 @@ int run_live_stage(const ComponentOptions& o) {
   std::unique_ptr<kiosk::Kiosk> kiosk;
   kiosk = build_stage_or_say(*link, clock, ko, who);
   if (!kiosk) return 2;
-  if (!is_dialogue) {
-    now.name = "split agent voice";  // to the inputs' echo suppression and the render's sound track
-    subs.push_back(link->subscribe(std::string(AgentAudio::kType), [&](const Message& m) {
-      if (const auto* a = m.get<AgentAudio>()) link->publish(make_message(mqtt::AgentPcm{a->sample_rate, a->samples}, m.source, m.origin, clock));
-    }, now));
-  }
+  if (!is_dialogue) link->carry_agent_voice_out();
   {
     std::lock_guard lock(roster.mutex);
     roster.built = true;
@@ -256,15 +216,9 @@ int run_live_stage(const ComponentOptions& o) {
     }
     clock.sleep_until(clock.now() + std::chrono::milliseconds(20));
   }
-  nlohmann::json detail = {{"clock", mqtt::ClockSkew{o.name, link->skew()}}};
-  if (is_dialogue) detail.update({{"state", kiosk->dialogue_state()}, {"utterances", kiosk->spoken_count()}});
-  link->send_control("end", detail);
-  link->shutdown();
-  for (auto& s : subs) s.unsubscribe();
-  link->report(std::cerr, who);
-  std::cerr << who << ": done";
-  if (is_dialogue) std::cerr << ", " << kiosk->spoken_count() << " utterance(s), state " << kiosk->dialogue_state();
-  std::cerr << "\n";
+  link->send_control("end", stage_end_detail(*kiosk, is_dialogue, *link));
+  link->close(subs, std::cerr, who);
+  say_stage_done(*kiosk, is_dialogue, who);
   return 0;
 }
 

@@ -43,31 +43,13 @@ int run_live_split(const LiveSplitArgs& args) {
     log->keep_going();
     log->attach(*bus);
   }
-  std::mutex mutex;
-  std::condition_variable changed;
-  std::map<std::string, nlohmann::json> ends;
-  SubscribeOptions now;
-  now.delivery = Delivery::Inline;
-  now.name = "split ends";
-  Subscription end_sub = bus->subscribe(std::string(mqtt::SplitControl::kType), [&](const Message& m) {
-    const auto* c = m.get<mqtt::SplitControl>();
-    if (!c || c->what != "end") return;
-    std::lock_guard lock(mutex);
-    ends[c->from] = c->detail;
-    changed.notify_all();
-  }, now);
+  SplitEnds ends;
+  ends.watch(*bus);
 
   const std::string exe = self_executable();
   Supervisor supervisor;
-  std::vector<std::string> render = {exe, "component", "render", "--bus", url, "--live", "--size", args.view.size,
-                                     "--fps", plain_number(args.view.fps), "--quality", args.view.quality,
-                                     "--framing", args.view.framing};
-  if (args.window) {
-    render.push_back("--window");
-    if (args.fullscreen) render.push_back("--fullscreen");
-  } else {
-    render.insert(render.end(), {"--out", args.video_out});
-  }
+  const std::vector<std::string> render =
+      render_command(exe, url, args.view, args.window, args.fullscreen, args.video_out, true);
   supervisor.start("render", render);
   std::vector<std::string> realizer = {exe, "component", "realizer", "--bus", url, "--live", "--voice", args.voice};
   if (args.no_audio) realizer.push_back("--no-audio");
@@ -86,25 +68,25 @@ int run_live_split(const LiveSplitArgs& args) {
   // A component that never hears the one before it end (restarted just after that end) is stopped once
   // the inputs have been done for 30 s: SIGTERM ends each cleanly, the render closing its video.
   {
-    std::unique_lock lock(mutex);
+    std::unique_lock lock(ends.mutex);
     std::optional<std::chrono::steady_clock::time_point> inputs_done;
-    while (!ends.count("render") && supervisor.given_up().empty() && !supervisor.all_finished() && !g_component_stop) {
-      if (ends.count("inputs") && !inputs_done) inputs_done = std::chrono::steady_clock::now();
+    while (!ends.ends.count("render") && supervisor.given_up().empty() && !supervisor.all_finished() && !g_component_stop) {
+      if (ends.ends.count("inputs") && !inputs_done) inputs_done = std::chrono::steady_clock::now();
       if (inputs_done && std::chrono::steady_clock::now() - *inputs_done > std::chrono::seconds(30)) {
         std::cerr << who << ": the inputs ended 30 s ago and the others have not: stopping them\n";
         break;
       }
-      changed.wait_for(lock, std::chrono::milliseconds(200));
+      ends.changed.wait_for(lock, std::chrono::milliseconds(200));
     }
   }
   const bool interrupted = g_component_stop;
   supervisor.stop(std::chrono::seconds(60));  // the render may still be drawing the last frames
-  end_sub.unsubscribe();
+  ends.subscription.unsubscribe();
   bus->shutdown();
   if (log) log->close();
-  std::lock_guard lock(mutex);
-  const nlohmann::json in = ends.count("inputs") ? ends["inputs"] : nlohmann::json::object();
-  const nlohmann::json dialogue = ends.count("dialogue") ? ends["dialogue"] : nlohmann::json::object();
+  std::lock_guard lock(ends.mutex);
+  const nlohmann::json in = ends.of("inputs");
+  const nlohmann::json dialogue = ends.of("dialogue");
   std::cerr << who << ": inputs: " << in.value("perceived", 0) << " frames perceived, " << in.value("utterances", 0)
             << " utterance(s) (" << in.value("recognized", 0) << " recognized); agent: " << dialogue.value("utterances", 0)
             << " utterance(s), dialogue state " << dialogue.value("state", std::string("?")) << "; restarts: inputs "
@@ -116,8 +98,8 @@ int run_live_split(const LiveSplitArgs& args) {
     std::cerr << who << ": " << supervisor.given_up() << " kept failing\n";
     status = 1;
   }
-  if (ends.count("render") && !args.window) {
-    const nlohmann::json& v = ends["render"];
+  if (ends.ends.count("render") && !args.window) {
+    const nlohmann::json v = ends.of("render");
     if (v.contains("error")) {
       std::cerr << who << ": --out " << args.video_out << ": " << v.value("error", std::string()) << "\n";
       status = 1;

@@ -186,4 +186,36 @@ SplitBus open_split_bus(const std::string& bus, const std::string& private_kiosk
   return out;
 }
 
+void SplitEnds::watch(Bus& bus) {
+  SubscribeOptions now;
+  now.delivery = Delivery::Inline;
+  now.name = "split ends";
+  subscription = bus.subscribe(std::string(mqtt::SplitControl::kType), [this](const Message& m) {
+    const auto* c = m.get<mqtt::SplitControl>();
+    if (!c || c->what != "end") return;
+    std::lock_guard lock(mutex);
+    ends[c->from] = c->detail;
+    changed.notify_all();
+  }, now);
+}
+
+nlohmann::json SplitEnds::of(const std::string& component) const {
+  const auto it = ends.find(component);
+  return it == ends.end() ? nlohmann::json::object() : it->second;
+}
+
+std::vector<std::string> render_command(const std::string& exe, const std::string& url, const kiosk::ViewOptions& view,
+                                        bool window, bool fullscreen, const std::string& video_out, bool live) {
+  std::vector<std::string> argv = {exe, "component", "render", "--bus", url};
+  if (live) argv.push_back("--live");
+  argv.insert(argv.end(), {"--size", view.size, "--fps", plain_number(view.fps), "--quality", view.quality, "--framing", view.framing});
+  if (window) {
+    argv.push_back("--window");
+    if (fullscreen) argv.push_back("--fullscreen");
+  } else {
+    argv.insert(argv.end(), {"--out", video_out});
+  }
+  return argv;
+}
+
 }  // namespace dubravka::app

@@ -6,13 +6,19 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "dubravka/core/bus.hpp"
+#include "dubravka/kiosk/kiosk_view.hpp"
 #include "dubravka/mqtt/mqtt_bus.hpp"
 
 namespace dubravka::app {
@@ -87,5 +93,20 @@ struct SplitBus {
   std::unique_ptr<mqtt::MqttBus> bus;
 };
 SplitBus open_split_bus(const std::string& bus, const std::string& private_kiosk, const std::string& role);
+
+// The components' "end" controls (split.control) as the supervising process hears them, by component.
+struct SplitEnds {
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::map<std::string, nlohmann::json> ends;
+  Subscription subscription;
+  void watch(Bus& bus);
+  // The component's end detail, or an empty object when it has not ended (call with mutex held).
+  nlohmann::json of(const std::string& component) const;
+};
+
+// `dubravka component render` on `url`: in a window (`window`, `fullscreen`), else into `video_out`.
+std::vector<std::string> render_command(const std::string& exe, const std::string& url, const kiosk::ViewOptions& view,
+                                        bool window, bool fullscreen, const std::string& video_out, bool live);
 
 }  // namespace dubravka::app

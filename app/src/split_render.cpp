@@ -185,9 +185,7 @@ int run_render_component(const ComponentOptions& o) {
     status = 1;
   }
   link->send_control("end", detail);
-  link->shutdown();
-  for (auto& s : subs) s.unsubscribe();
-  link->report(std::cerr, who);
+  link->close(subs, std::cerr, who);
   return status;
 }
 

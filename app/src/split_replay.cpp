@@ -65,22 +65,14 @@ int run_replay_split(const ReplayArgs& args) {
   std::unique_ptr<kiosk::TimelineRecorder> timeline;
   if (!args.timeline.empty()) timeline = std::make_unique<kiosk::TimelineRecorder>(*bus, session.start);
 
-  std::mutex mutex;
-  std::condition_variable changed;
-  std::map<std::string, nlohmann::json> ends;
+  SplitEnds ends;
+  ends.watch(*bus);
+  std::mutex& mutex = ends.mutex;  // the watched messages too
   std::vector<Message> gaze_messages;
   std::vector<std::pair<TimePoint, Utterance>> spoken;
   std::vector<Subscription> subs;
   SubscribeOptions now;
   now.delivery = Delivery::Inline;
-  now.name = "split ends";
-  subs.push_back(bus->subscribe(std::string(mqtt::SplitControl::kType), [&](const Message& m) {
-    const auto* c = m.get<mqtt::SplitControl>();
-    if (!c || c->what != "end") return;
-    std::lock_guard lock(mutex);
-    ends[c->from] = c->detail;
-    changed.notify_all();
-  }, now));
   now.name = "split watch";
   for (auto type : {types::kPose, types::kUtterance, types::kRealizerFeedback})
     subs.push_back(bus->subscribe(std::string(type), [&](const Message& m) {
@@ -102,15 +94,7 @@ int run_replay_split(const ReplayArgs& args) {
   std::vector<std::string> in = {exe, "component", inputs_role, "--bus", url, "--session", session.dir.string(),
                                  "--speed", plain_number(args.speed), "--block-ms", std::to_string(args.block_ms)};
   if (render) {
-    std::vector<std::string> draw = {exe, "component", "render", "--bus", url, "--size", args.view.size, "--fps", plain_number(args.view.fps),
-                                     "--quality", args.view.quality, "--framing", args.view.framing};
-    if (args.window) {
-      draw.push_back("--window");
-      if (args.fullscreen) draw.push_back("--fullscreen");
-    } else {
-      draw.insert(draw.end(), {"--out", args.video_out});
-    }
-    supervisor.start("render", draw);
+    supervisor.start("render", render_command(exe, url, args.view, args.window, args.fullscreen, args.video_out, false));
     in.insert(in.end(), {"--await", "render"});
   }
   if (!args.no_dialogue) in.push_back("--lockstep");
@@ -124,20 +108,21 @@ int run_replay_split(const ReplayArgs& args) {
   bool complete = false;
   {
     std::unique_lock lock(mutex);
-    while (!(complete = ends.count(last) != 0 && (!render || ends.count("render") != 0))) {
+    while (!(complete = ends.ends.count(last) != 0 && (!render || ends.ends.count("render") != 0))) {
       if (!supervisor.given_up().empty() || supervisor.all_finished() || g_component_stop) break;
-      changed.wait_for(lock, std::chrono::milliseconds(200));
+      ends.changed.wait_for(lock, std::chrono::milliseconds(200));
     }
   }
   supervisor.stop();
   bus->shutdown();
   for (auto& s : subs) s.unsubscribe();
+  ends.subscription.unsubscribe();
   if (log) log->close();
 
   std::ostream& out = args.log == "-" ? std::cerr : std::cout;
   std::lock_guard lock(mutex);
-  const nlohmann::json input = ends.count(inputs_role) ? ends[inputs_role] : nlohmann::json::object();
-  const nlohmann::json dialogue = ends.count("dialogue") ? ends["dialogue"] : nlohmann::json::object();
+  const nlohmann::json input = ends.of(inputs_role);
+  const nlohmann::json dialogue = ends.of("dialogue");
   const BusStats bus_stats = bus->stats();
   out << "session " << session.name << ": " << to_seconds(session.duration) << " s, " << session.cameras.size()
       << " camera(s), " << session.microphones.size() << " microphone(s) (" << session.dir.string() << ")\n";
@@ -152,7 +137,7 @@ int run_replay_split(const ReplayArgs& args) {
       << "\n";
   // The components' clock offsets to each other (wall clocks, by round-trip probes over the broker).
   std::string skews;
-  for (const auto& [from, detail] : ends) {
+  for (const auto& [from, detail] : ends.ends) {
     if (!detail.contains("clock")) continue;
     const auto c = detail["clock"].get<mqtt::ClockSkew>();
     for (const auto& [peer, e] : c.peers) {
@@ -180,12 +165,12 @@ int run_replay_split(const ReplayArgs& args) {
   }
   if (log) out << "event log: " << log->written() << " messages in " << args.log << "\n";
   int status = 0;
-  if (render && args.window && ends.count("render")) {
-    const nlohmann::json& v = ends["render"];
+  if (render && args.window && ends.ends.count("render")) {
+    const nlohmann::json v = ends.of("render");
     out << "window: " << v.value("frames", 0) << " frames drawn\n";
     if (!v.value("window", false)) status = 1;
-  } else if (render && ends.count("render")) {
-    const nlohmann::json& v = ends["render"];
+  } else if (render && ends.ends.count("render")) {
+    const nlohmann::json v = ends.of("render");
     const double drawn = v.value("draw_seconds", 0.0);
     const int frames = v.value("frames", 0);
     if (v.contains("error")) {

@@ -128,24 +128,13 @@ int run_stage_component(const ComponentOptions& o) {
       link->send_step(again);
     } else if (c->what == "end" && (is_dialogue ? is_source_role(c->from) : c->from == "dialogue") && st.built) {
       lock.unlock();
-      nlohmann::json detail = nlohmann::json::object();
-      if (is_dialogue) detail = {{"state", kiosk->dialogue_state()}, {"utterances", kiosk->spoken_count()}};
-      detail["clock"] = mqtt::ClockSkew{o.name, link->skew()};
-      link->send_control("end", detail);
+      link->send_control("end", stage_end_detail(*kiosk, is_dialogue, *link));
       lock.lock();
       st.done = true;
       st.changed.notify_all();
     }
   }, now));
-  if (!is_dialogue) {
-    now.name = "split agent voice";
-    subs.push_back(link->subscribe(std::string(AgentAudio::kType), [&](const Message& m) {
-      if (const auto* a = m.get<AgentAudio>()) {
-        Message out = make_message(mqtt::AgentPcm{a->sample_rate, a->samples}, m.source, m.origin, clock);
-        link->publish(std::move(out));
-      }
-    }, now));
-  }
+  if (!is_dialogue) link->carry_agent_voice_out();  // to the inputs' echo suppression and the render's sound track
   auto remember = [&](const SplitStep& sent) {
     std::lock_guard lock(st.mutex);
     if (sent.settled)
@@ -250,13 +239,21 @@ int run_stage_component(const ComponentOptions& o) {
     std::unique_lock lock(st.mutex);
     while (!st.done && !g_component_stop) st.changed.wait_for(lock, std::chrono::milliseconds(100));
   }
-  link->shutdown();
-  for (auto& s : subs) s.unsubscribe();
-  link->report(std::cerr, who);
-  std::cerr << who << ": done";
-  if (is_dialogue) std::cerr << ", " << kiosk->spoken_count() << " utterance(s), state " << kiosk->dialogue_state();
-  std::cerr << "\n";
+  link->close(subs, std::cerr, who);
+  say_stage_done(*kiosk, is_dialogue, who);
   return 0;
+}
+
+nlohmann::json stage_end_detail(kiosk::Kiosk& kiosk, bool is_dialogue, SplitLink& link) {
+  nlohmann::json detail = {{"clock", mqtt::ClockSkew{link.role(), link.skew()}}};
+  if (is_dialogue) detail.update({{"state", kiosk.dialogue_state()}, {"utterances", kiosk.spoken_count()}});
+  return detail;
+}
+
+void say_stage_done(kiosk::Kiosk& kiosk, bool is_dialogue, const std::string& who) {
+  std::cerr << who << ": done";
+  if (is_dialogue) std::cerr << ", " << kiosk.spoken_count() << " utterance(s), state " << kiosk.dialogue_state();
+  std::cerr << "\n";
 }
 
 }  // namespace dubravka::app
