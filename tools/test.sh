@@ -50,7 +50,7 @@ cmake --build --preset sanitize -j"$jobs"
 seed_costs sanitize
 ctest --preset sanitize
 
-echo "== ThreadSanitizer (bus, clock, reorderer)"
+echo "== ThreadSanitizer (bus, clock, reorderer, the MQTT bus against a real broker)"
 cmake --preset tsan >/dev/null
-cmake --build --preset tsan -j"$jobs" --target core_concurrency_tests
+cmake --build --preset tsan -j"$jobs" --target core_concurrency_tests mqtt_concurrency_tests
 ctest --preset tsan
