@@ -17,8 +17,10 @@
 #include "dubravka/core/speech_messages.hpp"
 #include "dubravka/core/time.hpp"
 #include "dubravka/kiosk/config.hpp"
+#include "dubravka/kiosk/health.hpp"
 #include "dubravka/kiosk/kiosk.hpp"
 #include "dubravka/kiosk/kiosk_inputs.hpp"
+#include "dubravka/kiosk/script_watch.hpp"
 #include "live_devices.hpp"
 #include "split_component.hpp"
 #include "split_link.hpp"
@@ -93,13 +95,24 @@ int run_live_inputs(const ComponentOptions& o) {
   needed.insert(needed.end(), o.await.begin(), o.await.end());
   if (!await_ready(roll, *link, needed, [&] { return hello; }, o.wait_s, g_component_stop, who)) return g_component_stop ? 0 : 1;
   link->start_probes();
+  // The devices' health (kiosk.health, retained on the broker) from where they are: frames and audio
+  // never leave this process. The realizer's poses cross, so a stopped pose stream is named here too.
+  kiosk::HealthOptions health_options;
+  health_options.interval = from_seconds(config.health_interval_s);
+  for (const auto& c : devices->cameras()) health_options.cameras.push_back(c.id);
+  for (const auto& m : devices->microphones()) health_options.microphones.push_back(m.id);
+  kiosk::HealthMonitor health(*link, clock, health_options);
+  health.start();
   devices->start();
   link->send_control("started", {{"start_ns", to_ns(clock.now())}});  // the transcript's times count from here
   std::cerr << who << ": live with " << devices->cameras().size() << " camera(s) and " << devices->microphones().size()
             << " microphone(s)\n";
-  while (!g_component_stop && (o.seconds <= 0 || clock.now() - start < from_seconds(o.seconds)))
+  while (!g_component_stop && (o.seconds <= 0 || clock.now() - start < from_seconds(o.seconds))) {
+    health.heartbeat();
     clock.sleep_until(std::min(clock.now() + std::chrono::milliseconds(100), start + from_seconds(o.seconds > 0 ? o.seconds : 1e9)));
+  }
   devices->stop();
+  health.stop();
   inputs->finish();
   const kiosk::KioskInputStats in = inputs->stats();
   link->send_control("end", {{"played_ns", (clock.now() - start).count()},
@@ -182,6 +195,9 @@ int run_live_stage(const ComponentOptions& o) {
   link->send_control("ready", {{"live", true}});
   link->start_probes();
   const TimePoint built = clock.now();
+  // The author saves the script: checked, and taken at the next idle moment or refused (as in `run`).
+  std::optional<kiosk::ScriptWatcher> script_watch;
+  if (is_dialogue) script_watch.emplace(*kiosk, *link, clock, ko.script);
   std::size_t printed = 0;
   std::string saved = ko.resume_dialogue;
   TimePoint next_save = built;
@@ -190,6 +206,7 @@ int run_live_stage(const ComponentOptions& o) {
     return roster.ended;
   };
   while (!g_component_stop && !ended()) {
+    if (script_watch) script_watch->poll();
     kiosk->tick();
     // The transcript as `run` prints it (the supervisor's terminal shows it).
     if (is_dialogue && kiosk->spoken_count() > printed) {

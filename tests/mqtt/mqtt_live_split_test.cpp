@@ -9,6 +9,7 @@
 #include <signal.h>
 
 #include <filesystem>
+#include <fstream>
 #include <future>
 #include <thread>
 #include <regex>
@@ -19,6 +20,7 @@
 #include "cli_support.hpp"
 #include "dubravka/core/behaviour_messages.hpp"
 #include "dubravka/core/event_log.hpp"
+#include "dubravka/core/health_messages.hpp"
 #include "dubravka/core/media.hpp"
 #include "dubravka/core/perception_messages.hpp"
 #include "dubravka/core/speech_messages.hpp"
@@ -92,6 +94,57 @@ TEST(MqttRender, RunSplitLiveWithDevicesAsComponentsGreetsTheVisitorOnceThoughTh
   EXPECT_NE(streams.output.find("audio"), std::string::npos) << streams.output;
   const auto duration = run_command("ffprobe -v error -show_entries format=duration -of csv=p=0 " + video.string());
   EXPECT_GT(std::stod(duration.output), 15.0) << duration.output;
+  std::filesystem::remove_all(dir);
+}
+
+// The live split kiosk is watched and edited as the one-process `run` is: the inputs report the devices'
+// health (kiosk.health names the camera and both microphones, running), and the dialogue takes the
+// script the author saves: a broken one is refused (kiosk.fault "script"), the mended one taken again.
+TEST(MqttRender, RunSplitLiveReportsItsDevicesHealthAndTakesTheScriptTheAuthorSaves) {
+  testing::Broker broker;
+  const std::string bus = broker.url("live-health");
+  const auto dir = std::filesystem::temp_directory_path() / ("dubravka-live-health-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto script = dir / "tour.aiml";
+  std::filesystem::copy_file(std::filesystem::path(DUBRAVKA_TEST_DATA) / "../scripts/dubrovnik.aiml", script);
+  const auto log = dir / "events.jsonl";
+  auto running = std::async(std::launch::async, [&] {
+    return run_command("timeout -s INT 240 " + std::string(DUBRAVKA_DUBRAVKA_EXE) + " run --split --bus " + bus +
+                       " --headless --no-audio --script " + script.string() + " --camera device:" + (kSession / "camera_front.mp4").string() +
+                       " --mic left=file:" + (kSession / "mic_left.wav").string() + " --mic right=file:" +
+                       (kSession / "mic_right.wav").string() + " --size 160x90 --fps 5 --seconds 16 --out " + (dir / "kiosk.mp4").string() +
+                       " --log " + log.string());
+  });
+  if (!testing::greeting_heard(broker, "live-health")) FAIL() << "the greeting never came: " << running.get().output;
+  std::string good;
+  {
+    std::ifstream in(script);
+    good.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  std::ofstream(script, std::ios::app) << "<category><pattern>UNCLOSED\n";  // the author's slip
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  std::ofstream(script, std::ios::trunc) << good << "\n";  // mended (not the same text: it is looked at again)
+  const auto r = running.get();
+  ASSERT_EQ(r.status, 0) << r.output;
+  const MessageRegistry registry = mqtt::split_registry();
+  EventLogReader reader(log, registry);
+  std::vector<bool> script_faults;
+  std::set<std::string> running_devices;
+  int reports = 0;
+  while (const std::optional<Message> next = reader.next()) {
+    if (const auto* f = next->get<Fault>(); f && f->stage == "script") script_faults.push_back(f->active);
+    if (const auto* h = next->get<Health>()) {
+      ++reports;
+      for (const auto& c : h->cameras)
+        if (c.state == "running") running_devices.insert(c.id);
+      for (const auto& m : h->microphones)
+        if (m.state == "running" || m.state == "silent") running_devices.insert(m.id);
+    }
+  }
+  EXPECT_GE(reports, 2) << "a health report every 5 s over 16 s";
+  EXPECT_EQ(running_devices.size(), 3u) << "the camera and both microphones";
+  EXPECT_EQ(script_faults, (std::vector<bool>{true, false})) << r.output;
   std::filesystem::remove_all(dir);
 }
 
