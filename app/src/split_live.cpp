@@ -165,6 +165,8 @@ int run_live_stage(const ComponentOptions& o) {
       if (const auto* d = m.get<mqtt::DialogueSnapshot>(); d && !roster.built) roster.found = *d;
     }, now));
     link->mqtt().take_retained();
+    // Ended cleanly, it leaves no state behind for a later run to find (killed, it does: its restart resumes).
+    link->mqtt().clear_retained_at_shutdown(std::string(mqtt::DialogueSnapshot::kType));
     link->send_control("join");
     std::unique_lock lock(roster.mutex);
     roster.changed.wait_for(lock, std::chrono::milliseconds(1500), [&] { return !roster.run.empty(); });

@@ -203,6 +203,8 @@ int run_stage_component(const ComponentOptions& o) {
       if (const auto* d = m.get<mqtt::DialogueSnapshot>(); d && !st.built) st.found = *d;
     }, now));
     link->mqtt().take_retained();  // the state a dialogue of this kiosk saved last, if any
+    // Ended cleanly, it leaves no state behind for a later run to find (killed, it does: its restart resumes).
+    link->mqtt().clear_retained_at_shutdown(std::string(mqtt::DialogueSnapshot::kType));
   }
   std::cerr << who << ": waiting for the inputs' hello on " << link->mqtt().prefix() << "\n";
   {

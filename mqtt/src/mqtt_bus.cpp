@@ -183,6 +183,17 @@ void MqttBus::shutdown() {
   }
   s.changed.notify_all();
   if (s.sender.joinable()) s.sender.join();
+  std::vector<std::string> clear;
+  {
+    std::lock_guard lock(s.mutex);
+    if (s.connected && s.queue.empty()) clear = s.clear_at_end;  // after our last message of that type
+  }
+  for (const std::string& type : clear) {
+    int mid = 0;
+    if (mosquitto_publish(s.mosq, &mid, (s.prefix + type).c_str(), 0, nullptr, 1, true) != MOSQ_ERR_SUCCESS) continue;
+    std::lock_guard lock(s.mutex);
+    if (s.early.erase(mid) == 0 && s.connected) s.in_flight.insert(mid);
+  }
   {
     std::unique_lock lock(s.mutex);
     // Then what libmosquitto holds: QoS 0 not yet written, QoS 1 not yet acknowledged.
@@ -221,6 +232,11 @@ void MqttBus::shutdown() {
   mosquitto_loop_stop(s.mosq, false);
   std::lock_guard lock(s.mutex);
   s.connected = false;
+}
+
+void MqttBus::clear_retained_at_shutdown(std::string type) {
+  std::lock_guard lock(impl_->mutex);
+  impl_->clear_at_end.push_back(std::move(type));
 }
 
 BusStats MqttBus::stats() const {

@@ -7,6 +7,7 @@
 #include <condition_variable>
 #include <cstring>
 #include <deque>
+#include <vector>
 #include <map>
 #include <mutex>
 #include <set>
@@ -46,6 +47,7 @@ struct MqttBus::Impl {
   bool stopping = false;   // shutting down: the sender thread ends once the queue is empty...
   bool abandon = false;    // ...or at once (the broker stayed away)
   std::deque<std::shared_ptr<const Message>> queue;
+  std::vector<std::string> clear_at_end;  // retained types cleared at shutdown
   std::size_t high_water = 0;
   std::unordered_set<int> in_flight;  // message ids not yet written (QoS 0) or acknowledged (QoS 1)
   std::unordered_set<int> early;      // ids whose on_publish came before mosquitto_publish returned

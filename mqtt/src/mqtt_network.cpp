@@ -92,6 +92,7 @@ void MqttBus::Impl::on_message(const mosquitto_message& msg) {
     }
     return;
   }
+  if (msg.payloadlen == 0) return;  // a retained message cleared (MqttBus::clear_retained_at_shutdown)
   if (msg.retain && !options.resume_retained && !options.resume_always.count(topic.substr(prefix.size()))) {
     std::lock_guard lock(mutex);
     ++stats.retained_skipped;

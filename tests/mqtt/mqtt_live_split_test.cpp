@@ -94,6 +94,11 @@ TEST(MqttRender, RunSplitLiveWithDevicesAsComponentsGreetsTheVisitorOnceThoughTh
   EXPECT_NE(streams.output.find("audio"), std::string::npos) << streams.output;
   const auto duration = run_command("ffprobe -v error -show_entries format=duration -of csv=p=0 " + video.string());
   EXPECT_GT(std::stod(duration.output), 15.0) << duration.output;
+  // The restarted dialogue ended cleanly: the state it saved is cleared from the broker.
+  const auto held = run_command("mosquitto_sub -h 127.0.0.1 -p " + std::to_string(broker.port()) +
+                                " -t dubravka/live-split/dialogue.state --retained-only -W 2 -C 1");
+  EXPECT_EQ(held.output.find('{'), std::string::npos) << "a retained dialogue.state left behind: " << held.output;
+  EXPECT_NE(held.output.find("Timed out"), std::string::npos) << held.output;
   std::filesystem::remove_all(dir);
 }
 

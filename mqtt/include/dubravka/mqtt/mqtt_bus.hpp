@@ -87,6 +87,10 @@ class MqttBus final : public Bus {
   // The retained messages the broker had at connection (the last users, grammar, health), published
   // here once the components have subscribed; later ones are published as they come. Returns how many.
   std::size_t take_retained();
+  // At shutdown, once everything queued has gone, the broker's retained message of `type` is cleared
+  // (an empty retained publish): a process that saved its state there and ends cleanly leaves none
+  // behind. A process that dies does not get there, so its restart still finds the state.
+  void clear_retained_at_shutdown(std::string type);
   // Delivers what is queued locally, sends what waits for the broker (a few seconds at most), disconnects.
   void shutdown() override;
   // The local subscriptions, plus "mqtt out" (dropped: queue drops) and "mqtt in" (dropped: gaps).
