@@ -145,20 +145,16 @@ int run_input_component(const ComponentOptions& o) {
   link->carry_agent_voice_in();
   ReadyRoll roll;
   std::vector<Subscription> subs;
-  SubscribeOptions now;
-  now.delivery = Delivery::Inline;
-  now.name = "split control";
-  subs.push_back(link->subscribe(std::string(SplitControl::kType), [&](const Message& m) {
-    const auto* c = m.get<SplitControl>();
-    if (c && c->what == "join") {  // a component restarted mid-session: it needs the session's start
-      spdlog::info("split: {} joins", c->from);
+  subs.push_back(link->on_control([&](const SplitControl& c) {
+    if (c.what == "join") {  // a component restarted mid-session: it needs the session's start
+      spdlog::info("split: {} joins", c.from);
       link->send_control("hello", hello());
       return;
     }
-    if (!c || c->what != "ready") return;
-    if (c->from == "dialogue" && c->detail.value("rejoined", false)) stepping.resend();
-    roll.add(c->from);
-  }, now));
+    if (c.what != "ready") return;
+    if (c.from == "dialogue" && c.detail.value("rejoined", false)) stepping.resend();
+    roll.add(c.from);
+  }));
   kiosk::KioskInputOptions io;
   io.perception = o.name != "asr";
   io.asr = o.name != "perception";

@@ -171,6 +171,15 @@ void SplitLink::carry_agent_voice_in() {
   }, now));
 }
 
+Subscription SplitLink::on_control(std::function<void(const mqtt::SplitControl&)> handler, std::string name) {
+  SubscribeOptions now;
+  now.delivery = Delivery::Inline;
+  now.name = std::move(name);
+  return bus_->subscribe(std::string(mqtt::SplitControl::kType), [handler = std::move(handler)](const Message& m) {
+    if (const auto* c = m.get<mqtt::SplitControl>()) handler(*c);
+  }, now);
+}
+
 void SplitLink::close(std::vector<Subscription>& subs, std::ostream& out, const std::string& who) {
   shutdown();
   for (auto& s : subs) s.unsubscribe();

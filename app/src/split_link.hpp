@@ -63,6 +63,8 @@ class SplitLink final : public Bus {
   // tells the loudspeaker from a visitor with it. Both end with shutdown().
   void carry_agent_voice_out();
   void carry_agent_voice_in();
+  // Each split.control message from the others, delivered inline (in order, on the network thread).
+  Subscription on_control(std::function<void(const mqtt::SplitControl&)> handler, std::string name = "split control");
   // A component's last lines: the link shut down, `subs` ended, what crossed the broker reported.
   void close(std::vector<Subscription>& subs, std::ostream& out, const std::string& who);
 

@@ -82,14 +82,10 @@ int run_live_inputs(const ComponentOptions& o) {
   ReadyRoll roll;
   link->carry_agent_voice_in();
   std::vector<Subscription> subs;
-  SubscribeOptions now;
-  now.delivery = Delivery::Inline;
-  now.name = "split control";
-  subs.push_back(link->subscribe(std::string(SplitControl::kType), [&](const Message& m) {
-    const auto* c = m.get<SplitControl>();
-    if (c && c->what == "join") link->send_control("hello", hello);  // a component (re)started later
-    if (c && c->what == "ready") roll.add(c->from);
-  }, now));
+  subs.push_back(link->on_control([&](const SplitControl& c) {
+    if (c.what == "join") link->send_control("hello", hello);  // a component (re)started later
+    if (c.what == "ready") roll.add(c.from);
+  }));
   // The cameras start once the dialogue and the realizer can answer: the first visitor is not missed.
   std::vector<std::string> needed = {"dialogue", "realizer"};
   needed.insert(needed.end(), o.await.begin(), o.await.end());
@@ -137,28 +133,25 @@ int run_live_stage(const ComponentOptions& o) {
   link->follow(is_dialogue ? std::set<std::string>{"inputs", "perception", "asr"} : std::set<std::string>{"dialogue"});
   Roster roster;
   std::vector<Subscription> subs;
-  SubscribeOptions now;
-  now.delivery = Delivery::Inline;
-  now.name = "split control";
-  subs.push_back(link->subscribe(std::string(SplitControl::kType), [&](const Message& m) {
-    const auto* c = m.get<SplitControl>();
-    if (!c) return;
+  subs.push_back(link->on_control([&](const SplitControl& c) {
     std::unique_lock lock(roster.mutex);
-    if (c->what == "hello" && is_source_role(c->from)) {
-      roster.run = c->detail.value("run", std::string());
+    if (c.what == "hello" && is_source_role(c.from)) {
+      roster.run = c.detail.value("run", std::string());
       roster.changed.notify_all();
       const bool built = roster.built;
       lock.unlock();
       if (built) link->send_control("ready", {{"live", true}});
       return;
     }
-    if (c->what == "started" && is_source_role(c->from)) roster.started = from_ns(c->detail.value("start_ns", std::int64_t{0}));
-    if (c->what == "end" && (is_dialogue ? is_source_role(c->from) : c->from == "dialogue")) roster.ended = true;
-  }, now));
+    if (c.what == "started" && is_source_role(c.from)) roster.started = from_ns(c.detail.value("start_ns", std::int64_t{0}));
+    if (c.what == "end" && (is_dialogue ? is_source_role(c.from) : c.from == "dialogue")) roster.ended = true;
+  }));
   kiosk::KioskOptions ko;
   if (is_dialogue) {
     // Restarted mid-run, the dialogue goes on from the state it saved (retained dialogue.state) rather
     // than greeting the visitors again; the inputs' hello names the run it must come from.
+    SubscribeOptions now;
+    now.delivery = Delivery::Inline;
     now.name = "split saved dialogue";
     subs.push_back(link->subscribe(std::string(mqtt::DialogueSnapshot::kType), [&](const Message& m) {
       std::lock_guard lock(roster.mutex);

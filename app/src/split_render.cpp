@@ -67,29 +67,26 @@ int run_render_component(const ComponentOptions& o) {
   link->follow({"realizer"});
   RenderState st;
   std::vector<Subscription> subs;
-  SubscribeOptions now;
-  now.delivery = Delivery::Inline;
-  now.name = "render control";
-  subs.push_back(link->subscribe(std::string(SplitControl::kType), [&](const Message& m) {
-    const auto* c = m.get<SplitControl>();
-    if (!c) return;
+  subs.push_back(link->on_control([&](const SplitControl& c) {
     std::unique_lock lock(st.mutex);
-    if (c->what == "hello" && is_source_role(c->from) && st.built) {
+    if (c.what == "hello" && is_source_role(c.from) && st.built) {
       lock.unlock();
       link->send_control("ready");  // the inputs ask until everyone they wait for has answered
       return;
     }
-    if (c->what == "hello" && is_source_role(c->from) && !st.start_ns) {
-      st.start_ns = c->detail.value("start_ns", std::int64_t{0});
-    } else if (c->what == "end" && is_source_role(c->from)) {
-      st.played_ns = c->detail.value("played_ns", std::int64_t{0});
-    } else if (c->what == "end" && c->from == "realizer") {
+    if (c.what == "hello" && is_source_role(c.from) && !st.start_ns) {
+      st.start_ns = c.detail.value("start_ns", std::int64_t{0});
+    } else if (c.what == "end" && is_source_role(c.from)) {
+      st.played_ns = c.detail.value("played_ns", std::int64_t{0});
+    } else if (c.what == "end" && c.from == "realizer") {
       st.realizer_done = true;
     } else {
       return;
     }
     st.changed.notify_all();
-  }, now));
+  }, "render control"));
+  SubscribeOptions now;
+  now.delivery = Delivery::Inline;
   now.name = "render voice";
   subs.push_back(link->subscribe(std::string(mqtt::AgentPcm::kType), [&](const Message& m) {
     std::lock_guard lock(st.mutex);

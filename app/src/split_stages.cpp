@@ -104,36 +104,31 @@ int run_stage_component(const ComponentOptions& o) {
                                o.name, clock.now(), clock));
   };
   std::vector<Subscription> subs;
-  SubscribeOptions now;
-  now.delivery = Delivery::Inline;
-  now.name = "split control";
-  subs.push_back(link->subscribe(std::string(SplitControl::kType), [&](const Message& m) {
-    const auto* c = m.get<SplitControl>();
-    if (!c) return;
+  subs.push_back(link->on_control([&](const SplitControl& c) {
     std::unique_lock lock(st.mutex);
-    if (c->what == "hello" && is_source_role(c->from)) {
+    if (c.what == "hello" && is_source_role(c.from)) {
       if (!st.start_ns) {
-        st.start_ns = c->detail.value("start_ns", std::int64_t{0});
-        st.run = c->detail.value("run", std::string());
-        st.joined_at = c->detail.value("step", std::uint64_t{0});
+        st.start_ns = c.detail.value("start_ns", std::int64_t{0});
+        st.run = c.detail.value("run", std::string());
+        st.joined_at = c.detail.value("step", std::uint64_t{0});
         st.changed.notify_all();
       } else if (st.built) {
         lock.unlock();
         send_ready();  // the inputs ask until everyone has answered
       }
-    } else if (c->what == "ready" && is_dialogue && c->from == "realizer" && st.with_realizer) {
+    } else if (c.what == "ready" && is_dialogue && c.from == "realizer" && st.with_realizer) {
       SplitStep again = *st.with_realizer;
       lock.unlock();
       spdlog::warn("split: the realizer is back: step {} round {} sent again", again.n, again.round);
       link->send_step(again);
-    } else if (c->what == "end" && (is_dialogue ? is_source_role(c->from) : c->from == "dialogue") && st.built) {
+    } else if (c.what == "end" && (is_dialogue ? is_source_role(c.from) : c.from == "dialogue") && st.built) {
       lock.unlock();
       link->send_control("end", stage_end_detail(*kiosk, is_dialogue, *link));
       lock.lock();
       st.done = true;
       st.changed.notify_all();
     }
-  }, now));
+  }));
   if (!is_dialogue) link->carry_agent_voice_out();  // to the inputs' echo suppression and the render's sound track
   auto remember = [&](const SplitStep& sent) {
     std::lock_guard lock(st.mutex);
@@ -142,6 +137,8 @@ int run_stage_component(const ComponentOptions& o) {
     else
       st.with_realizer = sent;
   };
+  SubscribeOptions now;
+  now.delivery = Delivery::Inline;
   now.name = "split step";
   subs.push_back(link->subscribe(std::string(SplitStep::kType), [&](const Message& m) {
     const auto* s = m.get<SplitStep>();
