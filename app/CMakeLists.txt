@@ -33,6 +33,8 @@ dubravka_module(dubravka_app
     src/command_run.cpp
     src/command_session.cpp
     src/command_speech.cpp
+    src/command_speech_eval.cpp
+    src/command_speech_train.cpp
     src/command_timeline.cpp
     src/view_options.cpp
   PUBLIC_DEPS dubravka_core dubravka_kiosk CLI11::CLI11

@@ -24,7 +24,7 @@ dubravka_no_unity(dubravka_info_state ${S}/dialogue/info_state/src/engine_state.
 dubravka_no_unity(dubravka_realizer ${S}/realizer/src/behaviour_model.cpp)
 dubravka_no_unity(dubravka_kiosk ${S}/kiosk/src/session_check_actions.cpp)
 dubravka_no_unity(dubravka_app ${S}/app/src/command_bml.cpp ${S}/app/src/command_perceive.cpp ${S}/app/src/command_speech.cpp
-                  ${S}/app/src/split_replay.cpp)
+                  ${S}/app/src/command_speech_eval.cpp ${S}/app/src/command_speech_train.cpp ${S}/app/src/split_replay.cpp)
 # Tests: each file's own helpers (temp, q, kGrammar, model, kFps ...) under the names a neighbour uses,
 # and bus_test.cpp's StuckSubscriber (-Wsubobject-linkage).
 dubravka_no_unity(core_tests ${S}/tests/core/bus_test.cpp)

@@ -24,6 +24,7 @@ target_sources(dubravka_realizer PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/timing_training.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/thesis_networks.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/utterance_cache.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/measure_process.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/lipsync.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/audio.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/recorded.cpp

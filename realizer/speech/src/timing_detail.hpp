@@ -116,8 +116,10 @@ struct Reader {
 
 // 5: 16384 buckets, a direct path per bucket, 60 dense features, phonemes read in context with espeak's
 // pauses inside clauses, read sentence by sentence; a clause's rhyme and the sound after its pause
-inline constexpr char kMagicOurs[8] = {'D', 'B', 'V', 'T', 'N', 'E', 'T', '5'};
-inline constexpr char kMagicThesis[8] = {'D', 'B', 'V', 'T', 'H', 'S', 'S', '1'};
+// 6: the same layout trained on onsets measured each from a fresh espeak-ng state (measure_process.cpp);
+// thesis 2: likewise.
+inline constexpr char kMagicOurs[8] = {'D', 'B', 'V', 'T', 'N', 'E', 'T', '6'};
+inline constexpr char kMagicThesis[8] = {'D', 'B', 'V', 'T', 'H', 'S', 'S', '2'};
 
 inline bool open_writer(Writer& w, const std::filesystem::path& file, const char (&magic)[8], std::string* error) {
   std::error_code ec;
@@ -140,7 +142,7 @@ inline bool open_reader(Reader& r, const std::filesystem::path& file, const char
   char m[8] = {};
   r.in.read(m, 8);
   if (r.in && std::memcmp(m, magic, 7) == 0 && m[7] != magic[7]) {
-    if (error) *error = file.string() + ": weights of another network layout (version " + m[7] + ", expected " + magic[7] + "); run 'dubravka speech train-timing'";
+    if (error) *error = file.string() + ": word-timing weights of another version (version " + m[7] + ", expected " + magic[7] + "); run 'dubravka speech train-timing'";
     return false;
   }
   if (!r.in || std::memcmp(m, magic, 8) != 0) {

@@ -1,5 +1,6 @@
 // Measured utterances on disk, so that training experiments need not synthesize the corpus again.
-// One line per sentence, tab-separated: the sentence, the audio end, then word and start pairs.
+// A header line, then one line per sentence, tab-separated: the sentence, the audio end, then word and
+// start pairs.
 #include <fstream>
 #include <sstream>
 
@@ -31,6 +32,7 @@ bool save_utterances(const std::filesystem::path& file, const std::vector<std::s
   std::ofstream out(file, std::ios::trunc);
   out.imbue(std::locale::classic());
   out.precision(17);  // exact round trip: a run from the cache equals one from espeak-ng
+  out << kUtteranceCacheHeader << '\n';
   for (std::size_t k = 0; k < data.size() && k < sentences.size(); ++k) {
     const Utterance& u = data[k];
     out << sentences[k] << '\t' << u.end;
@@ -50,6 +52,7 @@ std::optional<std::vector<Utterance>> load_utterances(const std::filesystem::pat
   if (!in) return std::nullopt;
   std::vector<Utterance> data;
   std::string line;
+  if (!std::getline(in, line) || line != kUtteranceCacheHeader) return std::nullopt;
   while (std::getline(in, line)) {
     std::vector<std::string> f = split_tabs(line);
     if (data.size() >= sentences.size() || f.size() < 2 || f.size() % 2 != 0 || f[0] != sentences[data.size()]) return std::nullopt;

@@ -63,17 +63,6 @@ std::vector<double> DurationModel::starts(const std::vector<std::string>& words,
   return s;
 }
 
-Utterance measure(const std::string& sentence, const Voice& voice) {
-  Synthesis s = Tts::instance().say(sentence, voice);
-  Utterance u;
-  for (const SynthWord& w : s.words) {
-    u.words.push_back(w.text);
-    u.starts.push_back(w.start);
-  }
-  u.end = s.duration();
-  return u;
-}
-
 std::vector<Utterance> measure_all(const std::vector<std::string>& sentences, const Voice& voice, const Progress& progress) {
   std::vector<Utterance> out;
   out.reserve(sentences.size());

@@ -237,5 +237,34 @@ TEST(SpeechSay, MissingDeviceIsAWarningAndItStillSucceeds) {
   EXPECT_NE(r.output.find("\"word\""), std::string::npos);
 }
 
+// eval-timing's contract (its JSON lines: Table 1's four columns, then each whole-utterance set for both
+// models), on a few sentences; weights of an earlier version are refused with what to do.
+TEST(SpeechEvalTiming, TableOneAndWholeUtterancesAsJsonLines) {
+  auto r = run_stdout("speech eval-timing --lang en --max-sentences 40 --max-utterances 2 --json");
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::istringstream lines(r.output);
+  std::map<std::string, int> columns;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty() || line[0] != '{') continue;
+    nlohmann::json j = nlohmann::json::parse(line);
+    EXPECT_EQ(j["voice"], "en+f3");
+    const std::string key = j.contains("set") ? std::string(j["set"]) + " " + std::string(j["model"])
+                                              : std::to_string(static_cast<int>(std::lround(double(j["interval"]) * 1000))) + " " + std::string(j["model"]);
+    columns[key]++;
+    EXPECT_GE(double(j["within80"]), 0.0);
+  }
+  for (const char* c : {"500 net", "500 thesis", "1500 net", "1500 thesis", "heldout net", "heldout thesis", "tour-heldout net",
+                        "tour-author net", "author net", "author thesis"})
+    EXPECT_EQ(columns[c], 1) << c;
+  fs::path dir = temp("old_weights");
+  fs::create_directories(dir);
+  std::ofstream(dir / "en+f3.net", std::ios::binary) << "DBVTNET5garbage";
+  std::ofstream(dir / "en+f3.thesis.net", std::ios::binary) << "DBVTHSS1garbage";
+  auto old = dubravka::test::run("speech eval-timing --lang en --max-sentences 5 --weights " + dir.string());
+  EXPECT_NE(old.status, 0);
+  EXPECT_NE(old.output.find("train-timing"), std::string::npos) << old.output;
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace dubravka::realizer::speech

@@ -79,11 +79,11 @@ TEST(TimingNetwork, TrainsSavesAndLoads) {
   TimingEval e = evaluate(net, data, 0.5, 175);
   EXPECT_GT(e.handled, 5u);
   // A damaged file is refused with a message.
-  std::ofstream(f, std::ios::binary | std::ios::trunc) << "DBVTNET5garbage";
+  std::ofstream(f, std::ios::binary | std::ios::trunc) << "DBVTNET6garbage";
   EXPECT_FALSE(back.load(f, &error));
   EXPECT_NE(error.find("damaged"), std::string::npos) << error;
-  // Weights of the earlier layout are refused with what to do about it.
-  std::ofstream(f, std::ios::binary | std::ios::trunc) << "DBVTNET4garbage";
+  // Weights of an earlier version (v5: trained on onsets measured in one process) are refused with what to do.
+  std::ofstream(f, std::ios::binary | std::ios::trunc) << "DBVTNET5garbage";
   EXPECT_FALSE(back.load(f, &error));
   EXPECT_NE(error.find("train-timing"), std::string::npos) << error;
   fs::remove(f);
@@ -169,7 +169,30 @@ TEST(UtteranceCache, RoundTripsAndRefusesOtherSentences) {
   }
   EXPECT_FALSE(load_utterances(f, {s[0], "Another sentence than the one measured."}).has_value());
   EXPECT_FALSE(load_utterances(f, {s[0]}).has_value());
+  // A file of the earlier format (no header: measured in one process) is measured again.
+  std::ifstream in(f);
+  std::string header, rest((std::istreambuf_iterator<char>(std::getline(in, header))), std::istreambuf_iterator<char>());
+  EXPECT_EQ(header, kUtteranceCacheHeader);
+  std::ofstream(f, std::ios::trunc) << rest;
+  EXPECT_FALSE(load_utterances(f, s).has_value());
   fs::remove(f);
+}
+
+// espeak-ng 1.51 carries state from one text to the next (pitch flutter, wave phase, rand()), which
+// moved a word after a pause by ~30 ms with what the process said before. Measured, one text gives the
+// same onsets, to the sample, whatever was measured before it.
+TEST(Measuring, OnsetsDoNotDependOnWhatWasMeasuredBefore) {
+  const std::string text = "Tell me why, tupelos grow here. Then the bells of the city ring at noon.";
+  const Voice v;
+  measure("Stop.", v);
+  const Utterance first = measure(text, v);
+  measure("The Rector's Palace was the seat of the government, and its prison.", v);
+  measure("Ah! Sixteen hundred and sixty-seven, the great earthquake.", v);
+  const Utterance again = measure(text, v);
+  ASSERT_GT(first.words.size(), 10u);
+  EXPECT_EQ(again.words, first.words);
+  EXPECT_EQ(again.starts, first.starts);
+  EXPECT_EQ(again.end, first.end);
 }
 
 TEST(ThesisNetworks, TrainsOnTheSameData) {

@@ -43,13 +43,26 @@ struct Utterance {
   double duration(std::size_t i) const { return (i + 1 < starts.size() ? starts[i + 1] : end) - starts[i]; }
 };
 
+// espeak-ng's word starts for `sentence`, said by a child forked from a helper process that never
+// synthesizes (measure_process.cpp): every text starts from the same engine state, so what was measured
+// before does not move the onsets. Throws std::runtime_error when the helper cannot run.
+// The helper is forked on the first measure() (or start_measuring()) and keeps this process's espeak-ng
+// state of that moment: start it before synthesizing or phonemizing anything (the commands do), so that
+// its state is a fresh process's (measured onsets then equal `dubravka speech say`'s).
 Utterance measure(const std::string& sentence, const Voice& voice);
+void start_measuring();
+// The same said in this process: the onsets follow what this process synthesized before (espeak-ng 1.51
+// carries its state from one text to the next), as the kiosk's own speech does.
+Utterance measure_here(const std::string& sentence, const Voice& voice);
 
 using Progress = std::function<void(std::size_t done, std::size_t total, const std::string& what)>;
 
 std::vector<Utterance> measure_all(const std::vector<std::string>& sentences, const Voice& voice, const Progress& progress = {});
 
-// Measurements kept on disk (train-timing/eval-timing --cache): one tab-separated line per sentence.
+// Measurements kept on disk (train-timing/eval-timing --cache): a header line (kUtteranceCacheHeader;
+// files without it, measured in one process before, are measured again), then one tab-separated line
+// per sentence.
+inline constexpr const char* kUtteranceCacheHeader = "# dubravka measured utterances 2: each from a fresh espeak-ng state";
 bool save_utterances(const std::filesystem::path& file, const std::vector<std::string>& sentences,
                      const std::vector<Utterance>& data, std::string* error = nullptr);
 // The stored measurements when `file` holds exactly `sentences` (in order); nothing otherwise.
