@@ -5,8 +5,6 @@
 // text is therefore said by a child forked from a helper process that initialised espeak-ng and never
 // synthesizes; the helper is itself forked once, on first use, and ends with this process.
 #include <fcntl.h>
-#include <signal.h>
-#include <sys/prctl.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -164,7 +162,6 @@ class MeasuringHelper {
       error_ = std::string("socketpair: ") + std::strerror(errno);
       return;
     }
-    const pid_t parent = ::getpid();
     std::fflush(nullptr);  // nothing buffered is written twice
     // No other thread may be inside espeak-ng while the engine's memory is copied.
     core::EspeakEngine& engine = core::espeak_engine();
@@ -172,8 +169,8 @@ class MeasuringHelper {
     pid_ = ::fork();
     if (pid_ == 0) {
       engine.mutex.unlock();  // the copy's lock: no thread of this process holds it
-      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-      if (::getppid() != parent) _exit(0);
+      // No PR_SET_PDEATHSIG (it follows the forking thread, not the process): the helper ends when
+      // this socket's other end closes, which the kernel does when the process ends, however it ends.
       ::close(sv[0]);
       serve(sv[1]);
     }
