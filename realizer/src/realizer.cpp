@@ -303,9 +303,9 @@ std::vector<ActiveBehaviour> Realizer::active_behaviours() const {
   return out;
 }
 
-int Realizer::add_observer(FeedbackObserver observer) {
+int Realizer::add_observer(FeedbackObserver observer, bool notices) {
   std::lock_guard lock(mutex_);
-  observers_.emplace(next_observer_, std::move(observer));
+  observers_.emplace(next_observer_, std::make_pair(std::move(observer), notices));
   return next_observer_++;
 }
 
@@ -341,14 +341,17 @@ void Realizer::emit(const Scheduled* block, Feedback feedback) {
 // Observers run outside the lock, so they may call back into the realizer.
 void Realizer::dispatch() {
   std::vector<Feedback> feedback;
-  std::vector<FeedbackObserver> observers;
+  std::vector<std::pair<FeedbackObserver, bool>> observers;
   {
     std::lock_guard lock(mutex_);
     feedback.swap(pending_);
     for (auto& [handle, observer] : observers_) observers.push_back(observer);
   }
-  for (const Feedback& f : feedback)
-    for (const FeedbackObserver& o : observers) o(f);
+  for (const Feedback& f : feedback) {
+    const bool notice = f.kind == "blockPaused" || f.kind == "blockResumed";
+    for (const auto& [o, notices] : observers)
+      if (notices || !notice) o(f);
+  }
 }
 
 }  // namespace dubravka::realizer

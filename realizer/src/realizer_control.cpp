@@ -36,6 +36,7 @@ void Realizer::set_paused(Scheduled& b, bool user, const std::string& suspended_
   if (!was && b.paused()) {
     b.paused_since = clock_.now();
     b.state = BlockState::Paused;
+    if (b.started) emit(&b, {"blockPaused", b.plan.id(), b.plan.id() + ":paused", global_seconds(b.paused_since), ""});
   }
 }
 
@@ -46,8 +47,12 @@ void Realizer::set_unpaused(Scheduled& b, bool user, const std::string& suspende
   if (b.paused()) return;
   TimePoint now = clock_.now();
   // A pending block whose start had not come yet keeps its start, unless the pause went past it.
-  if (b.started) b.start += now - b.paused_since;
-  else if (b.start < now) b.start = now;
+  if (b.started) {
+    b.start += now - b.paused_since;
+    emit(&b, {"blockResumed", b.plan.id(), b.plan.id() + ":resumed", global_seconds(now), ""});
+  } else if (b.start < now) {
+    b.start = now;
+  }
   b.state = b.started ? BlockState::Running : BlockState::Pending;
   predict(b);
 }

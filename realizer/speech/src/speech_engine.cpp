@@ -150,7 +150,7 @@ int SpokenSpeech::sample_rate() const {
 SpeechPlayer::SpeechPlayer(Realizer& realizer, Options options, std::shared_ptr<SpeechCache> cache)
     : realizer_(realizer), options_(std::move(options)), cache_(cache ? std::move(cache) : std::make_shared<SpeechCache>()) {
   timeline_.sample_rate = Tts::instance().available() ? Tts::instance().sample_rate() : 22050;
-  observer_ = realizer_.add_observer([this](const Feedback& f) { on_feedback(f); });
+  observer_ = realizer_.add_observer([this](const Feedback& f) { on_feedback(f); }, true);
 }
 
 SpeechPlayer::~SpeechPlayer() { realizer_.remove_observer(observer_); }
@@ -162,6 +162,8 @@ void SpeechPlayer::attach(Bus& bus, Clock& clock) {
 
 void SpeechPlayer::on_feedback(const Feedback& f) {
   if (f.kind == "blockProgress" && f.id == f.block + ":end") return cut_speech(f.block, f.global_time);
+  if (f.kind == "blockPaused") return pause_speech(f.block, f.global_time);
+  if (f.kind == "blockResumed") return resume_speech(f.block, f.global_time);
   if (f.kind != "syncPointProgress") return;
   const std::string suffix = ":start";
   if (f.id.size() <= f.block.size() + 1 + suffix.size() || f.id.compare(f.id.size() - suffix.size(), suffix.size(), suffix) != 0) return;
@@ -220,56 +222,128 @@ void SpeechPlayer::start_speech(const std::string& block, const std::string& beh
   }
   std::lock_guard lock(mutex_);
   keep_warnings(warnings);
-  if (options_.keep_timeline && !samples.empty()) {
-    AudioBuffer piece{s.sample_rate(), samples};
-    if (piece.sample_rate != timeline_.sample_rate) piece = resample(piece, timeline_.sample_rate);
-    auto at = static_cast<std::size_t>(std::max(0.0, global) * timeline_.sample_rate + 0.5);
-    if (timeline_.samples.size() < at + piece.samples.size()) timeline_.samples.resize(at + piece.samples.size(), 0);
-    for (std::size_t i = 0; i < piece.samples.size(); ++i) {
-      int v = timeline_.samples[at + i] + piece.samples[i];
-      timeline_.samples[at + i] = static_cast<std::int16_t>(std::clamp(v, -32768, 32767));
-    }
-  }
+  s.pieces = {{global, 0.0, s.duration()}};
+  mix(s, s.pieces.front(), 0.0, 1);
   spoken_.push_back(std::move(s));
   // The oldest lines go once there are more than keep_spoken, unless still heard at the newest's start.
   const double newest = spoken_.back().start;
-  while (spoken_.size() > std::max<std::size_t>(1, options_.keep_spoken) &&
-         spoken_.front().start + spoken_.front().duration() + LipSync::kBlend < newest) {
+  while (spoken_.size() > std::max<std::size_t>(1, options_.keep_spoken) && !spoken_.front().paused &&
+         spoken_.front().end() + LipSync::kBlend < newest) {
     spoken_.pop_front();
     ++spoken_dropped_;
   }
 }
 
 // A block that ends before its speech does (REPLACE, an interrupt, stop) silences it then: the rest
-// leaves the timeline and the loudspeaker, and the mouth closes.
+// leaves the timeline and the loudspeaker, and the mouth closes. A paused speech is silent already.
 void SpeechPlayer::cut_speech(const std::string& block, double global) {
   std::lock_guard lock(mutex_);
   for (SpokenSpeech& s : spoken_) {
+    if (s.block != block || s.cut || s.pieces.empty()) continue;
+    if (s.paused) {
+      s.cut = global;
+      continue;
+    }
+    SpokenSpeech::Piece& last = s.pieces.back();
     // Only an early end: with predicted timing alone the plan's end may fall a little before the audio's.
     const double slack = options_.mode == TimingMode::Predicted ? 0.5 : 1e-3;
-    if (s.block != block || s.cut || global >= s.start + s.duration() - slack) continue;
+    if (global >= last.end() - slack) continue;
     s.cut = global;
     if (output_ && &s == &spoken_.back()) output_->stop();
-    const std::vector<std::int16_t>& samples = s.samples();
-    if (!options_.keep_timeline || samples.empty()) continue;
-    AudioBuffer piece{s.sample_rate(), samples};
-    if (piece.sample_rate != timeline_.sample_rate) piece = resample(piece, timeline_.sample_rate);
-    const auto at = static_cast<std::size_t>(std::max(0.0, s.start) * timeline_.sample_rate + 0.5);
-    const auto from = static_cast<std::size_t>(std::max(0.0, global - s.start) * timeline_.sample_rate + 0.5);
-    for (std::size_t i = from; i < piece.samples.size() && at + i < timeline_.samples.size(); ++i) {
-      int v = timeline_.samples[at + i] - piece.samples[i];
-      timeline_.samples[at + i] = static_cast<std::int16_t>(std::clamp(v, -32768, 32767));
+    const double from = std::clamp(last.from + (global - last.at), last.from, last.to);
+    mix(s, last, from, -1);
+    last.to = from;
+  }
+}
+
+// Her block is paused (a visitor cuts in): the rest of the line leaves every output until it resumes.
+void SpeechPlayer::pause_speech(const std::string& block, double global) {
+  std::lock_guard lock(mutex_);
+  for (SpokenSpeech& s : spoken_) {
+    if (s.block != block || s.cut || s.paused || s.pieces.empty()) continue;
+    SpokenSpeech::Piece& last = s.pieces.back();
+    if (global >= last.end()) continue;  // heard to its end already
+    const double from = std::clamp(last.from + (global - last.at), last.from, last.to);
+    if (output_ && &s == &spoken_.back()) output_->stop();
+    mix(s, last, from, -1);
+    last.to = from;
+    s.paused = global;
+  }
+}
+
+// ... and goes on from the sample where it stopped, now.
+void SpeechPlayer::resume_speech(const std::string& block, double global) {
+  std::vector<AgentAudio> rest;
+  {
+    std::lock_guard lock(mutex_);
+    for (SpokenSpeech& s : spoken_) {
+      if (s.block != block || s.cut || !s.paused || s.pieces.empty()) continue;
+      s.paused.reset();
+      const double from = s.pieces.back().to;
+      s.pieces.push_back({std::max(global, s.pieces.back().end()), from, s.duration()});
+      mix(s, s.pieces.back(), from, 1);
+      const std::vector<std::int16_t>& samples = s.samples();
+      const auto first = std::min(samples.size(), static_cast<std::size_t>(from * s.sample_rate() + 0.5));
+      if (first >= samples.size()) continue;
+      if (output_) output_->play(samples.data() + first, samples.size() - first);
+      rest.push_back({s.sample_rate(), {samples.begin() + static_cast<std::ptrdiff_t>(first), samples.end()}});
     }
+  }
+  if (bus_ && clock_)
+    for (AgentAudio& audio : rest) bus_->publish(make_message(std::move(audio), "speech", clock_->now(), *clock_));
+}
+
+void SpeechPlayer::mix(const SpokenSpeech& s, const SpokenSpeech::Piece& piece, double from, int sign) {
+  const std::vector<std::int16_t>& samples = s.samples();
+  if (!options_.keep_timeline || samples.empty()) return;
+  AudioBuffer audio{s.sample_rate(), samples};
+  if (audio.sample_rate != timeline_.sample_rate) audio = resample(audio, timeline_.sample_rate);
+  const double rate = timeline_.sample_rate;
+  // Sample i of the speech is heard at timeline sample at + i - first: the same rounding every time,
+  // so what a pause or a cut takes back is exactly what was added.
+  const auto at = static_cast<std::size_t>(std::max(0.0, piece.at) * rate + 0.5);
+  const auto first = static_cast<std::size_t>(std::max(0.0, piece.from) * rate + 0.5);
+  const auto begin = std::max(first, static_cast<std::size_t>(std::max(0.0, from) * rate + 0.5));
+  const std::size_t end = audio.samples.size();
+  if (begin >= end) return;
+  if (sign > 0 && timeline_.samples.size() < at + end - first) timeline_.samples.resize(at + end - first, 0);
+  for (std::size_t i = begin; i < end && at + i - first < timeline_.samples.size(); ++i) {
+    std::int16_t& out = timeline_.samples[at + i - first];
+    out = static_cast<std::int16_t>(std::clamp(out + sign * audio.samples[i], -32768, 32767));
   }
 }
 
 MouthFrame SpeechPlayer::mouth(double t) const {
   std::lock_guard lock(mutex_);
-  for (auto it = spoken_.rbegin(); it != spoken_.rend(); ++it)
-    if (t >= it->start && t <= it->start + it->heard() + LipSync::kBlend) return it->lips.at(t - it->start);
+  for (auto it = spoken_.rbegin(); it != spoken_.rend(); ++it) {
+    if (std::optional<double> at = it->speech_time(t)) return it->lips.at(*at);
+  }
   MouthFrame silent;
   silent.visemes[kSil] = 1;
   return silent;
+}
+
+double SpokenSpeech::heard() const {
+  if (pieces.empty()) return cut ? std::clamp(*cut - start, 0.0, duration()) : duration();
+  double sum = 0;
+  for (const Piece& p : pieces) sum += p.to - p.from;
+  return sum;
+}
+
+double SpokenSpeech::end() const { return pieces.empty() ? start + heard() : pieces.back().end(); }
+
+// The mouth blends out over LipSync::kBlend after the last sample, but closes at once in a pause.
+std::optional<double> SpokenSpeech::speech_time(double t) const {
+  if (pieces.empty()) {
+    if (t >= start && t <= start + heard() + LipSync::kBlend) return t - start;
+    return std::nullopt;
+  }
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    const Piece& p = pieces[i];
+    const bool last = i + 1 == pieces.size();
+    if (t >= p.at && t <= p.end() + (last && !paused ? LipSync::kBlend : 0.0)) return p.from + (t - p.at);
+  }
+  return std::nullopt;
 }
 
 std::vector<SpokenSpeech> SpeechPlayer::spoken() const {

@@ -6,6 +6,7 @@ dubravka_test(realizer_speech_tests
     audio_test.cpp
     timing_test.cpp
     engine_test.cpp
+    pause_test.cpp
     cli_test.cpp
   DEPS dubravka_realizer dubravka_core)
 add_dependencies(realizer_speech_tests dubravka)

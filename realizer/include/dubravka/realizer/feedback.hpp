@@ -10,7 +10,10 @@
 namespace dubravka::realizer {
 
 struct Feedback {
-  std::string kind;   // "blockProgress", "syncPointProgress", "warningFeedback", "predictionFeedback", "emit"
+  // "blockProgress", "syncPointProgress", "warningFeedback", "predictionFeedback", "emit"; and the
+  // notices "blockPaused" / "blockResumed" of a started block (not BML feedback: they reach only the
+  // observers added with notices, such as the speech player, never the bus; `xml` is empty).
+  std::string kind;
   std::string block;  // BML block id
   std::string id;     // "bml1:start", "bml1:speech1:s1", a warning's id, or "bml1:emitter1"
   double global_time = 0;  // seconds on the realizer's time base

@@ -76,7 +76,9 @@ class Realizer {
   std::optional<TimePoint> next_event_time() const;  // nullopt: nothing is waiting to happen
   bool idle() const;
 
-  int add_observer(FeedbackObserver observer);
+  // `notices`: the observer also gets the blockPaused / blockResumed notices (feedback.hpp), in order
+  // with the feedback, at the time the block stops and goes on (the speech player pauses her voice).
+  int add_observer(FeedbackObserver observer, bool notices = false);
   void remove_observer(int handle);
   // Takes output.bml requests from the bus and publishes feedback there as realizer.feedback, each with
   // the event's planned time as its origin (a speech's start: its first audio sample), at most now.
@@ -129,7 +131,7 @@ class Realizer {
   std::uint64_t next_seq_ = 0;
   std::uint64_t next_element_ = 0;
   std::vector<Feedback> pending_;
-  std::map<int, FeedbackObserver> observers_;
+  std::map<int, std::pair<FeedbackObserver, bool>> observers_;  // with notices or not
   int next_observer_ = 0;
   std::vector<Subscription> subscriptions_;
 };

@@ -95,7 +95,19 @@ struct SpokenSpeech {
   double duration() const { return lips.duration(); }
   // Its block ended before the speech did (replaced, interrupted, stopped): heard until then only.
   std::optional<double> cut;                  // realizer global seconds
-  double heard() const { return cut ? std::clamp(*cut - start, 0.0, duration()) : duration(); }
+  // What is heard of it, in order: the speech's own seconds [from, to) played from global time `at`.
+  // One piece, unless its block was paused (a visitor's barge-in): each resume starts a piece from the
+  // sample where the pause stopped it. Set by the player (empty: the whole line from `start`).
+  struct Piece {
+    double at = 0, from = 0, to = 0;
+    double end() const { return at + (to - from); }
+  };
+  std::vector<Piece> pieces;
+  std::optional<double> paused;               // while its block is paused: since when (global seconds)
+  double heard() const;                       // seconds of it heard (so far, while paused)
+  double end() const;                         // global time of its last sample heard
+  // The speech's own time heard at global time t; nullopt before, after, or in a pause.
+  std::optional<double> speech_time(double t) const;
   const std::vector<std::int16_t>& samples() const;
   int sample_rate() const;
 };
@@ -114,7 +126,10 @@ class SpeechPlayer {
   };
   // Watches `realizer` for speech starts. `cache` should be the one the realizer's timing provider uses.
   // A speech whose synthesis fails is not played: the realizer reports it (warningFeedback of type
-  // SPEECH_FAILED) and the block runs on silently.
+  // SPEECH_FAILED) and the block runs on silently. A speech whose block is paused (blockPaused: a
+  // high-priority block, or Realizer::pause) falls silent then in every output (the timeline, the
+  // loudspeaker, the mouth) and goes on from the same sample when it resumes; the rest is published
+  // again as output.audio.block at the resume, so the recognizer's echo reference has it where it plays.
   SpeechPlayer(Realizer& realizer, Options options, std::shared_ptr<SpeechCache> cache);
   ~SpeechPlayer();
   SpeechPlayer(const SpeechPlayer&) = delete;
@@ -139,6 +154,10 @@ class SpeechPlayer {
   void on_feedback(const Feedback& f);
   void start_speech(const std::string& block, const std::string& behaviour, double global);
   void cut_speech(const std::string& block, double global);  // its block ended at `global`
+  void pause_speech(const std::string& block, double global);
+  void resume_speech(const std::string& block, double global);
+  // Adds (sign 1) or takes back (-1) the piece's samples from the speech's second `from` on (mutex_ held).
+  void mix(const SpokenSpeech& s, const SpokenSpeech::Piece& piece, double from, int sign);
   void keep_warnings(const std::vector<std::string>& warnings);  // mutex_ held
   Realizer& realizer_;
   Options options_;
