@@ -172,6 +172,57 @@ TEST(SavedDialogueState, ARestoredBusAdapterDoesNotGreetTheVisitorAgain) {
   EXPECT_NE(fresh.front().find("WAVE"), std::string::npos) << fresh.front();
 }
 
+// A restart while a visitor's barge-in holds her paused: the restored adapter still ends the pause
+// (bmla:interrupt of its block) when his result comes, as the one never stopped does. Without the pause
+// in the saved state she stayed paused until the block's own 12 s wait ran out.
+TEST(SavedDialogueState, ARestoredBusAdapterEndsTheBargeInPauseItWasIn) {
+  auto script = require_usable_script(DUBRAVKA_SCRIPTS_DIR "/dubrovnik.aiml");
+  // Her line's speech starts at 1 s, the left visitor speaks over it from 2 s, she pauses at 3.6 s
+  // (the state saved then, when `saved`), his voice ends at 4 s and at 4.5 s its result is that it
+  // was nothing to answer. Returns the BML sent from the save on.
+  auto run = [&](const nlohmann::json& resume, bool first, nlohmann::json* saved) {
+    LocalBus bus;
+    VirtualClock clock(TimePoint{});
+    Engine engine(script, clock, kiosk_like());
+    std::vector<std::string> bml;
+    SubscribeOptions now;
+    now.delivery = Delivery::Inline;
+    auto sub = bus.subscribe("output.bml", [&](const Message& m) { bml.push_back(m.get<BmlRequest>()->xml); }, now);
+    BusAdapterOptions o;
+    o.speaks = true;
+    o.resume = resume;
+    BusAdapter adapter(engine, bus, clock, o);
+    auto send = [&](double at, auto value) {
+      clock.set(TimePoint{} + from_seconds(at));
+      bus.publish(make_message(std::move(value), "test", clock.now(), clock));
+      adapter.poll();
+    };
+    if (first) {
+      send(1, RealizerFeedback{"syncPointProgress", "line", "line:speech1:start", ""});
+      send(2, SpeechActivity{"mic.left", "left", true});
+      clock.set(TimePoint{} + from_seconds(3.6));
+      adapter.poll();
+      EXPECT_EQ(bml.size(), 1u);
+    }
+    if (saved) *saved = adapter.save();
+    bml.clear();
+    send(4, SpeechActivity{"mic.left", "left", false});
+    send(4.5, SpeechIgnored{"left", 2.0, "non-speech"});
+    sub.unsubscribe();
+    return bml;
+  };
+  nlohmann::json saved;
+  const auto never_stopped = run(nullptr, true, &saved);
+  ASSERT_EQ(never_stopped.size(), 1u);
+  EXPECT_NE(never_stopped[0].find("bmla:interrupt=\"dialogue1\""), std::string::npos) << never_stopped[0];
+  EXPECT_EQ(saved.at("listening").at("block"), "dialogue1");
+  EXPECT_EQ(run(saved, false, nullptr), never_stopped);
+  // Saved before barge-in was kept: read as no pause at all.
+  nlohmann::json old = saved;
+  for (const char* key : {"listening", "voice_since", "speech_since"}) old.erase(key);
+  EXPECT_TRUE(run(old, false, nullptr).empty());
+}
+
 TEST(SavedDialogueState, ABadSavedStateIsRefusedWithItsReasonAndChangesNothing) {
   auto script = require_usable_script(DUBRAVKA_SCRIPTS_DIR "/dubrovnik.aiml");
   VirtualClock clock(TimePoint{});

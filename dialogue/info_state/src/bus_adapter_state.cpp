@@ -27,6 +27,20 @@ Output output_of(const nlohmann::json& j) {
   return o;
 }
 
+nlohmann::json times_json(const std::map<std::string, TimePoint>& times) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [key, t] : times) j[key] = to_ns(t);
+  return j;
+}
+
+// States saved before barge-in was kept have none of it: nothing was in progress then.
+std::map<std::string, TimePoint> times_of(const nlohmann::json& j, const char* key) {
+  std::map<std::string, TimePoint> out;
+  if (!j.contains(key)) return out;
+  for (const auto& [k, ns] : j.at(key).items()) out[k] = from_ns(ns.get<std::int64_t>());
+  return out;
+}
+
 }  // namespace
 
 nlohmann::json BusAdapter::save() const {
@@ -48,6 +62,10 @@ nlohmann::json BusAdapter::save() const {
   j["timers_held"] = timers_held_;
   j["agent_speaking"] = agent_speaking_;
   j["own_blocks"] = own_blocks_;
+  // Barge-in: when voices and her speech began, and the pause she is in (its block ends at his result).
+  j["voice_since"] = times_json(voice_since_);
+  j["speech_since"] = times_json(speech_since_);
+  j["listening"] = listening_ ? nlohmann::json{{"block", listening_->block}, {"area", listening_->area}} : nlohmann::json();
   return j;
 }
 
@@ -74,6 +92,11 @@ void BusAdapter::restore(const nlohmann::json& j) {
     auto speaking = j.at("agent_speaking").get<std::map<std::string, bool>>();
     const bool timers_held = j.at("timers_held").get<bool>();
     const int own_blocks = j.at("own_blocks").get<int>();
+    auto voice_since = times_of(j, "voice_since");
+    auto speech_since = times_of(j, "speech_since");
+    std::optional<Listening> listening;
+    if (j.contains("listening") && !j.at("listening").is_null())
+      listening = Listening{j.at("listening").at("block").get<std::string>(), j.at("listening").at("area").get<std::string>()};
     engine_.restore(j.at("engine"));  // the last check: it changes nothing when it throws
     areas_ = std::move(areas);
     grammar_sent_ = grammar.has_value();
@@ -85,6 +108,9 @@ void BusAdapter::restore(const nlohmann::json& j) {
     agent_speaking_ = std::move(speaking);
     timers_held_ = timers_held;
     own_blocks_ = own_blocks;
+    voice_since_ = std::move(voice_since);
+    speech_since_ = std::move(speech_since);
+    listening_ = std::move(listening);
   } catch (const nlohmann::json::exception& e) {
     fail(e.what());
   }

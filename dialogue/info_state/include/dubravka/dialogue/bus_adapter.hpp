@@ -69,7 +69,7 @@ class BusAdapter {
   // Events handed to the engine so far, in order (for the event log and tests).
   std::vector<InputEvent> events() const;
   // The engine's state and the adapter's (the visitors seen, results awaited, lines not yet spoken or
-  // held, who is speaking) as JSON, for BusAdapterOptions::resume (bus_adapter_state.cpp).
+  // held, who is speaking, a barge-in pause in progress) as JSON, for BusAdapterOptions::resume (bus_adapter_state.cpp).
   nlohmann::json save() const;
 
  private:
