@@ -38,6 +38,7 @@ class ConversationTest : public ::testing::Test {
     KioskOptions options;
     options.script = kTests / "../scripts/dubrovnik.aiml";
     options.timing = "estimated";  // lengths that do not depend on the espeak-ng voice
+    options.keep_audio = true;     // her voice as heard (Kiosk::agent_audio)
     kiosk_ = std::make_unique<Kiosk>(bus_, clock_, options);
   }
   ~ConversationTest() override {
@@ -336,6 +337,35 @@ TEST_F(BargeInTest, HerPausedLineIsReplacedByTheAnswerAndResumedOnceAfterIt) {
   auto resumed = line("saying");
   ASSERT_TRUE(resumed);
   EXPECT_NE(resumed->utterance.text.find("saying: Around us run the city walls"), std::string::npos) << resumed->utterance.text;
+}
+
+// Her voice went on under the visitor while the realizer held her line (its sync points, gestures
+// and end): now it falls silent at the pause and the line's rest follows the visitor's result.
+TEST_F(BargeInTest, HerVoiceIsSilentWhileSheListensAndGoesOnAfterIt) {
+  double cut_in = 0;
+  const std::string block = cut_into_the_pile_gate_stop(cut_in);
+  ASSERT_FALSE(block.empty());
+  run_until(cut_in + 6);
+  activity("left", false);
+  run_until(now() + 0.5);
+  const double result = now();
+  ignored("left");
+  run_until(now() + 30);
+  std::optional<double> paused;
+  for (const Message& m : seen_)
+    if (const auto* b = m.get<BmlRequest>(); b && b->priority == BmlPriority::Interrupt) paused = seconds(m.origin);
+  ASSERT_TRUE(paused);
+  int rate = 0;
+  const std::vector<std::int16_t> voice = kiosk_->agent_audio(&rate);
+  ASSERT_GT(rate, 0);
+  auto energy = [&](double from, double to) {
+    double e = 0;
+    for (auto i = static_cast<std::size_t>(from * rate); i < voice.size() && i < to * rate; ++i) e += double(voice[i]) * voice[i];
+    return e;
+  };
+  EXPECT_GT(energy(cut_in, *paused), 0.0);
+  EXPECT_EQ(energy(*paused + 0.01, result), 0.0) << "her voice plays on under the visitor she listens to";
+  EXPECT_GT(energy(result + 0.2, result + 2), 0.0) << "the rest of her line did not follow";
 }
 
 // A 0.6 s cough: the endpointer says its voice has ended 0.5 s after it (as for every sound).
