@@ -368,6 +368,34 @@ TEST_F(BargeInTest, HerVoiceIsSilentWhileSheListensAndGoesOnAfterIt) {
   EXPECT_GT(energy(result + 0.2, result + 2), 0.0) << "the rest of her line did not follow";
 }
 
+// Both visitors speak over her (a collision): she paused for the first; his result comes while the
+// other still speaks. Her answer and the end of the pause wait for the other (she went on over him).
+TEST_F(BargeInTest, InACollisionSheWaitsForTheOtherVisitorBeforeSheSpeaksAgain) {
+  double cut_in = 0;
+  const std::string block = cut_into_the_pile_gate_stop(cut_in);
+  ASSERT_FALSE(block.empty());
+  run_until(now() + 0.2);
+  activity("right", true);
+  run_until(cut_in + 3);
+  ASSERT_EQ(pauses_sent(), 1);
+  activity("left", false);
+  run_until(now() + 0.5);
+  const std::size_t before = seen_.size();
+  ignored("left");
+  run_until(now() + 1.5);
+  for (std::size_t i = before; i < seen_.size(); ++i) {
+    if (const auto* b = seen_[i].get<BmlRequest>()) ADD_FAILURE() << "while the right visitor speaks: " << b->xml;
+    if (const auto* f = seen_[i].get<RealizerFeedback>(); f && f->block == block && f->kind == "syncPointProgress")
+      ADD_FAILURE() << "her line went on over the right visitor: " << f->id;
+  }
+  activity("right", false);
+  run_until(now() + 0.5);
+  const double result = now();
+  ignored("right");
+  run_until(now() + 10);
+  EXPECT_FALSE(reported_between(block, result, result + 6).empty()) << "her line did not go on after both had finished";
+}
+
 // A 0.6 s cough: the endpointer says its voice has ended 0.5 s after it (as for every sound).
 TEST_F(BargeInTest, ACoughDoesNotStopHer) {
   double cut_in = 0;

@@ -201,7 +201,9 @@ void BusAdapter::speak(std::vector<Output> outs) {
   const bool visitor_talking = visitor_turn();
   for (Output& out : outs) {
     if (out.bml.priority == BmlPriority::Interrupt) held_.clear();  // replaced before they began
-    if (visitor_talking && out.bml.priority == BmlPriority::Normal && !out.utterance.text.empty()) {
+    // In a barge-in pause she is silent already: an interruption (the answer) waits like any line.
+    const bool waits = out.bml.priority == BmlPriority::Normal || (listening_ && out.bml.priority == BmlPriority::Interrupt);
+    if (visitor_talking && waits && !out.utterance.text.empty()) {
       held_.push_back(std::move(out));
       continue;
     }
@@ -262,10 +264,11 @@ void BusAdapter::on_activity(const std::string& area, bool speaking, TimePoint o
 // The visitor has finished: the lines that waited are said now (the tick after the speech's end, so a
 // recognition of that speech, which interrupts, comes first).
 void BusAdapter::release_held() {
-  if (held_.empty() || visitor_turn()) return;
+  if (visitor_turn()) return;
   auto lines = std::move(held_);
   held_.clear();
   for (const Output& out : lines) send_bml(out);
+  finish_listening();  // after the answer, which replaces the paused line
 }
 
 void BusAdapter::publish_grammar_if_changed() {

@@ -42,7 +42,7 @@ void BusAdapter::pause_for_barge_in() {
     if (!speaking || (area != "left" && area != "right")) continue;
     const auto since = voice_since_.find(area);
     if (since == voice_since_.end() || now - std::max(since->second, hers) < barge_in_grace_) continue;
-    listening_ = Listening{"dialogue" + std::to_string(own_blocks_ + 1), area};
+    listening_ = Listening{"dialogue" + std::to_string(own_blocks_ + 1), area, false};
     send_own_bml("<gazeShift id=\"listen\" target=\"user." + area + "\" influence=\"HEAD\"/><wait id=\"hold\" max-wait=\"" +
                      kLongestPause + "\"/>",
                  BmlPriority::Interrupt, "");
@@ -51,8 +51,16 @@ void BusAdapter::pause_for_barge_in() {
   }
 }
 
+// His turn is over; the pause ends once nobody else is speaking either (in a collision the other
+// visitor may still be): she neither goes on with her line nor answers over a visitor.
 void BusAdapter::end_listening(const std::string& area) {
   if (!listening_ || listening_->area != area) return;
+  listening_->over = true;
+  finish_listening();
+}
+
+void BusAdapter::finish_listening() {
+  if (!listening_ || !listening_->over || visitor_turn()) return;
   const std::string block = listening_->block;
   listening_.reset();
   send_own_bml("", BmlPriority::Merge,

@@ -65,7 +65,8 @@ nlohmann::json BusAdapter::save() const {
   // Barge-in: when voices and her speech began, and the pause she is in (its block ends at his result).
   j["voice_since"] = times_json(voice_since_);
   j["speech_since"] = times_json(speech_since_);
-  j["listening"] = listening_ ? nlohmann::json{{"block", listening_->block}, {"area", listening_->area}} : nlohmann::json();
+  j["listening"] = listening_ ? nlohmann::json{{"block", listening_->block}, {"area", listening_->area}, {"over", listening_->over}}
+                             : nlohmann::json();
   return j;
 }
 
@@ -96,7 +97,8 @@ void BusAdapter::restore(const nlohmann::json& j) {
     auto speech_since = times_of(j, "speech_since");
     std::optional<Listening> listening;
     if (j.contains("listening") && !j.at("listening").is_null())
-      listening = Listening{j.at("listening").at("block").get<std::string>(), j.at("listening").at("area").get<std::string>()};
+      listening = Listening{j.at("listening").at("block").get<std::string>(), j.at("listening").at("area").get<std::string>(),
+                            j.at("listening").at("over").get<bool>()};
     engine_.restore(j.at("engine"));  // the last check: it changes nothing when it throws
     areas_ = std::move(areas);
     grammar_sent_ = grammar.has_value();

@@ -85,6 +85,7 @@ class BusAdapter {
   void on_activity(const std::string& area, bool speaking, TimePoint origin);
   void pause_for_barge_in();
   void end_listening(const std::string& area);
+  void finish_listening();
   void send_own_bml(const std::string& body, BmlPriority priority, const std::string& attributes);
   void release_held();
   bool visitor_turn() const;
@@ -134,6 +135,7 @@ class BusAdapter {
   std::map<std::string, TimePoint> speech_since_;
   struct Listening {
     std::string block, area;
+    bool over = false;  // his result came: it ends when no visitor is speaking
   };
   std::optional<Listening> listening_;
 };
