@@ -53,8 +53,9 @@ struct BusAdapterOptions {
 //   newcomer she does not greet at once gets a glance.
 // - The script's timers stand still while a visitor speaks (Engine::hold_timers).
 // - Barge-in: a visitor's voice over hers for BusAdapterOptions::barge_in_grace pauses her (a
-//   high-priority BML block looking at him); his result ends the pause: the answer replaces the paused
-//   line (which the engine resumes from its sentence), or, with no answer, the line goes on.
+//   high-priority BML block looking at him); his result ends the pause once no visitor is speaking (a
+//   collision: the other may still be; an answer decided meanwhile waits too): the answer replaces the
+//   paused line (which the engine resumes from its sentence), or, with no answer, the line goes on.
 class BusAdapter {
  public:
   // The adapter publishes dialogue.grammar at once (the first state) and whenever the state changes.
