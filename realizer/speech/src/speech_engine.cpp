@@ -271,26 +271,21 @@ void SpeechPlayer::pause_speech(const std::string& block, double global) {
   }
 }
 
-// ... and goes on from the sample where it stopped, now.
+// ... and goes on from the sample where it stopped, now. The echo reference (output.audio.block) is
+// not sent again: this runs inside the recognizer's own result handler (his result -> the dialogue's
+// bmla:interrupt -> here), which takes the reference under the lock it holds (a deadlock).
 void SpeechPlayer::resume_speech(const std::string& block, double global) {
-  std::vector<AgentAudio> rest;
-  {
-    std::lock_guard lock(mutex_);
-    for (SpokenSpeech& s : spoken_) {
-      if (s.block != block || s.cut || !s.paused || s.pieces.empty()) continue;
-      s.paused.reset();
-      const double from = s.pieces.back().to;
-      s.pieces.push_back({std::max(global, s.pieces.back().end()), from, s.duration()});
-      mix(s, s.pieces.back(), from, 1);
-      const std::vector<std::int16_t>& samples = s.samples();
-      const auto first = std::min(samples.size(), static_cast<std::size_t>(from * s.sample_rate() + 0.5));
-      if (first >= samples.size()) continue;
-      if (output_) output_->play(samples.data() + first, samples.size() - first);
-      rest.push_back({s.sample_rate(), {samples.begin() + static_cast<std::ptrdiff_t>(first), samples.end()}});
-    }
+  std::lock_guard lock(mutex_);
+  for (SpokenSpeech& s : spoken_) {
+    if (s.block != block || s.cut || !s.paused || s.pieces.empty()) continue;
+    s.paused.reset();
+    const double from = s.pieces.back().to;
+    s.pieces.push_back({std::max(global, s.pieces.back().end()), from, s.duration()});
+    mix(s, s.pieces.back(), from, 1);
+    const std::vector<std::int16_t>& samples = s.samples();
+    const auto first = std::min(samples.size(), static_cast<std::size_t>(from * s.sample_rate() + 0.5));
+    if (output_ && first < samples.size()) output_->play(samples.data() + first, samples.size() - first);
   }
-  if (bus_ && clock_)
-    for (AgentAudio& audio : rest) bus_->publish(make_message(std::move(audio), "speech", clock_->now(), *clock_));
 }
 
 void SpeechPlayer::mix(const SpokenSpeech& s, const SpokenSpeech::Piece& piece, double from, int sign) {

@@ -1,14 +1,11 @@
 // Her voice pauses with its block (a visitor's barge-in: a high-priority block pauses her line, his
 // result ends that block with bmla:interrupt) and goes on from the same sample: in the timeline (the
-// WAV and the kiosk's video), the mouth, and output.audio.block (the recognizer's echo reference).
+// WAV and the kiosk's video) and the mouth.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "dubravka/core/bus.hpp"
 #include "dubravka/core/clock.hpp"
-#include "dubravka/core/local_bus.hpp"
-#include "dubravka/core/speech_messages.hpp"
 #include "dubravka/realizer/speech/speech_engine.hpp"
 
 namespace dubravka::realizer::speech {
@@ -123,27 +120,6 @@ TEST_F(PausedLine, ALinePausedAndThenReplacedIsHeardOnlyToThePause) {
   EXPECT_EQ(energy(timeline, 1.0, spoken[1].start), 0.0);
   EXPECT_EQ(energy(timeline, yes_end + 0.01, timeline.duration() + 1), 0.0) << "the replaced line came back after the answer";
   EXPECT_EQ(player.mouth(yes_end + 0.5).visemes[kSil], 1.0f);
-}
-
-// The recognizer subtracts her voice where it plays: the rest of the line comes again at the resume.
-TEST_F(PausedLine, TheEchoReferenceHasTheRestWhereItIsHeard) {
-  LocalBus bus;
-  player.attach(bus, clock);
-  std::vector<std::pair<double, std::size_t>> audio;  // origin, samples
-  SubscribeOptions inline_delivery;
-  inline_delivery.delivery = Delivery::Inline;
-  auto sub = bus.subscribe(std::string(AgentAudio::kType), [&](const Message& m) {
-    if (const auto* a = m.get<AgentAudio>()) audio.emplace_back(to_seconds(m.origin - TimePoint{}), a->samples.size());
-  }, inline_delivery);
-  barge_in();
-  const auto spoken = player.spoken();
-  ASSERT_EQ(spoken.size(), 1u);
-  const std::size_t all = spoken[0].samples().size(), one_second = static_cast<std::size_t>(spoken[0].sample_rate());
-  ASSERT_EQ(audio.size(), 2u);
-  EXPECT_NEAR(audio[0].first, 0.0, 1e-6);
-  EXPECT_EQ(audio[0].second, all);
-  EXPECT_NEAR(audio[1].first, 3.0, 1e-6);
-  EXPECT_EQ(audio[1].second, all - one_second);
 }
 
 }  // namespace

@@ -128,8 +128,8 @@ class SpeechPlayer {
   // A speech whose synthesis fails is not played: the realizer reports it (warningFeedback of type
   // SPEECH_FAILED) and the block runs on silently. A speech whose block is paused (blockPaused: a
   // high-priority block, or Realizer::pause) falls silent then in every output (the timeline, the
-  // loudspeaker, the mouth) and goes on from the same sample when it resumes; the rest is published
-  // again as output.audio.block at the resume, so the recognizer's echo reference has it where it plays.
+  // loudspeaker, the mouth) and goes on from the same sample when it resumes. output.audio.block (the
+  // recognizer's echo reference) still carries the whole line once, at its start.
   SpeechPlayer(Realizer& realizer, Options options, std::shared_ptr<SpeechCache> cache);
   ~SpeechPlayer();
   SpeechPlayer(const SpeechPlayer&) = delete;
