@@ -38,6 +38,7 @@ class ConversationTest : public ::testing::Test {
     KioskOptions options;
     options.script = kTests / "../scripts/dubrovnik.aiml";
     options.timing = "estimated";  // lengths that do not depend on the espeak-ng voice
+    options.keep_audio = true;     // her voice as heard (Kiosk::agent_audio)
     kiosk_ = std::make_unique<Kiosk>(bus_, clock_, options);
   }
   ~ConversationTest() override {
@@ -336,6 +337,63 @@ TEST_F(BargeInTest, HerPausedLineIsReplacedByTheAnswerAndResumedOnceAfterIt) {
   auto resumed = line("saying");
   ASSERT_TRUE(resumed);
   EXPECT_NE(resumed->utterance.text.find("saying: Around us run the city walls"), std::string::npos) << resumed->utterance.text;
+}
+
+// Her voice went on under the visitor while the realizer held her line (its sync points, gestures
+// and end): now it falls silent at the pause and the line's rest follows the visitor's result.
+TEST_F(BargeInTest, HerVoiceIsSilentWhileSheListensAndGoesOnAfterIt) {
+  double cut_in = 0;
+  const std::string block = cut_into_the_pile_gate_stop(cut_in);
+  ASSERT_FALSE(block.empty());
+  run_until(cut_in + 6);
+  activity("left", false);
+  run_until(now() + 0.5);
+  const double result = now();
+  ignored("left");
+  run_until(now() + 30);
+  std::optional<double> paused;
+  for (const Message& m : seen_)
+    if (const auto* b = m.get<BmlRequest>(); b && b->priority == BmlPriority::Interrupt) paused = seconds(m.origin);
+  ASSERT_TRUE(paused);
+  int rate = 0;
+  const std::vector<std::int16_t> voice = kiosk_->agent_audio(&rate);
+  ASSERT_GT(rate, 0);
+  auto energy = [&](double from, double to) {
+    double e = 0;
+    for (auto i = static_cast<std::size_t>(from * rate); i < voice.size() && i < to * rate; ++i) e += double(voice[i]) * voice[i];
+    return e;
+  };
+  EXPECT_GT(energy(cut_in, *paused), 0.0);
+  EXPECT_EQ(energy(*paused + 0.01, result), 0.0) << "her voice plays on under the visitor she listens to";
+  EXPECT_GT(energy(result + 0.2, result + 2), 0.0) << "the rest of her line did not follow";
+}
+
+// Both visitors speak over her (a collision): she paused for the first; his result comes while the
+// other still speaks. Her answer and the end of the pause wait for the other (she went on over him).
+TEST_F(BargeInTest, InACollisionSheWaitsForTheOtherVisitorBeforeSheSpeaksAgain) {
+  double cut_in = 0;
+  const std::string block = cut_into_the_pile_gate_stop(cut_in);
+  ASSERT_FALSE(block.empty());
+  run_until(now() + 0.2);
+  activity("right", true);
+  run_until(cut_in + 3);
+  ASSERT_EQ(pauses_sent(), 1);
+  activity("left", false);
+  run_until(now() + 0.5);
+  const std::size_t before = seen_.size();
+  ignored("left");
+  run_until(now() + 1.5);
+  for (std::size_t i = before; i < seen_.size(); ++i) {
+    if (const auto* b = seen_[i].get<BmlRequest>()) ADD_FAILURE() << "while the right visitor speaks: " << b->xml;
+    if (const auto* f = seen_[i].get<RealizerFeedback>(); f && f->block == block && f->kind == "syncPointProgress")
+      ADD_FAILURE() << "her line went on over the right visitor: " << f->id;
+  }
+  activity("right", false);
+  run_until(now() + 0.5);
+  const double result = now();
+  ignored("right");
+  run_until(now() + 10);
+  EXPECT_FALSE(reported_between(block, result, result + 6).empty()) << "her line did not go on after both had finished";
 }
 
 // A 0.6 s cough: the endpointer says its voice has ended 0.5 s after it (as for every sound).

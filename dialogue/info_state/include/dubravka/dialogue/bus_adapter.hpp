@@ -53,8 +53,9 @@ struct BusAdapterOptions {
 //   newcomer she does not greet at once gets a glance.
 // - The script's timers stand still while a visitor speaks (Engine::hold_timers).
 // - Barge-in: a visitor's voice over hers for BusAdapterOptions::barge_in_grace pauses her (a
-//   high-priority BML block looking at him); his result ends the pause: the answer replaces the paused
-//   line (which the engine resumes from its sentence), or, with no answer, the line goes on.
+//   high-priority BML block looking at him); his result ends the pause once no visitor is speaking (a
+//   collision: the other may still be; an answer decided meanwhile waits too): the answer replaces the
+//   paused line (which the engine resumes from its sentence), or, with no answer, the line goes on.
 class BusAdapter {
  public:
   // The adapter publishes dialogue.grammar at once (the first state) and whenever the state changes.
@@ -69,7 +70,7 @@ class BusAdapter {
   // Events handed to the engine so far, in order (for the event log and tests).
   std::vector<InputEvent> events() const;
   // The engine's state and the adapter's (the visitors seen, results awaited, lines not yet spoken or
-  // held, who is speaking) as JSON, for BusAdapterOptions::resume (bus_adapter_state.cpp).
+  // held, who is speaking, a barge-in pause in progress) as JSON, for BusAdapterOptions::resume (bus_adapter_state.cpp).
   nlohmann::json save() const;
 
  private:
@@ -85,6 +86,7 @@ class BusAdapter {
   void on_activity(const std::string& area, bool speaking, TimePoint origin);
   void pause_for_barge_in();
   void end_listening(const std::string& area);
+  void finish_listening();
   void send_own_bml(const std::string& body, BmlPriority priority, const std::string& attributes);
   void release_held();
   bool visitor_turn() const;
@@ -134,6 +136,7 @@ class BusAdapter {
   std::map<std::string, TimePoint> speech_since_;
   struct Listening {
     std::string block, area;
+    bool over = false;  // his result came: it ends when no visitor is speaking
   };
   std::optional<Listening> listening_;
 };
