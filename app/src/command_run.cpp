@@ -184,6 +184,7 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
   }
   KioskInputOptions input_options;
   input_options.deterministic = false;
+  input_options.recognizer = config.recognizer;
   std::unique_ptr<KioskInputs> inputs;
   std::unique_ptr<Kiosk> kiosk;
   try {

@@ -337,7 +337,7 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
   }
   std::vector<std::int16_t> dither_buffer;
   if (d.options.dither) {
-    dither_buffer = dithered(samples);
+    dither_buffer = dithered(samples, d.options.noise_floor);
     samples = dither_buffer;
   }
   // The phone loop first: it computes every senone's score, which the grammar passes then read.

@@ -20,7 +20,8 @@ std::map<std::string, double*> known_options(RecognizerOptions& o) {
           {"closed_extra_words", &o.closed_extra_words}, {"rejected_extra_words", &o.rejected_extra_words},
           {"lm_anchor_rank", &o.lm_anchor_rank},         {"lm_flat_weight", &o.lm_flat_weight},
           {"lm_alternatives", &o.lm_alternatives},       {"lm_nbest", &o.lm_nbest},
-          {"lm_nbest_paths", &o.lm_nbest_paths},         {"lm_alternatives_always", &o.lm_alternatives_always}};
+          {"lm_nbest_paths", &o.lm_nbest_paths},         {"lm_alternatives_always", &o.lm_alternatives_always},
+          {"noise_floor", &o.noise_floor}};
 }
 
 }  // namespace

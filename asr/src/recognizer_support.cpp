@@ -82,11 +82,21 @@ double logistic(double x) { return 1.0 / (1.0 + std::exp(-x)); }
 // One least significant bit of triangular noise fixes that without changing real audio. The seed is
 // fixed so that the same audio always decodes the same way (pocketsphinx's own -dither draws from
 // one process-wide generator: a result would depend on what was decoded before, on any thread).
-std::vector<std::int16_t> dithered(std::span<const std::int16_t> samples) {
+std::vector<std::int16_t> dithered(std::span<const std::int16_t> samples, double noise_floor) {
   std::vector<std::int16_t> out(samples.begin(), samples.end());
   std::minstd_rand rng(12345);
+  // The sum of four uniform draws (near-Gaussian, the same on every platform) scaled to this
+  // standard deviation; 0 keeps the old one-bit dither.
+  const double scale = noise_floor * std::sqrt(3.0) / 2.0;
   for (auto& s : out) {
-    const int noise = static_cast<int>(rng() % 2) - static_cast<int>(rng() % 2);
+    int noise = 0;
+    if (noise_floor > 0) {
+      double sum = 0;
+      for (int k = 0; k < 4; ++k) sum += 2.0 * (static_cast<double>(rng() - rng.min()) / static_cast<double>(rng.max() - rng.min())) - 1.0;
+      noise = static_cast<int>(std::lround(sum * scale));
+    } else {
+      noise = static_cast<int>(rng() % 2) - static_cast<int>(rng() % 2);
+    }
     s = static_cast<std::int16_t>(std::clamp(s + noise, -32768, 32767));
   }
   return out;

@@ -23,7 +23,7 @@ std::string base_word(std::string w);
 double nth_loudest(std::vector<double> values, double fraction);
 double logistic(double x);
 // One least significant bit of fixed-seed triangular noise (see recognizer.cpp).
-std::vector<std::int16_t> dithered(std::span<const std::int16_t> samples);
+std::vector<std::int16_t> dithered(std::span<const std::int16_t> samples, double noise_floor = 0);
 
 struct Segment {
   std::string word;

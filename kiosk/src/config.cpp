@@ -206,10 +206,33 @@ void parse_microphones(Reader& r, const json& j, const Path& at, KioskConfig& co
   }
 }
 
+// The recognizer's thresholds by the names `dubravka asr --asr-option` takes; the recognizer's own
+// defaults stand for any not given.
+void parse_recognizer(Reader& r, const json& j, const Path& at, KioskConfig& c) {
+  if (!j.is_object()) return r.error(at, "must be an object {\"NAME\": number, ...} (asr/README.md names them)");
+  for (const auto& [name, value] : j.items()) {
+    if (!value.is_number()) {
+      r.error(key(at, name), "must be a number");
+      continue;
+    }
+    std::ostringstream setting;
+    setting.precision(17);
+    setting << name << "=" << value.get<double>();
+    try {
+      asr::set_recognizer_option(c.recognizer, setting.str());
+      c.recognizer_settings.push_back(name + "=" + value.dump());
+    } catch (const std::invalid_argument&) {
+      std::string names;
+      for (const auto& n : asr::recognizer_option_names()) names += (names.empty() ? "" : ", ") + n;
+      r.error(key(at, name), "unknown recognizer option '" + name + "' (known: " + names + ")");
+    }
+  }
+}
+
 void parse_top(Reader& r, const json& j, KioskConfig& c) {
   const Path top;
   if (!r.object(j, top, {"format", "version", "cameras", "microphones", "loudspeaker", "screen", "character", "voice", "script",
-                         "log_folder", "recording", "health_interval_s"}))
+                         "log_folder", "recording", "health_interval_s", "recognizer"}))
     return;
   std::string format;
   if (r.string(j, top, "format", format, true) && format != kConfigFormat)
@@ -265,6 +288,7 @@ void parse_top(Reader& r, const json& j, KioskConfig& c) {
     }
   }
   r.number(j, top, "health_interval_s", c.health_interval_s, 0.5, 3600);
+  if (const auto it = j.find("recognizer"); it != j.end()) parse_recognizer(r, *it, key(top, "recognizer"), c);
   if (c.cameras.empty() && c.microphones.empty()) r.error(top, "names no camera and no microphone: the kiosk would see and hear nothing");
 }
 

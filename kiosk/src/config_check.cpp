@@ -108,6 +108,10 @@ std::string describe(const KioskConfig& config) {
   else out << "off (nothing is stored)";
   out << "\n";
   out << "health: every " << config.health_interval_s << " s\n";
+  out << "recognizer: ";
+  if (config.recognizer_settings.empty()) out << "the defaults";
+  for (std::size_t i = 0; i < config.recognizer_settings.size(); ++i) out << (i ? ", " : "") << config.recognizer_settings[i];
+  out << "\n";
   return out.str();
 }
 

@@ -90,6 +90,38 @@ TEST(KioskConfig, EveryBadFieldIsNamedWithItsLineAndAllAreListed) {
   for (const auto& d : p) EXPECT_EQ(d.file, "/etc/dubravka/kiosk.json");
 }
 
+// The recognizer's thresholds by the names of `dubravka asr --asr-option`: given ones reach the
+// options the kiosk's ASR is built with, the rest keep the recognizer's defaults, and an unknown name
+// or a value that is not a number is named with its line.
+TEST(KioskConfig, TheRecognizerThresholdsAreSetByNameAndCheckedWithTheirLine) {
+  const KioskConfig example = load_kiosk_config(kConfig / "kiosk.example.json");
+  const asr::RecognizerOptions defaults;
+  EXPECT_FALSE(example.recognizer_settings.empty());
+  EXPECT_EQ(example.recognizer.lm_max_speech_left_out, defaults.lm_max_speech_left_out);
+  EXPECT_EQ(example.recognizer.lm_anchor_rank, defaults.lm_anchor_rank);
+  const std::string text = R"({
+  "format": "dubravka-kiosk", "version": 1,
+  "microphones": [{"area": "left", "device": "USB Audio"}],
+  "recognizer": {"closed_margin": -9, "lm_left_out": 0.5}
+})";
+  const KioskConfig c = parse_kiosk_config(text, "/etc/dubravka/kiosk.json");
+  EXPECT_EQ(c.recognizer.closed_margin, -9);
+  EXPECT_EQ(c.recognizer.lm_max_speech_left_out, 0.5);
+  EXPECT_EQ(c.recognizer.max_utterance_llr, defaults.max_utterance_llr);
+  EXPECT_EQ(c.recognizer_settings, (std::vector<std::string>{"closed_margin=-9", "lm_left_out=0.5"}));
+  EXPECT_NE(describe(c).find("recognizer: closed_margin=-9, lm_left_out=0.5"), std::string::npos) << describe(c);
+  const auto p = problems_of(R"({
+  "format": "dubravka-kiosk", "version": 1,
+  "microphones": [{"area": "left", "device": "USB Audio"}],
+  "recognizer": {"closed_margn": 1,
+                 "lm_left_out": "long"}
+})");
+  EXPECT_TRUE(has(p, 4, "unknown recognizer option 'closed_margn'")) << dump(p);
+  EXPECT_TRUE(has(p, 4, "lm_anchor_rank")) << dump(p);  // the known names are listed
+  EXPECT_TRUE(has(p, 5, "must be a number")) << dump(p);
+  EXPECT_TRUE(has(problems_of(R"({"format": "dubravka-kiosk", "version": 1, "microphones": [{"area": "left"}], "recognizer": 3})"), 1, "must be an object"));
+}
+
 TEST(KioskConfig, SyntaxErrorsGiveLineAndColumn) {
   const auto p = problems_of("{\n  \"format\": \"dubravka-kiosk\",\n  \"version\": 1\n  \"cameras\": []\n}\n");
   ASSERT_EQ(p.size(), 1u);

@@ -96,6 +96,9 @@ struct RecognizerOptions {
   bool non_speech_test_always = false;    // and one with fewer voiced frames (70-400 Hz pitch) of its loud ones
 
   bool dither = true;                   // one bit of fixed-seed noise against digital silence
+  // ... or, when above 0, fixed-seed noise of this standard deviation (sample units) added before
+  // decoding: a clean synthetic voice has spectral holes whose log energies dominate its cepstrum.
+  double noise_floor = 0;
   bool unbounded_pass = false;          // also try the grammar with its repetitions unbounded
   bool open_decode = false;             // decode rejected speech with the en-us language model for the log
   bool try_every_pass = false;          // evaluation: score every pass even after one accepted (Decoded::attempts)

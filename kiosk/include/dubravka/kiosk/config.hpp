@@ -1,7 +1,8 @@
 #pragma once
 // The kiosk's configuration file (`dubravka run --config kiosk.json`, config/kiosk.example.json):
 // cameras and their user areas, microphones by device name and channel, the loudspeaker, the screen,
-// the character, voice and script, the log folder, the recording policy and the health interval.
+// the character, voice and script, the log folder, the recording policy, the health interval and the
+// recognizer's thresholds.
 // Every field is checked and every problem named with the file, the line and the reason; a field the
 // kiosk does not know is refused (a misspelt key would otherwise be silently ignored for months).
 // Devices are named by what stays the same across reboots (a /dev/v4l/by-id link, a sound card's
@@ -11,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "dubravka/asr/recognizer.hpp"
 #include "dubravka/core/diagnostic.hpp"
 #include "dubravka/core/session.hpp"
 
@@ -56,6 +58,11 @@ struct KioskConfig {
   std::filesystem::path record_folder;
   double record_max_minutes = 60;  // one recording's length at most
   double health_interval_s = 5;    // a health message this often
+  // "recognizer": {"NAME": number, ...}: asr::set_recognizer_option's names (asr/README.md), for a
+  // kiosk tuned to its room; a name not given keeps the recognizer's default. `recognizer_settings`
+  // lists those given, as NAME=VALUE, in the file's order.
+  asr::RecognizerOptions recognizer;
+  std::vector<std::string> recognizer_settings;
 };
 
 // Parses configuration text; `file` names it in problems and anchors relative paths (its folder).

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "dubravka/asr/recognizer.hpp"
 #include "dubravka/core/bus.hpp"
 #include "dubravka/core/clock.hpp"
 #include "dubravka/core/session.hpp"
@@ -21,6 +22,7 @@ struct KioskInputOptions {
   // Replays: frames and utterances are processed on the replaying thread, so every run of a session
   // gives the same messages at the same session times. Live: queued perception, ASR on worker threads.
   bool deterministic = true;
+  asr::RecognizerOptions recognizer;  // the thresholds (a configuration's "recognizer"); the defaults
 };
 
 struct KioskInputStats {
