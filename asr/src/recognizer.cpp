@@ -303,6 +303,19 @@ void Recognizer::set_grammar(const RecognitionGrammar& grammar) {
   take_errors();
 }
 
+namespace {
+
+// The deviation of the noise that brings the utterance's quiet 10 ms blocks up to `noise_floor_db`
+// under its loud ones (none when the room's own noise is already there), else `noise_floor`.
+double noise_to_add(const std::vector<double>& block_db, const RecognizerOptions& o) {
+  if (o.noise_floor_db <= 0) return o.noise_floor;
+  const double target = std::pow(10.0, (nth_loudest(block_db, 0.05) - o.noise_floor_db) / 10.0);
+  const double present = std::pow(10.0, nth_loudest(block_db, 0.9) / 10.0);
+  return target > present ? 32768.0 * std::sqrt(target - present) : 0.0;
+}
+
+}  // namespace
+
 Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
   auto& d = *impl_;
   Decoded out;
@@ -337,7 +350,7 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
   }
   std::vector<std::int16_t> dither_buffer;
   if (d.options.dither) {
-    dither_buffer = dithered(samples, d.options.noise_floor);
+    dither_buffer = dithered(samples, noise_to_add(block_db, d.options));
     samples = dither_buffer;
   }
   // The phone loop first: it computes every senone's score, which the grammar passes then read.

@@ -181,3 +181,24 @@ TEST(OpenVocabulary, TheLanguageModelsOtherReadingsGoOnAsAlternatives) {
   for (auto& x : alts) EXPECT_NE(x, a[0].text);
   EXPECT_TRUE(b[0].alternatives.empty());
 }
+
+// espeak-ng's clean audio in digital silence (as `eval-dialogue --spoken` and a noise-suppressing
+// microphone give it) has spectral bands with no energy at all, whose log energies dominated the
+// cepstrum: the acoustic model heard a second of "tell me about the cable car" as silence. The
+// recognizer brings such audio up to a noise floor under its loud blocks (noise_floor_db) first.
+TEST(OpenVocabulary, CleanSynthesizedSpeechIsHeardOverTheRecognizersOwnNoiseFloor) {
+  RecognizerOptions without;
+  without.noise_floor_db = 0;
+  Listener with_floor, clean({}, without);
+  with_floor.set_grammar(kiosk::state_recognition(kScript, "Tour"));
+  clean.set_grammar(kiosk::state_recognition(kScript, "Tour"));
+  int heard_with = 0, heard_without = 0;
+  for (const std::string q : {"tell me about the cable car", "how long is the cable car ride", "when was the fountain built"}) {
+    const Samples audio = pad(trim(speak(q, {"en-us", 175, 50})), 0.5, 0.5);
+    const auto w = words(heard(with_floor, audio)), c = words(heard(clean, audio));
+    heard_with += w.count("cable") || w.count("fountain");
+    heard_without += c.count("cable") || c.count("fountain");
+  }
+  EXPECT_GE(heard_with, 2);
+  EXPECT_LE(heard_without, 1);
+}

@@ -99,6 +99,7 @@ TEST(KioskConfig, TheRecognizerThresholdsAreSetByNameAndCheckedWithTheirLine) {
   EXPECT_FALSE(example.recognizer_settings.empty());
   EXPECT_EQ(example.recognizer.lm_max_speech_left_out, defaults.lm_max_speech_left_out);
   EXPECT_EQ(example.recognizer.lm_anchor_rank, defaults.lm_anchor_rank);
+  EXPECT_EQ(example.recognizer.noise_floor_db, defaults.noise_floor_db);
   const std::string text = R"({
   "format": "dubravka-kiosk", "version": 1,
   "microphones": [{"area": "left", "device": "USB Audio"}],
