@@ -305,6 +305,10 @@ void Recognizer::set_grammar(const RecognitionGrammar& grammar) {
 
 namespace {
 
+// Per frame, over the whole utterance: a fixed sentence fitting this much worse than the language
+// model's reading is refused (see decode).
+constexpr double kClearlyBetterReading = 15.0;
+
 // The deviation of the noise that brings the utterance's quiet 10 ms blocks up to `noise_floor_db`
 // under its loud ones (none when the room's own noise is already there), else `noise_floor`.
 double noise_to_add(const std::vector<double>& block_db, const RecognizerOptions& o) {
@@ -471,6 +475,14 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
       else if (d.anchors.count(word)) adds_topic = true;
     }
     if (at == mine.size() && !adds_topic) continue;
+    // Whatever the words' counts: a sentence that fits clearly worse than the language model's reading
+    // is not what was said ("when was the cathedral built" for "when was lovrijenac built", "pardon"
+    // for "hi there"). Author half, en-us: the right sentences were within 7.6 of the reading, the
+    // wrong ones 21.5-23.2 over it.
+    if (lm_pass->score.whole_llr + kClearlyBetterReading < x.score.whole_llr) {
+      x.accept = false;
+      continue;
+    }
     const double extra = lm_pass->accept ? d.options.closed_extra_words : d.options.rejected_extra_words;
     if (static_cast<double>(lm_pass->score.words.size()) < static_cast<double>(x.score.words.size()) + extra) continue;
     if (!lm_pass->accept && !d.options.refuse_for_rejected_lm) continue;  // only for words it would hear
