@@ -475,11 +475,12 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
       else if (d.anchors.count(word)) adds_topic = true;
     }
     if (at == mine.size() && !adds_topic) continue;
-    // Whatever the words' counts: a sentence that fits clearly worse than the language model's reading
-    // is not what was said ("when was the cathedral built" for "when was lovrijenac built", "pardon"
-    // for "hi there"). Author half, en-us: the right sentences were within 7.6 of the reading, the
-    // wrong ones 21.5-23.2 over it.
-    if (lm_pass->score.whole_llr + kClearlyBetterReading < x.score.whole_llr) {
+    // Whatever the words' counts: a sentence that fits clearly worse than a language-model reading in
+    // other words is not what was said ("when was the cathedral built" for "when was lovrijenac built",
+    // "pardon" for "hi there"). Author half, en-us: the right sentences were within 7.6 of the reading,
+    // the wrong ones 21.5-23.2 over it. Not when the reading holds the sentence and more ("i have to
+    // go goodbye"): leaving_one_then_other's "I have to go" was refused so, her goodbye 0.4 s late.
+    if (at < mine.size() && lm_pass->score.whole_llr + kClearlyBetterReading < x.score.whole_llr) {
       x.accept = false;
       continue;
     }
