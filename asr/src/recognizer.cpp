@@ -308,11 +308,17 @@ namespace {
 // Per frame, over the whole utterance: a fixed sentence fitting this much worse than the language
 // model's reading is refused (see decode).
 constexpr double kClearlyBetterReading = 15.0;
+// Quiet blocks under this (dBFS) are digital silence, not a room: only then is a noise floor added.
+constexpr double kDigitalSilenceDb = -70.0;
 
 // The deviation of the noise that brings the utterance's quiet 10 ms blocks up to `noise_floor_db`
 // under its loud ones (none when the room's own noise is already there), else `noise_floor`.
 double noise_to_add(const std::vector<double>& block_db, const RecognizerOptions& o) {
   if (o.noise_floor_db <= 0) return o.noise_floor;
+  // Only audio with near-digital silence in it (a synthetic voice, a noise-suppressing microphone): a
+  // room's noise is already there, and more of it cost question_repeat's "How long does it take to
+  // walk around the walls?" (heard "how long does it the that what can right the walls").
+  if (nth_loudest(block_db, 0.9) > kDigitalSilenceDb) return 0.0;
   const double target = std::pow(10.0, (nth_loudest(block_db, 0.05) - o.noise_floor_db) / 10.0);
   const double present = std::pow(10.0, nth_loudest(block_db, 0.9) / 10.0);
   return target > present ? 32768.0 * std::sqrt(target - present) : 0.0;
