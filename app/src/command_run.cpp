@@ -184,7 +184,7 @@ int run_live(const RunArgs& args, const kiosk::KioskConfig& config) {
   }
   KioskInputOptions input_options;
   input_options.deterministic = false;
-  input_options.recognizer = config.recognizer;
+  input_options.recognizer_settings = config.recognizer_settings;
   std::unique_ptr<KioskInputs> inputs;
   std::unique_ptr<Kiosk> kiosk;
   try {

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "dubravka/asr/recognizer.hpp"
 #include "dubravka/core/json_locate.hpp"
 #include "dubravka/core/paths.hpp"
 
@@ -219,7 +220,8 @@ void parse_recognizer(Reader& r, const json& j, const Path& at, KioskConfig& c) 
     setting.precision(17);
     setting << name << "=" << value.get<double>();
     try {
-      asr::set_recognizer_option(c.recognizer, setting.str());
+      asr::RecognizerOptions checked;
+      asr::set_recognizer_option(checked, setting.str());
       c.recognizer_settings.push_back(name + "=" + value.dump());
     } catch (const std::invalid_argument&) {
       std::string names;

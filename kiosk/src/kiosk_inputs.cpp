@@ -111,7 +111,7 @@ KioskInputs::KioskInputs(Bus& bus, Clock& clock, const std::vector<CameraSpec>& 
   if (options.asr && !microphones.empty()) {
     asr::AsrOptions asr_options;
     asr_options.decode_inline = options.deterministic;
-    asr_options.recognizer = options.recognizer;
+    for (const std::string& s : options.recognizer_settings) asr::set_recognizer_option(asr_options.recognizer, s);
     stages_->asr = std::make_unique<asr::AsrPipeline>(bus, clock, asr_options);
     for (const MicrophoneSpec& mic : microphones) stages_->asr->add_microphone(mic.id, mic.area);
   }

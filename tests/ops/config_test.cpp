@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "cli_support.hpp"
+#include "dubravka/asr/recognizer.hpp"
 #include "dubravka/kiosk/config.hpp"
 #include "ops_support.hpp"
 
@@ -94,21 +95,27 @@ TEST(KioskConfig, EveryBadFieldIsNamedWithItsLineAndAllAreListed) {
 // options the kiosk's ASR is built with, the rest keep the recognizer's defaults, and an unknown name
 // or a value that is not a number is named with its line.
 TEST(KioskConfig, TheRecognizerThresholdsAreSetByNameAndCheckedWithTheirLine) {
-  const KioskConfig example = load_kiosk_config(kConfig / "kiosk.example.json");
-  const asr::RecognizerOptions defaults;
-  EXPECT_FALSE(example.recognizer_settings.empty());
-  EXPECT_EQ(example.recognizer.lm_max_speech_left_out, defaults.lm_max_speech_left_out);
-  EXPECT_EQ(example.recognizer.lm_anchor_rank, defaults.lm_anchor_rank);
-  EXPECT_EQ(example.recognizer.noise_floor_db, defaults.noise_floor_db);
+  const auto options = [](const KioskConfig& c) {
+    asr::RecognizerOptions o;
+    for (const auto& s : c.recognizer_settings) asr::set_recognizer_option(o, s);
+    return o;
+  };
+  const KioskConfig example_config = load_kiosk_config(kConfig / "kiosk.example.json");
+  const asr::RecognizerOptions defaults, example = options(example_config);
+  EXPECT_FALSE(example_config.recognizer_settings.empty());
+  EXPECT_EQ(example.lm_max_speech_left_out, defaults.lm_max_speech_left_out);
+  EXPECT_EQ(example.lm_anchor_rank, defaults.lm_anchor_rank);
+  EXPECT_EQ(example.noise_floor_db, defaults.noise_floor_db);
   const std::string text = R"({
   "format": "dubravka-kiosk", "version": 1,
   "microphones": [{"area": "left", "device": "USB Audio"}],
   "recognizer": {"closed_margin": -9, "lm_left_out": 0.5}
 })";
   const KioskConfig c = parse_kiosk_config(text, "/etc/dubravka/kiosk.json");
-  EXPECT_EQ(c.recognizer.closed_margin, -9);
-  EXPECT_EQ(c.recognizer.lm_max_speech_left_out, 0.5);
-  EXPECT_EQ(c.recognizer.max_utterance_llr, defaults.max_utterance_llr);
+  const asr::RecognizerOptions o = options(c);
+  EXPECT_EQ(o.closed_margin, -9);
+  EXPECT_EQ(o.lm_max_speech_left_out, 0.5);
+  EXPECT_EQ(o.max_utterance_llr, defaults.max_utterance_llr);
   EXPECT_EQ(c.recognizer_settings, (std::vector<std::string>{"closed_margin=-9", "lm_left_out=0.5"}));
   EXPECT_NE(describe(c).find("recognizer: closed_margin=-9, lm_left_out=0.5"), std::string::npos) << describe(c);
   const auto p = problems_of(R"({

@@ -102,7 +102,7 @@ struct RecognizerOptions {
   // Above 0, instead: noise that brings the utterance's quiet blocks up to this many dB under its
   // loud ones, what a room's noise already does (none is added then). Chosen on the author half,
   // en-us (eval-dialogue --spoken, clean audio): off 62.5 / 30.4 / 7.1 %, 30 dB 83.3 / 11.3 / 5.4 %
-  // (appropriate / clarification / wrong; asr/README.md).
+  // (appropriate / clarification / wrong; asr/README.md). Only under near-digital silence (-70 dBFS).
   double noise_floor_db = 30;
   bool unbounded_pass = false;          // also try the grammar with its repetitions unbounded
   bool open_decode = false;             // decode rejected speech with the en-us language model for the log

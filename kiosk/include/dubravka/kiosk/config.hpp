@@ -12,7 +12,6 @@
 #include <string_view>
 #include <vector>
 
-#include "dubravka/asr/recognizer.hpp"
 #include "dubravka/core/diagnostic.hpp"
 #include "dubravka/core/session.hpp"
 
@@ -59,9 +58,8 @@ struct KioskConfig {
   double record_max_minutes = 60;  // one recording's length at most
   double health_interval_s = 5;    // a health message this often
   // "recognizer": {"NAME": number, ...}: asr::set_recognizer_option's names (asr/README.md), for a
-  // kiosk tuned to its room; a name not given keeps the recognizer's default. `recognizer_settings`
-  // lists those given, as NAME=VALUE, in the file's order.
-  asr::RecognizerOptions recognizer;
+  // kiosk tuned to its room, checked when the file is read; as NAME=VALUE in the file's order. A name
+  // not given keeps the recognizer's default.
   std::vector<std::string> recognizer_settings;
 };
 

@@ -8,7 +8,6 @@
 #include <string>
 #include <vector>
 
-#include "dubravka/asr/recognizer.hpp"
 #include "dubravka/core/bus.hpp"
 #include "dubravka/core/clock.hpp"
 #include "dubravka/core/session.hpp"
@@ -22,7 +21,8 @@ struct KioskInputOptions {
   // Replays: frames and utterances are processed on the replaying thread, so every run of a session
   // gives the same messages at the same session times. Live: queued perception, ASR on worker threads.
   bool deterministic = true;
-  asr::RecognizerOptions recognizer;  // the thresholds (a configuration's "recognizer"); the defaults
+  // The recognizer's thresholds as NAME=VALUE (a configuration's "recognizer"); none: the defaults.
+  std::vector<std::string> recognizer_settings;
 };
 
 struct KioskInputStats {
