@@ -135,5 +135,7 @@ TEST(RecognizerOptions, AreSetByNameAndBadItemsAreRefused) {
   EXPECT_DOUBLE_EQ(o.closed_margin, -9.0);
   set_recognizer_option(o, "lm_alternatives=3");  // the N-best readings, off by default
   EXPECT_DOUBLE_EQ(o.lm_alternatives, 3.0);
-  EXPECT_EQ(recognizer_option_names().size(), 24u);
+  set_recognizer_option(o, "noise_floor_db=0");  // the floor under digital silence, on by default
+  EXPECT_DOUBLE_EQ(o.noise_floor_db, 0.0);
+  EXPECT_EQ(recognizer_option_names().size(), 26u);
 }

@@ -251,6 +251,9 @@ TEST(Recognizer, ASentenceHeardAsAShortPhraseAndNoiseIsRejected) {
   const Samples photo = speak("let us take a photograph together", tour_voices()[0]);
   RecognizerOptions without_rule;
   without_rule.max_speech_left_out = 1e9;
+  // This clean audio is heard better over the recognizer's noise floor, which then rejects both without
+  // the rule too; the rule is shown on the audio as it was decoded before the floor.
+  without_rule.noise_floor_db = 0;
   Recognizer lenient(without_rule);
   lenient.set_grammar(grammar("Tour", tour_grammar()));
   EXPECT_TRUE(recognize(lenient, children).has_value());  // what the rule is there for
