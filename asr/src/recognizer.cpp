@@ -303,6 +303,29 @@ void Recognizer::set_grammar(const RecognitionGrammar& grammar) {
   take_errors();
 }
 
+namespace {
+
+// Per frame, over the whole utterance: a fixed sentence fitting this much worse than the language
+// model's reading is refused (see decode).
+constexpr double kClearlyBetterReading = 15.0;
+// Quiet blocks under this (dBFS) are digital silence, not a room: only then is a noise floor added.
+constexpr double kDigitalSilenceDb = -70.0;
+
+// The deviation of the noise that brings the utterance's quiet 10 ms blocks up to `noise_floor_db`
+// under its loud ones (none when the room's own noise is already there), else `noise_floor`.
+double noise_to_add(const std::vector<double>& block_db, const RecognizerOptions& o) {
+  if (o.noise_floor_db <= 0) return o.noise_floor;
+  // Only audio with near-digital silence in it (a synthetic voice, a noise-suppressing microphone): a
+  // room's noise is already there, and more of it cost question_repeat's "How long does it take to
+  // walk around the walls?" (heard "how long does it the that what can right the walls").
+  if (nth_loudest(block_db, 0.9) > kDigitalSilenceDb) return 0.0;
+  const double target = std::pow(10.0, (nth_loudest(block_db, 0.05) - o.noise_floor_db) / 10.0);
+  const double present = std::pow(10.0, nth_loudest(block_db, 0.9) / 10.0);
+  return target > present ? 32768.0 * std::sqrt(target - present) : 0.0;
+}
+
+}  // namespace
+
 Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
   auto& d = *impl_;
   Decoded out;
@@ -337,7 +360,7 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
   }
   std::vector<std::int16_t> dither_buffer;
   if (d.options.dither) {
-    dither_buffer = dithered(samples);
+    dither_buffer = dithered(samples, noise_to_add(block_db, d.options));
     samples = dither_buffer;
   }
   // The phone loop first: it computes every senone's score, which the grammar passes then read.
@@ -458,6 +481,15 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
       else if (d.anchors.count(word)) adds_topic = true;
     }
     if (at == mine.size() && !adds_topic) continue;
+    // Whatever the words' counts: a sentence that fits clearly worse than a language-model reading in
+    // other words is not what was said ("when was the cathedral built" for "when was lovrijenac built",
+    // "pardon" for "hi there"). Author half, en-us: the right sentences were within 7.6 of the reading,
+    // the wrong ones 21.5-23.2 over it. Not when the reading holds the sentence and more ("i have to
+    // go goodbye"): leaving_one_then_other's "I have to go" was refused so, her goodbye 0.4 s late.
+    if (at < mine.size() && lm_pass->score.whole_llr + kClearlyBetterReading < x.score.whole_llr) {
+      x.accept = false;
+      continue;
+    }
     const double extra = lm_pass->accept ? d.options.closed_extra_words : d.options.rejected_extra_words;
     if (static_cast<double>(lm_pass->score.words.size()) < static_cast<double>(x.score.words.size()) + extra) continue;
     if (!lm_pass->accept && !d.options.refuse_for_rejected_lm) continue;  // only for words it would hear

@@ -21,6 +21,8 @@ struct KioskInputOptions {
   // Replays: frames and utterances are processed on the replaying thread, so every run of a session
   // gives the same messages at the same session times. Live: queued perception, ASR on worker threads.
   bool deterministic = true;
+  // The recognizer's thresholds as NAME=VALUE (a configuration's "recognizer"); none: the defaults.
+  std::vector<std::string> recognizer_settings;
 };
 
 struct KioskInputStats {
