@@ -68,6 +68,7 @@ int run_live_inputs(const ComponentOptions& o) {
     devices = std::make_unique<LiveDevices>(config, *link, clock);
     kiosk::KioskInputOptions io;
     io.deterministic = false;
+    io.recognizer_settings = config.recognizer_settings;  // the configuration's thresholds, as `run` takes them
     io.perception = o.name != "asr";
     io.asr = o.name != "perception";
     io.faces = !o.no_faces;
@@ -102,7 +103,10 @@ int run_live_inputs(const ComponentOptions& o) {
   devices->start();
   link->send_control("started", {{"start_ns", to_ns(clock.now())}});  // the transcript's times count from here
   std::cerr << who << ": live with " << devices->cameras().size() << " camera(s) and " << devices->microphones().size()
-            << " microphone(s)\n";
+            << " microphone(s)";
+  for (std::size_t i = 0; i < config.recognizer_settings.size(); ++i)
+    std::cerr << (i ? ", " : "; recognizer: ") << config.recognizer_settings[i];
+  std::cerr << "\n";
   while (!g_component_stop && (o.seconds <= 0 || clock.now() - start < from_seconds(o.seconds))) {
     health.heartbeat();
     clock.sleep_until(std::min(clock.now() + std::chrono::milliseconds(100), start + from_seconds(o.seconds > 0 ? o.seconds : 1e9)));
