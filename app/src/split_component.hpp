@@ -53,6 +53,9 @@ int run_render_component(const ComponentOptions& options);  // split_render.cpp
 int run_live_inputs(const ComponentOptions& options);  // split_live.cpp
 int run_live_stage(const ComponentOptions& options);   // split_live.cpp
 
+// The dialogue's or the realizer's stage options from the component's (script, voice, timing, poses).
+kiosk::KioskOptions stage_options(const ComponentOptions& options, bool is_dialogue);
+
 // The dialogue's or the realizer's stages on `bus`; null after printing why they cannot be built
 // (a script's problems with file:line, or the reason) prefixed by `who`.
 std::unique_ptr<kiosk::Kiosk> build_stage_or_say(Bus& bus, Clock& clock, const kiosk::KioskOptions& options, const std::string& who);

@@ -150,7 +150,7 @@ int run_live_stage(const ComponentOptions& o) {
     if (c.what == "started" && is_source_role(c.from)) roster.started = from_ns(c.detail.value("start_ns", std::int64_t{0}));
     if (c.what == "end" && (is_dialogue ? is_source_role(c.from) : c.from == "dialogue")) roster.ended = true;
   }));
-  kiosk::KioskOptions ko;
+  kiosk::KioskOptions ko = stage_options(o, is_dialogue);
   if (is_dialogue) {
     // Restarted mid-run, the dialogue goes on from the state it saved (retained dialogue.state) rather
     // than greeting the visitors again; the inputs' hello names the run it must come from.
@@ -174,12 +174,6 @@ int run_live_stage(const ComponentOptions& o) {
       std::cerr << who << ": the dialogue state on the broker is from another run (" << roster.found->run << "): not used\n";
     }
   }
-  ko.script = o.script.empty() ? project_dir() / "scripts/dubrovnik.aiml" : std::filesystem::path(o.script);
-  ko.voice = o.voice;
-  ko.timing = o.timing;
-  ko.dialogue = is_dialogue;
-  ko.realizer = !is_dialogue;
-  ko.pose_fps = is_dialogue ? 0 : 25;
   ko.play_audio = !is_dialogue && !o.no_audio;
   ko.audio_device = o.audio_device;
   ko.keep_lines = 100;

@@ -23,15 +23,10 @@ namespace dubravka::app {
 
 int run_live_split(const LiveSplitArgs& args) {
   const std::string who = "dubravka run --split";
-  SplitBus split;
-  try {
-    split = open_split_bus(args.bus, "kiosk", "run-" + std::to_string(::getpid()));
-  } catch (const std::exception& e) {
-    std::cerr << who << ": " << e.what() << "\n";
-    return 2;
-  }
-  const std::string& url = split.url;
-  std::unique_ptr<mqtt::MqttBus>& bus = split.bus;
+  std::optional<SplitBus> split = open_split_bus_or_say(args.bus, "kiosk", "run-" + std::to_string(::getpid()), who);
+  if (!split) return 2;
+  const std::string& url = split->url;
+  std::unique_ptr<mqtt::MqttBus>& bus = split->bus;
   std::unique_ptr<EventLogWriter> log;
   if (!args.log.empty()) {
     try {

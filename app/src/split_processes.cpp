@@ -6,6 +6,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <stdexcept>
 
@@ -184,6 +185,16 @@ SplitBus open_split_bus(const std::string& bus, const std::string& private_kiosk
   options.client_id = "dubravka-" + options.kiosk + "-" + role;
   out.bus = std::make_unique<mqtt::MqttBus>(std::move(options), mqtt::split_registry());
   return out;
+}
+
+std::optional<SplitBus> open_split_bus_or_say(const std::string& bus, const std::string& private_kiosk,
+                                             const std::string& role, const std::string& who) {
+  try {
+    return open_split_bus(bus, private_kiosk, role);
+  } catch (const std::exception& e) {
+    std::cerr << who << ": " << e.what() << "\n";
+    return std::nullopt;
+  }
 }
 
 void SplitEnds::watch(Bus& bus) {

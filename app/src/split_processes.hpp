@@ -11,6 +11,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -93,6 +94,9 @@ struct SplitBus {
   std::unique_ptr<mqtt::MqttBus> bus;
 };
 SplitBus open_split_bus(const std::string& bus, const std::string& private_kiosk, const std::string& role);
+// The same, or nullopt after printing "<who>: <reason>".
+std::optional<SplitBus> open_split_bus_or_say(const std::string& bus, const std::string& private_kiosk,
+                                             const std::string& role, const std::string& who);
 
 // The components' "end" controls (split.control) as the supervising process hears them, by component.
 struct SplitEnds {

@@ -46,15 +46,10 @@ int run_replay_split(const ReplayArgs& args) {
     std::cerr << "dubravka replay: --check: session " << session.name << " has no expected.json\n";
     return 2;
   }
-  SplitBus split;
-  try {
-    split = open_split_bus(args.bus, "split-" + std::to_string(::getpid()), "replay");
-  } catch (const std::exception& e) {
-    std::cerr << who << ": " << e.what() << "\n";
-    return 2;
-  }
-  const std::string& url = split.url;
-  std::unique_ptr<mqtt::MqttBus>& bus = split.bus;
+  std::optional<SplitBus> split = open_split_bus_or_say(args.bus, "split-" + std::to_string(::getpid()), "replay", who);
+  if (!split) return 2;
+  const std::string& url = split->url;
+  std::unique_ptr<mqtt::MqttBus>& bus = split->bus;
   std::unique_ptr<EventLogWriter> log;
   if (!args.log.empty()) {
     log = std::make_unique<EventLogWriter>(args.log == "-" ? "/dev/stdout" : args.log);

@@ -218,13 +218,7 @@ int run_stage_component(const ComponentOptions& o) {
     if (g_component_stop) return 0;
     clock.set(from_ns(*st.start_ns));
   }
-  kiosk::KioskOptions ko;
-  ko.script = o.script.empty() ? project_dir() / "scripts/dubrovnik.aiml" : std::filesystem::path(o.script);
-  ko.voice = o.voice;
-  ko.timing = o.timing;
-  ko.dialogue = is_dialogue;
-  ko.realizer = !is_dialogue;
-  ko.pose_fps = is_dialogue ? 0 : 25;
+  kiosk::KioskOptions ko = stage_options(o, is_dialogue);
   if (is_dialogue) {
     std::lock_guard lock(st.mutex);
     resume_from_saved(st, ko, who);
@@ -241,6 +235,17 @@ int run_stage_component(const ComponentOptions& o) {
   link->close(subs, std::cerr, who);
   say_stage_done(*kiosk, is_dialogue, who);
   return 0;
+}
+
+kiosk::KioskOptions stage_options(const ComponentOptions& o, bool is_dialogue) {
+  kiosk::KioskOptions ko;
+  ko.script = o.script.empty() ? project_dir() / "scripts/dubrovnik.aiml" : std::filesystem::path(o.script);
+  ko.voice = o.voice;
+  ko.timing = o.timing;
+  ko.dialogue = is_dialogue;
+  ko.realizer = !is_dialogue;
+  ko.pose_fps = is_dialogue ? 0 : 25;
+  return ko;
 }
 
 nlohmann::json stage_end_detail(kiosk::Kiosk& kiosk, bool is_dialogue, SplitLink& link) {
