@@ -2,20 +2,14 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <sstream>
+
+#include <fmt/format.h>
 
 #include "session_seen.hpp"
 
 namespace dubravka::kiosk {
 namespace {
 
-std::string fixed(double v, int digits = 2) {
-  std::ostringstream out;
-  out.setf(std::ios::fixed);
-  out.precision(digits);
-  out << v;
-  return out.str();
-}
 
 std::string percent(double share) { return std::to_string(static_cast<int>(std::lround(share * 100))) + " %"; }
 
@@ -28,7 +22,7 @@ std::optional<double> number(const Expectation& e, const char* key, std::optiona
     return fallback;
   }
   if (!it->is_number() || it->get<double>() < lo || it->get<double>() > hi) {
-    error = std::string("\"") + key + "\" must be a number in [" + fixed(lo, 1) + ", " + fixed(hi, 1) + "], not " + it->dump();
+    error = fmt::format("\"{}\" must be a number in [{:.1f}, {:.1f}], not {}", key, lo, hi, it->dump());
     return std::nullopt;
   }
   return it->get<double>();
@@ -51,7 +45,7 @@ void utterance(const SessionCheck::Seen& s, const Expectation& e, CheckResult& r
 void no_utterance(const SessionCheck::Seen& s, const Expectation& e, CheckResult& r) {
   std::string said;
   for (const auto& line : s.said)
-    if (in_window(e, line.t)) said += (said.empty() ? "" : "; ") + fixed(line.t) + " s to " + line.u.addressee + ": '" + line.u.text.substr(0, 40) + "'";
+    if (in_window(e, line.t)) said += fmt::format("{}{:.2f} s to {}: '{}'", said.empty() ? "" : "; ", line.t, line.u.addressee, line.u.text.substr(0, 40));
   r.met = said.empty();
   if (!r.met) r.detail = "said " + said;
 }
@@ -115,7 +109,7 @@ void locomotion(const SessionCheck::Seen& s, const Expectation& e, CheckResult& 
     }
     const double approach = reference && closest ? *reference - *closest : 0.0;
     r.met = approach >= kMinApproach;
-    if (!r.met) r.detail = "she came " + fixed(approach) + " m closer to " + toward + " (at least " + fixed(kMinApproach, 1) + " m wanted, from the pose stream)";
+    if (!r.met) r.detail = fmt::format("she came {:.2f} m closer to {} (at least {:.1f} m wanted, from the pose stream)", approach, toward, kMinApproach);
     return;
   }
   // No pose stream: the realizer's start feedback of a locomotion behaviour that goes that way.
@@ -157,17 +151,17 @@ void answer_latency(const SessionCheck::Seen& s, const Expectation& e, CheckResu
     if (i + 1 < ends.size() && (next == starts.end() || *next >= ends[i + 1])) continue;  // the turn goes on
     if (next == starts.end()) {
       answered = false;
-      worst = "no line after the visitor's speech ending at " + fixed(ends[i]) + " s";
+      worst = fmt::format("no line after the visitor's speech ending at {:.2f} s", ends[i]);
       break;
     }
     const double latency = *next - ends[i];
     if (latency > worst_latency) {
       worst_latency = latency;
-      worst = fixed(latency) + " s from the speech end at " + fixed(ends[i]) + " s to the line at " + fixed(*next) + " s";
+      worst = fmt::format("{:.2f} s from the speech end at {:.2f} s to the line at {:.2f} s", latency, ends[i], *next);
     }
   }
   r.met = answered && worst_latency <= *max_s;
-  if (!r.met) r.detail = answered ? worst + " (at most " + fixed(*max_s) + " s wanted)" : worst;
+  if (!r.met) r.detail = answered ? fmt::format("{} (at most {:.2f} s wanted)", worst, *max_s) : worst;
 }
 
 }  // namespace

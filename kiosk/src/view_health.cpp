@@ -2,30 +2,20 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
+
+#include <fmt/format.h>
 
 namespace dubravka::kiosk {
-namespace {
-
-std::string fixed(double v, int decimals) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(decimals);
-  s << v;
-  return s.str();
-}
-
-}  // namespace
 
 std::vector<std::string> health_lines(const Health& h) {
   std::vector<std::string> lines;
-  for (const CameraHealth& c : h.cameras) lines.push_back("camera " + c.id + ": " + fixed(c.fps, 1) + " fps, " + c.state);
+  for (const CameraHealth& c : h.cameras) lines.push_back(fmt::format("camera {}: {:.1f} fps, {}", c.id, c.fps, c.state));
   for (const MicrophoneHealth& m : h.microphones)
-    lines.push_back("mic " + m.id + ": " + fixed(m.level_db, 0) + " dB, " + m.state);
+    lines.push_back(fmt::format("mic {}: {:.0f} dB, {}", m.id, m.level_db, m.state));
   lines.push_back("recognizer: " + (h.recognizer.empty() ? std::string("-") : h.recognizer));
-  lines.push_back("realizer: " + std::to_string(h.realizer_queue) + " block(s), poses " + fixed(h.pose_fps, 1) + "/s");
-  if (h.render_fps > 0) lines.push_back("drawn: " + fixed(h.render_fps, 1) + " fps");
-  lines.push_back("memory: " + fixed(h.rss_mb, 0) + " MB");
+  lines.push_back(fmt::format("realizer: {} block(s), poses {:.1f}/s", h.realizer_queue, h.pose_fps));
+  if (h.render_fps > 0) lines.push_back(fmt::format("drawn: {:.1f} fps", h.render_fps));
+  lines.push_back(fmt::format("memory: {:.0f} MB", h.rss_mb));
   for (const std::string& s : h.stalled) lines.push_back("stalled: " + s);
   for (const std::string& f : h.faults) lines.push_back("fault: " + f);
   return lines;

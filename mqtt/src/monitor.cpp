@@ -7,6 +7,8 @@
 #include <mutex>
 #include <sstream>
 
+#include <fmt/format.h>
+
 #include "mqtt_bus_impl.hpp"
 
 namespace dubravka::mqtt {
@@ -148,18 +150,11 @@ std::uint64_t MqttMonitor::refused() const {
 
 namespace {
 
-std::string fixed(double v, int digits) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << v;
-  return s.str();
-}
 
 std::string age(std::int64_t then_ns, std::int64_t now_ns) {
   if (then_ns == 0) return "";
   const double s = static_cast<double>(now_ns - then_ns) / 1e9;
-  return s < 0 ? " [now]" : " [" + fixed(s, 0) + " s ago]";
+  return s < 0 ? " [now]" : " [" + fmt::format("{:.0f}", s) + " s ago]";
 }
 
 std::string users_line(const json& u) {
@@ -179,11 +174,11 @@ std::string health_line(const json& h) {
   if (h.is_null()) return "unknown (no kiosk.health yet)";
   std::string out;
   for (const json& c : h.value("cameras", json::array()))
-    out += "camera " + c.value("id", std::string()) + " " + fixed(c.value("fps", 0.0), 1) + " fps " + c.value("state", std::string()) + "; ";
+    out += fmt::format("camera {} {:.1f} fps {}; ", c.value("id", std::string()), c.value("fps", 0.0), c.value("state", std::string()));
   for (const json& m : h.value("microphones", json::array()))
-    out += "mic " + m.value("id", std::string()) + " " + fixed(m.value("level_db", -120.0), 1) + " dBFS " + m.value("state", std::string()) + "; ";
-  out += "recognizer " + h.value("recognizer", std::string("?")) + "; realizer queue " + std::to_string(h.value("realizer_queue", 0)) +
-         "; poses " + fixed(h.value("pose_fps", 0.0), 1) + "/s; " + fixed(h.value("rss_mb", 0.0), 1) + " MB";
+    out += fmt::format("mic {} {:.1f} dBFS {}; ", m.value("id", std::string()), m.value("level_db", -120.0), m.value("state", std::string()));
+  out += fmt::format("recognizer {}; realizer queue {}; poses {:.1f}/s; {:.1f} MB", h.value("recognizer", std::string("?")),
+                     h.value("realizer_queue", 0), h.value("pose_fps", 0.0), h.value("rss_mb", 0.0));
   return out;
 }
 
@@ -205,8 +200,8 @@ std::string monitor_text(const std::map<std::string, KioskState>& kiosks, std::i
     for (const auto& [from, c] : k.clocks) {
       const json peers = c.value("peers", json::object());
       for (const auto& [peer, e] : peers.items())
-        out << "  clock:  " << from << " -> " << peer << " " << (e.value("offset_ms", 0.0) >= 0 ? "+" : "")
-            << fixed(e.value("offset_ms", 0.0), 2) << " ms (round trip " << fixed(e.value("rtt_ms", 0.0), 2) << " ms)\n";
+        out << fmt::format("  clock:  {} -> {} {:+.2f} ms (round trip {:.2f} ms)\n", from, peer, e.value("offset_ms", 0.0),
+                           e.value("rtt_ms", 0.0));
     }
   }
   return out.str();
