@@ -70,7 +70,11 @@ void from_json(const nlohmann::json& j, RecognitionGrammar& g) {
 // The event log keeps the agent's audio as metadata only, as it does for microphone blocks.
 void to_json(nlohmann::json& j, const AgentAudio& a) {
   j = {{"sample_rate", a.sample_rate}, {"samples", a.samples.size()}};
+  if (a.from > 0) j["from"] = a.from;
 }
-void from_json(const nlohmann::json& j, AgentAudio& a) { a.sample_rate = j.value("sample_rate", 22050); }
+void from_json(const nlohmann::json& j, AgentAudio& a) {
+  a.sample_rate = j.value("sample_rate", 22050);
+  a.from = j.value("from", 0.0);
+}
 
 }  // namespace dubravka

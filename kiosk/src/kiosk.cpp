@@ -275,6 +275,7 @@ void Kiosk::tick() {
   if (stages_->next_script) stages_->swap_script_when_idle();
   if (stages_->adapter) stages_->adapter->poll();
   if (stages_->options.realizer) stages_->realizer.update();
+  if (stages_->player) stages_->player->send_echo();  // her voice to the echo reference as it plays
   if (stages_->poses) stages_->poses->advance();
   stages_->end_visit_when_idle();
 }

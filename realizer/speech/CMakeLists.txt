@@ -27,6 +27,7 @@ target_sources(dubravka_realizer PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/measure_process.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/lipsync.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/audio.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/echo_feed.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/recorded.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/speech_engine.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/mouth_channels.cpp)

@@ -159,7 +159,7 @@ TEST(Faults, TheTtsFailingOneUtteranceIsReportedAndTheNextLinesAreSpoken) {
   std::optional<TimePoint> failed_at, recovered_at;
   for (const auto& m : log) {
     if (m.type == Utterance::kType) lines.push_back(m.origin);
-    if (m.type == AgentAudio::kType) heard.push_back(m.origin);
+    if (const auto* a = m.get<AgentAudio>(); a && a->from == 0) heard.push_back(m.origin);  // a line's first piece
     if (const auto* f = m.get<RealizerFeedback>(); f && f->xml.find("SPEECH_FAILED") != std::string::npos) ++failures;
     if (const auto* f = m.get<Fault>(); f && f->stage == "speech") {
       if (f->active && !failed_at) failed_at = m.origin;

@@ -148,7 +148,10 @@ int SpokenSpeech::sample_rate() const {
 }
 
 SpeechPlayer::SpeechPlayer(Realizer& realizer, Options options, std::shared_ptr<SpeechCache> cache)
-    : realizer_(realizer), options_(std::move(options)), cache_(cache ? std::move(cache) : std::make_shared<SpeechCache>()) {
+    : realizer_(realizer),
+      options_(std::move(options)),
+      cache_(cache ? std::move(cache) : std::make_shared<SpeechCache>()),
+      echo_(options_.echo_ahead) {
   timeline_.sample_rate = Tts::instance().available() ? Tts::instance().sample_rate() : 22050;
   observer_ = realizer_.add_observer([this](const Feedback& f) { on_feedback(f); }, true);
 }
@@ -158,6 +161,7 @@ SpeechPlayer::~SpeechPlayer() { realizer_.remove_observer(observer_); }
 void SpeechPlayer::attach(Bus& bus, Clock& clock) {
   bus_ = &bus;
   clock_ = &clock;
+  echo_.attach(bus, clock);
 }
 
 void SpeechPlayer::on_feedback(const Feedback& f) {
@@ -214,11 +218,9 @@ void SpeechPlayer::start_speech(const std::string& block, const std::string& beh
   if (options_.mode == TimingMode::PredictedCorrected) realizer_.retime_speech(block, behaviour, s.times);
   const std::vector<std::int16_t>& samples = s.samples();
   if (output_) output_->play(samples.data(), samples.size());
-  if (bus_ && clock_ && !samples.empty()) {
-    AgentAudio audio;
-    audio.sample_rate = s.sample_rate();
-    audio.samples = samples;
-    bus_->publish(make_message(std::move(audio), "speech", clock_->now(), *clock_));
+  if (clock_ && !samples.empty()) {
+    echo_.play(block, std::make_shared<const std::vector<std::int16_t>>(samples), s.sample_rate(), 0, clock_->now(), global);
+    echo_.send();  // its first piece now (never inside the recognizer's handler: a start comes from update())
   }
   std::lock_guard lock(mutex_);
   keep_warnings(warnings);
@@ -249,6 +251,7 @@ void SpeechPlayer::cut_speech(const std::string& block, double global) {
     const double slack = options_.mode == TimingMode::Predicted ? 0.5 : 1e-3;
     if (global >= last.end() - slack) continue;
     s.cut = global;
+    echo_.stop(block, global);
     if (output_ && &s == &spoken_.back()) output_->stop();
     const double from = std::clamp(last.from + (global - last.at), last.from, last.to);
     mix(s, last, from, -1);
@@ -268,12 +271,13 @@ void SpeechPlayer::pause_speech(const std::string& block, double global) {
     mix(s, last, from, -1);
     last.to = from;
     s.paused = global;
+    echo_.stop(block, global);
   }
 }
 
-// ... and goes on from the sample where it stopped, now. The echo reference (output.audio.block) is
-// not sent again: this runs inside the recognizer's own result handler (his result -> the dialogue's
-// bmla:interrupt -> here), which takes the reference under the lock it holds (a deadlock).
+// ... and goes on from the sample where it stopped, now. The echo reference's rest is only noted here
+// and sent at the next tick: this runs inside the recognizer's own result handler (his result -> the
+// dialogue's bmla:interrupt -> here), which takes the reference under the lock it holds (a deadlock).
 void SpeechPlayer::resume_speech(const std::string& block, double global) {
   std::lock_guard lock(mutex_);
   for (SpokenSpeech& s : spoken_) {
@@ -285,6 +289,9 @@ void SpeechPlayer::resume_speech(const std::string& block, double global) {
     const std::vector<std::int16_t>& samples = s.samples();
     const auto first = std::min(samples.size(), static_cast<std::size_t>(from * s.sample_rate() + 0.5));
     if (output_ && first < samples.size()) output_->play(samples.data() + first, samples.size() - first);
+    if (clock_ && first < samples.size())
+      echo_.play(block, std::make_shared<const std::vector<std::int16_t>>(samples), s.sample_rate(), first,
+                 clock_->now() + from_seconds(s.pieces.back().at - global), s.pieces.back().at);
   }
 }
 

@@ -6,6 +6,8 @@
 #include <cmath>
 
 #include "dubravka/core/clock.hpp"
+#include "dubravka/core/local_bus.hpp"
+#include "dubravka/core/speech_messages.hpp"
 #include "dubravka/realizer/speech/speech_engine.hpp"
 
 namespace dubravka::realizer::speech {
@@ -32,21 +34,54 @@ struct PausedLine : ::testing::Test {
   std::unique_ptr<SpeechTiming> timing = make_speech_timing(TimingMode::Exact, Voice{}, cache);
   Realizer realizer{clock, *timing, from_zero()};
   SpeechPlayer player{realizer, {Voice{}, TimingMode::Exact, true}, cache};
+  // The echo reference as the recognizer gets it (output.audio.block, inline as it subscribes).
+  LocalBus bus;
+  struct Sent {
+    double at, to, from;  // session seconds its samples play over; s into the line
+  };
+  std::vector<Sent> echo;
+  Subscription echo_subscription;
 
+  void SetUp() override {
+    player.attach(bus, clock);
+    SubscribeOptions inline_options;
+    inline_options.delivery = Delivery::Inline;
+    echo_subscription = bus.subscribe(std::string(AgentAudio::kType), [this](const Message& m) {
+      const auto* a = m.get<AgentAudio>();
+      const double from = to_seconds(m.origin - TimePoint{});
+      echo.push_back({from, from + static_cast<double>(a->samples.size()) / a->sample_rate, a->from});
+    }, inline_options);
+  }
+  // The kiosk's tick: the realizer's update, then her voice due to the echo reference.
+  void tick() {
+    realizer.update();
+    player.send_echo();
+  }
   void run_until(double s) {
     while (auto next = realizer.next_event_time()) {
       if (*next > at(s)) break;
       clock.set(std::max(clock.now(), *next));
-      realizer.update();
+      tick();
+    }
+    for (double t = to_seconds(clock.now() - TimePoint{}); t < s; t += 0.1) {
+      clock.set(at(t));
+      tick();
     }
     clock.set(at(s));
-    realizer.update();
+    tick();
   }
   void run_to_end() {
     while (auto next = realizer.next_event_time()) {
-      clock.set(std::max(clock.now(), *next));
-      realizer.update();
+      const double t = to_seconds(*next - TimePoint{});
+      run_until(std::max(t, to_seconds(clock.now() - TimePoint{}) + 1e-3));
     }
+    run_until(to_seconds(clock.now() - TimePoint{}) + 10.0);  // ticks go on after her last line
+  }
+  // Seconds of the echo reference that play within [from, to).
+  double echo_within(double from, double to) const {
+    double sum = 0;
+    for (const Sent& e : echo) sum += std::max(0.0, std::min(to, e.to) - std::max(from, e.at));
+    return sum;
   }
   // Paused at 1 s for 2 s: the visitor's result comes at 3 s.
   void barge_in() {
@@ -101,6 +136,22 @@ TEST_F(PausedLine, HerVoiceIsSilentInThePauseAndGoesOnFromTheSameSample) {
   EXPECT_GT(moving, 10);
 }
 
+// The echo reference (what the recognizer subtracts as her own voice) follows what is heard: nothing in
+// the pause (beyond what was sent ahead), the rest of the line after it, on the resumed timing.
+TEST_F(PausedLine, TheEchoReferenceHoldsNothingOfThePauseAndTheRestAfterIt) {
+  barge_in();
+  const auto spoken = player.spoken();
+  ASSERT_EQ(spoken.size(), 1u);
+  const double ahead = SpeechPlayer::Options{}.echo_ahead, duration = spoken[0].duration();
+  ASSERT_FALSE(echo.empty());
+  EXPECT_EQ(echo.front().from, 0.0);
+  EXPECT_NEAR(echo_within(0.0, 1.0), 1.0, 0.02);
+  EXPECT_LE(echo_within(1.0, 3.0), ahead) << "the reference holds the line on through the pause";
+  EXPECT_EQ(echo_within(1.0 + ahead + 0.011, 3.0), 0.0);
+  EXPECT_NEAR(echo_within(3.0, 3.0 + duration), duration - 1.0, 0.02) << "the rest after the resume";
+  EXPECT_NEAR(echo_within(0.0, 100.0), duration + std::min(ahead, 1.0), 0.03);
+}
+
 TEST_F(PausedLine, ALinePausedAndThenReplacedIsHeardOnlyToThePause) {
   realizer.submit(kLine);
   run_until(1.0);
@@ -120,6 +171,24 @@ TEST_F(PausedLine, ALinePausedAndThenReplacedIsHeardOnlyToThePause) {
   EXPECT_EQ(energy(timeline, 1.0, spoken[1].start), 0.0);
   EXPECT_EQ(energy(timeline, yes_end + 0.01, timeline.duration() + 1), 0.0) << "the replaced line came back after the answer";
   EXPECT_EQ(player.mouth(yes_end + 0.5).visemes[kSil], 1.0f);
+}
+
+// A line paused and then replaced: its reference ends with the pause (and what was sent ahead of it).
+TEST_F(PausedLine, TheEchoReferenceOfALineCutHoldsNoSamplesAfterTheCut) {
+  realizer.submit(kLine);
+  run_until(1.0);
+  realizer.submit(kListen, BmlPriority::Interrupt);
+  run_until(2.5);
+  realizer.submit("<bml xmlns=\"http://www.bml-initiative.org/bml/bml-1.0\" id=\"answer\" composition=\"REPLACE\"><speech "
+                  "id=\"s1\"><text>Yes?</text></speech></bml>");
+  run_until(3.0);
+  realizer.submit(kHeard, BmlPriority::Merge);
+  run_to_end();
+  const auto spoken = player.spoken();
+  ASSERT_EQ(spoken.size(), 2u);
+  const double ahead = SpeechPlayer::Options{}.echo_ahead;
+  EXPECT_EQ(echo_within(1.0 + ahead + 0.011, spoken[1].start), 0.0) << "her cut line is in the reference";
+  EXPECT_NEAR(echo_within(spoken[1].start, 100.0), spoken[1].duration(), 0.02) << "the answer, and nothing more";
 }
 
 }  // namespace

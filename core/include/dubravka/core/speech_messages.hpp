@@ -99,6 +99,7 @@ struct AgentAudio {
   static constexpr std::string_view kType = "output.audio.block";
   int sample_rate = 22050;
   std::vector<std::int16_t> samples;
+  double from = 0;  // s into her line of samples[0]: a line is sent in pieces as it plays (0: its start)
 };
 void to_json(nlohmann::json& j, const AgentAudio& a);
 void from_json(const nlohmann::json& j, AgentAudio& a);

@@ -22,6 +22,7 @@
 #include "dubravka/core/bus.hpp"
 #include "dubravka/realizer/realizer.hpp"
 #include "dubravka/realizer/speech/audio.hpp"
+#include "dubravka/realizer/speech/echo_feed.hpp"
 #include "dubravka/realizer/speech/lipsync.hpp"
 #include "dubravka/realizer/speech/recorded.hpp"
 #include "dubravka/realizer/speech/tts.hpp"
@@ -123,13 +124,15 @@ class SpeechPlayer {
     std::size_t keep_spoken = 16;
     // Warnings kept for warnings(): the most recent ones (a missing recording warns at every line).
     std::size_t keep_warnings = 64;
+    double echo_ahead = 0.25;  // s of her voice sent to the echo reference before they play (EchoFeed)
   };
   // Watches `realizer` for speech starts. `cache` should be the one the realizer's timing provider uses.
   // A speech whose synthesis fails is not played: the realizer reports it (warningFeedback of type
   // SPEECH_FAILED) and the block runs on silently. A speech whose block is paused (blockPaused: a
   // high-priority block, or Realizer::pause) falls silent then in every output (the timeline, the
   // loudspeaker, the mouth) and goes on from the same sample when it resumes. output.audio.block (the
-  // recognizer's echo reference) still carries the whole line once, at its start.
+  // recognizer's echo reference, EchoFeed) follows what is heard: sent in pieces as it plays, nothing
+  // of a pause or after a cut, the rest after a resume.
   SpeechPlayer(Realizer& realizer, Options options, std::shared_ptr<SpeechCache> cache);
   ~SpeechPlayer();
   SpeechPlayer(const SpeechPlayer&) = delete;
@@ -140,6 +143,9 @@ class SpeechPlayer {
   // speech started) is stopped by its audio consumer at the first audio, as a dying sound path would.
   void fail_utterances(std::vector<int> numbers) { fail_utterances_ = std::move(numbers); }
   void attach(Bus& bus, Clock& clock);                         // publishes output.audio.block
+  // Sends the echo reference due by now (EchoFeed::send): call it as time passes (the kiosk's tick),
+  // with no lock held that a bus handler takes.
+  void send_echo() { echo_.send(); }
 
   // For the motion side: the mouth at realizer global time t (silence when nobody speaks).
   MouthFrame mouth(double global_time) const;
@@ -174,6 +180,7 @@ class SpeechPlayer {
   AudioBuffer timeline_;
   int tts_utterances_ = 0;
   std::vector<int> fail_utterances_;
+  EchoFeed echo_;
 };
 
 }  // namespace dubravka::realizer::speech
