@@ -73,7 +73,7 @@ add_dependencies(session_tests dubravka)
 
 # The kiosk's session checks and timeline page (the browser test runs headless Chromium; skipped without it).
 dubravka_test(kiosk_timeline_tests
-  SOURCES kiosk/session_check_test.cpp kiosk/timeline_test.cpp kiosk/timeline_browser_test.cpp
+  SOURCES kiosk/session_check_test.cpp kiosk/timeline_test.cpp kiosk/timeline_browser_test.cpp kiosk/script_flow_test.cpp
   DEPS dubravka_core dubravka_kiosk dubravka_opencv)
 add_dependencies(kiosk_timeline_tests dubravka)
 

@@ -1,0 +1,119 @@
+// The tour script's first question (scripts/dubrovnik.aiml, FirstTime) with two visitors, run through
+// `dubravka chat --events` as an author would: a newcomer during the greeting, a visitor who leaves
+// while she answers him, and how long she waits for the second visitor's answer.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli_support.hpp"
+
+namespace dubravka {
+namespace {
+
+const std::string kScript = std::string(DUBRAVKA_TEST_DATA) + "/../scripts/dubrovnik.aiml";
+
+struct Line {
+  double t = 0;
+  std::string to, text;
+};
+
+// Her lines: "[12.000] FirstTime -> left (normal) bml3: text".
+std::vector<Line> chat(const std::string& name, const std::string& events) {
+  const auto file = std::filesystem::temp_directory_path() / ("dubravka-flow-" + name + "-" + std::to_string(::getpid()) + ".jsonl");
+  std::ofstream(file) << events;
+  const auto r = test::run_stdout("chat " + kScript + " --events " + file.string() + " --tail 15");
+  std::filesystem::remove(file);
+  EXPECT_EQ(r.status, 0) << r.output;
+  std::vector<Line> lines;
+  std::istringstream in(r.output);
+  for (std::string l; std::getline(in, l);) {
+    const auto arrow = l.find(" -> "), colon = l.find(": ");
+    if (l.empty() || l[0] != '[' || arrow == std::string::npos || colon == std::string::npos) continue;
+    Line line;
+    line.t = std::stod(l.substr(1));
+    line.to = l.substr(arrow + 4, l.find(' ', arrow + 4) - arrow - 4);
+    line.text = l.substr(colon + 2);
+    lines.push_back(line);
+  }
+  return lines;
+}
+
+std::string all(const std::vector<Line>& lines) {
+  std::string out;
+  for (const Line& l : lines) out += "[" + std::to_string(l.t) + "] " + l.to + ": " + l.text + "\n";
+  return out;
+}
+
+// Thesis 5.5 step 2 during the greeting's first sentence: the newcomer is greeted and both are asked;
+// "As I was asking: Hello and welcome ..." would repeat the greeting the first visitor just heard.
+TEST(ScriptFlow, ASecondVisitorDuringTheGreetingIsWelcomedAndTheGreetingIsNotRepeated) {
+  const auto lines = chat("greeting", R"({"t": 1, "event": "arrive", "area": "left"}
+{"t": 1.5, "event": "arrive", "area": "right"}
+{"t": 9, "event": "finished"}
+{"t": 12, "event": "finished"}
+)");
+  ASSERT_GE(lines.size(), 2u) << all(lines);
+  EXPECT_EQ(lines[1].to, "right") << all(lines);
+  EXPECT_NE(lines[1].text.find("welcome"), std::string::npos) << all(lines);
+  EXPECT_NE(lines[1].text.find("first time in Dubrovnik?"), std::string::npos) << all(lines);
+  int greetings = 0;
+  for (const Line& l : lines) {
+    greetings += l.text.find("I am Dubravka") != std::string::npos;
+    EXPECT_EQ(l.text.find("As I was asking"), std::string::npos) << all(lines);
+  }
+  EXPECT_EQ(greetings, 1) << all(lines);
+}
+
+// The right visitor asks and walks off while she answers: after his goodbye the tour starts for the left
+// one; the answer meant for him is not resumed to her.
+TEST(ScriptFlow, AnAnswerForAVisitorWhoLeftIsNotResumedToTheOther) {
+  const auto lines = chat("leaves", R"({"t": 1, "event": "arrive", "area": "left"}
+{"t": 1.2, "event": "arrive", "area": "right"}
+{"t": 9, "event": "finished"}
+{"t": 10, "event": "speech", "area": "right", "text": "how long does it take to walk the walls"}
+{"t": 11, "event": "leave", "area": "right"}
+{"t": 15, "event": "finished"}
+{"t": 19, "event": "finished"}
+)");
+  bool bye = false, tour = false;
+  for (const Line& l : lines) {
+    EXPECT_EQ(l.text.find("As I was"), std::string::npos) << all(lines);
+    if (l.t > 11) {
+      EXPECT_EQ(l.text.find("two hours"), std::string::npos) << all(lines);
+    }
+    bye |= l.to == "right" && l.text.find("Bye, bye") != std::string::npos && l.t >= 12.9 && l.t <= 13.1;
+    tour |= l.to == "left" && l.text.find("Pile Gate") != std::string::npos && l.t >= 15;
+  }
+  EXPECT_TRUE(bye) << all(lines);
+  EXPECT_TRUE(tour) << all(lines);
+}
+
+// The left visitor answers at once; the right one says nothing: she asks him, and waits 10 s, not the
+// 20 s of the first question, before "Never mind" starts the tour.
+TEST(ScriptFlow, TheWaitForTheSecondVisitorsAnswerIsShorter) {
+  const auto lines = chat("wait", R"({"t": 1, "event": "arrive", "area": "left"}
+{"t": 1.2, "event": "arrive", "area": "right"}
+{"t": 9, "event": "finished"}
+{"t": 10, "event": "speech", "area": "left", "text": "yes"}
+{"t": 13, "event": "finished"}
+)");
+  const Line* asked = nullptr;
+  const Line* gave_up = nullptr;
+  for (const Line& l : lines) {
+    if (!asked && l.text.find("And you") != std::string::npos) asked = &l;
+    if (!gave_up && l.text.find("Never mind") != std::string::npos) gave_up = &l;
+  }
+  ASSERT_TRUE(asked) << all(lines);
+  EXPECT_EQ(asked->to, "right") << all(lines);
+  ASSERT_TRUE(gave_up) << all(lines);
+  EXPECT_NEAR(gave_up->t - asked->t, 10.0, 0.01) << all(lines);
+}
+
+}  // namespace
+}  // namespace dubravka
