@@ -118,7 +118,7 @@ add_dependencies(mqtt_split_tests dubravka)
 # The render component (GL offscreen in its own process; see GL_DRIVER above): each test replays a session split.
 dubravka_test(mqtt_render_tests GL_DRIVER
   SOURCES mqtt/broker.cpp mqtt/mqtt_render_test.cpp mqtt/mqtt_live_split_test.cpp
-  DEPS dubravka_core dubravka_mqtt
+  DEPS dubravka_core dubravka_mqtt PkgConfig::SNDFILE
   TIMEOUT 300)
 add_dependencies(mqtt_render_tests dubravka)
 endif()

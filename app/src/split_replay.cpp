@@ -46,15 +46,21 @@ int run_replay_split(const ReplayArgs& args) {
     std::cerr << "dubravka replay: --check: session " << session.name << " has no expected.json\n";
     return 2;
   }
+  // A log that cannot be written is refused before anything starts, as `run --split` does.
+  std::unique_ptr<EventLogWriter> log;
+  if (!args.log.empty()) {
+    try {
+      log = std::make_unique<EventLogWriter>(args.log == "-" ? "/dev/stdout" : args.log);
+    } catch (const InputError& e) {
+      std::cerr << who << ": " << e.diagnostics().front().to_string() << "\n";
+      return 2;
+    }
+  }
   std::optional<SplitBus> split = open_split_bus_or_say(args.bus, "split-" + std::to_string(::getpid()), "replay", who);
   if (!split) return 2;
   const std::string& url = split->url;
   std::unique_ptr<mqtt::MqttBus>& bus = split->bus;
-  std::unique_ptr<EventLogWriter> log;
-  if (!args.log.empty()) {
-    log = std::make_unique<EventLogWriter>(args.log == "-" ? "/dev/stdout" : args.log);
-    log->attach(*bus);
-  }
+  if (log) log->attach(*bus);
   std::unique_ptr<kiosk::SessionCheck> check;
   if (session.expected && (args.check || !args.timeline.empty())) check = std::make_unique<kiosk::SessionCheck>(*bus, session.start);
   std::unique_ptr<kiosk::TimelineRecorder> timeline;

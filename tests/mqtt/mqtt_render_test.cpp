@@ -2,14 +2,21 @@
 // MQTT bus into an mp4, beside a split replay of a bundled session or started by `replay --split --out`.
 #include <gtest/gtest.h>
 
+#include <sndfile.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <future>
 #include <string>
+#include <vector>
 
 #include "broker.hpp"
 #include "cli_support.hpp"
+#include "dubravka/core/behaviour_messages.hpp"
+#include "dubravka/core/event_log.hpp"
+#include "dubravka/core/message_registry.hpp"
+#include "dubravka/core/session.hpp"
 
 namespace dubravka {
 namespace {
@@ -85,6 +92,54 @@ TEST(MqttRender, ReplaySplitOutStartsTheRenderComponent) {
   EXPECT_NE(replay.output.find("with her voice"), std::string::npos) << replay.output;
   EXPECT_NE(replay.output.find("split: dialogue, realizer, inputs as processes"), std::string::npos) << replay.output;
   expect_video_of_the_session(video);
+  std::filesystem::remove_all(dir);
+}
+
+// A visitor cuts in ("Excuse me, ...") during the Stradun stop: her line pauses while he speaks and is then
+// replaced by "Sorry, I did not understand you". The render process's sound track (the WAV beside the
+// video) follows what was played: silent from the pause (plus what was sent ahead, 0.25 s) to her next
+// line, as the one-process kiosk's is; before, it played the whole line on under the visitor.
+TEST(MqttRender, ASplitReplayOfAnInterruptionIsSilentAfterHerLineIsPaused) {
+  const auto dir = scratch("interruption");
+  const auto video = dir / "kiosk.mp4", log = dir / "events.jsonl";
+  const std::string session = std::string(DUBRAVKA_TEST_DATA) + "/recorded_sessions/interruption";
+  const auto replay = run("replay " + session + " --quick --split --out " + video.string() + kVideoOptions + " --log " + log.string());
+  ASSERT_EQ(replay.status, 0) << replay.output;
+  SF_INFO info{};
+  SNDFILE* wav = sf_open((dir / "kiosk.wav").string().c_str(), SFM_READ, &info);
+  ASSERT_NE(wav, nullptr) << "no kiosk.wav beside the video: " << replay.output;
+  std::vector<short> voice(static_cast<std::size_t>(info.frames));
+  sf_read_short(wav, voice.data(), info.frames);
+  sf_close(wav);
+  const auto messages = read_event_log(log, MessageRegistry::with_core_types());
+  ASSERT_FALSE(messages.empty());
+  const TimePoint t0 = load_session(session).start;  // the render's track begins at the session's start
+  // Seconds of her voice (|sample| > 300 in 10 ms windows) between two session times.
+  auto loud = [&](double from, double to) {
+    const std::size_t window = static_cast<std::size_t>(info.samplerate / 100);
+    double seconds = 0;
+    for (auto i = static_cast<std::size_t>(std::max(0.0, from) * info.samplerate); i + window <= voice.size() && i < to * info.samplerate; i += window) {
+      int peak = 0;
+      for (std::size_t k = i; k < i + window; ++k) peak = std::max(peak, std::abs(int(voice[k])));
+      seconds += peak > 300 ? 0.01 : 0.0;
+    }
+    return seconds;
+  };
+  int pauses = 0;
+  double listening = -1;  // when her line was paused (a listen block began while she spoke), -1: not paused
+  for (const auto& m : messages) {
+    const auto* f = m.get<RealizerFeedback>();
+    if (!f || f->kind != "syncPointProgress") continue;
+    const double t = to_seconds(m.origin - t0);
+    auto ends_with = [&](const std::string& tail) { return f->id.size() > tail.size() && f->id.compare(f->id.size() - tail.size(), tail.size(), tail) == 0; };
+    if (ends_with(":listen:start") && loud(t - 0.5, t) > 0.2) listening = t;  // she was speaking: paused now
+    if (ends_with(":speech1:start") && listening >= 0 && t - listening > 0.6) {
+      ++pauses;
+      EXPECT_EQ(loud(listening + 0.3, t - 0.02), 0.0) << "her voice plays on in the pause " << listening << "-" << t << " s";
+      listening = -1;
+    }
+  }
+  EXPECT_GE(pauses, 1) << "no pause of her line found in " << log;
   std::filesystem::remove_all(dir);
 }
 

@@ -51,6 +51,15 @@ TEST(MqttCli, TheCommandLineSaysWhyItCannotUseTheBus) {
   EXPECT_NE(bad.output.find("bad bus address 'mqtt://127.0.0.1/two/levels'"), std::string::npos) << bad.output;
 }
 
+// An event log that cannot be created is refused up front, as `run --split` refuses it: nothing is replayed.
+TEST(MqttCli, ReplaySplitRefusesALogItCannotWriteBeforeReplaying) {
+  const auto r = test::run("replay " + kSession + " --split --log /nonexistent-dubravka/events.jsonl");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("dubravka replay --split: /nonexistent-dubravka/events.jsonl"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("cannot create event log"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("components"), std::string::npos) << "the components were started: " << r.output;
+}
+
 TEST(MqttReplay, TheBundledSessionOverTheBrokerDecidesAsInProcessAndAFarClientSeesItAll) {
   Broker broker;
   const Session session = load_session(kSession);
