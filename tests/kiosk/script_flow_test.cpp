@@ -115,5 +115,26 @@ TEST(ScriptFlow, TheWaitForTheSecondVisitorsAnswerIsShorter) {
   EXPECT_NEAR(gave_up->t - asked->t, 10.0, 0.01) << all(lines);
 }
 
+// The only visitor says he has to go in the middle of a stop: after her goodbye she does not go on with
+// the stop to him ("As I was saying" to someone leaving); once he has gone she walks back to the gate.
+TEST(ScriptFlow, TheOnlyVisitorWhoSaysGoodbyeIsNotToldTheRestOfTheStop) {
+  const auto lines = chat("bye", R"({"t": 1, "event": "arrive", "area": "left"}
+{"t": 9, "event": "finished"}
+{"t": 10, "event": "speech", "area": "left", "text": "yes"}
+{"t": 13, "event": "finished"}
+{"t": 20, "event": "speech", "area": "left", "text": "i have to go"}
+{"t": 22, "event": "finished"}
+{"t": 25, "event": "leave", "area": "left"}
+)");
+  bool stop = false, goodbye = false;
+  for (const Line& l : lines) {
+    stop |= l.t == 13 && l.text.find("Pile Gate") != std::string::npos;
+    goodbye |= l.t == 20 && l.text.find("Goodbye") != std::string::npos;
+    EXPECT_EQ(l.text.find("As I was saying"), std::string::npos) << all(lines);
+  }
+  EXPECT_TRUE(stop) << all(lines);
+  EXPECT_TRUE(goodbye) << all(lines);
+}
+
 }  // namespace
 }  // namespace dubravka
