@@ -73,7 +73,7 @@ add_dependencies(session_tests dubravka)
 
 # The kiosk's session checks and timeline page (the browser test runs headless Chromium; skipped without it).
 dubravka_test(kiosk_timeline_tests
-  SOURCES kiosk/session_check_test.cpp kiosk/timeline_test.cpp kiosk/timeline_browser_test.cpp
+  SOURCES kiosk/session_check_test.cpp kiosk/timeline_test.cpp kiosk/timeline_browser_test.cpp kiosk/script_flow_test.cpp
   DEPS dubravka_core dubravka_kiosk dubravka_opencv)
 add_dependencies(kiosk_timeline_tests dubravka)
 
@@ -118,7 +118,7 @@ add_dependencies(mqtt_split_tests dubravka)
 # The render component (GL offscreen in its own process; see GL_DRIVER above): each test replays a session split.
 dubravka_test(mqtt_render_tests GL_DRIVER
   SOURCES mqtt/broker.cpp mqtt/mqtt_render_test.cpp mqtt/mqtt_live_split_test.cpp
-  DEPS dubravka_core dubravka_mqtt
+  DEPS dubravka_core dubravka_mqtt PkgConfig::SNDFILE
   TIMEOUT 300)
 add_dependencies(mqtt_render_tests dubravka)
 endif()
