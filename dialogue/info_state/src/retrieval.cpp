@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <memory>
 #include <set>
@@ -24,6 +25,10 @@ const std::set<std::string, std::less<>> kStopWords = {
     "could", "would", "will", "may", "might", "should", "shall", "some", "something", "bit", "little",
     "just", "really", "excuse", "sorry", "ok", "okay", "well", "maybe", "wonder", "any", "also", "very",
     "s", "yes", "oh", "now", "then", "like", "want", "know", "need", "let", "mind"};
+
+// How much of a category's score stands without one of its texts holding the input's words together.
+const double kTogether = std::getenv("KT") ? std::atof(std::getenv("KT")) : 0.5;
+const double kCovMix = std::getenv("KC") ? std::atof(std::getenv("KC")) : 0.0;
 
 // Words that ask but name nothing: a question made of them alone ("how much?") is not guessed at.
 const std::set<std::string, std::less<>> kAskingWords = {"how", "what", "where", "when", "who", "whi", "why", "which",
@@ -88,6 +93,7 @@ Retriever::Retriever(const Script& script) : s_(script) {
   auto n = s_.categories.size();
   destination_.resize(n);
   terms_.resize(n);
+  texts_.resize(n);
   candidate_.assign(n, false);
   // Patterns by scope, to follow fixed-text srai as the Graphmaster would (own state first).
   std::map<std::pair<std::string, std::vector<std::string>>, std::size_t> by_pattern;
@@ -110,9 +116,11 @@ Retriever::Retriever(const Script& script) : s_(script) {
     auto& c = s_.categories[i];
     if (c.trigger != EventKind::Speech) continue;
     terms_[i] = terms(c.pattern);
+    texts_[i].push_back(terms_[i]);
     for (auto& e : c.examples) {
       auto t = terms(normalise_input(e.text));
       terms_[i].insert(terms_[i].end(), t.begin(), t.end());
+      texts_[i].push_back(std::move(t));
     }
     candidate_[i] = !is_broad(c) && (!c.id.empty() || !c.examples.empty());
   }
@@ -148,18 +156,25 @@ std::vector<std::string> Retriever::terms(const std::vector<std::string>& words)
   auto in = stemmed(words);
   std::vector<std::string> out;
   for (std::size_t i = 0; i < in.size();) {
-    bool replaced = false;
+    // The longest phrase of any set that starts here: "opening hours" before "open", so that no
+    // word of a phrase is left over as a term of its own.
+    const std::vector<std::string>* canonical = nullptr;
+    std::size_t longest = 0;
     for (auto& set : synonyms_) {
       for (auto& phrase : set) {
-        if (phrase.empty() || i + phrase.size() > in.size() || !std::equal(phrase.begin(), phrase.end(), in.begin() + static_cast<long>(i))) continue;
-        out.insert(out.end(), set.front().begin(), set.front().end());
-        i += phrase.size();
-        replaced = true;
-        break;
+        if (phrase.size() <= longest || i + phrase.size() > in.size() ||
+            !std::equal(phrase.begin(), phrase.end(), in.begin() + static_cast<long>(i)))
+          continue;
+        canonical = &set.front();
+        longest = phrase.size();
       }
-      if (replaced) break;
     }
-    if (!replaced) out.push_back(in[i++]);
+    if (!canonical) {
+      out.push_back(in[i++]);
+      continue;
+    }
+    out.insert(out.end(), canonical->begin(), canonical->end());
+    i += longest;
   }
   return out;
 }
@@ -174,6 +189,7 @@ const Retriever::Index& Retriever::index_for(const std::string& state, const std
   // One document per reachable answer category: its own words and those of the reachable
   // categories that lead to it.
   std::map<std::size_t, std::vector<std::string>> docs;
+  std::map<std::size_t, std::vector<std::set<std::string>>> texts;
   for (std::size_t i = 0; i < s_.categories.size(); ++i) {
     auto& c = s_.categories[i];
     if (!reachable(c, state, that, topic)) continue;
@@ -181,6 +197,8 @@ const Retriever::Index& Retriever::index_for(const std::string& state, const std
     if (!candidate_[d] || !reachable(s_.categories[d], state, that, topic)) continue;
     auto& doc = docs[d];
     doc.insert(doc.end(), terms_[i].begin(), terms_[i].end());
+    auto& t = texts[d];
+    for (auto& one : texts_[i]) t.emplace_back(one.begin(), one.end());
   }
   Index& x = it->second;
   double total = 0;
@@ -190,6 +208,7 @@ const Retriever::Index& Retriever::index_for(const std::string& state, const std
     for (auto& w : words) ++tf[w];
     for (auto& [w, n] : tf) ++x.df[w];
     x.length.push_back(static_cast<double>(words.size()));
+    x.texts.push_back(std::move(texts[d]));
     total += static_cast<double>(words.size());
   }
   x.average = docs.empty() ? 1 : std::max(1.0, total / static_cast<double>(docs.size()));
@@ -198,10 +217,17 @@ const Retriever::Index& Retriever::index_for(const std::string& state, const std
 
 std::optional<Guess> Retriever::best(const std::vector<std::string>& input, const std::string& state,
                                      const std::vector<std::string>& that, const std::vector<std::string>& topic) const {
+  auto r = rank(input, state, that, topic);
+  if (r.empty()) return std::nullopt;
+  return r.front();
+}
+
+std::vector<Guess> Retriever::rank(const std::vector<std::string>& input, const std::string& state,
+                                   const std::vector<std::string>& that, const std::vector<std::string>& topic) const {
   const Index& x = index_for(state, that, topic);
   auto query = terms(input);
   if (x.category.empty() || std::all_of(query.begin(), query.end(), [](const std::string& q) { return kAskingWords.count(q) > 0; }))
-    return std::nullopt;
+    return {};
   const double n = static_cast<double>(x.category.size()), avg = x.average;
   auto idf = [&](const std::string& w) {
     auto it = x.df.find(w);
@@ -229,26 +255,41 @@ std::optional<Guess> Retriever::best(const std::vector<std::string>& input, cons
       score += count * idf(q) * tf * (k1 + 1) / (tf + k1 * (1 - b + b * x.length[k] / avg));
       covered += count * idf(q);
     }
+    // The words of one question go together: the share of the input that the category's closest
+    // single text (pattern or example) holds, so "where" from one example and "walls" from another
+    // do not add up to "where are the walls" as much as one example that says both.
+    double closest = 0;
+    for (auto& text : x.texts[k]) {
+      double held = 0;
+      for (auto& [q, count] : qf)
+        if (text.count(q)) held += count * idf(q);
+      closest = std::max(closest, held);
+    }
+    if (weight > 0) score *= kTogether + (1 - kTogether) * closest / weight;
+    covered = (1 - kCovMix) * covered + kCovMix * closest;
     if (score > 0) scored.push_back({x.category[k], score, covered});
   }
-  if (scored.empty()) return std::nullopt;
+  if (scored.empty()) return {};
   // Highest score first; ties go to the earlier category in the file, so the result never varies.
   std::sort(scored.begin(), scored.end(), [](const Scored& x, const Scored& y) {
     return x.score != y.score ? x.score > y.score : x.d < y.d;
   });
-  auto& top = scored.front();
-  // The lead over the best category with another answer (several categories may share a d:id).
+  // Each category's lead over the best category with another answer (several may share a d:id).
   auto answer = [&](std::size_t d) { return s_.categories[d].id.empty() ? "#" + std::to_string(d) : s_.categories[d].id; };
-  double second = 0;
-  for (auto& x : scored) {
-    if (answer(x.d) != answer(top.d)) {
-      second = x.score;
-      break;
+  std::vector<Guess> out;
+  for (auto& c : scored) {
+    double other = 0;
+    for (auto& y : scored) {
+      if (answer(y.d) != answer(c.d)) {
+        other = y.score;
+        break;
+      }
     }
+    double coverage = weight > 0 ? c.covered / weight : 0;
+    double lead = std::max(0.0, (c.score - other) / c.score);
+    out.push_back(Guess{c.d, coverage * (0.5 + 0.5 * lead), c.score});
   }
-  double coverage = weight > 0 ? top.covered / weight : 0;
-  double lead = (top.score - second) / top.score;
-  return Guess{top.d, coverage * (0.5 + 0.5 * lead), top.score};
+  return out;
 }
 
 }  // namespace dubravka::dialogue

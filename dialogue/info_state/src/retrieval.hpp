@@ -8,6 +8,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <unordered_map>
 #include <string>
 #include <vector>
@@ -30,6 +31,9 @@ class Retriever {
   // The best answer category for `input` (normalised words) in that context, if any shares a word.
   std::optional<Guess> best(const std::vector<std::string>& input, const std::string& state,
                             const std::vector<std::string>& that, const std::vector<std::string>& topic) const;
+  // Every category that shares a word with `input`, best first (the first is `best`).
+  std::vector<Guess> rank(const std::vector<std::string>& input, const std::string& state,
+                          const std::vector<std::string>& that, const std::vector<std::string>& topic) const;
   // What the engine answers when the Graphmaster matched `matched`: a confident retrieval's category;
   // for a d:fallback pattern that retrieval says belongs elsewhere, the catch-all (asking again
   // beats a confident wrong answer); else nullopt, the match stands. `confidence` is set for a broad match.
@@ -52,6 +56,7 @@ class Retriever {
     std::vector<std::size_t> category;
     std::vector<std::unordered_map<std::string, int>> tf;
     std::vector<double> length;
+    std::vector<std::vector<std::set<std::string>>> texts;  // each pattern's and example's terms
     std::unordered_map<std::string, int> df;
     double average = 1;
   };
@@ -63,6 +68,7 @@ class Retriever {
   mutable std::map<std::string, Index> indexes_;
   std::vector<std::size_t> destination_;          // per category
   std::vector<std::vector<std::string>> terms_;   // per category: its own pattern and example terms
+  std::vector<std::vector<std::vector<std::string>>> texts_;  // per category: the same, text by text
   std::vector<bool> candidate_;                   // per category: an answer category (d:id or examples)
   std::vector<std::vector<std::vector<std::string>>> synonyms_;  // stemmed phrases, first is canonical
 };
