@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <map>
 #include <memory>
 #include <set>
@@ -27,8 +26,7 @@ const std::set<std::string, std::less<>> kStopWords = {
     "s", "yes", "oh", "now", "then", "like", "want", "know", "need", "let", "mind"};
 
 // How much of a category's score stands without one of its texts holding the input's words together.
-const double kTogether = std::getenv("KT") ? std::atof(std::getenv("KT")) : 0.5;
-const double kCovMix = std::getenv("KC") ? std::atof(std::getenv("KC")) : 0.0;
+constexpr double kTogether = 0.5;
 
 // Words that ask but name nothing: a question made of them alone ("how much?") is not guessed at.
 const std::set<std::string, std::less<>> kAskingWords = {"how", "what", "where", "when", "who", "whi", "why", "which",
@@ -266,7 +264,6 @@ std::vector<Guess> Retriever::rank(const std::vector<std::string>& input, const 
       closest = std::max(closest, held);
     }
     if (weight > 0) score *= kTogether + (1 - kTogether) * closest / weight;
-    covered = (1 - kCovMix) * covered + kCovMix * closest;
     if (score > 0) scored.push_back({x.category[k], score, covered});
   }
   if (scored.empty()) return {};
