@@ -46,15 +46,19 @@ std::string stem(const std::string& lower) {
   return std::string(reinterpret_cast<const char*>(out), static_cast<std::size_t>(sb_stemmer_length(stemmer.get())));
 }
 
-std::vector<std::string> stemmed(const std::vector<std::string>& words) {
+// Every word stemmed, stop words kept: the sequence that synonym phrases are matched on, so that
+// "how long does the" stays four words and does not become "how long".
+std::vector<std::string> stem_all(const std::vector<std::string>& words) {
   std::vector<std::string> out;
   for (auto& w : words) {
     if (is_wildcard(w)) continue;
     auto lower = to_lower(w);
-    if (!kStopWords.count(lower)) out.push_back(stem(lower));
+    out.push_back(kStopWords.count(lower) ? "~" + lower : stem(lower));  // "~": a stop word, never a term
   }
   return out;
 }
+
+bool is_stop(const std::string& word) { return !word.empty() && word[0] == '~'; }
 
 // Every category that could match now: the current state's and the GlobalState's, whose <that> and
 // <topic> fit the conversation so far.
@@ -85,7 +89,7 @@ std::optional<std::string> forwarded_text(const Category& c) {
 Retriever::Retriever(const Script& script) : s_(script) {
   for (auto& set : s_.synonyms) {
     std::vector<std::vector<std::string>> phrases;
-    for (auto& p : set) phrases.push_back(stemmed(p));
+    for (auto& p : set) phrases.push_back(stem_all(p));
     synonyms_.push_back(std::move(phrases));
   }
   auto n = s_.categories.size();
@@ -151,7 +155,7 @@ bool Retriever::is_broad(const Category& c) const {
 std::size_t Retriever::destination(std::size_t category) const { return destination_.at(category); }
 
 std::vector<std::string> Retriever::terms(const std::vector<std::string>& words) const {
-  auto in = stemmed(words);
+  auto in = stem_all(words);
   std::vector<std::string> out;
   for (std::size_t i = 0; i < in.size();) {
     // The longest phrase of any set that starts here: "opening hours" before "open", so that no
@@ -168,10 +172,12 @@ std::vector<std::string> Retriever::terms(const std::vector<std::string>& words)
       }
     }
     if (!canonical) {
-      out.push_back(in[i++]);
+      if (!is_stop(in[i])) out.push_back(in[i]);
+      ++i;
       continue;
     }
-    out.insert(out.end(), canonical->begin(), canonical->end());
+    for (auto& w : *canonical)
+      if (!is_stop(w)) out.push_back(w);
     i += longest;
   }
   return out;
