@@ -82,6 +82,39 @@ TEST(RobustMatching, SynonymsAndStemmingJoinDifferentWords) {
   EXPECT_EQ(plain.say("gondola tickets"), "pardon?");
 }
 
+// A synonym phrase is matched on the words as said, stop words included: "how long does the" is
+// four words, not "how long", so a length question is not read as one about a duration.
+TEST(RobustMatching, SynonymPhrasesKeepTheirStopWords) {
+  Harness h(aiml(kCatchAll + R"(
+    <d:synonyms>duration, how long does the</d:synonyms>
+    <category d:id="walls.length"><pattern>HOW LONG ARE THE WALLS</pattern><template>two kilometres</template></category>
+    <category d:id="walls.walktime"><pattern>WALK TIME</pattern><d:example>how long does the walk take</d:example>
+      <d:example>how long does the tour last</d:example><template>two hours</template></category>)"));
+  EXPECT_EQ(h.say("how long is the bridge"), "two kilometres");
+  EXPECT_EQ(h.say("how long does the visit take"), "two hours");
+}
+
+// At each word the longest phrase of any set is taken: "opening hours" is one term ("open"), and its
+// "hours" no longer points to the category that speaks of hours of walking.
+TEST(RobustMatching, TheLongestSynonymPhraseIsTaken) {
+  Harness h(aiml(kCatchAll + R"(
+    <d:synonyms>open, opening hours</d:synonyms>
+    <category d:id="hours"><pattern>WHEN DO THE SIGHTS OPEN</pattern><template>nine to five</template></category>
+    <category d:id="walls.walktime"><pattern>WALK TIME</pattern><d:example>how many hours on the walls</d:example>
+      <d:example>hours needed for the walls</d:example><template>two hours</template></category>)"));
+  EXPECT_EQ(h.say("what are the opening hours please"), "nine to five");
+}
+
+// The words of a question go together: a category with one example that holds them beats one whose
+// many examples hold them one at a time.
+TEST(RobustMatching, OneTextHoldingTheWordsTogetherBeatsManyHoldingThemApart) {
+  Harness h(aiml(kCatchAll + R"(
+    <category d:id="fountain"><pattern>WHERE IS THE FOUNTAIN</pattern><d:example>where is the well</d:example>
+      <d:example>the walls are old</d:example><d:example>the walls are high</d:example><template>the fountain</template></category>
+    <category d:id="walls.entrance"><pattern>WHERE ARE THE WALLS</pattern><template>the entrance</template></category>)"));
+  EXPECT_EQ(h.say("so the walls where"), "the entrance");
+}
+
 TEST(RobustMatching, OnlyCategoriesOfTheCurrentStateAndTopic) {
   Harness h(aiml(kCatchAll + R"(
     <d:state name="Start"><category><pattern>GO</pattern><template><d:goto state="Other"/>gone</template></category>
