@@ -1,7 +1,11 @@
 // Robust matching (issue 18): retrieval over examples, patterns and synonyms when only a broad pattern
 // matches; the state and topic limit it; check warnings for misrouted examples; the corpus typed.
+#include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <regex>
+#include <set>
 
 #include "dubravka/core/diagnostic.hpp"
 #include "dubravka/dialogue/evaluation.hpp"
@@ -186,8 +190,8 @@ TEST(RobustMatching, BadAdditionsAreErrorsWithTheirLine) {
 
 // The tour script on the corpus, typed: every second question, deterministic; the figures for the
 // whole corpus come from `dubravka eval-dialogue`. The held-out floors are what the script reaches
-// today (79 % appropriate, 4 % wrong on this subset), below issue 18's targets of 90 % and 5 %: they
-// catch a regression, not the goal. Out of scope: never answered as a tour topic.
+// today (67.6 % appropriate, under 5 % wrong on this subset, since the 80 held-out questions that were
+// examples left the script), below issue 18's targets of 90 % and 5 %: they catch a regression, not the goal. Out of scope: never answered as a tour topic.
 TEST(RobustMatching, TheTourAnswersTheCorpusSubset) {
   auto load = load_script(DUBRAVKA_SCRIPTS_DIR "/dubrovnik.aiml");
   ASSERT_TRUE(load.usable());
@@ -201,7 +205,7 @@ TEST(RobustMatching, TheTourAnswersTheCorpusSubset) {
     const char* half;
     double appropriate, wrong;
   };
-  for (auto f : {Floor{"author", 90, 5}, Floor{"heldout", 75, 5}}) {
+  for (auto f : {Floor{"author", 90, 5}, Floor{"heldout", 65, 5}}) {
     SCOPED_TRACE(f.half);
     auto in = eval.rates(f.half, false), out = eval.rates(f.half, true);
     ASSERT_GT(in.total, 0);
@@ -211,6 +215,36 @@ TEST(RobustMatching, TheTourAnswersTheCorpusSubset) {
     EXPECT_GE(out.share(out.appropriate + out.clarification), 90);
     EXPECT_EQ(out.wrong, 0);
   }
+}
+
+// The held-out half only measures: none of its questions may stand in the script as an example (80
+// did, word for word, so the typed "held out" figure partly measured memory).
+TEST(RobustMatching, NoHeldOutQuestionIsAnExampleOfTheScript) {
+  auto plain = [](const std::string& text) {
+    std::string out, word;
+    for (char ch : text + " ") {
+      if (std::isalnum(static_cast<unsigned char>(ch)) || ch == '\'') {
+        word += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+      } else if (!word.empty()) {
+        out += (out.empty() ? "" : " ") + word;
+        word.clear();
+      }
+    }
+    return out;
+  };
+  std::set<std::string> held_out;
+  for (const auto& q : read_corpus(DUBRAVKA_CORPUS))
+    if (q.split == "heldout") held_out.insert(plain(q.question));
+  ASSERT_GT(held_out.size(), 100u);
+  std::ifstream in(DUBRAVKA_SCRIPTS_DIR "/dubrovnik.aiml");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::regex example("<d:example>([^<]*)</d:example>");
+  int examples = 0;
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), example); it != std::sregex_iterator(); ++it) {
+    ++examples;
+    EXPECT_FALSE(held_out.count(plain((*it)[1].str()))) << "example '" << (*it)[1].str() << "' is a held-out question";
+  }
+  EXPECT_GT(examples, 300);
 }
 
 TEST(RobustMatching, ThankYouGoodbyeGetsAFarewell) {
