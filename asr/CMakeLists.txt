@@ -2,7 +2,7 @@
 # collisions), and pocketsphinx recognition against the grammar the dialogue sends for each state.
 #
 # pocketsphinx and sphinxbase headers clash with OpenCV's (`int64`): they are included only by
-# src/recognizer.cpp and src/recognizer_lm.cpp, which include no OpenCV header (so no core/media.hpp either).
+# src/recognizer.cpp, src/recognizer_decode.cpp and src/recognizer_lm.cpp, which include no OpenCV header (so no core/media.hpp either).
 # Debian's pocketsphinx.pc names /usr/include/sphinxbase, which does not exist (the headers are under
 # the multiarch folder): build the imported target from the folders that do.
 pkg_check_modules(POCKETSPHINX REQUIRED pocketsphinx sphinxbase)
@@ -35,6 +35,7 @@ dubravka_module(dubravka_asr
     src/pass_scoring.cpp
     src/pronunciation.cpp
     src/recognizer.cpp
+    src/recognizer_decode.cpp
     src/recognizer_lm.cpp
     src/recognizer_options.cpp
     src/recognizer_support.cpp

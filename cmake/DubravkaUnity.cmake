@@ -13,7 +13,7 @@ endfunction()
 
 set(S ${CMAKE_SOURCE_DIR})
 # pocketsphinx/sphinxbase and OpenCV both declare a global `int64`.
-dubravka_no_unity(dubravka_asr ${S}/asr/src/recognizer.cpp ${S}/asr/src/recognizer_lm.cpp
+dubravka_no_unity(dubravka_asr ${S}/asr/src/recognizer.cpp ${S}/asr/src/recognizer_decode.cpp ${S}/asr/src/recognizer_lm.cpp
                   ${S}/asr/src/recognizer_support.cpp ${S}/asr/src/jsgf_parser.cpp ${S}/asr/src/language_model.cpp)
 # Members of anonymous-namespace types (-Wsubobject-linkage).
 dubravka_no_unity(dubravka_asr ${S}/asr/src/pipeline.cpp)

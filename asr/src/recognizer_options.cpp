@@ -21,7 +21,8 @@ std::map<std::string, double*> known_options(RecognizerOptions& o) {
           {"lm_anchor_rank", &o.lm_anchor_rank},         {"lm_flat_weight", &o.lm_flat_weight},
           {"lm_alternatives", &o.lm_alternatives},       {"lm_nbest", &o.lm_nbest},
           {"lm_nbest_paths", &o.lm_nbest_paths},         {"lm_alternatives_always", &o.lm_alternatives_always},
-          {"noise_floor", &o.noise_floor},               {"noise_floor_db", &o.noise_floor_db}};
+          {"noise_floor", &o.noise_floor},               {"noise_floor_db", &o.noise_floor_db},
+          {"sentence_pairs", &o.sentence_pairs}};
 }
 
 }  // namespace

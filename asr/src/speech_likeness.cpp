@@ -22,12 +22,21 @@ constexpr double kShapeRange = 30.0;  // dB below a frame's strongest band that 
 
 // Normalized autocorrelation peak over pitch lags of 70-400 Hz, on 32 ms from `start`.
 double periodicity(std::span<const std::int16_t> x, std::size_t start) {
-  constexpr std::size_t kLen = 512, kMinLag = 40, kMaxLag = 228;
+  constexpr std::size_t kLen = 512, kMinLag = 40, kMaxLag = 228, kWarm = 64;
   if (start + kLen + kMaxLag > x.size()) return 0;
-  if (start == 0) return 0;
+  if (start <= kWarm) return 0;
   // Pre-emphasised: a low hum or a door's thump (50-120 Hz, nearly a sine) is not a voice, whose
-  // harmonics keep their period above it.
-  auto at = [&](std::size_t i) { return x[start + i] - 0.95 * x[start + i - 1]; };
+  // harmonics keep their period above it. Then low-passed (one pole at about 1 kHz): above it a low
+  // voice's period drifts by a cycle of its high harmonics within the window (a gliding 75 Hz "no"
+  // correlated 0.3-0.5 and "No, thanks" in turned_away_stays counted 7 voiced frames of 48).
+  constexpr double kPole = 0.675;  // exp(-2 pi 1000 / 16000)
+  std::array<double, kLen + kMaxLag> buf{};
+  double y = 0;
+  for (std::size_t i = start - kWarm; i < start + buf.size(); ++i) {
+    y = kPole * y + (1 - kPole) * (x[i] - 0.95 * x[i - 1]);
+    if (i >= start) buf[i - start] = y;
+  }
+  auto at = [&](std::size_t i) { return buf[i]; };
   double e0 = 0;
   for (std::size_t i = 0; i < kLen; ++i) e0 += at(i) * at(i);
   double best = 0;

@@ -72,6 +72,9 @@ struct RecognizerOptions {
   double lm_nbest_paths = 200;
   // Non-zero: look for them when the best path passes too (0: author 72.0 / 19.0 / 8.9 %).
   double lm_alternatives_always = 1;
+  // Non-zero: in an open-vocabulary state the closed sentences also hold a fixed sentence followed by
+  // another where the script takes the first and anything after it ("no" + "i have been here before").
+  double sentence_pairs = 1;
   // A fixed sentence accepted in an open-vocabulary state is refused when the language model's
   // hypothesis (other words) fits the whole utterance better than it fits, less this margin (per frame):
   // "how long are the city walls" for "how tall are the city walls", "what is the pile gate" for "what
