@@ -25,16 +25,21 @@ double periodicity(std::span<const std::int16_t> x, std::size_t start) {
   constexpr std::size_t kLen = 512, kMinLag = 40, kMaxLag = 228, kWarm = 64;
   if (start + kLen + kMaxLag > x.size()) return 0;
   if (start <= kWarm) return 0;
-  // Pre-emphasised: a low hum or a door's thump (50-120 Hz, nearly a sine) is not a voice, whose
-  // harmonics keep their period above it. Then low-passed (one pole at about 1 kHz): above it a low
+  // Pre-emphasised and high-passed at 200 Hz: a low hum or a door's thump (50-120 Hz, nearly a sine)
+  // is not a voice, whose harmonics keep their period above it. Low-passed at 1 kHz: above it a low
   // voice's period drifts by a cycle of its high harmonics within the window (a gliding 75 Hz "no"
-  // correlated 0.3-0.5 and "No, thanks" in turned_away_stays counted 7 voiced frames of 48).
-  constexpr double kPole = 0.675;  // exp(-2 pi 1000 / 16000)
+  // correlated 0.3-0.5, and "No, thanks" in turned_away_stays had 7 voiced frames of 48). One pole for
+  // the low-pass, two for the high-pass (with one, 3 of 15 generated door thumps were voiced).
+  constexpr double kLow = 0.675, kHigh = 0.924;  // exp(-2 pi f / 16000), f = 1000 and 200 Hz
   std::array<double, kLen + kMaxLag> buf{};
-  double y = 0;
+  double low = 0, high = 0, prev = 0, high2 = 0, prev2 = 0;
   for (std::size_t i = start - kWarm; i < start + buf.size(); ++i) {
-    y = kPole * y + (1 - kPole) * (x[i] - 0.95 * x[i - 1]);
-    if (i >= start) buf[i - start] = y;
+    low = kLow * low + (1 - kLow) * (x[i] - 0.95 * x[i - 1]);
+    high = kHigh * (high + low - prev);
+    prev = low;
+    high2 = kHigh * (high2 + high - prev2);
+    prev2 = high;
+    if (i >= start) buf[i - start] = high2;
   }
   auto at = [&](std::size_t i) { return buf[i]; };
   double e0 = 0;
