@@ -34,19 +34,9 @@ const std::map<std::string, std::map<std::string, std::string>> kNotYet = {
     // Held out: "Excuse me, is the old pharmacy still open?" is heard over her now, but misheard ("excuse
     // me evening old are you with the feel open"): she asks to repeat, so no 1317 and no prompt resumption.
     {"interruption", {{"expected.json:49", "utterance right 1317 54.69-57.69 s"}, {"expected.json:62", "utterance right As I was saying 57.69-69.69 s"}}},
-    // Recognition: "No, I have been here before" rejected. Since the second visitor's question restarts
-    // the 20 s answer timer (as it should), she then stays in FirstTime, where his later question gets
-    // "I don't know a response" and the tour starts only after "Never mind": no repeat at :74, no
-    // resumption at :107 (both were met only because "Never mind" cut in 8 s after her question).
-    {"question_repeat", {{"expected.json:68", "utterance Welcome back 31.79-34.79 s"}, {"expected.json:74", "utterance right repeat 46.35-49.35 s"}, {"expected.json:107", "utterance As I was saying 59.84-69.84 s"}}},
-    // Held out: "No, I have been here before" rejected as above, so she is still in FirstTime when the
+    // Held out: "No, I have been here before" rejected, so she is still in FirstTime when the
     // right visitor leaves mid-answer; she resumes the rest to the left one as "As I was asking:".
     {"leaves_mid_answer", {{"expected.json:80", "utterance left As I was saying 47.78-59.78 s"}}},
-    // Recognition: the visitors' answers and questions rejected or misheard.
-    {"tour_two_visitors", {{"expected.json:88", "utterance Welcome back 31.89-34.89 s"}, {"expected.json:94", "utterance Pile Gate 34.89-40.89 s"}}},
-    // "No, I have been here before" rejected; "No, thanks" taken for non-speech by the recognizer's
-    // speech likeness, so no "carry on".
-    {"turned_away_stays", {{"expected.json:57", "utterance left carry on 46.1-49.1 s"}, {"expected.json:64", "answer_latency max_s=0.7 45-50 s"}}},
 };
 
 std::string slurp(const fs::path& p) {

@@ -137,5 +137,7 @@ TEST(RecognizerOptions, AreSetByNameAndBadItemsAreRefused) {
   EXPECT_DOUBLE_EQ(o.lm_alternatives, 3.0);
   set_recognizer_option(o, "noise_floor_db=0");  // the floor under digital silence, on by default
   EXPECT_DOUBLE_EQ(o.noise_floor_db, 0.0);
-  EXPECT_EQ(recognizer_option_names().size(), 26u);
+  set_recognizer_option(o, "sentence_pairs=0");  // a fixed sentence followed by another, on by default
+  EXPECT_DOUBLE_EQ(o.sentence_pairs, 0.0);
+  EXPECT_EQ(recognizer_option_names().size(), 27u);
 }

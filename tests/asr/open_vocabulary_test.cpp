@@ -202,3 +202,45 @@ TEST(OpenVocabulary, CleanSynthesizedSpeechIsHeardOverTheRecognizersOwnNoiseFloo
   EXPECT_GE(heard_with, 2);
   EXPECT_LE(heard_without, 1);
 }
+
+namespace {
+
+// A visitor's own microphone track of a recorded session, cut at one of her lines.
+Samples session_cut(const std::string& session, const std::string& mic, double from_s, double seconds) {
+  auto audio = load_wav(std::string(DUBRAVKA_TEST_DATA) + "/../recorded_sessions/" + session + "/" + mic);
+  const auto a = static_cast<std::size_t>(from_s * kSampleRate), n = static_cast<std::size_t>(seconds * kSampleRate);
+  EXPECT_LE(a + n, audio.samples.size()) << session << "/" << mic;
+  return Samples(audio.samples.begin() + static_cast<std::ptrdiff_t>(a), audio.samples.begin() + static_cast<std::ptrdiff_t>(std::min(a + n, audio.samples.size())));
+}
+
+}  // namespace
+
+// "No, I have been here before" (question_repeat's Scottish voice, tour_two_visitors' en+m3) in the
+// FirstTime state, whose script has NO * and I HAVE BEEN HERE BEFORE: the closed sentences held
+// neither whole ("who was the rector" fitted it, rejected) and the language model heard common words
+// ("go onto been here before"). The pair of fixed sentences is one closed alternative now.
+TEST(OpenVocabulary, AFixedSentenceFollowedByAnotherIsHeardWhereTheScriptTakesTheFirstAndMore) {
+  RecognizerOptions off;
+  off.sentence_pairs = 0;
+  Listener pairs, no_pairs({}, off);
+  pairs.set_grammar(kiosk::state_recognition(kScript, "FirstTime"));
+  no_pairs.set_grammar(kiosk::state_recognition(kScript, "FirstTime"));
+  for (const auto& [session, mic] : {std::pair{"question_repeat", "mic_right.wav"}, std::pair{"tour_two_visitors", "mic_right.wav"}}) {
+    const Samples audio = session_cut(session, mic, 29.7, 4.5);
+    EXPECT_EQ(heard(pairs, audio), "no i have been here before") << session;
+    EXPECT_NE(heard(no_pairs, audio), "no i have been here before") << session << ": heard so without the pairs";
+  }
+}
+
+// "No, thanks" in a low voice (en+m3, pitch 30: about 75 Hz, gliding down): on the pre-emphasised
+// signal its period drifted by a cycle of the high harmonics within the 32 ms window, 7 of its 48 loud
+// frames counted as voiced (under the 15 % the non-speech test asks) and it was ignored as a sound.
+TEST(NonSpeech, ALowVoicesShortAnswerIsSpeech) {
+  Listener listener;
+  listener.set_grammar(kiosk::state_recognition(kScript, "FirstTime"));
+  const auto results = listener.listen(session_cut("turned_away_stays", "mic_left.wav", 44.5, 3.0));
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_FALSE(results[0].non_speech) << "voiced " << results[0].voiced_fraction;
+  EXPECT_GE(results[0].voiced_fraction, 0.2);
+  EXPECT_TRUE(results[0].recognized);
+}
