@@ -161,11 +161,15 @@ std::vector<std::pair<std::string, std::string>> Recognizer::added_words() const
 namespace {
 
 // A fixed sentence followed by another where the script takes that sentence and anything after it
-// ("NO *" and "I HAVE BEEN HERE BEFORE": "no, i have been here before"). The closed sentences alone
-// held neither whole, so the pair was fitted as another sentence ("who was the rector") or left to
-// the language model, whose common words ("go onto been here before") hold no meaning for the
-// state; as one closed alternative it is searched and judged like any fixed sentence.
-void add_sentence_pairs(JsgfGrammar& closed, const std::vector<std::string>& sentences, const std::set<std::string>& words) {
+// ("NO *" and "I HAVE BEEN HERE BEFORE": "no, i have been here before"), as a grammar of its own
+// (empty when there are none). The closed sentences hold neither whole, so the pair was fitted as
+// another sentence ("who was the rector", rejected) or left to the language model, whose common
+// words ("go onto been here before") mean nothing to the state. A pass of its own, searched only when
+// no fixed sentence passed: in the closed grammar the pairs took the best path away from short
+// answers ("yes" + silence pruned for "yes" + a tail, no final state reached: "Yes, it is." lost).
+constexpr int kMinTailWords = 3;
+
+std::string sentence_pairs(const std::vector<std::string>& sentences, const std::set<std::string>& words) {
   auto sayable = [&](const std::string& s) {
     std::istringstream in(s);
     for (std::string w; in >> w;)
@@ -175,23 +179,15 @@ void add_sentence_pairs(JsgfGrammar& closed, const std::vector<std::string>& sen
   std::set<std::string> fixed, all(sentences.begin(), sentences.end());
   for (auto& s : sentences)
     if (s.find('*') == std::string::npos && sayable(s)) fixed.insert(s);
-  std::vector<std::string> heads;
+  std::string heads, tails;
   for (auto& s : fixed)
-    if (all.count(s + " *")) heads.push_back(s);
-  auto it = std::find_if(closed.rules.begin(), closed.rules.end(), [](const JsgfRule& r) { return r.is_public; });
-  if (heads.empty() || it == closed.rules.end()) return;
-  using Kind = JsgfExpansion::Kind;
-  auto alternatives = [](const auto& texts) {
-    JsgfExpansion e{Kind::Alternatives, "", {}, {}, 0, 0};
-    for (auto& t : texts) e.children.push_back({Kind::Token, t, {}, {}, 0, 0});
-    return e;
-  };
-  JsgfExpansion& body = it->body;
-  if (body.kind != Kind::Alternatives) body = JsgfExpansion{Kind::Alternatives, "", {body}, {}, 0, 0};
-  body.children.push_back({Kind::Sequence, "", {{Kind::RuleRef, "pair_head", {}, {}, 0, 0}, {Kind::RuleRef, "pair_tail", {}, {}, 0, 0}}, {}, 0, 0});
-  if (!body.weights.empty()) body.weights.push_back(1.0);
-  closed.rules.push_back({"pair_head", false, alternatives(heads), 0});
-  closed.rules.push_back({"pair_tail", false, alternatives(fixed), 0});
+    if (all.count(s + " *")) heads += (heads.empty() ? "" : " | ") + s;
+  // A tail of three words or more: a short one is fitted from pieces of other words as easily as a
+  // head is ("bye thanks" for "great thanks").
+  for (auto& s : fixed)
+    if (std::count(s.begin(), s.end(), ' ') >= kMinTailWords - 1) tails += (tails.empty() ? "" : " | ") + s;
+  if (heads.empty() || tails.empty()) return "";
+  return "#JSGF V1.0;\ngrammar pairs;\npublic <pair> = <head> <tail>;\n<head> = " + heads + ";\n<tail> = " + tails + ";\n";
 }
 
 }  // namespace
@@ -269,6 +265,7 @@ void Recognizer::set_grammar(const RecognitionGrammar& grammar) {
       auto add_pass = [&](const std::string& label, const JsgfGrammar& g, double factor) {
         const std::string search = label + gen;
         const bool sentences = label == "closed";
+        if (const char* dump = std::getenv("DUBRAVKA_ASR_JSGF_DUMP")) std::ofstream(std::string(dump) + "." + search) << g.to_text();
         add_jsgf(search, g.to_text(), sentences ? d.options.sentence_wip : d.options.word_loop_wip);
         created.push_back(search);
         passes.push_back({search, factor, sentences ? "closed" : (label == "bounded" ? "bounded" : "open"),
@@ -277,8 +274,13 @@ void Recognizer::set_grammar(const RecognitionGrammar& grammar) {
       if (!full->has_repetition()) {
         add_pass("closed", *full, 1.0);
       } else {
-        if (closed && !grammar.sentences.empty() && d.options.sentence_pairs) add_sentence_pairs(*closed, grammar.sentences, words);
         if (closed) add_pass("closed", *closed, 1.0);
+        if (const std::string pairs = sentence_pairs(grammar.sentences, words); d.options.sentence_pairs && closed && !pairs.empty()) {
+          const std::string search = "pairs" + gen;
+          add_jsgf(search, pairs, d.options.sentence_wip);
+          created.push_back(search);
+          passes.push_back({search, 1.0, "pairs", kSentenceMaxHmms});
+        }
         if (!grammar.sentences.empty()) {
           const std::string search = "lm" + gen;
           add_language_model(d, search, grammar.sentences, source, &anchors);

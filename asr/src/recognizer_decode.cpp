@@ -26,6 +26,8 @@ namespace {
 // Per frame, over the whole utterance: a fixed sentence fitting this much worse than the language
 // model's reading is refused (see decode).
 constexpr double kClearlyBetterReading = 15.0;
+// Frames as loud as speech that a pair's head must lie on (without_empty_head in decode).
+constexpr int kMinHeadSpeechFrames = 10;
 // Quiet blocks under this (dBFS) are digital silence, not a room: only then is a noise floor added.
 constexpr double kDigitalSilenceDb = -70.0;
 
@@ -153,11 +155,34 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
       if (d.anchors.count(w)) return true;
     return d.fixed_sentences.count(text) > 0;
   };
+  // A pair whose head lies on the lead-in, not on speech ("hi" over 6 frames of silence before "who
+  // built the city walls", "bye" over 11 before "are you a robot"): the tail alone is what was said,
+  // aligned and judged on its own.
+  auto without_empty_head = [&](Scored& x) {
+    std::string head;
+    for (std::size_t k = 0; k + 1 < x.score.words.size(); ++k) {
+      head += (head.empty() ? "" : " ") + base_word(x.score.words[k]->word);
+      const std::string tail = x.score.text.substr(head.size() + 1);
+      if (!d.fixed_sentences.count(head) || !d.fixed_sentences.count(tail)) continue;
+      int speech = 0;
+      for (std::size_t i = 0; i <= k; ++i)
+        for (int f = x.score.words[i]->start; f <= x.score.words[i]->end; ++f) speech += sounding(f);
+      if (speech >= kMinHeadSpeechFrames) return;
+      Scored y{x.pass, align_words(d, tail, scores.get()), {}, false};
+      judge(y);
+      if (!y.score.words.empty()) x = std::move(y);
+      return;
+    }
+  };
   for (auto& pass : d.passes) {
+    // The sentence pairs only when no fixed sentence passed its tests (recognizer.cpp).
+    const bool heard = std::any_of(scored.begin(), scored.end(), [](const Scored& s) { return s.accept; });
+    if (std::string_view(pass.label) == "pairs" && heard) continue;
     std::string hyp;
     Scored x{&pass, d.run(pass.search, scores.get(), &hyp, pass.max_hmms), {}, false};
     judge(x);
     const bool lm = std::string_view(pass.label) == "lm";
+    if (std::string_view(pass.label) == "pairs") without_empty_head(x);
     // The language model's best path refused (most often: right but for the one uncommon word, "how
     // old is the so"): its lattice's other word sequences that hold an anchor, best first, each aligned
     // on the audio and put to the same tests; the first that passes is what the model heard, the

@@ -34,9 +34,6 @@ const std::map<std::string, std::map<std::string, std::string>> kNotYet = {
     // Held out: "Excuse me, is the old pharmacy still open?" is heard over her now, but misheard ("excuse
     // me evening old are you with the feel open"): she asks to repeat, so no 1317 and no prompt resumption.
     {"interruption", {{"expected.json:49", "utterance right 1317 54.69-57.69 s"}, {"expected.json:62", "utterance right As I was saying 57.69-69.69 s"}}},
-    // Held out: "No, I have been here before" rejected, so she is still in FirstTime when the
-    // right visitor leaves mid-answer; she resumes the rest to the left one as "As I was asking:".
-    {"leaves_mid_answer", {{"expected.json:80", "utterance left As I was saying 47.78-59.78 s"}}},
 };
 
 std::string slurp(const fs::path& p) {

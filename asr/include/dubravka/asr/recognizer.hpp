@@ -72,8 +72,9 @@ struct RecognizerOptions {
   double lm_nbest_paths = 200;
   // Non-zero: look for them when the best path passes too (0: author 72.0 / 19.0 / 8.9 %).
   double lm_alternatives_always = 1;
-  // Non-zero: in an open-vocabulary state the closed sentences also hold a fixed sentence followed by
-  // another where the script takes the first and anything after it ("no" + "i have been here before").
+  // Non-zero: in an open-vocabulary state, when no fixed sentence passed, a fixed sentence followed by
+  // another of three words or more where the script takes the first and anything after it ("no" + "i
+  // have been here before") is searched as a pass of its own ("pairs").
   double sentence_pairs = 1;
   // A fixed sentence accepted in an open-vocabulary state is refused when the language model's
   // hypothesis (other words) fits the whole utterance better than it fits, less this margin (per frame):
@@ -137,7 +138,7 @@ struct Decoded {
   std::vector<RecognizedWord> words;    // times from the start of the decoded audio
   double confidence = 0.0;              // 0..1
   std::string grammar;                  // the grammar's name
-  std::string pass;                     // "closed", "bounded", "lm", "open", "keywords" or "" (rejected)
+  std::string pass;                     // "closed", "pairs", "bounded", "lm", "open", "keywords" or "" (rejected)
   std::string hypothesis;               // rejected: the best grammar match (or the open decode)
   double utterance_llr = 0.0;           // of the best grammar hypothesis (see RecognizerOptions)
   double worst_word_llr = 0.0;
