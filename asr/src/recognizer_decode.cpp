@@ -26,6 +26,8 @@ namespace {
 // Per frame, over the whole utterance: a fixed sentence fitting this much worse than the language
 // model's reading is refused (see decode).
 constexpr double kClearlyBetterReading = 15.0;
+// ... and a pair of sentences (see the refusals in decode).
+constexpr double kPairBetterReading = 8.0;
 // Frames as loud as speech that a pair's head must lie on (without_empty_head in decode).
 constexpr int kMinHeadSpeechFrames = 10;
 // Quiet blocks under this (dBFS) are digital silence, not a room: only then is a noise floor added.
@@ -148,6 +150,9 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
     const double left_out = lm ? d.options.lm_max_speech_left_out : d.options.max_speech_left_out;
     x.accept = sc.utterance_llr <= d.options.max_utterance_llr * pass.factor && sc.worst_word_llr <= d.options.max_word_llr * pass.factor &&
                sc.whole_llr <= d.options.max_whole_llr * pass.factor && sc.speech_left_out <= left_out && anchored;
+    if (std::getenv("DUBRAVKA_ASR_DEBUG"))
+      std::fprintf(stderr, "judged %s '%s': utterance %.1f word %.1f whole %.1f left out %.2f s%s\n", pass.label, sc.text.c_str(), sc.utterance_llr,
+                   sc.worst_word_llr, sc.whole_llr, sc.speech_left_out, x.accept ? " accepted" : "");
   };
   auto has_anchor = [&](const std::string& text) {
     std::istringstream in(text);
@@ -232,6 +237,13 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
     // "pardon" for "hi there"). Author half, en-us: the right sentences were within 7.6 of the reading,
     // the wrong ones 21.5-23.2 over it. Not when the reading holds the sentence and more ("i have to
     // go goodbye"): leaving_one_then_other's "I have to go" was refused so, her goodbye 0.4 s late.
+    // A pair is two sentences strung together, a weaker guess than one: refused for an accepted reading
+    // that fits more than 8/frame better ("bye where does the tour go" for "where does the tour go",
+    // 13.3 worse than the reading; "bye" over the "wh").
+    if (std::string_view(x.pass->label) == "pairs" && lm_pass->accept && lm_pass->score.whole_llr + kPairBetterReading < x.score.whole_llr) {
+      x.accept = false;
+      continue;
+    }
     if (at < mine.size() && lm_pass->score.whole_llr + kClearlyBetterReading < x.score.whole_llr) {
       x.accept = false;
       continue;

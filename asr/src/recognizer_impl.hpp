@@ -1,6 +1,7 @@
 #pragma once
-// The recognizer's state, shared by recognizer.cpp and recognizer_lm.cpp (the language-model pass
-// and its N-best list). Includes pocketsphinx: only for those two files (its `int64` clashes with OpenCV's).
+// The recognizer's state, shared by recognizer.cpp, recognizer_decode.cpp and recognizer_lm.cpp (the
+// language-model pass and its N-best list). Includes pocketsphinx: only for those three files (its
+// `int64` clashes with OpenCV's).
 #include <pocketsphinx.h>
 
 #include <algorithm>

@@ -230,6 +230,9 @@ TEST(OpenVocabulary, AFixedSentenceFollowedByAnotherIsHeardWhereTheScriptTakesTh
     EXPECT_EQ(heard(pairs, audio), "no i have been here before") << session;
     EXPECT_NE(heard(no_pairs, audio), "no i have been here before") << session << ": heard so without the pairs";
   }
+  // A short answer stays itself: in the closed grammar the pairs took passer_behind's "Yes, it is."
+  // away ("yes" and its silence pruned for "yes" and a longer tail; nothing heard).
+  EXPECT_EQ(heard(pairs, session_cut("passer_behind", "mic_left.wav", 28.0, 3.0)), "yes");
 }
 
 // "No, thanks" in a low voice (en+m3, pitch 30: about 75 Hz, gliding down): on the pre-emphasised
