@@ -194,7 +194,9 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
     // others that pass go on the bus as alternatives (the dialogue may prefer one it understands).
     // Not when a fixed sentence passed: another reading would only refuse it ("what is the pile gate"
     // lost to "what is the pile the i").
-    const bool sentence_heard = std::any_of(scored.begin(), scored.end(), [](const Scored& s) { return s.accept; });
+    // (A sentence pair does not count: it is often refused for the reading below, "hello what is that
+    // fountain" for "how old is this town".)
+    const bool sentence_heard = std::any_of(scored.begin(), scored.end(), [](const Scored& s) { return s.accept && std::string_view(s.pass->label) != "pairs"; });
     if (lm && (!x.accept || d.options.lm_alternatives_always) && !sentence_heard && d.options.lm_alternatives > 0) {
       std::size_t tried = 0;
       for (auto& alt : lm_nbest(d, static_cast<std::size_t>(d.options.lm_nbest), static_cast<int>(d.options.lm_nbest_paths))) {
