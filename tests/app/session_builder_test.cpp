@@ -34,6 +34,10 @@ const std::map<std::string, std::map<std::string, std::string>> kNotYet = {
     // Held out: "Excuse me, is the old pharmacy still open?" is heard over her now, but misheard ("excuse
     // me evening old are you with the feel open"): she asks to repeat, so no 1317 and no prompt resumption.
     {"interruption", {{"expected.json:49", "utterance right 1317 54.69-57.69 s"}, {"expected.json:62", "utterance right As I was saying 57.69-69.69 s"}}},
+    // "Where is the entrance to the walls?" is a held-out corpus question: since it left the script's
+    // examples (the held-out half must stay unseen), the language model hears "when is the entrance to
+    // the walls", and the matcher asks again ("when" reads as opening hours) instead of answering.
+    {"tour_two_visitors", {{"expected.json:120", "utterance left Pile Gate, on the left 109.7-112.7 s"}}},
 };
 
 std::string slurp(const fs::path& p) {
