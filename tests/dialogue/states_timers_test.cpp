@@ -293,6 +293,24 @@ TEST(Addressee, SpeakerOtherAndPresent) {
   EXPECT_EQ(h.engine().variable("Addressee"), "both");
 }
 
+// The reply of a category reached by srai is that category's, so it goes where that one's d:to says
+// ("yes it is" through YES * asks the other visitor, as "yes" does); a d:to of the forwarding
+// template still wins.
+TEST(Addressee, ACategoryReachedBySraiKeepsItsOwn) {
+  Harness h(aiml(R"(
+    <category><pattern>YES</pattern><template d:to="other">and you?</template></category>
+    <category><pattern>YES *</pattern><template><srai>YES</srai></template></category>
+    <category><pattern>SURE *</pattern><template d:to="speaker"><srai>YES</srai></template></category>)"));
+  h.send(EventKind::Arrive, "left");
+  h.send(EventKind::Arrive, "right");
+  EXPECT_EQ(h.send(EventKind::Speech, "left", "yes").at(0).utterance.addressee, "right");
+  const auto forwarded = h.send(EventKind::Speech, "left", "yes it is").at(0);
+  EXPECT_EQ(forwarded.utterance.text, "and you?");
+  EXPECT_EQ(forwarded.utterance.addressee, "right");
+  EXPECT_EQ(h.engine().variable("Addressee"), "right");
+  EXPECT_EQ(h.send(EventKind::Speech, "left", "sure it is").at(0).utterance.addressee, "left");
+}
+
 TEST(Bus, OutputsArePublishedWhenABusIsGiven) {
   struct RecordingBus final : Bus {
     std::vector<std::string> types;

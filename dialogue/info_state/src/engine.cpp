@@ -187,7 +187,11 @@ void Engine::Impl::run(const InputEvent& e, std::vector<Output>& outs) {
   Frame frame{choice->category, std::move(choice->captures), 0};
   assigned.clear();
   resumed_text.reset();
+  answering = t.addressee.empty() ? &e : nullptr;
+  srai_addressee.reset();
   auto text = squeeze_spaces(eval(t.body, frame));
+  answering = nullptr;
+  if (t.addressee.empty() && srai_addressee) addressee = vars["Addressee"] = *srai_addressee;
   if (e.kind == EventKind::Speech) reset_after_speech();
   if (text.empty() && t.author_bml.empty()) {  // effects only: nothing is cut off
     bind_timers("", {});

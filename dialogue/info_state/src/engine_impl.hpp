@@ -89,6 +89,10 @@ struct Engine::Impl : EngineMemory {
   std::map<std::string, std::vector<std::size_t>> speech_order;  // speech categories per scope, file order
   std::map<std::string, Graphmaster> tries;
   std::optional<std::string> resumed_text;  // set by d:resume in the running template
+  // The addressee a category reached by srai asks for (its d:to): the reply is that category's, so
+  // it goes where that one says, unless the template that forwarded names its own.
+  const InputEvent* answering = nullptr;
+  std::optional<std::string> srai_addressee;
   std::set<std::string> assigned;     // variables the running template set
   bool reraising = false;               // running an attention event again for a new state
   std::vector<std::string> warnings;

@@ -33,6 +33,8 @@ std::string Engine::Impl::srai(const std::string& text, Frame& f, Position where
   auto choice = understand(normalise_input(text));
   if (!choice) return "";
   if (!choice->category->id.empty()) answer_ids.push_back(choice->category->id);
+  if (!choice->chosen->addressee.empty() && answering && !srai_addressee)
+    srai_addressee = vars["Addressee"] = resolve_addressee(choice->chosen->addressee, *answering);
   Frame inner{choice->category, std::move(choice->captures), f.depth + 1};
   return eval(choice->chosen->body, inner);
 }
