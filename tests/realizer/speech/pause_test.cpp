@@ -92,6 +92,18 @@ struct PausedLine : ::testing::Test {
     realizer.submit(kHeard, BmlPriority::Merge);
     run_to_end();
   }
+  // The same pause, but an answer replaces the paused line before the visitor's result.
+  void pause_then_replace() {
+    realizer.submit(kLine);
+    run_until(1.0);
+    realizer.submit(kListen, BmlPriority::Interrupt);
+    run_until(2.5);
+    realizer.submit("<bml xmlns=\"http://www.bml-initiative.org/bml/bml-1.0\" id=\"answer\" composition=\"REPLACE\"><speech "
+                    "id=\"s1\"><text>Yes?</text></speech></bml>");
+    run_until(3.0);
+    realizer.submit(kHeard, BmlPriority::Merge);
+    run_to_end();
+  }
 };
 
 double energy(const AudioBuffer& a, double from, double to) {
@@ -153,15 +165,7 @@ TEST_F(PausedLine, TheEchoReferenceHoldsNothingOfThePauseAndTheRestAfterIt) {
 }
 
 TEST_F(PausedLine, ALinePausedAndThenReplacedIsHeardOnlyToThePause) {
-  realizer.submit(kLine);
-  run_until(1.0);
-  realizer.submit(kListen, BmlPriority::Interrupt);
-  run_until(2.5);
-  realizer.submit("<bml xmlns=\"http://www.bml-initiative.org/bml/bml-1.0\" id=\"answer\" composition=\"REPLACE\"><speech "
-                  "id=\"s1\"><text>Yes?</text></speech></bml>");
-  run_until(3.0);
-  realizer.submit(kHeard, BmlPriority::Merge);
-  run_to_end();
+  pause_then_replace();
   const auto spoken = player.spoken();
   ASSERT_EQ(spoken.size(), 2u);
   ASSERT_TRUE(spoken[0].cut);
@@ -175,15 +179,7 @@ TEST_F(PausedLine, ALinePausedAndThenReplacedIsHeardOnlyToThePause) {
 
 // A line paused and then replaced: its reference ends with the pause (and what was sent ahead of it).
 TEST_F(PausedLine, TheEchoReferenceOfALineCutHoldsNoSamplesAfterTheCut) {
-  realizer.submit(kLine);
-  run_until(1.0);
-  realizer.submit(kListen, BmlPriority::Interrupt);
-  run_until(2.5);
-  realizer.submit("<bml xmlns=\"http://www.bml-initiative.org/bml/bml-1.0\" id=\"answer\" composition=\"REPLACE\"><speech "
-                  "id=\"s1\"><text>Yes?</text></speech></bml>");
-  run_until(3.0);
-  realizer.submit(kHeard, BmlPriority::Merge);
-  run_to_end();
+  pause_then_replace();
   const auto spoken = player.spoken();
   ASSERT_EQ(spoken.size(), 2u);
   const double ahead = SpeechPlayer::Options{}.echo_ahead;
