@@ -191,7 +191,7 @@ void Engine::Impl::run(const InputEvent& e, std::vector<Output>& outs) {
   srai_addressee.reset();
   auto text = squeeze_spaces(eval(t.body, frame));
   answering = nullptr;
-  if (t.addressee.empty() && srai_addressee) addressee = vars["Addressee"] = *srai_addressee;
+  if (srai_addressee) addressee = *srai_addressee;  // srai() set Addressee already
   if (e.kind == EventKind::Speech) reset_after_speech();
   if (text.empty() && t.author_bml.empty()) {  // effects only: nothing is cut off
     bind_timers("", {});
