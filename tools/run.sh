@@ -7,6 +7,7 @@
 # there is a display, else into build/kiosk.mp4 with her voice: its last line names that file.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+bash tools/check-shared.sh
 bash tools/install-deps.sh
 cmake --preset default -DDUBRAVKA_BUILD_TESTS=OFF -DDUBRAVKA_BUILD_BENCH=OFF >/dev/null
 cmake --build --preset default -j"$(nproc)" --target dubravka

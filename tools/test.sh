@@ -4,6 +4,7 @@
 # concurrent core (bus, clock, reorderer).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+bash tools/check-shared.sh
 bash tools/install-deps.sh
 jobs=$(nproc)
 export CTEST_OUTPUT_ON_FAILURE=1
