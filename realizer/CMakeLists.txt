@@ -5,10 +5,12 @@ dubravka_module(dubravka_realizer
     src/sync_ref.cpp
     src/xml_names.cpp
     src/bml_parser.cpp
+    src/bml_behaviour_content.cpp
     src/realactor_dialect.cpp
     src/speech_timing.cpp
     src/behaviour_model.cpp
     src/planner.cpp
+    src/planner_relations.cpp
     src/block_conflicts.cpp
     src/feedback.cpp
     src/realizer.cpp

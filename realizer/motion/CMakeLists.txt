@@ -4,11 +4,13 @@
 target_sources(dubravka_realizer PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/skeleton.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/rig.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/rig_pose.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/timeline.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/face.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/gaze.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/head.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/ik.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/gesture.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/gesture_lexicon.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/body.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/engine.cpp)

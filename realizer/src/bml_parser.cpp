@@ -6,6 +6,7 @@
 
 #include <pugixml.hpp>
 
+#include "bml_parser_impl.hpp"
 #include "dubravka/core/diagnostic.hpp"
 #include "dubravka/realizer/behaviour_model.hpp"
 #include "dubravka/realizer/sync_ref.hpp"
@@ -49,7 +50,7 @@ double BehaviourSpec::number(const std::string& name, double fallback) const {
   return parse_number(it->second).value_or(fallback);
 }
 
-namespace {
+namespace bml {
 
 const std::map<std::string_view, BehaviourType>& core_behaviours() {
   static const std::map<std::string_view, BehaviourType> map = {
@@ -73,379 +74,229 @@ const std::map<std::string_view, BehaviourType>& core_behaviours() {
   return map;
 }
 
-class Parser {
- public:
-  Parser(std::string_view text, std::string_view source) : text_(text), source_(source) {}
-
-  ParseResult run() {
-    ParseResult out;
-    pugi::xml_document doc;
-    pugi::xml_parse_result r = doc.load_buffer(text_.data(), text_.size(), pugi::parse_default, pugi::encoding_utf8);
-    if (!r) {
-      auto [line, column] = line_column_at(text_, static_cast<std::size_t>(std::max<std::ptrdiff_t>(r.offset, 0)));
-      out.malformed = true;
-      out.warnings.push_back({std::string(source_), std::string(warning::kParsingFailure),
-                              where({line, column}) + "not well-formed XML: " + r.description(), {line, column}});
-      return out;
-    }
-    pugi::xml_node root = doc.document_element();
-    std::string_view local = root ? split_qname(root.name()).local : std::string_view{};
-    if (local == "bml") {
-      parse_block(root, out);
-    } else if (local == "act") {
-      collect_blocks(root, out);
-    } else {
-      out.warnings.push_back({std::string(source_), std::string(warning::kParsingFailure),
-                              where(position_of(text_, root)) + "the root element must be <bml> or <act>", position_of(text_, root)});
-    }
+ParseResult Parser::run() {
+  ParseResult out;
+  pugi::xml_document doc;
+  pugi::xml_parse_result r = doc.load_buffer(text_.data(), text_.size(), pugi::parse_default, pugi::encoding_utf8);
+  if (!r) {
+    auto [line, column] = line_column_at(text_, static_cast<std::size_t>(std::max<std::ptrdiff_t>(r.offset, 0)));
+    out.malformed = true;
+    out.warnings.push_back({std::string(source_), std::string(warning::kParsingFailure),
+                            where({line, column}) + "not well-formed XML: " + r.description(), {line, column}});
     return out;
   }
-
- private:
-  std::string where(SourcePos p) const {
-    std::string s(source_);
-    if (p.line > 0) s += ":" + std::to_string(p.line) + ":" + std::to_string(p.column);
-    return s + ": ";
+  pugi::xml_node root = doc.document_element();
+  std::string_view local = root ? split_qname(root.name()).local : std::string_view{};
+  if (local == "bml") {
+    parse_block(root, out);
+  } else if (local == "act") {
+    collect_blocks(root, out);
+  } else {
+    out.warnings.push_back({std::string(source_), std::string(warning::kParsingFailure),
+                            where(position_of(text_, root)) + "the root element must be <bml> or <act>", position_of(text_, root)});
   }
+  return out;
+}
 
-  void warn(std::vector<Warning>& to, std::string id, std::string_view type, SourcePos pos, const std::string& text) {
-    to.push_back({std::move(id), std::string(type), where(pos) + text, pos});
+std::string Parser::where(SourcePos p) const {
+  std::string s(source_);
+  if (p.line > 0) s += ":" + std::to_string(p.line) + ":" + std::to_string(p.column);
+  return s + ": ";
+}
+
+void Parser::warn(std::vector<Warning>& to, std::string id, std::string_view type, SourcePos pos, const std::string& text) {
+  to.push_back({std::move(id), std::string(type), where(pos) + text, pos});
+}
+
+// RealActor: <act> holds <bml> blocks, possibly inside wrappers such as <ra:animation>.
+void Parser::collect_blocks(pugi::xml_node node, ParseResult& out) {
+  for (pugi::xml_node child : node.children()) {
+    if (child.type() != pugi::node_element) continue;
+    if (split_qname(child.name()).local == "bml") parse_block(child, out);
+    else collect_blocks(child, out);
   }
+}
 
-  // RealActor: <act> holds <bml> blocks, possibly inside wrappers such as <ra:animation>.
-  void collect_blocks(pugi::xml_node node, ParseResult& out) {
-    for (pugi::xml_node child : node.children()) {
-      if (child.type() != pugi::node_element) continue;
-      if (split_qname(child.name()).local == "bml") parse_block(child, out);
-      else collect_blocks(child, out);
-    }
+void Parser::parse_block(pugi::xml_node node, ParseResult& out) {
+  SourcePos pos = position_of(text_, node);
+  BlockSpec block;
+  block.pos = pos;
+  block.id = node.attribute("id").value();
+  if (block.id.empty()) {
+    warn(out.warnings, std::string(source_), warning::kParsingFailure, pos, "<bml> block without an id: ignored");
+    return;
   }
-
-  void parse_block(pugi::xml_node node, ParseResult& out) {
-    SourcePos pos = position_of(text_, node);
-    BlockSpec block;
-    block.pos = pos;
-    block.id = node.attribute("id").value();
-    if (block.id.empty()) {
-      warn(out.warnings, std::string(source_), warning::kParsingFailure, pos, "<bml> block without an id: ignored");
+  for (const BlockSpec& b : out.blocks) {
+    if (b.id == block.id) {
+      warn(out.warnings, block.id, warning::kParsingFailure, pos, "a second block with id '" + block.id + "': ignored");
       return;
     }
-    for (const BlockSpec& b : out.blocks) {
-      if (b.id == block.id) {
-        warn(out.warnings, block.id, warning::kParsingFailure, pos, "a second block with id '" + block.id + "': ignored");
-        return;
-      }
-    }
-    block.character = node.attribute("characterId").value();
-    parse_composition(node.attribute("composition").value(), block, pos);
-    for (pugi::xml_attribute a : node.attributes()) {
-      std::string_view name = a.name();
-      if (is_namespace_declaration(a.name()) || name == "id" || name == "characterId" || name == "composition") continue;
-      std::string_view bmla = attribute_vocabulary(node, a.name()) == Vocabulary::Bmla ? split_qname(a.name()).local : "";
-      if (bmla == "interrupt" || bmla == "onStart" || bmla == "chunkAfter") {
-        std::vector<std::string>& to = bmla == "interrupt" ? block.interrupts : bmla == "onStart" ? block.on_start : block.chunk_after;
-        std::string list = a.value();
-        for (std::size_t from = 0; from < list.size();) {
-          std::size_t end = list.find_first_of(" \t\n,", from);
-          if (end == std::string::npos) end = list.size();
-          if (end > from) to.push_back(list.substr(from, end - from));
-          from = end + 1;
-        }
-        continue;
-      }
-      if (bmla == "preplan") {
-        block.preplan = std::string_view(a.value()) == "true";
-        continue;
-      }
-      warn(block.warnings, block.id, warning::kCustomAttributeNotSupported, pos,
-           "block attribute " + std::string(name) + "=\"" + a.value() + "\" is kept but not supported");
-    }
-    parse_children(node, block, false);
-    out.blocks.push_back(std::move(block));
   }
-
-  void parse_composition(const std::string& original, BlockSpec& block, SourcePos pos) {
-    std::string text = original;
-    for (char& c : text) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-    if (text.empty() || text == "MERGE" || text == "APPEND" || text == "REPLACE") {
-      block.composition = text.empty() ? "MERGE" : text;
-      return;
-    }
-    // AsapRealizer's APPEND-AFTER(bml1,bml2): start when those blocks have ended. Ids keep their case.
-    if (text.rfind("APPEND-AFTER(", 0) == 0 && text.back() == ')') {
-      block.composition = "APPEND-AFTER";
-      std::string list = original.substr(13, original.size() - 14);
-      std::size_t from = 0;
-      while (from <= list.size()) {
-        std::size_t comma = list.find(',', from);
-        std::string id = trimmed(list.substr(from, comma == std::string::npos ? std::string::npos : comma - from));
-        if (!id.empty()) block.append_after.push_back(id);
-        if (comma == std::string::npos) break;
-        from = comma + 1;
+  block.character = node.attribute("characterId").value();
+  parse_composition(node.attribute("composition").value(), block, pos);
+  for (pugi::xml_attribute a : node.attributes()) {
+    std::string_view name = a.name();
+    if (is_namespace_declaration(a.name()) || name == "id" || name == "characterId" || name == "composition") continue;
+    std::string_view bmla = attribute_vocabulary(node, a.name()) == Vocabulary::Bmla ? split_qname(a.name()).local : "";
+    if (bmla == "interrupt" || bmla == "onStart" || bmla == "chunkAfter") {
+      std::vector<std::string>& to = bmla == "interrupt" ? block.interrupts : bmla == "onStart" ? block.on_start : block.chunk_after;
+      std::string list = a.value();
+      for (std::size_t from = 0; from < list.size();) {
+        std::size_t end = list.find_first_of(" \t\n,", from);
+        if (end == std::string::npos) end = list.size();
+        if (end > from) to.push_back(list.substr(from, end - from));
+        from = end + 1;
       }
-      return;
+      continue;
     }
-    warn(block.warnings, block.id, warning::kParsingFailure, pos, "unknown composition '" + original + "': using MERGE");
-    block.composition = "MERGE";
+    if (bmla == "preplan") {
+      block.preplan = std::string_view(a.value()) == "true";
+      continue;
+    }
+    warn(block.warnings, block.id, warning::kCustomAttributeNotSupported, pos,
+         "block attribute " + std::string(name) + "=\"" + a.value() + "\" is kept but not supported");
   }
+  parse_children(node, block, false);
+  out.blocks.push_back(std::move(block));
+}
 
-  void parse_children(pugi::xml_node parent, BlockSpec& block, bool required) {
-    for (pugi::xml_node child : parent.children()) {
-      if (child.type() != pugi::node_element) continue;
-      std::string_view local = split_qname(child.name()).local;
-      Vocabulary vocabulary = element_vocabulary(child);
-      if (vocabulary == Vocabulary::Core && local == "required") {
-        parse_children(child, block, true);
-      } else if (vocabulary == Vocabulary::Core && local == "constraint") {
-        parse_constraint(child, block, required);
-      } else {
-        parse_behaviour(child, vocabulary, block, required);
-      }
-    }
+void Parser::parse_composition(const std::string& original, BlockSpec& block, SourcePos pos) {
+  std::string text = original;
+  for (char& c : text) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  if (text.empty() || text == "MERGE" || text == "APPEND" || text == "REPLACE") {
+    block.composition = text.empty() ? "MERGE" : text;
+    return;
   }
-
-  void parse_constraint(pugi::xml_node node, BlockSpec& block, bool required) {
-    std::string id = node.attribute("id").value();
-    for (pugi::xml_node child : node.children()) {
-      if (child.type() != pugi::node_element) continue;
-      SourcePos pos = position_of(text_, child);
-      std::string_view local = split_qname(child.name()).local;
-      ConstraintSpec c;
-      c.id = id;
-      c.required = required;
-      c.pos = pos;
-      if (local == "synchronize") c.kind = ConstraintKind::Synchronize;
-      else if (local == "before") c.kind = ConstraintKind::Before;
-      else if (local == "after") c.kind = ConstraintKind::After;
-      else {
-        warn(block.warnings, block.id, warning::kParsingFailure, pos, "<" + std::string(child.name()) + "> in a constraint: ignored");
-        continue;
-      }
-      if (c.kind != ConstraintKind::Synchronize) {
-        c.ref = child.attribute("ref").value();
-        if (c.ref.empty()) {
-          warn(block.warnings, block.id, warning::kParsingFailure, pos, "<" + std::string(local) + "> without ref: ignored");
-          continue;
-        }
-      }
-      for (pugi::xml_node sync : child.children()) {
-        if (sync.type() != pugi::node_element) continue;
-        std::string ref = sync.attribute("ref").value();
-        if (split_qname(sync.name()).local != "sync" || ref.empty()) {
-          warn(block.warnings, block.id, warning::kParsingFailure, position_of(text_, sync),
-               "expected <sync ref=\"...\"/> in <" + std::string(local) + ">");
-          continue;
-        }
-        c.refs.push_back(ref);
-      }
-      std::size_t minimum = c.kind == ConstraintKind::Synchronize ? 2 : 1;
-      if (c.refs.size() < minimum) {
-        warn(block.warnings, block.id, warning::kParsingFailure, pos, "<" + std::string(local) + "> needs at least " +
-             std::to_string(minimum) + " <sync ref>: ignored");
-        continue;
-      }
-      block.constraints.push_back(std::move(c));
+  // AsapRealizer's APPEND-AFTER(bml1,bml2): start when those blocks have ended. Ids keep their case.
+  if (text.rfind("APPEND-AFTER(", 0) == 0 && text.back() == ')') {
+    block.composition = "APPEND-AFTER";
+    std::string list = original.substr(13, original.size() - 14);
+    std::size_t from = 0;
+    while (from <= list.size()) {
+      std::size_t comma = list.find(',', from);
+      std::string id = trimmed(list.substr(from, comma == std::string::npos ? std::string::npos : comma - from));
+      if (!id.empty()) block.append_after.push_back(id);
+      if (comma == std::string::npos) break;
+      from = comma + 1;
     }
+    return;
   }
+  warn(block.warnings, block.id, warning::kParsingFailure, pos, "unknown composition '" + original + "': using MERGE");
+  block.composition = "MERGE";
+}
 
-  void parse_behaviour(pugi::xml_node node, Vocabulary vocabulary, BlockSpec& block, bool required) {
-    SourcePos pos = position_of(text_, node);
-    std::string_view local = split_qname(node.name()).local;
-    std::string id = node.attribute("id").value();
-    std::string full_id = block.id + ":" + (id.empty() ? std::string(node.name()) : id);
-    BehaviourSpec spec;
-    bool realactor_element = false;
-    if (vocabulary == Vocabulary::Core && core_behaviours().count(local)) {
-      spec.type = core_behaviours().at(local);
-    } else if (vocabulary == Vocabulary::RealActor && (local == "face" || local == "body")) {
-      spec.type = local == "body" ? BehaviourType::Gesture : BehaviourType::FaceLexeme;
-      realactor_element = true;
-    } else if (vocabulary == Vocabulary::Bmla && local == "interrupt") {
-      spec.type = BehaviourType::Interrupt;
-    } else if (vocabulary == Vocabulary::Bmla && local == "activate") {
-      spec.type = BehaviourType::Activate;
+void Parser::parse_children(pugi::xml_node parent, BlockSpec& block, bool required) {
+  for (pugi::xml_node child : parent.children()) {
+    if (child.type() != pugi::node_element) continue;
+    std::string_view local = split_qname(child.name()).local;
+    Vocabulary vocabulary = element_vocabulary(child);
+    if (vocabulary == Vocabulary::Core && local == "required") {
+      parse_children(child, block, true);
+    } else if (vocabulary == Vocabulary::Core && local == "constraint") {
+      parse_constraint(child, block, required);
     } else {
-      bool core = vocabulary == Vocabulary::Core;
-      warn(block.warnings, full_id, core ? warning::kBehaviourTypeNotSupported : warning::kCustomBehaviourNotSupported, pos,
-           "<" + std::string(node.name()) + "> is " + (core ? "not a BML 1.0 behaviour" : "a behaviour this realizer does not support") +
-           ": ignored");
-      return;
+      parse_behaviour(child, vocabulary, block, required);
     }
-    if (id.empty()) {
-      warn(block.warnings, full_id, warning::kParsingFailure, pos, "<" + std::string(node.name()) + "> without an id: ignored");
-      return;
-    }
-    for (const BehaviourSpec& other : block.behaviours) {
-      if (other.id == id) {
-        warn(block.warnings, full_id, warning::kParsingFailure, pos, "a second behaviour with id '" + id + "': ignored");
-        return;
-      }
-    }
-    spec.element = node.name();
-    spec.id = id;
-    spec.required = required;
-    spec.pos = pos;
-    read_attributes(node, spec, block, full_id);
-    read_content(node, spec, block, full_id);
-    normalise_realactor(spec, realactor_element);
-    if (pugi::xml_node alternative = chosen_description(node)) use_description(alternative, spec, block, full_id);
-    // RealActor's <emit> is timed by whichever sync attribute it carries ("start" or "stroke").
-    if (spec.type == BehaviourType::Emit) {
-      for (auto& [name, ref] : spec.syncs) name = "start";
-      if (spec.syncs.size() > 1) spec.syncs.resize(1);
-    }
-    block.behaviours.push_back(std::move(spec));
   }
+}
 
-  // The type of behaviour an element stands for, and whether it is a RealActor face/body element;
-  // nullopt when this realizer does not know it.
-  static std::optional<std::pair<BehaviourType, bool>> behaviour_kind(pugi::xml_node node) {
-    std::string_view local = split_qname(node.name()).local;
-    Vocabulary vocabulary = element_vocabulary(node);
-    if (vocabulary == Vocabulary::Core && core_behaviours().count(local)) return std::pair{core_behaviours().at(local), false};
-    if (vocabulary == Vocabulary::RealActor && (local == "face" || local == "body"))
-      return std::pair{local == "body" ? BehaviourType::Gesture : BehaviourType::FaceLexeme, true};
-    return std::nullopt;
-  }
-
-  // Description types whose content this realizer can realise: a behaviour in the RealActor dialect or
-  // in BML itself. Anything else (MURML, ...) falls back to the core behaviour, as BML 1.0 prescribes.
-  static bool supported_description_type(std::string_view type) {
-    std::string t(type);
-    for (char& c : t) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return t.find("realactor") != std::string::npos || t == "application/bml+xml" ||
-           t.find("bml-initiative.org/bml") != std::string::npos;
-  }
-
-  // The highest-priority <description> that is supported and holds a behaviour we know (the first
-  // such one on equal priority); an empty node when there is none.
-  static pugi::xml_node chosen_description(pugi::xml_node node) {
-    pugi::xml_node best;
-    double best_priority = 0;
-    for (pugi::xml_node d : node.children()) {
-      if (d.type() != pugi::node_element || split_qname(d.name()).local != "description") continue;
-      if (!supported_description_type(d.attribute("type").value())) continue;
-      pugi::xml_node content = d.find_child([](pugi::xml_node n) { return n.type() == pugi::node_element; });
-      if (!content || !behaviour_kind(content)) continue;
-      double priority = parse_number(d.attribute("priority").value()).value_or(0);
-      if (!best || priority > best_priority) {
-        best = content;
-        best_priority = priority;
-      }
+void Parser::parse_constraint(pugi::xml_node node, BlockSpec& block, bool required) {
+  std::string id = node.attribute("id").value();
+  for (pugi::xml_node child : node.children()) {
+    if (child.type() != pugi::node_element) continue;
+    SourcePos pos = position_of(text_, child);
+    std::string_view local = split_qname(child.name()).local;
+    ConstraintSpec c;
+    c.id = id;
+    c.required = required;
+    c.pos = pos;
+    if (local == "synchronize") c.kind = ConstraintKind::Synchronize;
+    else if (local == "before") c.kind = ConstraintKind::Before;
+    else if (local == "after") c.kind = ConstraintKind::After;
+    else {
+      warn(block.warnings, block.id, warning::kParsingFailure, pos, "<" + std::string(child.name()) + "> in a constraint: ignored");
+      continue;
     }
-    return best;
-  }
-
-  // Realises the description's behaviour instead of the core one. It keeps the core element's id and
-  // its sync references (BML 1.0: they carry over); its own sync attributes come first.
-  void use_description(pugi::xml_node content, BehaviourSpec& spec, BlockSpec& block, const std::string& full_id) {
-    auto [type, realactor_element] = *behaviour_kind(content);
-    BehaviourSpec alt;
-    alt.type = type;
-    alt.element = content.name();
-    alt.id = spec.id;
-    alt.required = spec.required;
-    alt.pos = position_of(text_, content);
-    read_attributes(content, alt, block, full_id);
-    read_content(content, alt, block, full_id);
-    normalise_realactor(alt, realactor_element);
-    for (const auto& sync : spec.syncs) {
-      bool own = std::any_of(alt.syncs.begin(), alt.syncs.end(), [&](const auto& s) { return s.first == sync.first; });
-      if (!own && is_sync_point_name(alt.type, sync.first)) alt.syncs.push_back(sync);
-    }
-    alt.descriptions = spec.descriptions;
-    alt.description_used = std::string(content.parent().attribute("type").value());
-    spec = std::move(alt);
-  }
-
-  void read_attributes(pugi::xml_node node, BehaviourSpec& spec, BlockSpec& block, const std::string& full_id) {
-    for (pugi::xml_attribute a : node.attributes()) {
-      std::string name = a.name();
-      if (is_namespace_declaration(a.name()) || name == "id") continue;
-      if (attribute_vocabulary(node, a.name()) != Vocabulary::Core) {
-        spec.custom_attributes[name] = a.value();
-        warn(block.warnings, full_id, warning::kCustomAttributeNotSupported, spec.pos,
-             "attribute " + name + "=\"" + a.value() + "\" is kept but not supported");
+    if (c.kind != ConstraintKind::Synchronize) {
+      c.ref = child.attribute("ref").value();
+      if (c.ref.empty()) {
+        warn(block.warnings, block.id, warning::kParsingFailure, pos, "<" + std::string(local) + "> without ref: ignored");
         continue;
       }
-      bool sync = spec.type == BehaviourType::Emit ? is_sync_point_name(BehaviourType::Gesture, name)
-                                                   : is_sync_point_name(spec.type, name);
-      if (sync) spec.syncs.emplace_back(name, a.value());
-      else spec.attributes[name] = a.value();
     }
-  }
-
-  void read_content(pugi::xml_node node, BehaviourSpec& spec, BlockSpec& block, const std::string& full_id) {
-    for (pugi::xml_node child : node.children()) {
-      if (child.type() != pugi::node_element) continue;
-      std::string_view local = split_qname(child.name()).local;
-      if (local == "description") {
-        // Richer alternatives: parse_behaviour picks one (chosen_description) or keeps the core behaviour.
-        spec.descriptions.push_back(child.attribute("type").value());
-      } else if (spec.type == BehaviourType::Speech && local == "text") {
-        read_speech_text(child, spec, block, full_id);
-      } else if (spec.type == BehaviourType::Speech && local == "file") {
-        spec.audio_file = child.attribute("ref").value();
-        read_content(child, spec, block, full_id);
-      } else if (spec.type == BehaviourType::Emit && local == "event") {
-        spec.event_id = child.attribute("id").value();
-        spec.event_text = trimmed(child.text().get());
-      } else if (local == "stance") {
-        spec.attributes["stance"] = child.attribute("type").value();
-      } else if (local == "pose") {
-        spec.attributes[std::string("pose:") + child.attribute("part").value()] = child.attribute("lexeme").value();
-      } else if (element_vocabulary(child) == Vocabulary::Core && spec.type != BehaviourType::Interrupt &&
-                 spec.type != BehaviourType::Activate) {
-        warn(block.warnings, full_id, warning::kParsingFailure, position_of(text_, child),
-             "<" + std::string(child.name()) + "> inside <" + spec.element + ">: ignored");
+    for (pugi::xml_node sync : child.children()) {
+      if (sync.type() != pugi::node_element) continue;
+      std::string ref = sync.attribute("ref").value();
+      if (split_qname(sync.name()).local != "sync" || ref.empty()) {
+        warn(block.warnings, block.id, warning::kParsingFailure, position_of(text_, sync),
+             "expected <sync ref=\"...\"/> in <" + std::string(local) + ">");
+        continue;
       }
+      c.refs.push_back(ref);
+    }
+    std::size_t minimum = c.kind == ConstraintKind::Synchronize ? 2 : 1;
+    if (c.refs.size() < minimum) {
+      warn(block.warnings, block.id, warning::kParsingFailure, pos, "<" + std::string(local) + "> needs at least " +
+           std::to_string(minimum) + " <sync ref>: ignored");
+      continue;
+    }
+    block.constraints.push_back(std::move(c));
+  }
+}
+
+void Parser::parse_behaviour(pugi::xml_node node, Vocabulary vocabulary, BlockSpec& block, bool required) {
+  SourcePos pos = position_of(text_, node);
+  std::string_view local = split_qname(node.name()).local;
+  std::string id = node.attribute("id").value();
+  std::string full_id = block.id + ":" + (id.empty() ? std::string(node.name()) : id);
+  BehaviourSpec spec;
+  bool realactor_element = false;
+  if (vocabulary == Vocabulary::Core && core_behaviours().count(local)) {
+    spec.type = core_behaviours().at(local);
+  } else if (vocabulary == Vocabulary::RealActor && (local == "face" || local == "body")) {
+    spec.type = local == "body" ? BehaviourType::Gesture : BehaviourType::FaceLexeme;
+    realactor_element = true;
+  } else if (vocabulary == Vocabulary::Bmla && local == "interrupt") {
+    spec.type = BehaviourType::Interrupt;
+  } else if (vocabulary == Vocabulary::Bmla && local == "activate") {
+    spec.type = BehaviourType::Activate;
+  } else {
+    bool core = vocabulary == Vocabulary::Core;
+    warn(block.warnings, full_id, core ? warning::kBehaviourTypeNotSupported : warning::kCustomBehaviourNotSupported, pos,
+         "<" + std::string(node.name()) + "> is " + (core ? "not a BML 1.0 behaviour" : "a behaviour this realizer does not support") +
+         ": ignored");
+    return;
+  }
+  if (id.empty()) {
+    warn(block.warnings, full_id, warning::kParsingFailure, pos, "<" + std::string(node.name()) + "> without an id: ignored");
+    return;
+  }
+  for (const BehaviourSpec& other : block.behaviours) {
+    if (other.id == id) {
+      warn(block.warnings, full_id, warning::kParsingFailure, pos, "a second behaviour with id '" + id + "': ignored");
+      return;
     }
   }
-
-  static std::string trimmed(std::string_view s) {
-    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
-    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
-    return std::string(s);
+  spec.element = node.name();
+  spec.id = id;
+  spec.required = required;
+  spec.pos = pos;
+  read_attributes(node, spec, block, full_id);
+  read_content(node, spec, block, full_id);
+  normalise_realactor(spec, realactor_element);
+  if (pugi::xml_node alternative = chosen_description(node)) use_description(alternative, spec, block, full_id);
+  // RealActor's <emit> is timed by whichever sync attribute it carries ("start" or "stroke").
+  if (spec.type == BehaviourType::Emit) {
+    for (auto& [name, ref] : spec.syncs) name = "start";
+    if (spec.syncs.size() > 1) spec.syncs.resize(1);
   }
+  block.behaviours.push_back(std::move(spec));
+}
 
-  void read_speech_text(pugi::xml_node text, BehaviourSpec& spec, BlockSpec& block, const std::string& full_id) {
-    for (pugi::xml_node n : text.children()) {
-      if (n.type() == pugi::node_pcdata || n.type() == pugi::node_cdata) {
-        std::string_view v = n.value();
-        std::size_t i = 0;
-        while (i < v.size()) {
-          while (i < v.size() && std::isspace(static_cast<unsigned char>(v[i]))) ++i;
-          std::size_t start = i;
-          while (i < v.size() && !std::isspace(static_cast<unsigned char>(v[i]))) ++i;
-          if (i > start) spec.words.emplace_back(v.substr(start, i - start));
-        }
-      } else if (n.type() == pugi::node_element && split_qname(n.name()).local == "sync") {
-        SpeechMark mark;
-        mark.id = n.attribute("id").value();
-        mark.word_index = spec.words.size();
-        if (pugi::xml_attribute t = n.attribute("time")) mark.time = parse_number(t.value());
-        bool clash = mark.id == "start" || mark.id == "end";
-        for (const SpeechMark& m : spec.marks) clash = clash || m.id == mark.id;
-        if (mark.id.empty() || clash) {
-          warn(block.warnings, full_id, warning::kParsingFailure, position_of(text_, n),
-               mark.id.empty() ? "<sync> without an id in speech text: ignored" : "sync id '" + mark.id + "' used twice: ignored");
-          continue;
-        }
-        spec.marks.push_back(std::move(mark));
-      } else if (n.type() == pugi::node_element) {
-        read_speech_text(n, spec, block, full_id);  // e.g. emphasis markup: keep its words
-      }
-    }
-  }
-
-  std::string_view text_;
-  std::string_view source_;
-};
-
-}  // namespace
+}  // namespace bml
 
 ParseResult parse_bml(std::string_view xml, std::string_view source) {
-  Parser parser(xml, source);
+  bml::Parser parser(xml, source);
   return parser.run();
 }
 
