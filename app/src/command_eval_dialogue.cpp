@@ -36,6 +36,7 @@ struct EvalArgs {
   bool quiet = false;                        // spoken: no line per question
   bool decisions = false;                    // spoken: each recognition pass's scores under its line
   bool without_own_examples = false;         // each question without the d:example that is it
+  bool examples = false;                     // the script's own examples as the corpus (all "author")
   std::vector<std::string> asr_options;      // NAME=VALUE (asr::set_recognizer_option)
   asr::RecognizerOptions recognizer;         // the defaults with asr_options applied
 };
@@ -162,6 +163,7 @@ int run_eval(EvalArgs& args) {
     for (auto& d : e.diagnostics()) std::cerr << d.to_string() << "\n";
     return 2;
   }
+  if (args.examples) corpus = dialogue::examples_as_corpus(*load.script);
   std::vector<dialogue::CorpusQuestion> asked;
   for (auto& q : corpus) {
     if (args.half == "both" || q.split == args.half) asked.push_back(q);
@@ -207,7 +209,7 @@ int run_eval(EvalArgs& args) {
     if (j.question.split != "author" || j.verdict == dialogue::Verdict::Appropriate) continue;
     std::string ids;
     for (auto& id : j.answer_ids) ids += (ids.empty() ? "" : ",") + id;
-    std::printf("miss %s:%d  %-13s \"%s\" -> %s [%s]%s\n", args.corpus.c_str(), j.question.line,
+    std::printf("miss %s:%d  %-13s \"%s\" -> %s [%s]%s\n", (args.examples ? args.script : args.corpus).c_str(), j.question.line,
                 dialogue::to_string(j.verdict), j.question.question.c_str(), j.question.target.c_str(),
                 ids.empty() ? "no id" : ids.c_str(),
                 j.confidence ? (" confidence " + std::to_string(*j.confidence).substr(0, 4)).c_str() : "");
@@ -235,6 +237,8 @@ void add_eval_dialogue_command(CLI::App& root, int& exit_code) {
   cmd->add_flag("--decisions", args->decisions, "Spoken: print each recognition pass's hypothesis and scores under its line");
   cmd->add_flag("--without-own-examples", args->without_own_examples,
                 "Ask each question of the script without the d:example that is that question (generalization, for tuning on the authoring half)");
+  cmd->add_flag("--examples", args->examples,
+                "Ask the script's own d:example questions instead of the corpus (with --without-own-examples: leave-one-out, for tuning)");
   cmd->add_option("--asr-option", args->asr_options, "Spoken: a recognizer threshold NAME=VALUE (asr/README.md); repeatable");
   cmd->callback([args, &exit_code] { exit_code = run_eval(*args); });
 }

@@ -72,6 +72,26 @@ TEST(RobustMatching, WithoutItsOwnExampleAQuestionIsAnsweredByTheRestOfTheScript
   EXPECT_EQ(plain.judged[0].answer_ids, std::vector<std::string>{"tower.height"});
 }
 
+// eval-dialogue --examples: the script's own examples as a corpus, those of the categories that a
+// question asked after the greeting can reach without a <that> or <topic>.
+TEST(RobustMatching, TheScriptsExamplesAreACorpusOfTheirCategories) {
+  auto load = parse_script(aiml(kCatchAll + R"(
+    <category d:id="tower.height"><pattern>HOW HIGH IS THE TOWER</pattern><d:example>how tall is the tower</d:example>
+      <d:example>what is the height of the clock</d:example><template>31 metres</template></category>
+    <category><pattern>ANY</pattern><d:example>no id, no target</d:example><template>yes</template></category>
+    <topic name="TOWER"><category d:id="tower.built"><pattern>WHEN</pattern><d:example>and when was it</d:example><template>1444</template></category></topic>
+    <d:state name="Choice"><category d:id="choice"><pattern>THAT ONE</pattern><d:example>the first one</d:example><template>ok</template></category></d:state>)"),
+                           "inline.aiml");
+  ASSERT_TRUE(load.usable());
+  const auto corpus = examples_as_corpus(*load.script);
+  ASSERT_EQ(corpus.size(), 2u);
+  EXPECT_EQ(corpus[0].question, "how tall is the tower");
+  EXPECT_EQ(corpus[1].question, "what is the height of the clock");
+  EXPECT_EQ(corpus[1].target, "tower.height");
+  EXPECT_EQ(corpus[1].split, "author");
+  EXPECT_EQ(corpus[1].line, 5);
+}
+
 TEST(RobustMatching, SynonymsAndStemmingJoinDifferentWords) {
   std::string script = aiml(kCatchAll + R"(
     <d:synonyms>cable car, gondola</d:synonyms>

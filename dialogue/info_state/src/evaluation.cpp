@@ -141,3 +141,18 @@ Evaluation evaluate_without_own_examples(const std::shared_ptr<const Script>& sc
 }
 
 }  // namespace dubravka::dialogue
+
+namespace dubravka::dialogue {
+
+std::vector<CorpusQuestion> examples_as_corpus(const Script& script) {
+  std::vector<CorpusQuestion> out;
+  const std::vector<std::string> any = {"*"};
+  for (auto& c : script.categories) {
+    if (c.id.empty() || c.id == kClarifyId || c.that != any || c.topic != any || (!c.state.empty() && c.state != "Tour"))
+      continue;
+    for (auto& e : c.examples) out.push_back({e.text, c.id, "author", e.where.line});
+  }
+  return out;
+}
+
+}  // namespace dubravka::dialogue

@@ -77,4 +77,10 @@ Evaluation evaluate(const std::shared_ptr<const Script>& script, const std::vect
 Evaluation evaluate_without_own_examples(const std::shared_ptr<const Script>& script,
                                          const std::vector<CorpusQuestion>& corpus, const Hearing& hear = hear_typed);
 
+// The script's own d:example questions as an authoring corpus (target: the category's d:id, split
+// "author", line: the example's), for the GlobalState's and the Tour state's categories that need no
+// <that> or <topic>: asked without their own examples, a second tuning set that holds no corpus
+// question the script was not written from.
+std::vector<CorpusQuestion> examples_as_corpus(const Script& script);
+
 }  // namespace dubravka::dialogue
