@@ -19,8 +19,6 @@ dubravka_module(dubravka_info_state
     src/line_index.cpp
     src/pattern.cpp
     src/retrieval.cpp
-    src/retrieval_lexicon.cpp
-    src/retrieval_stand_in.cpp
     src/script_checks.cpp
     src/text_util.cpp
     src/script_parser.cpp

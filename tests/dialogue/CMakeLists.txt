@@ -13,10 +13,7 @@ dubravka_test(dialogue_tests
     commands_test.cpp
     bus_adapter_test.cpp
     robust_matching_test.cpp
-    retrieval_stand_in_test.cpp
     saved_state_test.cpp
   DEPS dubravka_info_state dubravka_app)
 target_compile_definitions(dialogue_tests PRIVATE DUBRAVKA_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../scripts"
   DUBRAVKA_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/../data/visitor_questions.tsv")
-# The retrieval's lexicon (WordNet) is the engine's own part: its tests see its header.
-target_include_directories(dialogue_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../dialogue/info_state/src)

@@ -4,14 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <map>
 #include <memory>
 #include <set>
 #include <mutex>
 
 #include "pattern.hpp"
-#include "retrieval_lexicon.hpp"
 #include "text_util.hpp"
 
 namespace dubravka::dialogue {
@@ -127,19 +125,7 @@ Retriever::Retriever(const Script& script) : s_(script) {
       texts_[i].push_back(std::move(t));
     }
     candidate_[i] = !is_broad(c) && (!c.id.empty() || !c.examples.empty());
-    auto known = c.pattern;
-    for (auto& e : c.examples)
-      for (auto& w : normalise_input(e.text)) known.push_back(w);
-    for (auto& w : known)
-      if (w.size() >= 5 && !is_wildcard(w)) vocabulary_.push_back(to_lower(w));
   }
-  for (auto& set : s_.synonyms)
-    for (auto& p : set)
-      for (auto& w : p)
-        if (w.size() >= 5) vocabulary_.push_back(to_lower(w));
-  std::sort(vocabulary_.begin(), vocabulary_.end());
-  vocabulary_.erase(std::unique(vocabulary_.begin(), vocabulary_.end()), vocabulary_.end());
-  Lexicon::wordnet();  // read at script load, so that missing WordNet data is said at once
 }
 
 Retriever::Routing Retriever::reroute(std::size_t matched, const std::vector<std::string>& input,
@@ -168,13 +154,9 @@ bool Retriever::is_broad(const Category& c) const {
 
 std::size_t Retriever::destination(std::size_t category) const { return destination_.at(category); }
 
-std::vector<std::string> Retriever::terms(const std::vector<std::string>& words, std::vector<int>* from) const {
+std::vector<std::string> Retriever::terms(const std::vector<std::string>& words) const {
   auto in = stem_all(words);
-  std::vector<int> at;  // the position in `words` of each of `in` (stem_all leaves wildcards out)
-  for (std::size_t w = 0; w < words.size(); ++w)
-    if (!is_wildcard(words[w])) at.push_back(static_cast<int>(w));
   std::vector<std::string> out;
-  if (from) from->clear();
   for (std::size_t i = 0; i < in.size();) {
     // The longest phrase of any set that starts here: "opening hours" before "open", so that no
     // word of a phrase is left over as a term of its own.
@@ -190,18 +172,12 @@ std::vector<std::string> Retriever::terms(const std::vector<std::string>& words,
       }
     }
     if (!canonical) {
-      if (!is_stop(in[i])) {
-        out.push_back(in[i]);
-        if (from) from->push_back(at[i]);
-      }
+      if (!is_stop(in[i])) out.push_back(in[i]);
       ++i;
       continue;
     }
-    for (auto& w : *canonical) {
-      if (is_stop(w)) continue;
-      out.push_back(w);
-      if (from) from->push_back(-1);
-    }
+    for (auto& w : *canonical)
+      if (!is_stop(w)) out.push_back(w);
     i += longest;
   }
   return out;
@@ -253,8 +229,7 @@ std::optional<Guess> Retriever::best(const std::vector<std::string>& input, cons
 std::vector<Guess> Retriever::rank(const std::vector<std::string>& input, const std::string& state,
                                    const std::vector<std::string>& that, const std::vector<std::string>& topic) const {
   const Index& x = index_for(state, that, topic);
-  std::vector<int> from;
-  auto query = terms(input, &from);
+  auto query = terms(input);
   if (x.category.empty() || std::all_of(query.begin(), query.end(), [](const std::string& q) { return kAskingWords.count(q) > 0; }))
     return {};
   const double n = static_cast<double>(x.category.size()), avg = x.average;
@@ -270,29 +245,11 @@ std::vector<Guess> Retriever::rank(const std::vector<std::string>& input, const 
   };
   std::vector<Scored> scored;
   double weight = 0;
-  std::map<std::string, double> qf;
-  for (std::size_t i = 0; i < query.size(); ++i) {
-    auto& q = query[i];
-    if (x.df.count(q)) {
-      weight += idf(q);
-      qf[q] += 1;
-      continue;
-    }
-    // A word no category knows counts half: visitors add words of their own ("great", "everything"),
-    // but a question made mostly of unknown words is still not understood. A typing slip or a WordNet
-    // relative that the context knows stands in for it, at the stand-in's weight.
-    auto alt = from[i] < 0 ? StandIn{} : stand_in(to_lower(input[static_cast<std::size_t>(from[i])]), x);
-    if (alt.terms.empty()) {
-      weight += 0.5 * idf(q);
-      continue;
-    }
-    double most = 0;
-    for (auto& t : alt.terms) {
-      qf[t] += alt.weight;
-      most = std::max(most, idf(t));
-    }
-    weight += alt.weight * most;
-  }
+  // A word no category knows counts half: visitors add words of their own ("great", "everything"),
+  // but a question made mostly of unknown words is still not understood.
+  for (auto& q : query) weight += x.df.count(q) ? idf(q) : 0.5 * idf(q);
+  std::map<std::string, int> qf;
+  for (auto& q : query) ++qf[q];
   for (std::size_t k = 0; k < x.category.size(); ++k) {
     double score = 0, covered = 0;
     for (auto& [q, count] : qf) {
@@ -312,7 +269,7 @@ std::vector<Guess> Retriever::rank(const std::vector<std::string>& input, const 
         if (text.count(q)) held += count * idf(q);
       closest = std::max(closest, held);
     }
-    if (weight > 0) score *= kTogether + (1 - kTogether) * std::min(1.0, closest / weight);
+    if (weight > 0) score *= kTogether + (1 - kTogether) * closest / weight;
     if (score > 0) scored.push_back({x.category[k], score, covered});
   }
   if (scored.empty()) return {};
@@ -331,7 +288,7 @@ std::vector<Guess> Retriever::rank(const std::vector<std::string>& input, const 
         break;
       }
     }
-    double coverage = weight > 0 ? std::min(1.0, c.covered / weight) : 0;
+    double coverage = weight > 0 ? c.covered / weight : 0;
     double lead = std::max(0.0, (c.score - other) / c.score);
     out.push_back(Guess{c.d, coverage * (0.5 + 0.5 * lead), c.score});
   }

@@ -47,17 +47,8 @@ class Retriever {
   bool is_broad(const Category& c) const;
   // Where a category's answer comes from: itself, or what its fixed-text srai reaches, followed.
   std::size_t destination(std::size_t category) const;
-  // Stemmed, synonym-mapped content words of some text (for tests and the checks). `from`, if given,
-  // gets for each term the position in `words` of the word it stands for, or -1 for a synonym phrase's.
-  std::vector<std::string> terms(const std::vector<std::string>& words, std::vector<int>* from = nullptr) const;
-  // What a word that no category of the context holds stands for: a known word of 5+ letters one typing
-  // slip away, else the known terms of its WordNet relatives (Lexicon); empty when neither is found.
-  struct StandIn {
-    std::vector<std::string> terms;
-    double weight = 0;  // how much each term counts against a word the script holds itself
-  };
-  StandIn stand_in(const std::string& lower_word, const std::string& state, const std::vector<std::string>& that,
-                   const std::vector<std::string>& topic) const;
+  // Stemmed, synonym-mapped content words of some text (for tests and the checks).
+  std::vector<std::string> terms(const std::vector<std::string>& words) const;
 
  private:
   // The BM25 documents of one context (state, that, topic), built when first needed.
@@ -69,7 +60,6 @@ class Retriever {
     std::unordered_map<std::string, int> df;
     double average = 1;
   };
-  StandIn stand_in(const std::string& lower_word, const Index& x) const;
   const Index& index_for(const std::string& state, const std::vector<std::string>& that,
                          const std::vector<std::string>& topic) const;
 
@@ -79,7 +69,6 @@ class Retriever {
   std::vector<std::size_t> destination_;          // per category
   std::vector<std::vector<std::string>> terms_;   // per category: its own pattern and example terms
   std::vector<std::vector<std::vector<std::string>>> texts_;  // per category: the same, text by text
-  std::vector<std::string> vocabulary_;          // the script's words of 5+ letters, for typing slips
   std::vector<bool> candidate_;                   // per category: an answer category (d:id or examples)
   std::vector<std::vector<std::vector<std::string>>> synonyms_;  // stemmed phrases, first is canonical
 };
