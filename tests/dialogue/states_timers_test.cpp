@@ -116,6 +116,34 @@ TEST(Timers, DueTimersFireBeforeTheNextEvent) {
   EXPECT_EQ(outs[1].utterance.text, "stopped");
 }
 
+// In the kiosk (timers_after_speech) a timer waits for the end of its template's line; from="now" does
+// not: "introduced" marks the first seconds of a greeting, however long the greeting is.
+TEST(Timers, FromNowRunsFromTheChoiceNotFromTheEndOfTheLine) {
+  EngineOptions o;
+  o.timers_after_speech = true;
+  Harness h(aiml(R"(
+    <category><pattern>GREET</pattern><template><d:timer name="introduced" after="3s" from="now"/><d:timer name="answer" after="3s"/>Hello and welcome.</template></category>
+    <category><d:event on="timer" name="introduced"/><template>introduced over</template></category>
+    <category><d:event on="timer" name="answer"/><template>no answer</template></category>)"),
+            o);
+  auto greeting = h.send(EventKind::Speech, "left", "greet");
+  ASSERT_EQ(greeting.size(), 1u);
+  auto fired = h.wait(3.0);  // the greeting is still being said
+  ASSERT_EQ(fired.size(), 1u);
+  EXPECT_EQ(fired[0].utterance.text, "introduced over");
+  h.send(EventKind::Finished, "", "", greeting[0].utterance.bml_id);
+  EXPECT_TRUE(h.wait(2.9).empty());
+  auto answer = h.wait(0.2);
+  ASSERT_EQ(answer.size(), 1u);
+  EXPECT_EQ(answer[0].utterance.text, "no answer");
+}
+
+TEST(Timers, CheckRefusesAFromThatIsNotNowOrEnd) {
+  const auto problems = problems_of(aiml(R"(<category><pattern>GO</pattern><template><d:timer name="t" after="1s" from="later"/>go</template></category>)"));
+  EXPECT_NE(problems.find("bad.aiml:2:"), std::string::npos) << problems;
+  EXPECT_NE(problems.find("from='later' must be now or end"), std::string::npos) << problems;
+}
+
 const std::string kInterrupts = aiml(R"(
   <category><pattern>TELL</pattern><template>The walls are almost two kilometres long.</template></category>
   <category><d:event on="arrive"/><template>Welcome!</template></category>

@@ -50,11 +50,11 @@ std::string all(const std::vector<Line>& lines) {
   return out;
 }
 
-// Thesis 5.5 step 2 during the greeting's first sentence: the newcomer is greeted and both are asked;
-// "As I was asking: Hello and welcome ..." would repeat the greeting the first visitor just heard.
+// Thesis 5.5 step 2 during the greeting, once she has said who she is: the newcomer is greeted and both
+// are asked; "As I was asking: Hello and welcome ..." would repeat the greeting the first visitor heard.
 TEST(ScriptFlow, ASecondVisitorDuringTheGreetingIsWelcomedAndTheGreetingIsNotRepeated) {
   const auto lines = chat("greeting", R"({"t": 1, "event": "arrive", "area": "left"}
-{"t": 1.5, "event": "arrive", "area": "right"}
+{"t": 5, "event": "arrive", "area": "right"}
 {"t": 9, "event": "finished"}
 {"t": 12, "event": "finished"}
 )");
@@ -68,6 +68,23 @@ TEST(ScriptFlow, ASecondVisitorDuringTheGreetingIsWelcomedAndTheGreetingIsNotRep
     EXPECT_EQ(l.text.find("As I was asking"), std::string::npos) << all(lines);
   }
   EXPECT_EQ(greetings, 1) << all(lines);
+}
+
+// Two visitors who come in together (the second 0.8 s after the first, as in tour_two_visitors): the
+// first greeting is cut off after a few words, so both get the whole greeting, introduction included,
+// rather than "welcome to you too" to the second and no introduction for the first.
+TEST(ScriptFlow, TwoVisitorsWhoComeInTogetherAreGreetedTogether) {
+  const auto lines = chat("together", R"({"t": 1, "event": "arrive", "area": "left"}
+{"t": 1.8, "event": "arrive", "area": "right"}
+{"t": 14, "event": "finished"}
+{"t": 16, "event": "speech", "area": "left", "text": "yes"}
+)");
+  ASSERT_GE(lines.size(), 3u) << all(lines);
+  EXPECT_EQ(lines[1].to, "both") << all(lines);
+  EXPECT_NE(lines[1].text.find("welcome to you both! I am Dubravka"), std::string::npos) << all(lines);
+  EXPECT_NE(lines[1].text.find("first time in Dubrovnik?"), std::string::npos) << all(lines);
+  EXPECT_EQ(lines[2].to, "right") << all(lines);  // the first answer given, the other is asked
+  for (const Line& l : lines) EXPECT_EQ(l.text.find("As I was asking"), std::string::npos) << all(lines);
 }
 
 // The right visitor asks and walks off while she answers: after his goodbye the tour starts for the left

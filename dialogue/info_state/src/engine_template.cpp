@@ -94,7 +94,7 @@ std::string Engine::Impl::eval(const Node& n, Frame& f) {
     case NodeKind::StartTimer: {
       cancel_timer(n.text);
       PendingTimer timer{n.text, now + from_seconds(n.seconds), timer_order++, std::nullopt, from_seconds(n.seconds)};
-      if (options.timers_after_speech) timer.after_block = std::string();
+      if (options.timers_after_speech && n.value != "now") timer.after_block = std::string();
       timers.push_back(std::move(timer));
       return "";
     }

@@ -52,7 +52,7 @@ struct Branch {
 struct Node {
   NodeKind kind = NodeKind::Text;
   std::string text;   // Text: the words; Set/Get/Effect/Bot: name; Goto: state; timers: name
-  std::string value;  // Effect: literal value; StartTimer: unused
+  std::string value;  // Effect: literal value; StartTimer: its from= ("now", "end" or "")
   long add = 0;       // Effect: increment when `has_add`
   bool has_add = false;
   double seconds = 0;  // StartTimer

@@ -147,6 +147,11 @@ Node parse_timer(const pugi::xml_node& el, ParserContext& ctx) {
     ctx.error(el, "after='" + after + "' must be a time such as 20s or 500ms, more than 0 and under a day");
   }
   n.seconds = seconds;
+  // from="now": it runs from when the template is chosen, not from the end of what the template says.
+  if (auto from = el.attribute("from")) {
+    n.value = from.value();
+    if (n.value != "now" && n.value != "end") ctx.error(el, "from='" + n.value + "' must be now or end");
+  }
   return n;
 }
 
