@@ -161,6 +161,48 @@ TEST(DubrovnikSituations, AfterACollisionTheSecondVisitorIsAskedOnlyOnceTheFirst
   EXPECT_EQ(it[2].time, TimePoint{} + std::chrono::seconds(40));
 }
 
+// speech_collision: "And now you, please. What was your question?" cut off in its second sentence by
+// that visitor's question. Once he is answered, the invitation he took is not said again ("As I was
+// saying: What was your question?" at 71 s): the line is d:resumable="false". The tour goes on instead.
+TEST(DubrovnikSituations, AnInvitationToAskThatTheVisitorTookIsNotResumed) {
+  VirtualClock clock;
+  Engine engine(dubrovnik(), clock);
+  std::istringstream in(R"({"t":0,"event":"arrive","area":"left"}
+{"t":5,"event":"arrive","area":"right"}
+{"t":16,"event":"finished"}
+{"t":18,"event":"speech","area":"left","text":"no"}
+{"t":21,"event":"unrecognized","area":"right"}
+{"t":24,"event":"finished"}
+{"t":26,"event":"collision"}
+{"t":30,"event":"finished"}
+{"t":31,"event":"speech","area":"left","text":"How high are the walls?"}
+{"t":36,"event":"finished"}
+)");
+  auto run = run_events(engine, clock, in, "invitation", TimePoint{}, std::chrono::seconds(1));
+  auto it = std::find_if(run.outputs.begin(), run.outputs.end(), [](const Output& o) { return says(o, "And now you, please"); });
+  ASSERT_NE(it, run.outputs.end()) << transcript(run.outputs);
+  const std::string invitation = it->utterance.bml_id;
+  engine.progress(invitation, 4, TimePoint{} + from_seconds(37.2));  // "What was your question?" begun
+  clock.advance(from_seconds(0.3));
+  InputEvent question;
+  question.kind = EventKind::Speech;
+  question.area = "right";
+  question.text = "when were the walls built";
+  question.time = clock.now();
+  auto answer = engine.handle(question);
+  ASSERT_EQ(answer.size(), 1u);
+  EXPECT_EQ(answer[0].bml.priority, BmlPriority::Interrupt);
+  clock.advance(from_seconds(6));
+  InputEvent finished;
+  finished.kind = EventKind::Finished;
+  finished.value = answer[0].utterance.bml_id;
+  finished.time = clock.now();
+  auto after = engine.handle(finished);
+  for (const Output& o : after) EXPECT_FALSE(says(o, "What was your question")) << o.utterance.text;
+  ASSERT_FALSE(after.empty());
+  EXPECT_TRUE(says(after[0], "We are standing at the Pile Gate")) << after[0].utterance.text;  // the tour begins
+}
+
 // tour_two_visitors: "Never mind, let me simply show you around" cut off at once by speech that was
 // not understood; "could you repeat?" got no repeat, and she then stood silent for 40 s (nothing was
 // left to resume and no line was ending to take the tour on).
