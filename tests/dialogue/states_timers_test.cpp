@@ -311,6 +311,23 @@ TEST(Addressee, ACategoryReachedBySraiKeepsItsOwn) {
   EXPECT_EQ(h.send(EventKind::Speech, "left", "sure it is").at(0).utterance.addressee, "left");
 }
 
+// The same for d:priority: "show it" through SHOW * is said alongside, as "show" is; a priority on
+// the forwarding template still wins.
+TEST(Priority, ACategoryReachedBySraiKeepsItsOwn) {
+  Harness h(aiml(R"(
+    <category><pattern>TELL</pattern><template>A long story.</template></category>
+    <category><pattern>SHOW</pattern><template d:priority="merge">Look there.</template></category>
+    <category><pattern>SHOW *</pattern><template><srai>SHOW</srai></template></category>
+    <category><pattern>PLEASE *</pattern><template d:priority="interrupt"><srai>SHOW</srai></template></category>)"));
+  h.send(EventKind::Arrive, "left");
+  h.say("tell");
+  EXPECT_EQ(h.send(EventKind::Speech, "left", "show").at(0).bml.priority, BmlPriority::Merge);
+  const auto forwarded = h.send(EventKind::Speech, "left", "show it").at(0);
+  EXPECT_EQ(forwarded.utterance.text, "Look there.");
+  EXPECT_EQ(forwarded.bml.priority, BmlPriority::Merge);
+  EXPECT_EQ(h.send(EventKind::Speech, "left", "please show").at(0).bml.priority, BmlPriority::Interrupt);
+}
+
 TEST(Bus, OutputsArePublishedWhenABusIsGiven) {
   struct RecordingBus final : Bus {
     std::vector<std::string> types;

@@ -189,8 +189,11 @@ void Engine::Impl::run(const InputEvent& e, std::vector<Output>& outs) {
   resumed_text.reset();
   answering = t.addressee.empty() ? &e : nullptr;
   srai_addressee.reset();
+  priority_open = !t.priority.has_value();
+  srai_priority.reset();
   auto text = squeeze_spaces(eval(t.body, frame));
   answering = nullptr;
+  priority_open = false;
   if (srai_addressee) addressee = *srai_addressee;  // srai() set Addressee already
   if (e.kind == EventKind::Speech) reset_after_speech();
   if (text.empty() && t.author_bml.empty()) {  // effects only: nothing is cut off
@@ -198,7 +201,7 @@ void Engine::Impl::run(const InputEvent& e, std::vector<Output>& outs) {
     reraise_attention(e, state_before, outs);
     return;
   }
-  auto priority = t.priority.value_or(default_priority(e, !text.empty()));
+  auto priority = srai_priority.value_or(t.priority.value_or(default_priority(e, !text.empty())));
   std::vector<std::string> cut_off;
   if (priority == BmlPriority::Interrupt && !queue.empty()) {
     // Keep what was cut off for d:resume, unless an older interruption still waits or the

@@ -93,6 +93,9 @@ struct Engine::Impl : EngineMemory {
   // it goes where that one says, unless the template that forwarded names its own.
   const InputEvent* answering = nullptr;
   std::optional<std::string> srai_addressee;
+  // Its d:priority likewise, unless the forwarding template sets one (`priority_open` is false then).
+  bool priority_open = false;
+  std::optional<BmlPriority> srai_priority;
   std::set<std::string> assigned;     // variables the running template set
   bool reraising = false;               // running an attention event again for a new state
   std::vector<std::string> warnings;

@@ -35,6 +35,7 @@ std::string Engine::Impl::srai(const std::string& text, Frame& f, Position where
   if (!choice->category->id.empty()) answer_ids.push_back(choice->category->id);
   if (!choice->chosen->addressee.empty() && answering && !srai_addressee)
     srai_addressee = vars["Addressee"] = resolve_addressee(choice->chosen->addressee, *answering);
+  if (choice->chosen->priority && priority_open && !srai_priority) srai_priority = choice->chosen->priority;
   Frame inner{choice->category, std::move(choice->captures), f.depth + 1};
   return eval(choice->chosen->body, inner);
 }
