@@ -279,6 +279,34 @@ TEST(Interruptions, ATemplateWithoutWordsCutsNothingOff) {
   EXPECT_TRUE(h.send(EventKind::Finished).empty());  // the story was not cut off, so nothing is resumed
 }
 
+// A line that ends with a question is asked again when resumed, not told on: InterruptedQuestion
+// lets the script say "As I was asking" for it and "As I was saying" for narration.
+TEST(Interruptions, AQuestionCutOffIsKnownAsOne) {
+  Harness h(aiml(R"(
+    <category><d:event on="arrive"/><template>Welcome. Would you like a tour?</template></category>
+    <category><d:event on="observer"/><template>A long story. It goes on.</template></category>
+    <category><pattern>WAIT</pattern><template>Yes?</template></category>
+    <category><d:event on="finished"/>
+      <template d:if="InterruptedQuestion == true">As I was asking: <d:resume/></template>
+      <template d:if="Interrupted == true">As I was saying: <d:resume/></template>
+    </category>)"));
+  h.send(EventKind::Arrive, "left");
+  h.say("wait");
+  EXPECT_EQ(h.engine().variable("InterruptedQuestion"), "true");
+  auto again = h.send(EventKind::Finished);
+  ASSERT_EQ(again.size(), 1u);
+  EXPECT_EQ(again[0].utterance.text, "As I was asking: Welcome. Would you like a tour?");
+  EXPECT_EQ(h.engine().variable("InterruptedQuestion"), "false");
+  h.send(EventKind::Finished);
+  h.send(EventKind::Observer);
+  h.say("wait");
+  EXPECT_EQ(h.engine().variable("Interrupted"), "true");
+  EXPECT_EQ(h.engine().variable("InterruptedQuestion"), "false");
+  again = h.send(EventKind::Finished);
+  ASSERT_EQ(again.size(), 1u);
+  EXPECT_EQ(again[0].utterance.text, "As I was saying: A long story. It goes on.");
+}
+
 TEST(Addressee, SpeakerOtherAndPresent) {
   Harness h(aiml(R"(
     <category><pattern>ME</pattern><template>you</template></category>

@@ -1,6 +1,7 @@
-// The tour script's first question (scripts/dubrovnik.aiml, FirstTime) with two visitors, run through
-// `dubravka chat --events` as an author would: a newcomer during the greeting, a visitor who leaves
-// while she answers him, and how long she waits for the second visitor's answer.
+// The tour script's flow (scripts/dubrovnik.aiml) run through `dubravka chat --events` as an author
+// would: the first question with two visitors (a newcomer during the greeting, a visitor who leaves
+// while she answers him, how long she waits for the second visitor's answer), a goodbye mid-stop, and a
+// question she was asking that a clarification cut off.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -134,6 +135,28 @@ TEST(ScriptFlow, TheOnlyVisitorWhoSaysGoodbyeIsNotToldTheRestOfTheStop) {
   }
   EXPECT_TRUE(stop) << all(lines);
   EXPECT_TRUE(goodbye) << all(lines);
+}
+
+// "Would you like to hear something else?" cut off by a clarification in Choice is a question to
+// the visitors: after the wait for a repeat it is asked again ("As I was asking"), not told on as a
+// story ("As I was saying: Seems you are not interested ...", tour_two_visitors at 130 s).
+TEST(ScriptFlow, AQuestionCutOffByAClarificationIsAskedAgain) {
+  const auto lines = chat("question", R"({"t": 1, "event": "arrive", "area": "left"}
+{"t": 9, "event": "finished"}
+{"t": 10, "event": "speech", "area": "left", "text": "yes"}
+{"t": 13, "event": "finished"}
+{"t": 15, "event": "attention", "area": "left", "value": "away"}
+{"t": 30, "event": "finished"}
+{"t": 31, "event": "unrecognized", "area": "left"}
+{"t": 35, "event": "finished"}
+)");
+  const Line* asked = nullptr;
+  for (const Line& l : lines) {
+    EXPECT_EQ(l.text.find("As I was saying"), std::string::npos) << all(lines);
+    if (l.t > 31 && l.text.find("Would you like to hear something else?") != std::string::npos) asked = &l;
+  }
+  ASSERT_TRUE(asked) << all(lines);
+  EXPECT_EQ(asked->text.rfind("As I was asking: ", 0), 0u) << all(lines);
 }
 
 }  // namespace

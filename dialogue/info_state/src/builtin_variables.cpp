@@ -18,12 +18,14 @@ struct Builtin {
 // while every visitor faces the agent, else low. Addressee: whom the last utterance addressed.
 // GlobalState: the current dialogue state. EventArea: area of the event being handled. FreePlace:
 // an empty user area when exactly one is taken (else none). Interrupted: an utterance waits for d:resume.
+// InterruptedQuestion: and it ends with a question, so it is asked again ("As I was asking"), not narrated.
 constexpr Builtin kBuiltins[] = {
     {"SpeechInput", VarType::String, ""},   {"Speaker", VarType::String, "none"},
     {"UserNumber", VarType::Int, "0"},      {"UserStatus", VarType::String, "none"},
     {"UserAttention", VarType::String, "high"}, {"Addressee", VarType::String, "both"},
     {"GlobalState", VarType::String, ""},   {"EventArea", VarType::String, "none"},
     {"FreePlace", VarType::String, "none"}, {"Interrupted", VarType::Bool, "false"},
+    {"InterruptedQuestion", VarType::Bool, "false"},
     {"topic", VarType::String, ""},
 };
 

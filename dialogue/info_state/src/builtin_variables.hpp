@@ -9,7 +9,7 @@ namespace dubravka::dialogue {
 
 bool is_builtin_variable(const std::string& name);
 // Adds SpeechInput, Speaker, UserNumber, UserStatus, UserAttention, Addressee, GlobalState, EventArea,
-// FreePlace, Interrupted and topic to the script's declarations.
+// FreePlace, Interrupted, InterruptedQuestion and topic to the script's declarations.
 void add_builtin_variables(Script& script);
 bool fits_type(VarType type, const std::string& value);
 // "true"/"false" for Bool (accepting yes/no/1/0), the number for Int, the text for String.

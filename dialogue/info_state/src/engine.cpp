@@ -214,6 +214,9 @@ void Engine::Impl::run(const InputEvent& e, std::vector<Output>& outs) {
       interrupted = queue.front();
       interrupted->text = std::move(rest);
       vars["Interrupted"] = "true";
+      // A question cut off is asked again, not told on as a story ("As I was saying: ... would you like?").
+      const auto kept = squeeze_spaces(interrupted->text);
+      vars["InterruptedQuestion"] = !kept.empty() && kept.back() == '?' ? "true" : "false";
     }
     for (const Spoken& s : queue) cut_off.push_back(s.bml_id);
     queue.clear();
