@@ -123,6 +123,8 @@ void add_component_command(CLI::App& root, int& exit_code) {
   cmd->add_option("--mic", st.mics, "inputs, asr live: a microphone AREA=DEVICE (repeatable; as `dubravka run --mic`)");
   cmd->add_option("--areas", st.areas, "inputs, perception live: the first camera's user areas");
   cmd->add_option("--config", st.config, "inputs live: the cameras and microphones of this kiosk configuration");
+  cmd->add_option("--health-interval", st.health_interval_s, "inputs live: seconds between kiosk.health reports (default: the configuration's, 5)")
+      ->check(CLI::Range(0.5, 3600.0));
   cmd->add_flag("--live", st.live, "dialogue, realizer, render: a live kiosk's (the wall clock; no recorded session)");
   cmd->add_flag("--no-audio", st.no_audio, "realizer live: do not play her voice");
   cmd->add_option("--audio-device", st.audio_device, "realizer live: the loudspeaker (PortAudio name or index)");

@@ -299,6 +299,7 @@ int split_live_kiosk(const RunArgs& args, const kiosk::KioskConfig& config, std:
   split.audio_device = config.loudspeaker_device;
   split.seconds = args.seconds;
   split.log = args.replay.log;
+  split.health_interval = config.health_interval_s;  // --health-interval, or the configuration's
   split.window = config.screen != "none" && window_wanted(args);
   split.fullscreen = config.screen == "fullscreen";
   split.view = args.replay.view;
@@ -400,7 +401,7 @@ void add_run_command(CLI::App& root, int& exit_code) {
   cmd->add_option("--timeline", args->replay.timeline, "Replay: write the session timeline page to FILE (default: beside --log, e.g. build/kiosk-timeline.html)");
   cmd->add_flag("--headless", args->headless, "Never open a window: a replay is drawn into --out (default build/kiosk.mp4)");
   cmd->add_option("--config", args->config, "Kiosk configuration file (JSON, see config/kiosk.example.json): devices, screen, script, logs, recording");
-  cmd->add_option("--health-interval", args->health_interval, "Live: seconds between kiosk.health reports")->check(CLI::Range(0.5, 3600.0))->capture_default_str();
+  cmd->add_option("--health-interval", args->health_interval, "Live (also --split): seconds between kiosk.health reports")->check(CLI::Range(0.5, 3600.0))->capture_default_str();
   cmd->add_flag("--check-config", args->check_config, "Check the configuration (or the options), print what would be opened, and exit");
   cmd->add_option("--fail-utterance", args->replay.fail_utterances,
                   "Fault drill (repeatable): the speech synthesis of the agent's Nth utterance fails (1: the first); she goes on with the next")

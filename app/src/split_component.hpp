@@ -38,6 +38,7 @@ struct ComponentOptions {
   std::vector<std::string> mics;     // inputs live: --mic AREA=DEVICE
   std::string areas;                 // inputs live: the first camera's user areas
   std::string config;                // inputs live: the kiosk configuration's devices instead
+  double health_interval_s = 0;      // inputs live: seconds between kiosk.health reports (0: the configuration's)
   bool no_audio = false;             // realizer live: her voice not played
   std::string audio_device;          // realizer live: the loudspeaker
   bool window = false;               // render live: in a window instead of --out

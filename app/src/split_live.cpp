@@ -4,6 +4,7 @@
 // process. No lockstep: origin times are wall times, compared across machines by the clock probes.
 #include <unistd.h>
 
+#include <atomic>
 #include <condition_variable>
 #include <iostream>
 #include <mutex>
@@ -83,9 +84,13 @@ int run_live_inputs(const ComponentOptions& o) {
   ReadyRoll roll;
   link->carry_agent_voice_in();
   std::vector<Subscription> subs;
+  std::atomic<kiosk::HealthMonitor*> health_of_frames{nullptr};  // set once the monitor runs
   subs.push_back(link->on_control([&](const SplitControl& c) {
     if (c.what == "join") link->send_control("hello", hello);  // a component (re)started later
     if (c.what == "ready") roll.add(c.from);
+    // The render component counts what it draws: the render rate in kiosk.health, as in `run`.
+    if (c.what == "frames" && c.from == "render")
+      if (kiosk::HealthMonitor* h = health_of_frames.load()) h->frames_drawn(c.detail.value("frames", std::int64_t{0}));
   }));
   // The cameras start once the dialogue and the realizer can answer: the first visitor is not missed.
   std::vector<std::string> needed = {"dialogue", "realizer"};
@@ -95,10 +100,11 @@ int run_live_inputs(const ComponentOptions& o) {
   // The devices' health (kiosk.health, retained on the broker) from where they are: frames and audio
   // never leave this process. The realizer's poses cross, so a stopped pose stream is named here too.
   kiosk::HealthOptions health_options;
-  health_options.interval = from_seconds(config.health_interval_s);
+  health_options.interval = from_seconds(o.health_interval_s > 0 ? o.health_interval_s : config.health_interval_s);
   for (const auto& c : devices->cameras()) health_options.cameras.push_back(c.id);
   for (const auto& m : devices->microphones()) health_options.microphones.push_back(m.id);
   kiosk::HealthMonitor health(*link, clock, health_options);
+  health_of_frames = &health;
   health.start();
   devices->start();
   link->send_control("started", {{"start_ns", to_ns(clock.now())}});  // the transcript's times count from here
@@ -112,6 +118,7 @@ int run_live_inputs(const ComponentOptions& o) {
     clock.sleep_until(std::min(clock.now() + std::chrono::milliseconds(100), start + from_seconds(o.seconds > 0 ? o.seconds : 1e9)));
   }
   devices->stop();
+  health_of_frames = nullptr;
   health.stop();
   inputs->finish();
   const kiosk::KioskInputStats in = inputs->stats();

@@ -51,7 +51,8 @@ int run_live_split(const LiveSplitArgs& args) {
   if (!args.no_audio && !args.audio_device.empty()) realizer.insert(realizer.end(), {"--audio-device", args.audio_device});
   supervisor.start("realizer", realizer);
   supervisor.start("dialogue", {exe, "component", "dialogue", "--bus", url, "--live", "--script", args.script});
-  std::vector<std::string> inputs = {exe, "component", "inputs", "--bus", url, "--await", "render"};
+  std::vector<std::string> inputs = {exe, "component", "inputs", "--bus", url, "--await", "render",
+                                     "--health-interval", plain_number(args.health_interval)};
   inputs.insert(inputs.end(), args.devices.begin(), args.devices.end());
   if (args.seconds > 0) inputs.insert(inputs.end(), {"--seconds", plain_number(args.seconds)});
   supervisor.start("inputs", inputs);

@@ -17,6 +17,7 @@ struct LiveSplitArgs {
   std::string audio_device;
   double seconds = 0;                    // 0: until Ctrl-C
   std::string log;                       // the broker's traffic as an event log
+  double health_interval = 5;            // seconds between the inputs' kiosk.health reports
   bool window = false;
   bool fullscreen = false;
   std::string video_out;                 // without a window: her picture and voice into this video

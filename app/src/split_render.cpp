@@ -3,6 +3,7 @@
 // session's start comes from the inputs' hello; the video ends at the session's end (the inputs' end),
 // or at the newest pose on SIGINT/SIGTERM or --seconds.
 #include <algorithm>
+#include <atomic>
 #include <condition_variable>
 #include <iostream>
 #include <mutex>
@@ -118,6 +119,12 @@ int run_render_component(const ComponentOptions& o) {
   const TimePoint start = from_ns(*st.start_ns);
   if (!o.live) session_clock.set(start);
   kiosk::ViewOptions view = o.view;
+  // Live, the frames drawn are counted to the inputs' health monitor (render_fps, a stalled view).
+  std::atomic<std::int64_t> drawn{0};
+  if (o.live) view.on_frame = [&drawn] { ++drawn; };
+  auto report_frames = [&] {
+    if (const std::int64_t n = drawn.exchange(0); n > 0) link->send_control("frames", {{"frames", n}});
+  };
   std::unique_ptr<kiosk::VideoView> video;
   if (!o.window) {
     try {
@@ -134,10 +141,17 @@ int run_render_component(const ComponentOptions& o) {
   link->send_control("ready");  // the inputs (with --await render) start only now: no frame is missed
   const TimePoint began = wall.now();
   auto until_the_end = [&] {
+    TimePoint next_count = wall.now() + std::chrono::seconds(1);
     std::unique_lock lock(st.mutex);
     while (!st.realizer_done && !g_component_stop) {
       if (o.seconds > 0 && wall.now() - began >= from_seconds(o.seconds)) break;
       st.changed.wait_for(lock, std::chrono::milliseconds(100));
+      if (o.live && wall.now() >= next_count) {
+        next_count = wall.now() + std::chrono::seconds(1);
+        lock.unlock();  // the control handler takes the lock on the network thread
+        report_frames();
+        lock.lock();
+      }
     }
   };
   if (o.window) {

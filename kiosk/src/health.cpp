@@ -182,9 +182,12 @@ void HealthMonitor::heartbeat(const std::string& stage) {
   state_->heartbeats[stage] = clock_.now();
 }
 
-void HealthMonitor::frame_drawn() {
+void HealthMonitor::frame_drawn() { frames_drawn(1); }
+
+void HealthMonitor::frames_drawn(std::int64_t n) {
+  if (n <= 0) return;
   std::lock_guard lock(state_->mutex);
-  ++state_->frames_drawn;
+  state_->frames_drawn += n;
   state_->last_frame = clock_.now();
 }
 

@@ -8,6 +8,7 @@
 
 #include <signal.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <future>
@@ -103,8 +104,9 @@ TEST(MqttRender, RunSplitLiveWithDevicesAsComponentsGreetsTheVisitorOnceThoughTh
 }
 
 // The live split kiosk is watched and edited as the one-process `run` is: the inputs report the devices'
-// health (kiosk.health names the camera and both microphones, running), and the dialogue takes the
-// script the author saves: a broken one is refused (kiosk.fault "script"), the mended one taken again.
+// health every --health-interval (kiosk.health names the camera and both microphones, running, and the
+// rate the render component draws at), and the dialogue takes the script the author saves: a broken one
+// is refused (kiosk.fault "script"), the mended one taken again.
 TEST(MqttRender, RunSplitLiveReportsItsDevicesHealthAndTakesTheScriptTheAuthorSaves) {
   testing::Broker broker;
   const std::string bus = broker.url("live-health");
@@ -116,7 +118,7 @@ TEST(MqttRender, RunSplitLiveReportsItsDevicesHealthAndTakesTheScriptTheAuthorSa
   const auto log = dir / "events.jsonl";
   auto running = std::async(std::launch::async, [&] {
     return run_command("timeout -s INT 240 " + std::string(DUBRAVKA_DUBRAVKA_EXE) + " run --split --bus " + bus +
-                       " --headless --no-audio --script " + script.string() + " --camera device:" + (kSession / "camera_front.mp4").string() +
+                       " --headless --no-audio --health-interval 2 --script " + script.string() + " --camera device:" + (kSession / "camera_front.mp4").string() +
                        " --mic left=file:" + (kSession / "mic_left.wav").string() + " --mic right=file:" +
                        (kSession / "mic_right.wav").string() + " --size 160x90 --fps 5 --seconds 16 --out " + (dir / "kiosk.mp4").string() +
                        " --log " + log.string());
@@ -137,17 +139,20 @@ TEST(MqttRender, RunSplitLiveReportsItsDevicesHealthAndTakesTheScriptTheAuthorSa
   std::vector<bool> script_faults;
   std::set<std::string> running_devices;
   int reports = 0;
+  double render_fps = 0;
   while (const std::optional<Message> next = reader.next()) {
     if (const auto* f = next->get<Fault>(); f && f->stage == "script") script_faults.push_back(f->active);
     if (const auto* h = next->get<Health>()) {
       ++reports;
+      render_fps = std::max(render_fps, h->render_fps);
       for (const auto& c : h->cameras)
         if (c.state == "running") running_devices.insert(c.id);
       for (const auto& m : h->microphones)
         if (m.state == "running" || m.state == "silent") running_devices.insert(m.id);
     }
   }
-  EXPECT_GE(reports, 2) << "a health report every 5 s over 16 s";
+  EXPECT_GE(reports, 5) << "a health report every 2 s over 16 s";
+  EXPECT_GT(render_fps, 1.0) << "the render component draws at 5 frames a second";
   EXPECT_EQ(running_devices.size(), 3u) << "the camera and both microphones";
   EXPECT_EQ(script_faults, (std::vector<bool>{true, false})) << r.output;
   std::filesystem::remove_all(dir);

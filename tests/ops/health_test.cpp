@@ -148,6 +148,18 @@ class JournalAtWarn {
   std::shared_ptr<spdlog::logger> previous_;
 };
 
+// The split kiosk's render component draws in another process and sends its count once a second.
+TEST_F(HealthTest, FramesCountedInAnotherProcessAreTheRenderRate) {
+  for (int i = 0; i < 5; ++i) {
+    clock_.advance(1s);
+    monitor_->frames_drawn(30);
+    monitor_->heartbeat();
+  }
+  const Health h = monitor_->report();
+  EXPECT_NEAR(h.render_fps, 30, 0.1);
+  EXPECT_TRUE(h.stalled.empty());
+}
+
 TEST_F(HealthTest, TheRenderRateIsReportedAndAStalledRenderNamed) {
   EXPECT_EQ(monitor_->report().render_fps, 0);  // nothing draws: no rate, no stall
   EXPECT_TRUE(monitor_->report().stalled.empty());

@@ -44,6 +44,8 @@ class HealthMonitor {
   // The view calls this for every frame it draws (ViewOptions::on_frame): the render rate in the report;
   // once drawing has begun, a view that stops drawing is named as stalled ("render").
   void frame_drawn();
+  // `n` frames a view in another process drew since its last count (the split kiosk's render component).
+  void frames_drawn(std::int64_t n);
   // Makes and publishes one report of the interval since the last one (tests call this directly).
   Health report();
   // Reports every interval on a thread of its own until stop().
