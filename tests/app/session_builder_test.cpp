@@ -38,6 +38,10 @@ const std::map<std::string, std::map<std::string, std::string>> kNotYet = {
     // examples (the held-out half must stay unseen), the language model hears "when is the entrance to
     // the walls", and the matcher asks again ("when" reads as opening hours) instead of answering.
     {"tour_two_visitors", {{"expected.json:120", "utterance left Pile Gate, on the left 109.7-112.7 s"}}},
+    // Held out: "Um... where is the... the cathedral?" is heard as "home where is the the cathedral" (the
+    // filler as a word, the repeated "the"); the matcher is not sure of it and asks again (disfluencies
+    // are the understanding's, dialogue/; not tuned on this session).
+    {"hesitant_long_stay", {{"expected.json:131", "utterance right behind the Rector's Palace 58.63-61.63 s"}}},
 };
 
 std::string slurp(const fs::path& p) {
