@@ -35,6 +35,7 @@ std::string Engine::Impl::srai(const std::string& text, Frame& f, Position where
   if (!choice->category->id.empty()) answer_ids.push_back(choice->category->id);
   if (!choice->chosen->addressee.empty() && answering && !srai_addressee)
     srai_addressee = vars["Addressee"] = resolve_addressee(choice->chosen->addressee, *answering);
+  if (choice->chosen->priority && priority_open && !srai_priority) srai_priority = choice->chosen->priority;
   Frame inner{choice->category, std::move(choice->captures), f.depth + 1};
   return eval(choice->chosen->body, inner);
 }
@@ -87,7 +88,7 @@ std::string Engine::Impl::eval(const Node& n, Frame& f) {
       // What was cut off belonged to the state left behind: it is not resumed in the new one.
       if (n.text != state) {
         interrupted.reset();
-        vars["Interrupted"] = "false";
+        vars["Interrupted"] = vars["InterruptedQuestion"] = "false";
       }
       set_state(n.text);
       return "";
@@ -105,7 +106,7 @@ std::string Engine::Impl::eval(const Node& n, Frame& f) {
       auto text = interrupted->text;
       resumed_text = text;  // so "As I was saying" does not pile up if this is interrupted too
       interrupted.reset();
-      vars["Interrupted"] = "false";
+      vars["Interrupted"] = vars["InterruptedQuestion"] = "false";
       return " " + text + " ";
     }
   }
