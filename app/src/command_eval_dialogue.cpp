@@ -19,6 +19,7 @@
 #include "dubravka/app/commands.hpp"
 #include "dubravka/core/diagnostic.hpp"
 #include "dubravka/dialogue/evaluation.hpp"
+#include "dubravka/dialogue/state_grammar.hpp"
 #include "dubravka/asr/recognizer.hpp"
 #include "dubravka/kiosk/state_recognition.hpp"
 #include "dubravka/realizer/speech/audio.hpp"
@@ -98,8 +99,8 @@ std::optional<realizer::speech::AudioBuffer> say_afresh(const std::string& text,
 // half a second of silence either side (the endpointer needs the pause), one recognizer per state.
 class SpokenHearing {
  public:
-  SpokenHearing(std::filesystem::path script, realizer::speech::Voice voice, const EvalArgs& args)
-      : script_(std::move(script)), voice_(std::move(voice)), quiet_(args.quiet), decisions_(args.decisions), recognizer_(args.recognizer) {}
+  SpokenHearing(realizer::speech::Voice voice, const EvalArgs& args)
+      : voice_(std::move(voice)), quiet_(args.quiet), decisions_(args.decisions), recognizer_(args.recognizer) {}
   std::optional<dialogue::HeardText> operator()(const std::string& question, const dialogue::Engine& engine) {
     const std::optional<realizer::speech::AudioBuffer> said = say_afresh(question, voice_);
     if (!said) throw std::runtime_error("could not say \"" + question + "\" in a child process");
@@ -107,8 +108,21 @@ class SpokenHearing {
     std::vector<std::int16_t> padded(8000, 0);
     padded.insert(padded.end(), audio.samples.begin(), audio.samples.end());
     padded.resize(padded.size() + 8000, 0);
-    auto& hearing = by_state_[engine.state()];
-    if (!hearing) hearing = std::make_unique<kiosk::StateHearing>(script_, engine.state(), std::vector<std::string>{}, recognizer_);
+    // The state's recognition from the engine's own script: with --without-own-examples that is the
+    // copy without the question's d:example, so the language model has not learnt the question either
+    // (from the script file it had, and the authoring half's spoken figure measured memory).
+    const dialogue::Grammar g = dialogue::state_grammar(engine.script(), engine.state());
+    RecognitionGrammar grammar;
+    grammar.name = engine.state();
+    grammar.jsgf = g.jsgf;
+    grammar.keywords = g.keywords;
+    grammar.sentences = g.sentences;
+    std::string key = grammar.name + '\x1e' + grammar.jsgf;
+    for (auto& s : grammar.sentences) key += '\x1f' + s;
+    auto& [hearing, in_force] = by_state_[engine.state()];
+    if (!hearing) hearing = std::make_unique<kiosk::StateHearing>(grammar, recognizer_);
+    else if (key != in_force) hearing->set_grammar(grammar);  // the recognizer keeps the searches it made before
+    in_force = key;
     const kiosk::Heard heard = hearing->hear(padded);
     if (!quiet_) std::printf("heard %-10s \"%s\" -> \"%s\"\n", voice_.name.c_str(), question.c_str(), heard.text.c_str());
     if (!quiet_ && decisions_)
@@ -118,12 +132,12 @@ class SpokenHearing {
   }
 
  private:
-  std::filesystem::path script_;
   realizer::speech::Voice voice_;
   bool quiet_;
   bool decisions_;
   asr::RecognizerOptions recognizer_;
-  std::map<std::string, std::unique_ptr<kiosk::StateHearing>> by_state_;
+  // Per state: its recognizer and the grammar in force.
+  std::map<std::string, std::pair<std::unique_ptr<kiosk::StateHearing>, std::string>> by_state_;
 };
 
 std::vector<realizer::speech::Voice> parse_voices(const std::string& list) {
@@ -183,7 +197,7 @@ int run_eval(EvalArgs& args) {
         std::cerr << "dubravka eval-dialogue: espeak-ng has no voice '" << voice.name << "'\n";
         return 2;
       }
-      auto hearing = std::make_shared<SpokenHearing>(args.script, voice, args);
+      auto hearing = std::make_shared<SpokenHearing>(voice, args);
       auto hear = [hearing](const std::string& q, const dialogue::Engine& e) { return (*hearing)(q, e); };
       dialogue::Evaluation one;
       try {

@@ -106,6 +106,13 @@ StateHearing::StateHearing(const std::filesystem::path& script, const std::strin
   impl_->listener.set_grammar(state_recognition(script, state, after));
 }
 
+StateHearing::StateHearing(const RecognitionGrammar& grammar, asr::RecognizerOptions recognizer)
+    : impl_(std::make_unique<Impl>(std::move(recognizer))) {
+  impl_->listener.set_grammar(grammar);
+}
+
+void StateHearing::set_grammar(const RecognitionGrammar& grammar) { impl_->listener.set_grammar(grammar); }
+
 StateHearing::~StateHearing() = default;
 
 Heard StateHearing::hear(const std::filesystem::path& wav) { return hear(asr::load_wav(wav).samples); }

@@ -200,3 +200,26 @@ TEST(AsrCli, TheSpokenEvaluationDoesNotDependOnTheQuestionsOrder) {
   EXPECT_NE(heard[0].find(" | "), std::string::npos) << "the passes' scores are listed: " << heard[0];
   EXPECT_EQ(heard[0], heard[3]) << "the same question first and after three others";
 }
+
+// --spoken --without-own-examples: the recognizer's language model is built without the question's
+// own d:example too (before, the state's recognition came from the script file, so the model had
+// learnt the question word for word and the authoring half's spoken figure measured memory).
+TEST(AsrCli, TheSpokenEvaluationWithoutOwnExamplesLeavesThemOutOfTheLanguageModel) {
+  Files f;
+  const std::string script = std::string(DUBRAVKA_TEST_DATA) + "/../../scripts/dubrovnik.aiml";
+  {
+    std::ofstream out(f.path("corpus.tsv"));
+    out << "what do you think of the president\tdecline\tauthor\n";  // an example, the script's one "president"
+  }
+  auto model_has = [&](const std::string& flags) {
+    const std::string dump = f.path("lm.arpa");
+    std::filesystem::remove(dump);
+    auto r = run("--spoken --voices en-us --quiet " + flags + " --script " + script + " --corpus " + f.path("corpus.tsv"), "eval-dialogue");
+    EXPECT_EQ(r.status, 0) << r.err;
+    return read_text(dump).find(" the president\n") != std::string::npos;
+  };
+  ::setenv("DUBRAVKA_ASR_LM_DUMP", f.path("lm.arpa").c_str(), 1);
+  EXPECT_TRUE(model_has("")) << "the example's bigram is in the model";
+  EXPECT_FALSE(model_has("--without-own-examples"));
+  ::unsetenv("DUBRAVKA_ASR_LM_DUMP");
+}

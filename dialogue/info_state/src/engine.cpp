@@ -340,6 +340,7 @@ void Engine::progress(const std::string& bml_id, std::size_t word_index, TimePoi
 void Engine::hold_timers(bool hold) { impl_->hold_timers(hold, impl_->clock.now()); }
 
 const std::string& Engine::state() const { return impl_->state; }
+const Script& Engine::script() const { return *impl_->script; }
 std::optional<std::string> Engine::variable(const std::string& name) const { return impl_->lookup(name); }
 const std::map<std::string, std::string>& Engine::variables() const { return impl_->vars; }
 const std::vector<std::string>& Engine::warnings() const { return impl_->warnings; }

@@ -40,6 +40,9 @@ class StateHearing {
   // `recognizer`: the thresholds (asr::set_recognizer_option); the defaults are the kiosk's.
   StateHearing(const std::filesystem::path& script, const std::string& state, const std::vector<std::string>& after = {},
                asr::RecognizerOptions recognizer = {});
+  // For a grammar at hand (a script changed in memory); set_grammar switches it, as the kiosk does.
+  explicit StateHearing(const RecognitionGrammar& grammar, asr::RecognizerOptions recognizer = {});
+  void set_grammar(const RecognitionGrammar& grammar);  // throws InputError
   ~StateHearing();
   Heard hear(const std::filesystem::path& wav);          // throws InputError for a bad file
   Heard hear(std::span<const std::int16_t> samples_16k);

@@ -78,6 +78,8 @@ class Engine {
   void hold_timers(bool hold);
 
   const std::string& state() const;
+  // The script it runs (a spoken evaluation builds the state's recognition from the same copy).
+  const Script& script() const;
   std::optional<std::string> variable(const std::string& name) const;
   const std::map<std::string, std::string>& variables() const;
   Grammar grammar() const;
