@@ -72,6 +72,36 @@ const std::vector<CommonWord>& common_words(const std::filesystem::path& general
   return cache[key] = std::move(words);
 }
 
+double general_log_prob_per_word(const std::filesystem::path& general_lm, const std::vector<std::string>& words) {
+  // One model for every recognizer of the process (tens of MB); scoring is under the lock, as the
+  // trie model's caches are not meant for two threads at once.
+  static std::mutex mutex;
+  static std::map<std::string, std::pair<logmath_t*, ngram_model_t*>> models;  // kept for the process's life
+  std::lock_guard lock(mutex);
+  auto& [lmath, lm] = models[general_lm.string()];
+  if (!lm) {
+    if (!lmath) lmath = logmath_init(1.0001, 0, 0);
+    lm = ngram_model_read(nullptr, general_lm.string().c_str(), NGRAM_AUTO, lmath);
+    if (!lm) throw std::runtime_error("cannot read the general language model " + general_lm.string());
+  }
+  std::vector<int32> ids{ngram_wid(lm, "<s>")};
+  for (auto& w : words) ids.push_back(ngram_wid(lm, w.c_str()));
+  ids.push_back(ngram_wid(lm, "</s>"));
+  double total = 0;
+  for (std::size_t i = 1; i < ids.size(); ++i) {
+    if (ids[i] == NGRAM_INVALID_WID) {
+      total += kUnknownWordLogProb;
+      continue;
+    }
+    int32 history[2];  // most recent first, up to the first unknown word
+    int n = 0;
+    for (std::size_t k = 1; k <= 2 && k <= i && ids[i - k] != NGRAM_INVALID_WID; ++k) history[n++] = ids[i - k];
+    int32 used = 0;
+    total += logmath_log_to_ln(lmath, ngram_ng_score(lm, ids[i], history, n, &used));
+  }
+  return total / static_cast<double>(ids.size() - 1);
+}
+
 std::vector<std::string> sentence_words(const std::vector<std::string>& sentences) {
   std::set<std::string> words;
   for (auto& s : sentences)

@@ -30,6 +30,12 @@ struct LanguageModelWeights {
 std::string build_arpa(const std::vector<std::string>& sentences, const std::vector<CommonWord>& general,
                        const LanguageModelWeights& weights = {});
 
+// How ordinary English the words are: the mean natural log-probability per word (the sentence end
+// included) under the general model's trigrams. A word the model lacks counts as kUnknownWordLogProb.
+// The model is read once per process and file (thread-safe); throws std::runtime_error.
+constexpr double kUnknownWordLogProb = -12.0;
+double general_log_prob_per_word(const std::filesystem::path& general_lm, const std::vector<std::string>& words);
+
 // The words of the sentences (no "*"), for the dictionary.
 std::vector<std::string> sentence_words(const std::vector<std::string>& sentences);
 

@@ -117,6 +117,7 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
     std::vector<Segment> segs;
     PassScore score;
     bool accept = false;
+    bool plain = false;  // a language-model reading that failed only for holding no anchor
   };
   std::vector<Scored> scored;
   scored.reserve(d.passes.size());
@@ -146,10 +147,12 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
     bool anchored = !lm || d.fixed_sentences.count(sc.text) > 0;
     if (lm && !anchored)
       for (auto* w : sc.words) anchored = anchored || d.anchors.count(base_word(w->word)) > 0;
-    if (lm && out.hiss_fraction < d.options.lm_min_hiss_fraction) anchored = false;
+    const bool hiss = !lm || out.hiss_fraction >= d.options.lm_min_hiss_fraction;
     const double left_out = lm ? d.options.lm_max_speech_left_out : d.options.max_speech_left_out;
-    x.accept = sc.utterance_llr <= d.options.max_utterance_llr * pass.factor && sc.worst_word_llr <= d.options.max_word_llr * pass.factor &&
-               sc.whole_llr <= d.options.max_whole_llr * pass.factor && sc.speech_left_out <= left_out && anchored;
+    const bool fits = sc.utterance_llr <= d.options.max_utterance_llr * pass.factor && sc.worst_word_llr <= d.options.max_word_llr * pass.factor &&
+                      sc.whole_llr <= d.options.max_whole_llr * pass.factor && sc.speech_left_out <= left_out && hiss;
+    x.accept = fits && anchored;
+    x.plain = fits && !anchored;
     if (std::getenv("DUBRAVKA_ASR_DEBUG"))
       std::fprintf(stderr, "judged %s '%s': utterance %.1f word %.1f whole %.1f left out %.2f s%s\n", pass.label, sc.text.c_str(), sc.utterance_llr,
                    sc.worst_word_llr, sc.whole_llr, sc.speech_left_out, x.accept ? " accepted" : "");
@@ -213,7 +216,7 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
     scored.push_back(std::move(x));
     if (scored.back().accept && !d.open_vocabulary && !d.options.try_every_pass) break;
   }
-  const Scored* lm_pass = nullptr;
+  Scored* lm_pass = nullptr;
   for (auto& x : scored)
     if (std::string_view(x.pass->label) == "lm") lm_pass = &x;
   for (auto& x : scored) {
@@ -254,6 +257,18 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
     if (static_cast<double>(lm_pass->score.words.size()) < static_cast<double>(x.score.words.size()) + extra) continue;
     if (!lm_pass->accept && !d.options.refuse_for_rejected_lm) continue;  // only for words it would hear
     if (lm_pass->score.whole_llr + d.options.closed_margin < x.score.whole_llr) x.accept = false;
+  }
+  // Nothing heard, and the language model's reading failed only for want of an anchor: heard when it
+  // is plain English by the general model (after the refusals above, so that such a reading never
+  // refuses a fixed sentence: it only fills in where nothing else was heard).
+  const bool any = std::any_of(scored.begin(), scored.end(), [](const Scored& s) { return s.accept; });
+  if (!any && lm_pass && lm_pass->plain && d.options.lm_plain_log_prob < 0) {
+    std::vector<std::string> words;
+    for (auto* w : lm_pass->score.words) words.push_back(base_word(w->word));
+    const double per_word = general_log_prob_per_word(d.model / "en-us.lm.bin", words);
+    if (std::getenv("DUBRAVKA_ASR_DEBUG"))
+      std::fprintf(stderr, "plain reading '%s': %.2f per word in the general model\n", lm_pass->score.text.c_str(), per_word);
+    lm_pass->accept = per_word >= d.options.lm_plain_log_prob;
   }
   std::string best_rejected;
   for (auto& x : scored) {

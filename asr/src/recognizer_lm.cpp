@@ -25,6 +25,8 @@ void add_language_model(Recognizer::Impl& d, const std::string& search, const st
       d.general.push_back(c);
     }
   }
+  // Read now, with the grammar, not at the first plain reading heard (an utterance would wait for it).
+  if (d.options.lm_plain_log_prob < 0) general_log_prob_per_word(d.model / "en-us.lm.bin", {});
   std::set<std::string> frequent;
   for (std::size_t i = 0; i < d.general.size() && static_cast<double>(i) < d.options.lm_anchor_rank; ++i) frequent.insert(d.general[i].word);
   std::set<std::string> unsayable;  // an example's word that no pronunciation could be found for

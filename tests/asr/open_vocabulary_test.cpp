@@ -247,3 +247,21 @@ TEST(NonSpeech, ALowVoicesShortAnswerIsSpeech) {
   EXPECT_GE(results[0].voiced_fraction, 0.2);
   EXPECT_TRUE(results[0].recognized);
 }
+
+// A question in plain words holds no uncommon script word (no anchor), and its reading used to be
+// thrown away though the script understands it. Heard now when nothing else is and the general en-us
+// model finds it ordinary English. The question's own example is left out of the grammar: a visitor's
+// words, not the script's.
+TEST(OpenVocabulary, APlainEnglishReadingWithoutAnAnchorIsHeardWhenNothingElseIs) {
+  auto g = kiosk::state_recognition(kScript, "Tour");
+  const std::string said = "how big is the city today";  // "city" is among the 500 commonest words
+  std::erase(g.sentences, said);
+  RecognizerOptions never;
+  never.lm_plain_log_prob = 0;
+  Listener plain, strict({}, never);
+  plain.set_grammar(g);
+  strict.set_grammar(g);
+  const Samples audio = question(said);
+  EXPECT_EQ(heard(strict, audio), "") << "without the general model's judgement it has no anchor";
+  EXPECT_EQ(heard(plain, audio), said);
+}

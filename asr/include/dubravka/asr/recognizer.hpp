@@ -55,6 +55,13 @@ struct RecognizerOptions {
   // An accepted language-model hypothesis holds at least one word of the sentences that is not among
   // this many commonest words ("walls", "ticket", "goodbye"): "and it was the" answers nothing.
   double lm_anchor_rank = 500;
+  // ... unless it is plain English that nothing else explains: when no pass was accepted, a reading
+  // that failed only for holding no anchor ("where can i change money", "how big is the city today",
+  // "hi there") is heard when its mean natural log-probability per word under the general en-us
+  // trigram model is at least this (word salad such as "which think products not did the": -7.3).
+  // 0 = never. Author half, en-us, without own examples: off 73.2 / 23.2 / 3.6 %, -4.5 75.0 / 21.4 /
+  // 3.6 %, -5 75.6 / 20.2 / 4.2 % (in scope appropriate / clarification / wrong); none answered as a topic.
+  double lm_plain_log_prob = -4.5;
   double lm_max_speech_left_out = 0.25;  // 0.5 made question_repeat's "please repeat" utterance heard
   // A language-model hypothesis needs this SpeechLikeness::hiss_fraction: generated buzzes and door
   // thumps have none, nearly every spoken question some (16 of 384 author-half items had none).
