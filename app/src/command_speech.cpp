@@ -164,6 +164,10 @@ void add_speech_command(CLI::App& root, int& exit_code) {
   t->add_option("--max-utterances", train->max_utterances, "Whole utterances joined from the training sentences (0: sentences only)");
   t->add_option("--script", train->script, "Dialogue script whose training-side utterances are learned whole (default scripts/dubrovnik.aiml; English)");
   t->add_flag("--quiet", train->quiet, "No progress bar");
+  t->add_flag("--validate", train->validate,
+              "Leave every tenth joined training utterance and its sentences out of training, report the network on them, write nothing "
+              "(settings are chosen on this, never on the held-out side)");
+  t->add_option("--timing-version", train->version, "Network inputs: 7 (espeak-ng's measured lengths on clause-final words) or 6");
   t->callback([train, &exit_code] { exit_code = run_train(*train); });
 
   auto eval = std::make_shared<SpeechEvalArgs>();

@@ -57,6 +57,8 @@ struct SpeechTrainArgs {
   std::string cache_dir;
   std::string script;
   bool quiet = false;
+  bool validate = false;  // 1 in 10 joined utterances (and their sentences) left out, measured, nothing written
+  int version = TrainOptions{}.version;
 };
 
 struct SpeechEvalArgs {

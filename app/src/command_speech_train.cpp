@@ -2,10 +2,55 @@
 // state, measure()), trains our network and the thesis-layout baseline, writes the weights.
 #include <spdlog/spdlog.h>
 
+#include <cmath>
+#include <cstdio>
+#include <unordered_set>
+
 #include "command_speech.hpp"
 #include "dubravka/realizer/speech/corpus.hpp"
 
 namespace dubravka::app::speech_cli {
+namespace {
+
+std::string text_of(const Utterance& u) {
+  std::string t;
+  for (const std::string& w : u.words) t += (t.empty() ? "" : " ") + w;
+  return t;
+}
+
+// Moves the utterances whose text is in `texts` out of `data`.
+std::vector<Utterance> take(std::vector<Utterance>& data, const std::unordered_set<std::string>& texts) {
+  std::vector<Utterance> taken, kept;
+  for (Utterance& u : data) (texts.count(text_of(u)) ? taken : kept).push_back(std::move(u));
+  data = std::move(kept);
+  return taken;
+}
+
+// What --validate reports: the network on the left-out utterances and sentences, and its mean duration
+// error by what follows the word (where the held-out gap was: clause-final words).
+void report_validation(const std::string& lang, const TimingNetwork& net, const std::vector<Utterance>& whole,
+                       const std::vector<Utterance>& sentences) {
+  TimingEval w = evaluate_whole(net, whole, TimingNetwork::kReferenceRate);
+  TimingEval t1 = evaluate(net, sentences, 0.5, TimingNetwork::kReferenceRate), t2 = evaluate(net, sentences, 1.5, TimingNetwork::kReferenceRate);
+  std::array<double, 3> sum{};
+  std::array<std::size_t, 3> count{};
+  for (const Utterance& u : whole) {
+    std::vector<double> d = net.durations(u.words, TimingNetwork::kReferenceRate);
+    for (std::size_t i = 0; i < u.words.size(); ++i) {
+      const int p = punctuation_class(u.words[i]);
+      const std::size_t kind = p == 2 ? 0 : p == 1 ? 1 : p == 0 ? 2 : 0;
+      sum[kind] += std::fabs(d[i] - u.duration(i)), ++count[kind];
+    }
+  }
+  auto mean = [&](std::size_t k) { return count[k] ? sum[k] / static_cast<double>(count[k]) * 1000 : 0.0; };
+  std::printf("validation %s (v%d): whole %zu utterances %zu words: within 80 ms %.2f %%, 40 ms %.2f %%, mean %.1f ms, largest %.0f ms; "
+              "Table 1 (%zu sentences) 500 ms %.2f %%, 1500 ms %.2f %%; duration error before . ? ! %.1f ms, before , ; : %.1f ms, plain %.1f ms\n",
+              lang.c_str(), net.version(), whole.size(), w.handled, w.within80 * 100, w.within40 * 100, w.mean * 1000, w.largest * 1000,
+              sentences.size(), t1.within80 * 100, t2.within80 * 100, mean(0), mean(1), mean(2));
+  std::fflush(stdout);
+}
+
+}  // namespace
 
 int run_train(const SpeechTrainArgs& a) {
   start_measuring();  // before this process synthesizes or phonemizes: every text is measured from a fresh state
@@ -24,7 +69,7 @@ int run_train(const SpeechTrainArgs& a) {
     std::string cache_error;
     std::vector<Utterance> data = measure_all_cached(train, voice, cache_file(a.cache_dir, voice.name, "train"), progress, &cache_error);
     if (!cache_error.empty()) spdlog::warn("{} (the measurements are not kept)", cache_error);
-    RateTable rates = measure_rates(train, voice, progress);
+    RateTable rates = a.validate ? RateTable{} : measure_rates(train, voice, progress);  // validation is at the reference rate
     std::size_t words = 0;
     for (const Utterance& u : data) words += u.words.size();
     bar.finish();
@@ -34,28 +79,46 @@ int run_train(const SpeechTrainArgs& a) {
     // side of its split), so that our network learns the pauses between sentences; the baseline keeps
     // the sentences alone.
     std::vector<std::string> whole = capped(joined_utterances(train), a.max_utterances);
+    std::unordered_set<std::string> validation;
+    if (a.validate) validation = validation_texts(train, whole);
     if (lang == "en")
       for (const std::string& u : tour_utterances(a.script))
         if (!held_out(u)) whole.push_back(u);
+    std::vector<Utterance> validation_sentences = take(data, validation), validation_whole;
     std::vector<Utterance> net_data = data;
     if (!whole.empty()) {
       std::vector<Utterance> whole_data =
           measure_all_cached(whole, voice, cache_file(a.cache_dir, voice.name, "train-whole"), progress, &cache_error);
       bar.finish();
       spdlog::info("{}: {} whole utterances measured", lang, whole_data.size());
+      validation_whole = take(whole_data, validation);
       net_data.insert(net_data.end(), whole_data.begin(), whole_data.end());
     }
+    if (a.validate)
+      spdlog::info("{}: validation: {} joined utterances and {} sentences left out of training", lang, validation_whole.size(), validation_sentences.size());
 
     TimingNetwork net;
     net.voice = voice.name;
     net.rates = rates;
+    if (a.version >= 7) {
+      std::vector<std::string> said;  // the training side only (without the validation sentences)
+      for (const std::string& t : train)
+        if (!validation.count(t)) said.push_back(t);
+      net.lengths = TimingNetwork::measure_lengths(said, voice.name);
+      spdlog::info("{}: espeak-ng lengths of {} vowels measured", lang, net.lengths.vowels.size());
+    }
     TrainOptions options;
+    options.version = a.version;
     options.epochs = a.epochs;
     options.hidden1 = a.hidden1;
     options.hidden2 = a.hidden2;
     options.onset_weight = a.onset_weight;
     net.train(net_data, options, progress);
     bar.finish();
+    if (a.validate) {
+      report_validation(lang, net, validation_whole, validation_sentences);
+      continue;
+    }
     ThesisNetworks thesis;
     thesis.voice = voice.name;
     thesis.rates = rates;

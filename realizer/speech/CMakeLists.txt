@@ -22,6 +22,7 @@ target_sources(dubravka_realizer PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/timing_phonemes.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/timing_network.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/timing_training.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/timing_lengths.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/thesis_networks.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/utterance_cache.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/measure_process.cpp

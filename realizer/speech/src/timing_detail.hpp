@@ -44,6 +44,14 @@ inline bool is_vowel_cp(std::uint32_t c) {
   return c == 'a' || c == 'e' || c == 'i' || c == 'o' || c == 'u' || c == 'y';
 }
 
+// A phoneme mnemonic without its stress marks ("aI"), hashed: TimingNetwork::Phoneme::code.
+inline std::uint32_t phoneme_code(std::string_view m) {
+  std::uint32_t h = 2166136261u;
+  for (char k : m) h = (h ^ static_cast<unsigned char>(k)) * 16777619u;
+  return h;
+}
+inline bool is_vowel_mnemonic(std::string_view m) { return !m.empty() && std::string_view("aeiouAEIOUV03@").find(m.front()) != std::string_view::npos; }
+
 inline std::uint32_t hash_ngram(const std::uint32_t* p, int n, std::uint32_t salt) {
   std::uint32_t h = 2166136261u ^ salt;
   for (int k = 0; k < n; ++k) h = (h ^ p[k]) * 16777619u;
@@ -118,7 +126,10 @@ struct Reader {
 // pauses inside clauses, read sentence by sentence; a clause's rhyme and the sound after its pause
 // 6: the same layout trained on onsets measured each from a fresh espeak-ng state (measure_process.cpp);
 // thesis 2: likewise.
-inline constexpr char kMagicOurs[8] = {'D', 'B', 'V', 'T', 'N', 'E', 'T', '6'};
+// 7: v6's inputs and espeak-ng's measured lengths on a clause's last word (8 more dense features), the
+// lengths table after the weights. v6 files are still read (their networks without those inputs).
+inline constexpr char kMagicOurs[8] = {'D', 'B', 'V', 'T', 'N', 'E', 'T', '7'};
+inline constexpr char kMagicOursV6[8] = {'D', 'B', 'V', 'T', 'N', 'E', 'T', '6'};
 inline constexpr char kMagicThesis[8] = {'D', 'B', 'V', 'T', 'H', 'S', 'S', '2'};
 
 inline bool open_writer(Writer& w, const std::filesystem::path& file, const char (&magic)[8], std::string* error) {
@@ -133,7 +144,9 @@ inline bool open_writer(Writer& w, const std::filesystem::path& file, const char
   return true;
 }
 
-inline bool open_reader(Reader& r, const std::filesystem::path& file, const char (&magic)[8], std::string* error) {
+// `also`: earlier versions that are still read; the version found goes to `version`.
+inline bool open_reader(Reader& r, const std::filesystem::path& file, const char (&magic)[8], std::string* error,
+                        std::string_view also = {}, char* version = nullptr) {
   r.in.open(file, std::ios::binary);
   if (!r.in) {
     if (error) *error = "cannot read " + file.string();
@@ -141,6 +154,8 @@ inline bool open_reader(Reader& r, const std::filesystem::path& file, const char
   }
   char m[8] = {};
   r.in.read(m, 8);
+  if (version) *version = m[7];
+  if (r.in && std::memcmp(m, magic, 7) == 0 && m[7] != magic[7] && also.find(m[7]) != std::string_view::npos) return true;
   if (r.in && std::memcmp(m, magic, 7) == 0 && m[7] != magic[7]) {
     if (error) *error = file.string() + ": word-timing weights of another version (version " + m[7] + ", expected " + magic[7] + "); run 'dubravka speech train-timing'";
     return false;

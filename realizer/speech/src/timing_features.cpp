@@ -25,6 +25,30 @@ bool dot_before_lower_case(const std::string& token, const std::string& next) {
   return token.size() >= 2 && token.back() == '.' && token[token.size() - 2] != '.' && starts_lower_case(next);
 }
 
+// v7: espeak-ng lengthens a clause's last syllable from its vowel's table length, by how the clause
+// ends; the measured lengths of that vowel and of the pause, by kind of end, let unseen words share it.
+void lengthening_inputs(const TimingNetwork::Lengths& lengths, const std::vector<TimingNetwork::Phoneme>& ph, bool clause_final,
+                        char mark, bool last_word, std::array<float, TimingNetwork::kDense>& d) {
+  float own = 0;  // the word's vowels at their table lengths
+  for (const TimingNetwork::Phoneme& p : ph)
+    if (p.vowel) own += lengths.vowel(p.code);
+  d[67] = own / 0.3f;
+  if (!clause_final || ph.empty()) return;
+  std::size_t v = ph.size();
+  while (v > 0 && !ph[v - 1].vowel) --v;
+  if (v == 0) return;
+  const TimingNetwork::Phoneme& vowel = ph[v - 1];
+  const float len = lengths.vowel(vowel.code) / 0.1f;
+  const float pause = lengths.pause(mark) / 0.3f;
+  d[60] = len;
+  d[61] = mark == ',' || mark == ';' || mark == ':' ? len : 0.0f;
+  d[62] = mark == '.' || mark == '?' || mark == '!' ? len : 0.0f;
+  d[63] = last_word ? len : 0.0f;
+  d[64] = pause;
+  d[65] = static_cast<float>(vowel.stress) / 2.0f;
+  d[66] = static_cast<float>(ph.size() - v) / 3.0f;  // the sounds after it
+}
+
 }  // namespace
 
 std::vector<TimingNetwork::Phoneme> TimingNetwork::parse_phonemes(const std::string& mnemonics) {
@@ -48,10 +72,8 @@ std::vector<TimingNetwork::Phoneme> TimingNetwork::parse_phonemes(const std::str
       m.remove_prefix(1);
     }
     if (m.empty()) continue;
-    std::uint32_t h = 2166136261u;
-    for (char k : m) h = (h ^ static_cast<unsigned char>(k)) * 16777619u;
-    p.code = h;
-    p.vowel = std::string_view("aeiouAEIOUV03@").find(m.front()) != std::string_view::npos;
+    p.code = phoneme_code(m);
+    p.vowel = is_vowel_mnemonic(m);
     p.long_vowel = p.vowel && (m.find(':') != std::string_view::npos ||
                                (m.size() >= 2 && (std::isalpha(static_cast<unsigned char>(m[1])) || m[1] == '@') && m[1] != '2'));
     out.push_back(p);
@@ -121,7 +143,7 @@ std::vector<std::size_t> TimingNetwork::sentence_starts(const std::vector<std::s
 }
 
 std::vector<TimingNetwork::Features> TimingNetwork::utterance_features(const std::vector<std::string>& words,
-                                                                       const std::vector<std::string>& phonemes) {
+                                                                       const std::vector<std::string>& phonemes, const Lengths* lengths) {
   std::vector<Features> out;
   out.reserve(words.size());
   std::vector<std::size_t> starts = sentence_starts(words);
@@ -132,6 +154,7 @@ std::vector<TimingNetwork::Features> TimingNetwork::utterance_features(const std
     if (phonemes.size() == words.size()) p.assign(phonemes.begin() + a, phonemes.begin() + b);
     Sentence sentence(w, p, s == 0, s + 2 < starts.size());
     if (sentence.followed && phonemes.size() == words.size()) sentence.following = parse_phonemes(phonemes[starts[s + 1]]);
+    sentence.lengths = lengths;
     for (std::size_t i = 0; i < w.size(); ++i) out.push_back(features(sentence, i));
   }
   return out;
@@ -306,6 +329,7 @@ TimingNetwork::Features TimingNetwork::features(const Sentence& sentence, std::s
           std::isdigit(static_cast<int>(sentence.letters[i + 1].front()));
   d[58] = static_cast<float>(pause) / 2.0f;
   d[59] = i > 0 && sentence.pauses[i - 1] > 0;  // the word after such a pause
+  if (sentence.lengths) lengthening_inputs(*sentence.lengths, ph, punct != 0 || i + 1 == n, last, i + 1 == n, d);
   return f;
 }
 

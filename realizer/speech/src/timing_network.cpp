@@ -58,7 +58,7 @@ std::vector<double> TimingNetwork::predict(const std::vector<std::string>& words
   std::vector<double> out(words.size());
   if (!trained()) return out;
   const double k = rates.factor(rate);
-  std::vector<Features> f = utterance_features(words, phonemes);
+  std::vector<Features> f = features_of(words, phonemes);
   for (std::size_t i = 0; i < words.size(); ++i) out[i] = std::max(0.0f, forward(f[i], nullptr, nullptr)) / kOutScale * k;
   return out;
 }
@@ -75,13 +75,20 @@ double TimingNetwork::mean_error(const std::vector<Utterance>& data) const {
 
 bool TimingNetwork::save(const std::filesystem::path& file, std::string* error) const {
   Writer w;
-  if (!open_writer(w, file, kMagicOurs, error)) return false;
+  if (!open_writer(w, file, version_ >= 7 ? kMagicOurs : kMagicOursV6, error)) return false;
   w.str(voice);
   w.rates(rates);
   w.u32(static_cast<std::uint32_t>(h1_));
   w.u32(static_cast<std::uint32_t>(h2_));
-  w.tensor(embed_), w.tensor(lin_), w.tensor(dense_), w.tensor(b1_), w.tensor(w2_), w.tensor(b2_), w.tensor(w3_);
+  const std::size_t dense_rows = static_cast<std::size_t>(version_ >= 7 ? kDense : kDenseV6);
+  w.tensor(embed_), w.tensor(lin_), w.tensor({dense_.begin(), dense_.begin() + static_cast<std::ptrdiff_t>(dense_rows * static_cast<std::size_t>(h1_))});
+  w.tensor(b1_), w.tensor(w2_), w.tensor(b2_), w.tensor(w3_);
   w.f32(b3_);
+  if (version_ >= 7) {
+    w.u32(static_cast<std::uint32_t>(lengths.vowels.size()));
+    for (auto [code, len] : lengths.vowels) w.u32(code), w.f32(len);
+    for (float p : lengths.pauses) w.f32(p);
+  }
   w.out.flush();
   if (!w.out) {
     if (error) *error = "cannot write " + file.string();
@@ -92,8 +99,10 @@ bool TimingNetwork::save(const std::filesystem::path& file, std::string* error) 
 
 bool TimingNetwork::load(const std::filesystem::path& file, std::string* error) {
   Reader r;
-  if (!open_reader(r, file, kMagicOurs, error)) return false;
+  char version = 0;
+  if (!open_reader(r, file, kMagicOurs, error, "6", &version)) return false;
   TimingNetwork n;
+  n.version_ = version - '0';
   n.voice = r.str();
   n.rates = r.rates();
   n.h1_ = static_cast<int>(r.u32());
@@ -105,12 +114,22 @@ bool TimingNetwork::load(const std::filesystem::path& file, std::string* error) 
   auto h1 = static_cast<std::size_t>(n.h1_), h2 = static_cast<std::size_t>(n.h2_);
   n.embed_ = r.tensor(kBuckets * h1);
   n.lin_ = r.tensor(kBuckets);
-  n.dense_ = r.tensor(kDense * h1);
+  n.dense_ = r.tensor((n.version_ >= 7 ? kDense : kDenseV6) * h1);
+  n.dense_.resize(kDense * h1, 0.0f);  // v6: the inputs it does not read stay 0
   n.b1_ = r.tensor(h1);
   n.w2_ = r.tensor(h1 * h2);
   n.b2_ = r.tensor(h2);
   n.w3_ = r.tensor(h2);
   n.b3_ = r.f32();
+  if (n.version_ >= 7) {
+    std::uint32_t vowels = r.u32();
+    if (vowels > 4096) r.ok = false;
+    for (std::uint32_t k = 0; r.ok && k < vowels; ++k) {
+      std::uint32_t code = r.u32();
+      n.lengths.vowels.emplace_back(code, r.f32());
+    }
+    for (float& p : n.lengths.pauses) p = r.f32();
+  }
   if (!r.ok) {
     if (error) *error = file.string() + ": damaged weights file";
     return false;

@@ -38,6 +38,7 @@ float huber_slope(float e, float delta) { return 2 * std::clamp(e, -delta, delta
 }  // namespace
 
 void TimingNetwork::train(const std::vector<Utterance>& data, const TrainOptions& o, const Progress& progress) {
+  version_ = o.version >= 7 ? 7 : 6;
   h1_ = std::clamp(o.hidden1, 4, 256);
   h2_ = std::clamp(o.hidden2, 2, 256);
   const auto H1 = static_cast<std::size_t>(h1_), H2 = static_cast<std::size_t>(h2_);
@@ -49,7 +50,9 @@ void TimingNetwork::train(const std::vector<Utterance>& data, const TrainOptions
   };
   init(embed_, kBuckets * H1, 0.05f);
   lin_.assign(kBuckets, 0.0f);
-  init(dense_, kDense * H1, 1.0f / std::sqrt(static_cast<float>(kDense)));
+  const int dense_inputs = version_ >= 7 ? kDense : kDenseV6;
+  init(dense_, static_cast<std::size_t>(dense_inputs) * H1, 1.0f / std::sqrt(static_cast<float>(dense_inputs)));
+  dense_.resize(kDense * H1, 0.0f);  // v6: the inputs it does not read
   b1_.assign(H1, 0.1f);
   init(w2_, H1 * H2, std::sqrt(2.0f / h1_));
   b2_.assign(H2, 0.1f);
@@ -71,7 +74,7 @@ void TimingNetwork::train(const std::vector<Utterance>& data, const TrainOptions
     // utterance would teach a negative duration and a long one beside it.
     if (!std::is_sorted(u.starts.begin(), u.starts.end()) || u.starts.back() > u.end) continue;
     Measured s;
-    s.f = utterance_features(u.words, phonemize(u.words));
+    s.f = features_of(u.words, phonemize(u.words));
     for (std::size_t i = 0; i < u.words.size(); ++i) {
       s.y.push_back(static_cast<float>(u.duration(i)) * kOutScale);
       mean += s.y.back();
@@ -192,6 +195,25 @@ void TimingNetwork::train(const std::vector<Utterance>& data, const TrainOptions
     if (in_batch > 0) apply(in_batch, epoch);
   }
   if (progress) progress(total_words, total_words, "training epoch " + std::to_string(epochs));
+}
+
+std::unordered_set<std::string> validation_texts(const std::vector<std::string>& sentences, const std::vector<std::string>& joined) {
+  std::unordered_set<std::string> out;
+  std::size_t k = 0;
+  for (std::size_t j = 0; j < joined.size(); ++j) {
+    const std::string& u = joined[j];
+    auto begins_at = [&](std::size_t pos, const std::string& s) {
+      return u.compare(pos, s.size(), s) == 0 && (pos + s.size() == u.size() || u[pos + s.size()] == ' ');
+    };
+    while (k < sentences.size() && !begins_at(0, sentences[k])) ++k;  // sentences too long to join
+    const bool validation = j % 10 == 9;
+    if (validation) out.insert(u);
+    for (std::size_t pos = 0; k < sentences.size() && pos < u.size() && begins_at(pos, sentences[k]); ++k) {
+      if (validation) out.insert(sentences[k]);
+      pos += sentences[k].size() + 1;
+    }
+  }
+  return out;
 }
 
 }  // namespace dubravka::realizer::speech

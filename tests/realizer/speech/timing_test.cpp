@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <unordered_set>
 
 #include "dubravka/core/paths.hpp"
 #include "dubravka/realizer/speech/corpus.hpp"
@@ -87,6 +88,104 @@ TEST(TimingNetwork, TrainsSavesAndLoads) {
   EXPECT_FALSE(back.load(f, &error));
   EXPECT_NE(error.find("train-timing"), std::string::npos) << error;
   fs::remove(f);
+}
+
+// v7 networks keep espeak-ng's measured lengths in their file; v6 files are still read, without them.
+TEST(TimingNetwork, MeasuresEspeakLengthsAndKeepsThemWithTheWeights) {
+  std::vector<Utterance> data = tiny_data();
+  std::vector<std::string> texts;
+  for (const Utterance& u : data) {
+    std::string t;
+    for (const std::string& w : u.words) t += (t.empty() ? "" : " ") + w;
+    texts.push_back(t);
+  }
+  TimingNetwork::Lengths lengths = TimingNetwork::measure_lengths(texts, "en+f3");
+  ASSERT_GE(lengths.vowels.size(), 5u);
+  for (auto [code, len] : lengths.vowels) EXPECT_TRUE(len > 0.02f && len < 0.3f) << code << " " << len;
+  EXPECT_GT(lengths.pause('.'), lengths.pause(','));  // espeak-ng: about 300 against 150 ms at 175 wpm
+  EXPECT_GT(lengths.pause(','), 0.05f);
+  EXPECT_EQ(lengths.pause('x'), 0.0f);
+  // The vowel of "sea" is espeak-ng's long one: longer than the short one of "sit".
+  auto vowel_of = [](const std::string& word) {
+    for (const auto& p : TimingNetwork::parse_phonemes(Tts::instance().phonemes({word}, "en+f3")[0]))
+      if (p.vowel) return p.code;
+    return 0u;
+  };
+  const float sea = lengths.vowel(vowel_of("sea")), it = lengths.vowel(vowel_of("it"));
+  ASSERT_GT(sea, 0.0f);
+  ASSERT_GT(it, 0.0f);
+  EXPECT_GT(sea, it);
+
+  fs::path f = fs::temp_directory_path() / ("dubravka_net7_" + std::to_string(::getpid()) + ".net");
+  std::string error;
+  for (int version : {7, 6}) {
+    TimingNetwork net;
+    net.voice = "en+f3";
+    net.lengths = lengths;
+    TrainOptions o;
+    o.epochs = 20, o.hidden1 = 16, o.hidden2 = 8, o.version = version;
+    net.train(data, o);
+    ASSERT_TRUE(net.save(f, &error)) << error;
+    TimingNetwork back;
+    ASSERT_TRUE(back.load(f, &error)) << error;
+    EXPECT_EQ(back.version(), version);
+    EXPECT_EQ(back.lengths.vowels.size(), version == 7 ? lengths.vowels.size() : 0u);
+    for (const Utterance& u : data)
+      for (std::size_t i = 0; i < u.words.size(); ++i) EXPECT_NEAR(back.duration(u.words, i), net.duration(u.words, i), 0.002);
+  }
+  fs::remove(f);
+}
+
+// The v7 inputs are on a clause's last word only, from its last vowel's measured length and its mark.
+TEST(TimingNetwork, ClauseFinalWordsReadTheirVowelsLength) {
+  std::vector<std::string> words = {"We", "walk", "by", "the", "sea,", "then", "we", "sit."};
+  TimingNetwork reader;
+  reader.voice = "en+f3";
+  std::vector<std::string> ph = reader.phonemize(words);
+  TimingNetwork::Lengths lengths;
+  for (const std::string& p : ph)
+    for (const auto& q : TimingNetwork::parse_phonemes(p))
+      if (q.vowel) lengths.vowels.emplace_back(q.code, 0.1f);
+  std::sort(lengths.vowels.begin(), lengths.vowels.end());
+  lengths.vowels.erase(std::unique(lengths.vowels.begin(), lengths.vowels.end()), lengths.vowels.end());
+  lengths.pauses = {0.15f, 0.22f, 0.22f, 0.3f, 0.3f, 0.34f};
+  auto v6 = TimingNetwork::utterance_features(words, ph), v7 = TimingNetwork::utterance_features(words, ph, &lengths);
+  ASSERT_EQ(v7.size(), words.size());
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    for (int k = 0; k < TimingNetwork::kDenseV6; ++k) EXPECT_EQ(v6[i].dense[k], v7[i].dense[k]) << i << " " << k;
+    for (int k = TimingNetwork::kDenseV6; k < TimingNetwork::kDense; ++k) EXPECT_EQ(v6[i].dense[k], 0.0f);
+    const bool final = i == 4 || i == 7;
+    EXPECT_EQ(v7[i].dense[60], final ? 1.0f : 0.0f) << words[i];       // 100 ms: the vowel's length in tenths of a second
+    EXPECT_EQ(v7[i].dense[61], i == 4 ? 1.0f : 0.0f) << words[i];      // before a comma
+    EXPECT_EQ(v7[i].dense[62], i == 7 ? 1.0f : 0.0f) << words[i];      // before a full stop
+    EXPECT_NEAR(v7[i].dense[64], i == 4 ? 0.5f : i == 7 ? 1.0f : 0.0f, 1e-6) << words[i];  // the pause, in 300 ms
+    EXPECT_GT(v7[i].dense[67], 0.0f) << words[i];
+  }
+}
+
+// train-timing --validate: every tenth joined utterance and exactly its sentences.
+TEST(TimingNetwork, ValidationTakesJoinedUtterancesWithTheirSentences) {
+  std::vector<std::string> sentences;
+  for (int i = 0; i < 60; ++i) sentences.push_back("Sentence number " + std::to_string(i) + " is here.");
+  sentences.insert(sentences.begin() + 7, "A sentence far too long to be joined with any other one at all.");
+  std::vector<std::string> joined = joined_utterances(sentences, 10);
+  ASSERT_GE(joined.size(), 20u);
+  std::unordered_set<std::string> v = validation_texts(sentences, joined);
+  std::size_t utterances = 0, own = 0;
+  for (std::size_t j = 0; j < joined.size(); ++j) {
+    EXPECT_EQ(v.count(joined[j]), j % 10 == 9 ? 1u : 0u) << j;
+    utterances += v.count(joined[j]);
+  }
+  for (const std::string& s : sentences) {
+    if (!v.count(s)) continue;
+    ++own;
+    bool in_validation = false, in_training = false;
+    for (std::size_t j = 0; j < joined.size(); ++j)
+      if ((" " + joined[j] + " ").find(" " + s + " ") != std::string::npos) (j % 10 == 9 ? in_validation : in_training) = true;
+    EXPECT_TRUE(in_validation && !in_training) << s;
+  }
+  EXPECT_EQ(utterances, 2u);
+  EXPECT_EQ(own, 4u);  // two sentences of ten words joined in each
 }
 
 // The network's phoneme input is espeak-ng's own reading: numbers as the words it says, stress marks.

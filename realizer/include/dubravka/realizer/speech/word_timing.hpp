@@ -29,6 +29,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 #include "dubravka/realizer/speech/tts.hpp"
@@ -89,6 +90,7 @@ struct TrainOptions {
   int hidden1 = 64, hidden2 = 32;
   double onset_weight = 2.0;  // weight of the running-sum (onset) errors against the word durations' own
   double huber = 0.05;        // seconds: errors above this count linearly
+  int version = 7;            // 7: with espeak-ng's measured lengths on clause-final words (TimingNetwork::Lengths); 6: without
 };
 
 // Duration ratio against the reference rate (175 wpm), measured at a few rates and interpolated.
@@ -100,7 +102,8 @@ struct RateTable {
 class TimingNetwork final : public DurationModel {
  public:
   static constexpr int kBuckets = 16384;  // hashed sparse features
-  static constexpr int kDense = 60;       // dense features
+  static constexpr int kDense = 68;       // dense features (v6 networks: the first 60)
+  static constexpr int kDenseV6 = 60;
   static constexpr int kReferenceRate = 175;
 
   TimingNetwork() = default;
@@ -123,9 +126,27 @@ class TimingNetwork final : public DurationModel {
   bool save(const std::filesystem::path& file, std::string* error = nullptr) const;
   bool load(const std::filesystem::path& file, std::string* error = nullptr);
   bool trained() const { return h1_ > 0; }
+  int version() const { return version_; }
 
   std::string voice;  // the voice it was trained for (and phonemizes with)
   RateTable rates;
+
+  // espeak-ng's own lengths, measured by saying sentences (measure_lengths(), timing_lengths.cpp): each
+  // vowel's mean length where no pause follows it, and the pause after each punctuation mark. espeak-ng
+  // lengthens a clause's last syllable from its vowel's table length and the pause after it; v7 networks
+  // read both on a clause's last word (and every word its vowels' lengths summed). Kept in the weights file.
+  struct Lengths {
+    std::vector<std::pair<std::uint32_t, float>> vowels;  // Phoneme::code, seconds; sorted by code
+    std::array<float, 6> pauses{};                        // seconds after , ; : . ? ! (kPauseMarks)
+    static constexpr const char* kPauseMarks = ",;:.?!";
+    float vowel(std::uint32_t code) const;                // 0 when never measured
+    float pause(char mark) const;                         // 0 for other characters
+    bool empty() const { return vowels.empty(); }
+  };
+  Lengths lengths;  // set before train() for version 7
+  // Says up to `max_sentences` of `sentences` in this process, each with the one after it (in `voice` at
+  // the reference rate), and averages espeak-ng's phoneme events.
+  static Lengths measure_lengths(const std::vector<std::string>& sentences, const std::string& voice, std::size_t max_sentences = 400);
 
   struct Features {
     std::array<std::uint16_t, 160> sparse{};
@@ -159,6 +180,7 @@ class TimingNetwork final : public DurationModel {
     // The first word's phonemes of the sentence that follows (when `followed`): espeak's pause and the
     // sentence's last word lead into its first sound (a voiceless stop ~35 ms later than a voiced one).
     std::vector<Phoneme> following;
+    const Lengths* lengths = nullptr;  // v7 inputs when set
   };
   static Features features(const Sentence& sentence, std::size_t i);
   // An utterance's sentences (as espeak-ng ends them: . ? ! but not after "Mr." or a single capital, nor
@@ -166,11 +188,17 @@ class TimingNetwork final : public DurationModel {
   // the index of each sentence's first word, and the words' count at the end.
   static std::vector<std::size_t> sentence_starts(const std::vector<std::string>& words);
   // The features of every word of an utterance, read sentence by sentence.
-  static std::vector<Features> utterance_features(const std::vector<std::string>& words, const std::vector<std::string>& phonemes);
+  // With `lengths` (v7), a clause's last word also reads espeak-ng's measured lengths.
+  static std::vector<Features> utterance_features(const std::vector<std::string>& words, const std::vector<std::string>& phonemes,
+                                                  const Lengths* lengths = nullptr);
 
  private:
   float forward(const Features& f, std::vector<float>* a1, std::vector<float>* a2) const;
+  std::vector<Features> features_of(const std::vector<std::string>& words, const std::vector<std::string>& phonemes) const {
+    return utterance_features(words, phonemes, version_ >= 7 ? &lengths : nullptr);
+  }
   int h1_ = 0, h2_ = 0;
+  int version_ = 7;
   std::vector<float> embed_;  // kBuckets x h1
   std::vector<float> lin_;    // kBuckets: a direct additive path (a duration per phoneme, letter group...)
   std::vector<float> dense_;  // kDense x h1
@@ -234,6 +262,11 @@ struct WordError {
 // included. `interval` is 0 in the result. With `worst`, the largest errors, largest first.
 TimingEval evaluate_whole(const DurationModel& model, const std::vector<Utterance>& data, int rate,
                           std::vector<WordError>* worst = nullptr, std::size_t keep = 10);
+
+// The validation part of the training side (train-timing --validate): every tenth of `joined` (utterances
+// joined_utterances() made from `sentences`, in order) and the sentences each was joined from, as texts.
+// Settings are chosen on it with it left out of training; the held-out side is only measured.
+std::unordered_set<std::string> validation_texts(const std::vector<std::string>& sentences, const std::vector<std::string>& joined);
 
 // The weights for a voice: assets/timing/<voice>.net (ours) and <voice>.thesis.net.
 std::filesystem::path timing_weights_path(const std::string& voice, bool thesis = false);
