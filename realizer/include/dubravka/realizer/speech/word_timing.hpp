@@ -90,7 +90,9 @@ struct TrainOptions {
   int hidden1 = 64, hidden2 = 32;
   double onset_weight = 2.0;  // weight of the running-sum (onset) errors against the word durations' own
   double huber = 0.05;        // seconds: errors above this count linearly
-  int version = 7;            // 7: with espeak-ng's measured lengths on clause-final words (TimingNetwork::Lengths); 6: without
+  // 6: the committed networks' inputs; 7: also espeak-ng's measured lengths on clause-final words
+  // (TimingNetwork::Lengths), an experiment: 92.71 % against 92.69 % on train-timing --validate, no gain.
+  int version = 6;
 };
 
 // Duration ratio against the reference rate (175 wpm), measured at a few rates and interpolated.
@@ -198,7 +200,7 @@ class TimingNetwork final : public DurationModel {
     return utterance_features(words, phonemes, version_ >= 7 ? &lengths : nullptr);
   }
   int h1_ = 0, h2_ = 0;
-  int version_ = 7;
+  int version_ = 6;
   std::vector<float> embed_;  // kBuckets x h1
   std::vector<float> lin_;    // kBuckets: a direct additive path (a duration per phoneme, letter group...)
   std::vector<float> dense_;  // kDense x h1
