@@ -139,5 +139,7 @@ TEST(RecognizerOptions, AreSetByNameAndBadItemsAreRefused) {
   EXPECT_DOUBLE_EQ(o.noise_floor_db, 0.0);
   set_recognizer_option(o, "sentence_pairs=0");  // a fixed sentence followed by another, on by default
   EXPECT_DOUBLE_EQ(o.sentence_pairs, 0.0);
-  EXPECT_EQ(recognizer_option_names().size(), 27u);
+  set_recognizer_option(o, "lm_plain_log_prob=0");  // plain English without an anchor word, on by default
+  EXPECT_DOUBLE_EQ(o.lm_plain_log_prob, 0.0);
+  EXPECT_EQ(recognizer_option_names().size(), 28u);
 }
