@@ -43,20 +43,36 @@ std::string log10_text(double p) {
   return buf;
 }
 
+// The general model, read once per process and file and kept (tens of MB): the commonest words and the
+// plain-English score both come from it. Callers hold general_mutex(): the trie model's caches are not
+// meant for two threads at once.
+struct GeneralModel {
+  logmath_t* lmath = nullptr;
+  ngram_model_t* lm = nullptr;
+};
+std::mutex& general_mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+GeneralModel& general_model(const std::filesystem::path& general_lm) {
+  static std::map<std::string, GeneralModel> models;  // kept for the process's life
+  GeneralModel& m = models[general_lm.string()];
+  if (!m.lm) {
+    if (!m.lmath) m.lmath = logmath_init(1.0001, 0, 0);
+    m.lm = ngram_model_read(nullptr, general_lm.string().c_str(), NGRAM_AUTO, m.lmath);
+    if (!m.lm) throw std::runtime_error("cannot read the general language model " + general_lm.string());
+  }
+  return m;
+}
+
 }  // namespace
 
 const std::vector<CommonWord>& common_words(const std::filesystem::path& general_lm, std::size_t count) {
-  static std::mutex mutex;
   static std::map<std::pair<std::string, std::size_t>, std::vector<CommonWord>> cache;
-  std::lock_guard lock(mutex);
+  std::lock_guard lock(general_mutex());
   auto key = std::make_pair(general_lm.string(), count);
   if (auto it = cache.find(key); it != cache.end()) return it->second;
-  logmath_t* lmath = logmath_init(1.0001, 0, 0);
-  ngram_model_t* lm = ngram_model_read(nullptr, general_lm.string().c_str(), NGRAM_AUTO, lmath);
-  if (!lm) {
-    logmath_free(lmath);
-    throw std::runtime_error("cannot read the general language model " + general_lm.string());
-  }
+  auto [lmath, lm] = general_model(general_lm);
   std::vector<CommonWord> words;
   // (Debian's sphinxbase does not export the n-gram iterators: every word id, its unigram probability.)
   const int32 size = ngram_model_get_counts(lm)[0];
@@ -65,25 +81,14 @@ const std::vector<CommonWord>& common_words(const std::filesystem::path& general
     int32 used = 0;
     if (w && plain_word(w) && !offensive(w)) words.push_back({w, logmath_exp(lmath, ngram_ng_prob(lm, wid, nullptr, 0, &used))});
   }
-  ngram_model_free(lm);
-  logmath_free(lmath);
   std::stable_sort(words.begin(), words.end(), [](auto& a, auto& b) { return a.probability > b.probability; });
   if (words.size() > count) words.resize(count);
   return cache[key] = std::move(words);
 }
 
 double general_log_prob_per_word(const std::filesystem::path& general_lm, const std::vector<std::string>& words) {
-  // One model for every recognizer of the process (tens of MB); scoring is under the lock, as the
-  // trie model's caches are not meant for two threads at once.
-  static std::mutex mutex;
-  static std::map<std::string, std::pair<logmath_t*, ngram_model_t*>> models;  // kept for the process's life
-  std::lock_guard lock(mutex);
-  auto& [lmath, lm] = models[general_lm.string()];
-  if (!lm) {
-    if (!lmath) lmath = logmath_init(1.0001, 0, 0);
-    lm = ngram_model_read(nullptr, general_lm.string().c_str(), NGRAM_AUTO, lmath);
-    if (!lm) throw std::runtime_error("cannot read the general language model " + general_lm.string());
-  }
+  std::lock_guard lock(general_mutex());
+  auto [lmath, lm] = general_model(general_lm);
   std::vector<int32> ids{ngram_wid(lm, "<s>")};
   for (auto& w : words) ids.push_back(ngram_wid(lm, w.c_str()));
   ids.push_back(ngram_wid(lm, "</s>"));
