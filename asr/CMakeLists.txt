@@ -27,6 +27,7 @@ dubravka_module(dubravka_asr
     src/capture.cpp
     src/endpointer.cpp
     src/jsgf.cpp
+    src/jsgf_lexer.cpp
     src/jsgf_parser.cpp
     src/language_model.cpp
     src/listener.cpp
