@@ -31,6 +31,7 @@ dubravka_module(dubravka_app
     src/live_devices.cpp
     src/command_replay.cpp
     src/command_run.cpp
+    src/run_live.cpp
     src/command_session.cpp
     src/command_speech.cpp
     src/command_speech_eval.cpp
