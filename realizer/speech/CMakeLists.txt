@@ -16,6 +16,7 @@ endif()
 
 target_sources(dubravka_realizer PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/tts.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/tts_run.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/corpus.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/word_timing.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/timing_features.cpp
