@@ -2,6 +2,7 @@
 dubravka_module(dubravka_info_state
   SOURCES
     src/bml_builder.cpp
+    src/classifier.cpp
     src/builtin_variables.cpp
     src/bus_adapter.cpp
     src/bus_adapter_barge_in.cpp

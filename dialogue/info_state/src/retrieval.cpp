@@ -8,6 +8,7 @@
 #include <memory>
 #include <set>
 #include <mutex>
+#include <string>
 
 #include "pattern.hpp"
 #include "text_util.hpp"
@@ -126,6 +127,42 @@ Retriever::Retriever(const Script& script) : s_(script) {
     }
     candidate_[i] = !is_broad(c) && (!c.id.empty() || !c.examples.empty());
   }
+  class_of_.assign(n, static_cast<std::size_t>(-1));
+  std::size_t classes = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (candidate_[i]) class_of_[i] = classes++;
+}
+
+const Classifier& Retriever::classifier() const {
+  std::call_once(trained_, [this] {
+    std::vector<Classifier::Sample> samples;
+    std::size_t classes = 0;
+    for (std::size_t i = 0; i < s_.categories.size(); ++i) {
+      if (candidate_[i]) ++classes;
+      auto d = destination_[i];
+      if (!candidate_[d]) continue;
+      for (auto& text : texts_[i]) samples.push_back({classifier_features(text), class_of_[d]});
+    }
+    // Engines of the same script train on the same texts: one model each, kept for the next few
+    // (every session of the kiosk, every question of eval-dialogue that is no example).
+    std::string key = std::to_string(classes);
+    for (auto& x : samples) {
+      key += '|' + std::to_string(x.label);
+      for (auto& f : x.features) key += ' ' + f;
+    }
+    static std::mutex cache_mutex;
+    static std::vector<std::pair<std::string, Classifier>> cache;  // the most recent last
+    std::lock_guard lock(cache_mutex);
+    auto hit = std::find_if(cache.begin(), cache.end(), [&](auto& e) { return e.first == key; });
+    if (hit != cache.end()) {
+      classifier_ = hit->second;
+      return;
+    }
+    classifier_.train(samples, classes);
+    if (cache.size() >= 4) cache.erase(cache.begin());
+    cache.emplace_back(std::move(key), classifier_);
+  });
+  return classifier_;
 }
 
 Retriever::Routing Retriever::reroute(std::size_t matched, const std::vector<std::string>& input,
@@ -272,13 +309,26 @@ std::vector<Guess> Retriever::rank(const std::vector<std::string>& input, const 
     if (weight > 0) score *= kTogether + (1 - kTogether) * closest / weight;
     if (score > 0) scored.push_back({x.category[k], score, covered});
   }
+  // The classifier's probability of each answer (summed over the categories that give it).
+  const double mix = s_.classifier_weight;
+  std::map<std::string, double> p_answer;
+  auto answer = [&](std::size_t d) { return s_.categories[d].id.empty() ? "#" + std::to_string(d) : s_.categories[d].id; };
+  if (mix > 0) {
+    std::vector<std::size_t> among;
+    for (auto d : x.category) among.push_back(class_of_[d]);
+    auto p = classifier().probabilities(classifier_features(query), among);
+    for (std::size_t k = 0; k < x.category.size(); ++k) {
+      p_answer[answer(x.category[k])] += p[k];
+      bool listed = std::any_of(scored.begin(), scored.end(), [&](const Scored& y) { return y.d == x.category[k]; });
+      if (!listed && p[k] > 0.1) scored.push_back({x.category[k], 0.0, 0.0});
+    }
+  }
   if (scored.empty()) return {};
   // Highest score first; ties go to the earlier category in the file, so the result never varies.
   std::sort(scored.begin(), scored.end(), [](const Scored& x, const Scored& y) {
     return x.score != y.score ? x.score > y.score : x.d < y.d;
   });
   // Each category's lead over the best category with another answer (several may share a d:id).
-  auto answer = [&](std::size_t d) { return s_.categories[d].id.empty() ? "#" + std::to_string(d) : s_.categories[d].id; };
   std::vector<Guess> out;
   for (auto& c : scored) {
     double other = 0;
@@ -289,9 +339,13 @@ std::vector<Guess> Retriever::rank(const std::vector<std::string>& input, const 
       }
     }
     double coverage = weight > 0 ? c.covered / weight : 0;
-    double lead = std::max(0.0, (c.score - other) / c.score);
-    out.push_back(Guess{c.d, coverage * (0.5 + 0.5 * lead), c.score});
+    double lead = c.score > 0 ? std::max(0.0, (c.score - other) / c.score) : 0.0;
+    double bm25 = coverage * (0.5 + 0.5 * lead);
+    out.push_back(Guess{c.d, mix > 0 ? (1 - mix) * bm25 + mix * p_answer[answer(c.d)] : bm25, c.score});
   }
+  // With the classifier, the most confident first (ties: the higher BM25 score, then file order).
+  if (mix > 0)
+    std::stable_sort(out.begin(), out.end(), [](const Guess& x, const Guess& y) { return x.confidence > y.confidence; });
   return out;
 }
 

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "classifier.hpp"
 #include "dubravka/dialogue/script_problem.hpp"
 #include "script_model.hpp"
 
@@ -71,6 +72,11 @@ class Retriever {
   std::vector<std::vector<std::vector<std::string>>> texts_;  // per category: the same, text by text
   std::vector<bool> candidate_;                   // per category: an answer category (d:id or examples)
   std::vector<std::vector<std::vector<std::string>>> synonyms_;  // stemmed phrases, first is canonical
+  // The learned model beside BM25, trained on first use (classifier.hpp); one class per answer category.
+  const Classifier& classifier() const;
+  mutable std::once_flag trained_;
+  mutable Classifier classifier_;
+  std::vector<std::size_t> class_of_;  // per category: its class, or npos
 };
 
 // `dubravka check` warnings: an example that the engine would route to another category, or that it

@@ -115,6 +115,7 @@ struct Script {
   // <d:synonyms>: each set's phrases (normalised words) stand for its first phrase in retrieval.
   std::vector<std::vector<std::vector<std::string>>> synonyms;
   double match_threshold = 0.5;  // <d:match threshold>: least retrieval confidence to answer
+  double classifier_weight = 0;  // <d:match classifier>: the learned classifier's share of the confidence
 
   const StateDecl* find_state(const std::string& name) const;
 };

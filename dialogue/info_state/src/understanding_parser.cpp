@@ -39,6 +39,17 @@ bool parse_understanding_top(const pugi::xml_node& el, ParserContext& ctx, Scrip
     } else {
       s.match_threshold = t;
     }
+    // classifier="0.5": the learned classifier's share of the confidence (0, the default: BM25 alone).
+    if (auto a = el.attribute("classifier")) {
+      std::string c = a.value();
+      double w = -1;
+      auto [cend, cec] = std::from_chars(c.data(), c.data() + c.size(), w);
+      if (cec != std::errc() || cend != c.data() + c.size() || w < 0 || w > 1) {
+        ctx.error(el, "<d:match classifier> needs a number from 0 to 1, not '" + c + "'");
+      } else {
+        s.classifier_weight = w;
+      }
+    }
     return true;
   }
   if (q.local != "synonyms") return false;
