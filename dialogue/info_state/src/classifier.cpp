@@ -7,8 +7,8 @@
 namespace dubravka::dialogue {
 namespace {
 
-// Chosen on the tuning sets (bench/README.md, typed9): enough passes to fit the examples, an L2
-// pull that keeps one rare word from deciding alone.
+// Set once and not tuned (typed9 tuned only the mix weight and the threshold, bench/README.md): enough
+// passes to fit the examples, and a small L2 pull so that one rare word does not decide alone.
 constexpr int kPasses = 30;
 constexpr double kRate = 0.5;
 constexpr double kL2 = 1e-4;
