@@ -170,7 +170,11 @@ void Endpointer::analyse(std::int64_t g, std::vector<EndpointEvent>& out) {
     const double e = frame[c]->level;
     const double threshold = ch.noise + (ch.speaking ? options_.hold_db : options_.start_db);
     const double echo = ref_active ? ref + ch.coupling + options_.echo_margin_db : -120.0;
-    cand[c] = ch.noise_frames > 0 && e > threshold && e > options_.min_level_db && e > echo;
+    // Once speaking, far below the utterance's loudest frame is not the words any more: a recording's
+    // room tone after them, or a noise frame that only just reaches the floor's hold threshold (one
+    // such frame in each end silence kept a voice "on" for hundreds of ms after its last word).
+    const double below_words = ch.speaking && options_.end_drop_db > 0 ? ch.peak - options_.end_drop_db : -120.0;
+    cand[c] = ch.noise_frames > 0 && e > threshold && e > options_.min_level_db && e > echo && e > below_words;
     // Noise floor: follows quickly down, slowly up; not while the agent speaks or a user does.
     if (ch.noise_frames == 0) {
       ch.noise = e;
@@ -226,6 +230,7 @@ void Endpointer::analyse(std::int64_t g, std::vector<EndpointEvent>& out) {
         ch.speech_frames = ch.run;
         ch.level_sum = 0;
         ch.margin_sum = 0;
+        ch.peak = frame[c] ? frame[c]->level : -120.0;
         ch.collided = false;
         ch.audio.clear();
         for (auto& h : ch.history) ch.audio.insert(ch.audio.end(), h.begin(), h.end());
@@ -245,6 +250,7 @@ void Endpointer::analyse(std::int64_t g, std::vector<EndpointEvent>& out) {
         ch.last_speech = g;
         ++ch.speech_frames;
         if (frame[c]) ch.level_sum += frame[c]->level;
+        if (frame[c]) ch.peak = std::max(ch.peak, frame[c]->level);
         ch.margin_sum += margin;
       }
       if (g - ch.last_speech >= end_frames || g - ch.start_frame + 1 >= max_frames) {

@@ -134,7 +134,9 @@ std::vector<Turn> turns_of(const Session& session, const std::vector<Seen>& seen
     if (s.what == "speech") {
       Turn t;
       t.area = s.attributes.value("area", "");
-      t.end = seconds(s.to);
+      // The line's own end (end_s, written by the session builder since kiosk8); the window's end is
+      // only that of its start (at most 1.5 s after it), which put long lines' answers up to seconds late.
+      t.end = s.attributes.value("end_s", seconds(s.to));
       turns.push_back(t);
       starts.push_back(seconds(s.from) + 0.2);  // the situation opens 0.2 s before the line
     }

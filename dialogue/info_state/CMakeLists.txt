@@ -5,6 +5,7 @@ dubravka_module(dubravka_info_state
     src/builtin_variables.cpp
     src/bus_adapter.cpp
     src/bus_adapter_barge_in.cpp
+    src/bus_adapter_side_talk.cpp
     src/bus_adapter_state.cpp
     src/condition.cpp
     src/engine.cpp

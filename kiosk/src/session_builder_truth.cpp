@@ -94,7 +94,7 @@ ordered_json expectations(const Scenario& s, const std::vector<Presence>& presen
   for (const auto& l : lines) {
     if (l.area.empty()) continue;  // a passer's voice is not a user's speech
     situations.push_back({{"what", "speech"}, {"area", l.area}, {"from_s", round2(std::max(0.0, l.start - 0.2))},
-                          {"to_s", clamp_to(std::min(l.end, l.start + 1.5))}});
+                          {"to_s", clamp_to(std::min(l.end, l.start + 1.5))}, {"end_s", clamp_to(l.end)}});
   }
   // Two visitors speaking at once for more than a moment.
   for (std::size_t i = 0; i < lines.size(); ++i)

@@ -26,7 +26,8 @@ using dubravka::test::run_command;
 const fs::path kData = fs::path(DUBRAVKA_TEST_DATA);
 const fs::path kSessions = kData / "recorded_sessions";
 // What the whole kiosk does not do yet on a session, by session and the line of its expected.json
-// (the check's "expected.json:LINE" prefix), with the reason. Everything else each session expects,
+// (the check's "expected.json:LINE" prefix when it was listed) and the check's description of it,
+// which is what is matched. Everything else each session expects,
 // situations and agent actions, is met: a regression fails the test. The closing notes give the count.
 const std::map<std::string, std::map<std::string, std::string>> kNotYet = {
     // Held out (measured only): the visitors' chat heard as a question, the history question misheard.
@@ -168,8 +169,12 @@ TEST_P(BuiltSessionReplay, MeetsItsExpectations) {
   while (std::getline(lines, line)) {
     if (line.rfind("expected.json:", 0) != 0) continue;
     ++checked;
-    const std::string where = line.substr(0, line.find(':', std::string("expected.json:").size()));
-    const bool listed = known != kNotYet.end() && known->second.count(where);
+    // Listed by its description (the line number is where it stood when listed: a field added to the
+    // sessions' expected.json, like the speech situations' end_s, moves the lines).
+    bool listed = false;
+    if (known != kNotYet.end())
+      for (const auto& [at, what] : known->second)
+        if (line.find(": " + what + ": ") != std::string::npos) listed = true;
     if (line.find(": met") != std::string::npos) {
       // A replay is deterministic: an entry that is met now must leave the list, or a later
       // regression on it would go unseen.

@@ -179,5 +179,39 @@ TEST_F(BusAdapterTest, AResultThatNeverComesHoldsTheTimersTenSecondsAtMost) {
   EXPECT_GT(bml_.size(), before);
 }
 
+// Side talk: said while its speaker faces the other visitor, a line is addressed to him, not to her.
+TEST_F(BusAdapterTest, SpeechSaidFacingTheOtherVisitorIsNotAnsweredAndSpeechFacingHerIs) {
+  auto both = [](const std::string& left_attention) {
+    Users u;
+    u.count = 2;
+    u.users = {{"left", true, left_attention, 1}, {"right", true, left_attention, 2}};
+    return u;
+  };
+  auto said = [this](std::size_t from, const std::string& text) {
+    for (std::size_t k = from; k < bml_.size(); ++k)
+      if (bml_[k].xml.find(text) != std::string::npos) return true;
+    return false;
+  };
+  send(both("agent"), 10);
+  send(both("other"), 20);  // they turn to each other
+  const auto chat = bml_.size();
+  send(both("other"), 22);
+  send(SpeechActivity{"left", "left", true}, 22);
+  send(both("other"), 23);
+  send(SpeechActivity{"left", "left", false}, 24);
+  SpeechRecognized line;
+  line.area = "left";
+  line.text = "we have to go now";
+  send(line, 24.5);
+  EXPECT_FALSE(said(chat, "Goodbye")) << "side talk was answered as a goodbye";
+  // Facing her again, the same words are said to her.
+  send(both("agent"), 26);
+  const auto told = bml_.size();
+  send(SpeechActivity{"left", "left", true}, 27);
+  send(SpeechActivity{"left", "left", false}, 28.5);
+  send(line, 29);
+  EXPECT_TRUE(said(told, "Goodbye"));
+}
+
 }  // namespace
 }  // namespace dubravka::dialogue

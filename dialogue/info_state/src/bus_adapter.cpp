@@ -48,6 +48,7 @@ void BusAdapter::poll() {
       spdlog::warn("dialogue: no recognition result for the {} visitor's speech within {} s; going on", area,
                    std::chrono::duration_cast<std::chrono::seconds>(kResultWait).count());
       a.count = 0;
+      addressee_[area].side.clear();
       end_listening(area);
     }
   update_hold();
@@ -90,7 +91,13 @@ void BusAdapter::dispatch(const Message& m) {
   e.time = m.origin;
   if (m.type == types::kUsers) {
     absorb_users(m);
-  } else if (const auto* r = m.get<SpeechRecognized>()) {
+  } else if (const auto* r = m.get<SpeechRecognized>(); r && side_talk_result(r->area)) {
+    result_for(r->area);
+    end_listening(r->area);  // said to the other visitor: nothing to answer
+  } else if (const auto* u = m.get<SpeechUnrecognized>(); u && side_talk_result(u->area)) {
+    result_for(u->area);
+    end_listening(u->area);
+  } else if (r) {
     e.kind = EventKind::Speech;
     e.area = r->area;
     e.text = r->text;
@@ -98,13 +105,14 @@ void BusAdapter::dispatch(const Message& m) {
     result_for(r->area);
     handle(e);
     end_listening(r->area);  // after the answer, which replaces the paused line
-  } else if (const auto* u = m.get<SpeechUnrecognized>()) {
+  } else if (u) {
     e.kind = EventKind::Unrecognized;
     e.area = u->area;
     result_for(u->area);
     handle(e);
     end_listening(u->area);
   } else if (const auto* i = m.get<SpeechIgnored>()) {
+    side_talk_result(i->area);  // its voice's verdict is used up
     result_for(i->area);
     end_listening(i->area);  // nothing to answer: she goes on where she stopped
   } else if (const auto* a = m.get<SpeechActivity>()) {
@@ -160,6 +168,7 @@ void BusAdapter::absorb_users(const Message& m) {
     if (u.present != seen.present) {
       seen.present = u.present;
       seen.away = false;
+      seen.attention.clear();
       e.kind = u.present ? EventKind::Arrive : EventKind::Leave;
       bool greeted = handle(e);
       // A newcomer she does not speak to at once still gets a glance (thesis 5.3.1).
@@ -175,6 +184,7 @@ void BusAdapter::absorb_users(const Message& m) {
       }
     }
     // Unknown attention (no face seen) leaves the last judgement standing.
+    if (u.present && !u.attention.empty()) side_talk_attention(u.area, u.attention, m.origin);
     if (u.present && !u.attention.empty()) {
       bool away = u.attention != "agent";
       if (away != seen.away) {
@@ -249,6 +259,7 @@ void BusAdapter::result_for(const std::string& area) {
 
 void BusAdapter::on_activity(const std::string& area, bool speaking, TimePoint origin) {
   talking_[area] = speaking;
+  side_talk_voice(area, speaking, origin);
   if (speaking) voice_since_[area] = origin;
   if (!speaking) {
     Awaited& a = awaiting_[area];

@@ -40,6 +40,7 @@ void BusAdapter::pause_for_barge_in() {
   const TimePoint now = clock_.now();
   for (const auto& [area, speaking] : talking_) {
     if (!speaking || (area != "left" && area != "right")) continue;
+    if (areas_[area].attention == "other") continue;  // side talk: said to the other visitor, not over her
     const auto since = voice_since_.find(area);
     if (since == voice_since_.end() || now - std::max(since->second, hers) < barge_in_grace_) continue;
     listening_ = Listening{"dialogue" + std::to_string(own_blocks_ + 1), area, false};

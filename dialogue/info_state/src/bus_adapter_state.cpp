@@ -50,7 +50,7 @@ nlohmann::json BusAdapter::save() const {
   j["engine"] = engine_.save();
   j["areas"] = nlohmann::json::object();
   for (const auto& [area, seen] : areas_)
-    j["areas"][area] = {{"present", seen.present}, {"away", seen.away}, {"observer", seen.observer}};
+    j["areas"][area] = {{"present", seen.present}, {"away", seen.away}, {"observer", seen.observer}, {"attention", seen.attention}};
   j["grammar"] = grammar_sent_ ? nlohmann::json(grammar_state_) : nlohmann::json();
   j["unspoken"] = nlohmann::json::object();
   for (const auto& [block, u] : unspoken_) j["unspoken"][block] = u;
@@ -83,7 +83,8 @@ void BusAdapter::restore(const nlohmann::json& j) {
   std::map<std::string, Awaited> awaiting;
   try {
     for (const auto& [area, s] : j.at("areas").items())
-      areas[area] = {s.at("present").get<bool>(), s.at("away").get<bool>(), s.at("observer").get<bool>()};
+      areas[area] = {s.at("present").get<bool>(), s.at("away").get<bool>(), s.at("observer").get<bool>(),
+                     s.value("attention", std::string())};  // absent in states saved before side talk
     if (!j.at("grammar").is_null()) grammar = j.at("grammar").get<std::string>();
     for (const auto& [block, u] : j.at("unspoken").items()) unspoken[block] = u.get<Utterance>();
     for (const auto& o : j.at("held")) held.push_back(output_of(o));

@@ -33,6 +33,11 @@ struct EndpointerOptions {
   double max_utterance = 15.0;     // s: longer speech is cut here
   double start_db = 10.0;          // above the noise floor to count as speech
   double hold_db = 6.0;            // above the noise floor to go on counting once speaking
+  // Once speaking, a frame this far below the utterance's loudest speech frame is not speech either:
+  // a real recording's room tone after the words stands out of the kiosk's quieter floor, yet lies far
+  // below the words (0: only the floor counts). Chosen on real_question_tails (kiosk8): vowels and the
+  // slow last syllables lie within 25 dB of the peak, the tails' noise frames 30-40 dB below it.
+  double end_drop_db = 30.0;
   double min_level_db = -60.0;     // dBFS a speech frame must reach anyway
   double crosstalk_db = 6.0;       // own speech: at most this much quieter than the other channel
   double collision_overlap = 0.2;  // s of simultaneous own speech on both channels for a collision
@@ -121,6 +126,7 @@ class Endpointer {
     std::int64_t start_frame = 0, last_speech = 0;
     int speech_frames = 0;
     double level_sum = 0, margin_sum = 0;
+    double peak = -120;             // loudest own speech frame of the utterance
     std::vector<std::int16_t> audio;
     double lead_in = 0;
     bool collided = false;

@@ -56,6 +56,9 @@ struct BusAdapterOptions {
 //   high-priority BML block looking at him); his result ends the pause once no visitor is speaking (a
 //   collision: the other may still be; an answer decided meanwhile waits too): the answer replaces the
 //   paused line (which the engine resumes from its sentence), or, with no answer, the line goes on.
+// - Side talk (bus_adapter_side_talk.cpp): speech said while its speaker faces the other visitor for
+//   most of it is addressed to him, not to her: its result is not answered (neither as a question nor
+//   as "please repeat"), and it does not pause her. Their turned heads already count as attention away.
 class BusAdapter {
  public:
   // The adapter publishes dialogue.grammar at once (the first state) and whenever the state changes.
@@ -88,6 +91,9 @@ class BusAdapter {
   void end_listening(const std::string& area);
   void finish_listening();
   void send_own_bml(const std::string& body, BmlPriority priority, const std::string& attributes);
+  void side_talk_attention(const std::string& area, const std::string& attention, TimePoint origin);
+  void side_talk_voice(const std::string& area, bool speaking, TimePoint origin);
+  bool side_talk_result(const std::string& area);
   void release_held();
   bool visitor_turn() const;
   void result_for(const std::string& area);
@@ -98,6 +104,7 @@ class BusAdapter {
     bool present = false;
     bool away = false;
     bool observer = false;  // somebody watching from farther back
+    std::string attention;  // the last one known: "agent", "other", "away" ("" before a face is seen)
   };
 
   Engine& engine_;
@@ -139,6 +146,15 @@ class BusAdapter {
     bool over = false;  // his result came: it ends when no visitor is speaking
   };
   std::optional<Listening> listening_;
+  // Side talk: per area, how long the voice in progress has faced the other visitor, and for each
+  // ended voice whose result has not come yet whether it was side talk (oldest first).
+  struct Addressee {
+    TimePoint start, mark;
+    Duration other{};
+    bool open = false;
+    std::deque<bool> side;
+  };
+  std::map<std::string, Addressee> addressee_;
 };
 
 }  // namespace dubravka::dialogue
