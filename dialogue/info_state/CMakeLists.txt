@@ -15,6 +15,7 @@ dubravka_module(dubravka_info_state
     src/example_checks.cpp
     src/grammar.cpp
     src/graphmaster.cpp
+    src/hesitation.cpp
     src/input_event.cpp
     src/line_index.cpp
     src/pattern.cpp

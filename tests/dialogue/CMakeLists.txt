@@ -14,6 +14,7 @@ dubravka_test(dialogue_tests
     bus_adapter_test.cpp
     robust_matching_test.cpp
     saved_state_test.cpp
+    hesitation_test.cpp
   DEPS dubravka_info_state dubravka_app)
 target_compile_definitions(dialogue_tests PRIVATE DUBRAVKA_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../scripts"
   DUBRAVKA_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/../data/visitor_questions.tsv")

@@ -169,7 +169,7 @@ void Engine::Impl::run(const InputEvent& e, std::vector<Output>& outs) {
   if (!absorb(e)) return;
   std::optional<Choice> choice;
   confidence.reset();
-  if (e.kind == EventKind::Speech) choice = understand(normalise_input(e.text));
+  if (e.kind == EventKind::Speech) choice = understand(heard_words(e.text));
   else choice = choose_event(e);
   if (!choice) return;
   // The answer to a look away is for everyone looking away; a visitor who speaks is with her anyway.

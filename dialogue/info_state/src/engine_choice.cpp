@@ -67,11 +67,11 @@ std::optional<double> Engine::Impl::understood(const std::vector<std::string>& i
 // The recognizer's reading of an utterance when the engine understands it; else the alternative it
 // understands most surely (the first of equals: they come best first).
 std::string Engine::Impl::reading(const InputEvent& e) const {
-  if (e.alternatives.empty() || understood(normalise_input(e.text))) return e.text;
+  if (e.alternatives.empty() || understood(heard_words(e.text))) return e.text;
   const std::string* best = &e.text;
   double surest = -1;
   for (auto& a : e.alternatives)
-    if (auto sure = understood(normalise_input(a)); sure && *sure > surest) {
+    if (auto sure = understood(heard_words(a)); sure && *sure > surest) {
       surest = *sure;
       best = &a;
     }

@@ -12,6 +12,7 @@
 #include "dubravka/dialogue/engine.hpp"
 #include "engine_memory.hpp"
 #include "graphmaster.hpp"
+#include "hesitation.hpp"
 #include "pattern.hpp"
 #include "retrieval.hpp"
 #include "script_model.hpp"
@@ -34,7 +35,7 @@ struct Choice {
 
 struct Engine::Impl : EngineMemory {
   Impl(std::shared_ptr<const Script> s, Clock& c, EngineOptions o)
-      : script(std::move(s)), clock(c), options(o), retriever(*script) {
+      : script(std::move(s)), clock(c), options(o), retriever(*script), hesitations(*script) {
     rng.seed(o.seed);
     for (auto& [name, decl] : script->variables) vars[name] = decl.initial;
     set_state(script->initial_state);
@@ -68,6 +69,8 @@ struct Engine::Impl : EngineMemory {
   const Template* first_valid(const Category& c) const;
   std::optional<Choice> choose_speech(const std::vector<std::string>& input) const;
   std::optional<Choice> understand(const std::vector<std::string>& input);
+  // A visitor's words as they are matched: normalised, without hesitations (hesitation.hpp).
+  std::vector<std::string> heard_words(const std::string& text) const { return hesitations.clean(normalise_input(text)); }
   std::optional<double> understood(const std::vector<std::string>& input) const;
   std::string reading(const InputEvent& e) const;
   std::optional<Choice> choose_event(const InputEvent& e) const;
@@ -100,6 +103,7 @@ struct Engine::Impl : EngineMemory {
   bool reraising = false;               // running an attention event again for a new state
   std::vector<std::string> warnings;
   Retriever retriever;
+  Hesitations hesitations;  // taken out of what a visitor said before it is matched
   std::vector<std::string> answer_ids;  // of the running template's categories
   std::optional<double> confidence;     // of the last retrieval
 };
