@@ -26,6 +26,7 @@ dubravka_module(dubravka_asr
     src/audio_source.cpp
     src/capture.cpp
     src/endpointer.cpp
+    src/hesitation_fillers.cpp
     src/jsgf.cpp
     src/jsgf_parser.cpp
     src/language_model.cpp

@@ -9,6 +9,7 @@
 #include <sphinxbase/jsgf.h>
 
 #include "dubravka/core/diagnostic.hpp"
+#include "hesitation_fillers.hpp"
 #include "recognizer_impl.hpp"
 
 namespace dubravka::asr::detail {
@@ -42,7 +43,18 @@ void add_language_model(Recognizer::Impl& d, const std::string& search, const st
   std::vector<std::string> sayable = sentences;
   if (!unsayable.empty())
     for (auto& s : sayable) s = replace_words(s, unsayable, "*");  // it stays a gap of any words
-  const std::string arpa = build_arpa(sayable, d.general, {d.options.lm_script_bigram, d.options.lm_script_unigram});
+  std::vector<CommonWord> general = d.general;
+  if (d.options.lm_hesitation_prob > 0) {
+    double mass = 0;
+    for (auto& g : d.general) mass += g.probability;
+    for (auto& h : hesitation_words()) {
+      char* p = ps_lookup_word(d.ps, h.c_str());
+      if (!p) continue;
+      ckd_free(p);
+      general.push_back({h, d.options.lm_hesitation_prob * mass});
+    }
+  }
+  const std::string arpa = build_arpa(sayable, general, {d.options.lm_script_bigram, d.options.lm_script_unigram});
   if (const char* dump = std::getenv("DUBRAVKA_ASR_LM_DUMP")) std::ofstream(dump) << arpa;
   char tmpl[] = "/tmp/dubravka_lm_XXXXXX";
   const int fd = mkstemp(tmpl);

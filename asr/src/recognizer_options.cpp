@@ -22,7 +22,8 @@ std::map<std::string, double*> known_options(RecognizerOptions& o) {
           {"lm_alternatives", &o.lm_alternatives},       {"lm_nbest", &o.lm_nbest},
           {"lm_nbest_paths", &o.lm_nbest_paths},         {"lm_alternatives_always", &o.lm_alternatives_always},
           {"noise_floor", &o.noise_floor},               {"noise_floor_db", &o.noise_floor_db},
-          {"sentence_pairs", &o.sentence_pairs},         {"lm_plain_log_prob", &o.lm_plain_log_prob}};
+          {"sentence_pairs", &o.sentence_pairs},         {"lm_plain_log_prob", &o.lm_plain_log_prob},
+          {"lm_hesitation_prob", &o.lm_hesitation_prob}};
 }
 
 }  // namespace

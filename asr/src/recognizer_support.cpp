@@ -59,7 +59,8 @@ double thread_cpu_seconds() {
 }
 
 bool is_filler(const std::string& w) {
-  return w.empty() || w[0] == '<' || w[0] == '[' || w[0] == '(' || w == "SIL" || w == "+SPN+" || w == "+NSN+";
+  return w.empty() || w[0] == '<' || w[0] == '[' || w[0] == '(' || w == "SIL" || w == "+SPN+" || w == "+NSN+" ||
+         is_hesitation(base_word(w));
 }
 
 std::string base_word(std::string w) {

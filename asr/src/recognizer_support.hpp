@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "hesitation_fillers.hpp"
+
 namespace dubravka::asr::detail {
 
 // Removes the score folders of recognizers whose process is gone (their names carry the process id).
@@ -15,7 +17,8 @@ void remove_stale_score_dirs(const std::filesystem::path& dir);
 // A private folder for the phone loop's senone scores (throws ModelError when none can be made).
 std::filesystem::path make_score_dir();
 double thread_cpu_seconds();
-// pocketsphinx's silence and noise words ("<sil>", "[NOISE]", "+SPN+"...).
+// pocketsphinx's silence and noise words ("<sil>", "[NOISE]", "+SPN+"...), and the hesitations
+// ("um": hesitation_fillers.hpp), which are heard as nothing.
 bool is_filler(const std::string& w);
 // "word(2)" -> "word".
 std::string base_word(std::string w);
@@ -40,7 +43,7 @@ int speech_attached_to_words(const std::vector<Segment>& segs, Sounding sounding
   const int n = segs.back().end + 1;
   std::vector<char> word(static_cast<std::size_t>(std::max(n, 0)), 0);
   for (auto& s : segs)
-    if (!is_filler(s.word))
+    if (!is_filler(s.word) || is_hesitation(s.word))  // a hesitation was heard, not left out
       for (int f = std::max(s.start, 0); f <= s.end && f < n; ++f) word[static_cast<std::size_t>(f)] = 1;
   std::vector<char> counted(word.size(), 0);
   int total = 0;

@@ -10,6 +10,7 @@ dubravka_test(asr_tests
     pipeline_test.cpp
     cli_test.cpp
     open_vocabulary_test.cpp
+    hesitation_test.cpp
     shared_espeak_test.cpp
   DEPS dubravka_asr dubravka_kiosk dubravka_realizer)
 add_dependencies(asr_tests dubravka)

@@ -141,5 +141,7 @@ TEST(RecognizerOptions, AreSetByNameAndBadItemsAreRefused) {
   EXPECT_DOUBLE_EQ(o.sentence_pairs, 0.0);
   set_recognizer_option(o, "lm_plain_log_prob=0");  // plain English without an anchor word, on by default
   EXPECT_DOUBLE_EQ(o.lm_plain_log_prob, 0.0);
-  EXPECT_EQ(recognizer_option_names().size(), 28u);
+  set_recognizer_option(o, "lm_hesitation_prob=0");  // "um" in the language model, on by default
+  EXPECT_DOUBLE_EQ(o.lm_hesitation_prob, 0.0);
+  EXPECT_EQ(recognizer_option_names().size(), 29u);
 }

@@ -106,6 +106,10 @@ struct RecognizerOptions {
   // answers 83.3 -> 52.8 % (noisy and short utterances): not yet tuned for those.
   bool non_speech_test_always = false;    // and one with fewer voiced frames (70-400 Hz pitch) of its loud ones
 
+  // Hesitations ("um", "uh", "er", "hmm", "mm") in the language model, each with this share of the
+  // general words' unigram mass, heard as fillers (hesitation_fillers.hpp); 0 = not in the model.
+  double lm_hesitation_prob = 1e-2;
+
   bool dither = true;                   // one bit of fixed-seed noise against digital silence
   // ... or, when above 0, fixed-seed noise of this standard deviation (sample units) added before
   // decoding: a clean synthetic voice has spectral holes whose log energies dominate its cepstrum.
