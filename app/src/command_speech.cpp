@@ -167,6 +167,12 @@ void add_speech_command(CLI::App& root, int& exit_code) {
   t->add_flag("--validate", train->validate,
               "Leave every tenth joined training utterance and its sentences out of training, report the network on them, write nothing "
               "(settings are chosen on this, never on the held-out side)");
+  t->add_flag("--measure-only", train->measure_only,
+              "Measure into --cache only (the joined utterances first, then the sentences), train nothing: a second process can fill "
+              "the joined utterances' cache while another measures the sentences");
+  t->add_option("--words", train->words_out,
+                "With --validate: write every validation word of the joined utterances (utterance, index, word, phonemes, "
+                "sentence end, espeak-ng's duration and onset, ours) to this TSV file, for error analysis");
   t->add_option("--timing-version", train->version, "Network inputs: 7 (espeak-ng's measured lengths on clause-final words) or 6");
   t->callback([train, &exit_code] { exit_code = run_train(*train); });
 

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <unordered_set>
 
 #include "command_speech.hpp"
@@ -50,6 +51,41 @@ void report_validation(const std::string& lang, const TimingNetwork& net, const 
   std::fflush(stdout);
 }
 
+// --validate --words F: one row per validation word, what an error analysis of the clause ends needs
+// (the phonemes as the network reads them, whether a sentence ends there, both durations and onsets).
+bool write_validation_words(const std::string& file, const TimingNetwork& net, const std::vector<Utterance>& whole) {
+  std::ofstream out(file);
+  if (!out) return false;
+  out << "utterance\tindex\twords\tword\tphonemes\tsentence_end\tcounted\tactual\tours\tactual_onset\tour_onset\n";
+  for (std::size_t k = 0; k < whole.size(); ++k) {
+    const Utterance& u = whole[k];
+    std::vector<std::string> ph = net.phonemize(u.words);
+    std::vector<double> d = net.predict(u.words, ph, TimingNetwork::kReferenceRate);
+    std::vector<std::size_t> starts = TimingNetwork::sentence_starts(u.words);
+    std::unordered_set<std::size_t> last;
+    for (std::size_t s = 1; s < starts.size(); ++s) last.insert(starts[s] - 1);
+    double onset = 0;
+    for (std::size_t i = 0; i < u.words.size(); ++i) {
+      out << k << '\t' << i << '\t' << u.words.size() << '\t' << u.words[i] << '\t' << ph[i] << '\t' << last.count(i) << '\t'
+          << !core_word(u.words[i]).empty() << '\t' << u.duration(i) << '\t' << d[i] << '\t' << u.starts[i] << '\t' << onset << '\n';
+      onset += d[i];
+    }
+  }
+  return static_cast<bool>(out);
+}
+
+// The whole utterances learned besides the sentences: training sentences joined, and for English the
+// tour's own on the training side of its split. `validation`: the part --validate leaves out.
+std::vector<std::string> whole_texts(const std::vector<std::string>& train, const SpeechTrainArgs& a, const std::string& lang,
+                                     std::unordered_set<std::string>* validation = nullptr) {
+  std::vector<std::string> whole = capped(joined_utterances(train), a.max_utterances);
+  if (validation) *validation = validation_texts(train, whole);
+  if (lang == "en")
+    for (const std::string& u : tour_utterances(a.script))
+      if (!held_out(u)) whole.push_back(u);
+  return whole;
+}
+
 }  // namespace
 
 int run_train(const SpeechTrainArgs& a) {
@@ -67,6 +103,14 @@ int run_train(const SpeechTrainArgs& a) {
     ProgressBar bar(!a.quiet);
     auto progress = [&bar](std::size_t d, std::size_t t, const std::string& w) { bar(d, t, w); };
     std::string cache_error;
+    if (a.measure_only) {
+      measure_all_cached(whole_texts(train, a, lang), voice, cache_file(a.cache_dir, voice.name, "train-whole"), progress, &cache_error);
+      measure_all_cached(train, voice, cache_file(a.cache_dir, voice.name, "train"), progress, &cache_error);
+      bar.finish();
+      if (!cache_error.empty()) spdlog::warn("{}", cache_error);
+      spdlog::info("{}: measured into {}", lang, a.cache_dir);
+      continue;
+    }
     std::vector<Utterance> data = measure_all_cached(train, voice, cache_file(a.cache_dir, voice.name, "train"), progress, &cache_error);
     if (!cache_error.empty()) spdlog::warn("{} (the measurements are not kept)", cache_error);
     RateTable rates = a.validate ? RateTable{} : measure_rates(train, voice, progress);  // validation is at the reference rate
@@ -78,12 +122,8 @@ int run_train(const SpeechTrainArgs& a) {
     // Whole utterances too (training sentences joined, and for English the tour's own on the training
     // side of its split), so that our network learns the pauses between sentences; the baseline keeps
     // the sentences alone.
-    std::vector<std::string> whole = capped(joined_utterances(train), a.max_utterances);
     std::unordered_set<std::string> validation;
-    if (a.validate) validation = validation_texts(train, whole);
-    if (lang == "en")
-      for (const std::string& u : tour_utterances(a.script))
-        if (!held_out(u)) whole.push_back(u);
+    std::vector<std::string> whole = whole_texts(train, a, lang, a.validate ? &validation : nullptr);
     std::vector<Utterance> validation_sentences = take(data, validation), validation_whole;
     std::vector<Utterance> net_data = data;
     if (!whole.empty()) {
@@ -117,6 +157,13 @@ int run_train(const SpeechTrainArgs& a) {
     bar.finish();
     if (a.validate) {
       report_validation(lang, net, validation_whole, validation_sentences);
+      if (!a.words_out.empty() && !write_validation_words(a.words_out, net, validation_whole)) spdlog::error("cannot write {}", a.words_out);
+      if (!a.out_dir.empty()) {  // the validation network itself, for analyses without training again (never assets/)
+        std::string error;
+        std::filesystem::path f = std::filesystem::path(a.out_dir) / (timing_weights_path(voice.name).stem().string() + ".validation.net");
+        if (!net.save(f, &error)) spdlog::error("{}", error);
+        else spdlog::info("{}: wrote {}", lang, f.string());
+      }
       continue;
     }
     ThesisNetworks thesis;
