@@ -20,6 +20,7 @@
 #include "dubravka/realizer/speech/lipsync.hpp"
 #include "dubravka/realizer/speech/recorded.hpp"
 #include "dubravka/realizer/speech/tts.hpp"
+#include "dubravka/realizer/speech/word_timing.hpp"
 
 namespace dubravka::realizer::speech {
 namespace {
@@ -263,6 +264,50 @@ TEST(SpeechEvalTiming, TableOneAndWholeUtterancesAsJsonLines) {
   auto old = dubravka::test::run("speech eval-timing --lang en --max-sentences 5 --weights " + dir.string());
   EXPECT_NE(old.status, 0);
   EXPECT_NE(old.output.find("train-timing"), std::string::npos) << old.output;
+  fs::remove_all(dir);
+}
+
+// train-timing's tools for choosing on the validation part: --measure-only fills the cache and trains
+// nothing; --validate --words writes one row per validation word (the error analysis's input: onsets
+// that are the running sums of the durations) and --out keeps the validation network, never in assets/.
+TEST(SpeechTrainTiming, MeasureOnlyFillsTheCacheValidateWritesItsWordsAndNetwork) {
+  fs::path dir = temp("train_validate"), cache = dir / "cache", words = dir / "words.tsv";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string common = "speech train-timing --lang en --quiet --max-sentences 80 --max-utterances 20 --cache " + cache.string() +
+                             " --out " + dir.string();
+  auto m = run_stdout(common + " --measure-only");
+  ASSERT_EQ(m.status, 0) << m.output;
+  EXPECT_TRUE(fs::exists(cache / "en+f3.train.tsv"));
+  EXPECT_TRUE(fs::exists(cache / "en+f3.train-whole.tsv"));
+  EXPECT_FALSE(fs::exists(dir / "en+f3.net"));
+  auto v = run_stdout(common + " --epochs 1 --validate --words " + words.string());
+  ASSERT_EQ(v.status, 0) << v.output;
+  EXPECT_FALSE(fs::exists(dir / "en+f3.net"));
+  TimingNetwork net;
+  std::string error;
+  EXPECT_TRUE(net.load(dir / "en+f3.validation.net", &error)) << error;
+  std::ifstream in(words);
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_EQ(line, "utterance\tindex\twords\tword\tphonemes\tsentence_end\tcounted\tactual\tours\tactual_onset\tour_onset");
+  std::size_t rows = 0, utterances = 0, sentence_ends = 0;
+  double onset = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, '\t');) f.push_back(c);
+    ASSERT_EQ(f.size(), 11u) << line;
+    if (f[1] == "0") ++utterances, onset = 0;
+    EXPECT_NEAR(std::stod(f[10]), onset, 1e-4) << line;  // our onset: the sum of our durations before
+    EXPECT_FALSE(f[4].empty()) << line;
+    onset += std::stod(f[8]);
+    sentence_ends += f[5] == "1";
+    ++rows;
+  }
+  EXPECT_EQ(utterances, 2u);  // every tenth of 20 joined utterances
+  EXPECT_GE(sentence_ends, 4u);  // each joined of two or more sentences
+  EXPECT_GT(rows, 10u);
   fs::remove_all(dir);
 }
 
