@@ -167,6 +167,9 @@ void add_speech_command(CLI::App& root, int& exit_code) {
   t->add_flag("--validate", train->validate,
               "Leave every tenth joined training utterance and its sentences out of training, report the network on them, write nothing "
               "(settings are chosen on this, never on the held-out side)");
+  t->add_flag("--no-final-identity{false}", train->final_identity,
+              "With --validate: a clause's last word without its identity inputs (the word, its neighbours, its phoneme string); "
+              "an experiment, not kept in weights files");
   t->add_flag("--measure-only", train->measure_only,
               "Measure into --cache only (the joined utterances first, then the sentences), train nothing: a second process can fill "
               "the joined utterances' cache while another measures the sentences");

@@ -59,6 +59,7 @@ struct SpeechTrainArgs {
   bool quiet = false;
   bool validate = false;  // 1 in 10 joined utterances (and their sentences) left out, measured, nothing written
   int version = TrainOptions{}.version;
+  bool final_identity = true;  // --no-final-identity (with --validate): TrainOptions::identity_on_final
   bool measure_only = false;  // measure into --cache (the joined utterances first) and train nothing
   std::string words_out;  // --validate: every validation word (phonemes, durations, onsets) to this TSV
 };

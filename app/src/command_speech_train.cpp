@@ -89,6 +89,10 @@ std::vector<std::string> whole_texts(const std::vector<std::string>& train, cons
 }  // namespace
 
 int run_train(const SpeechTrainArgs& a) {
+  if (!a.final_identity && !a.validate) {
+    spdlog::error("--no-final-identity is an experiment for --validate (weights files do not keep it)");
+    return 1;
+  }
   start_measuring();  // before this process synthesizes or phonemizes: every text is measured from a fresh state
   for (const std::string& lang : a.languages) {
     Corpus corpus = load_corpus(lang);
@@ -153,6 +157,7 @@ int run_train(const SpeechTrainArgs& a) {
     options.hidden1 = a.hidden1;
     options.hidden2 = a.hidden2;
     options.onset_weight = a.onset_weight;
+    options.identity_on_final = a.final_identity;
     net.train(net_data, options, progress);
     bar.finish();
     if (a.validate) {

@@ -143,7 +143,8 @@ std::vector<std::size_t> TimingNetwork::sentence_starts(const std::vector<std::s
 }
 
 std::vector<TimingNetwork::Features> TimingNetwork::utterance_features(const std::vector<std::string>& words,
-                                                                       const std::vector<std::string>& phonemes, const Lengths* lengths) {
+                                                                       const std::vector<std::string>& phonemes, const Lengths* lengths,
+                                                                       bool identity_on_final) {
   std::vector<Features> out;
   out.reserve(words.size());
   std::vector<std::size_t> starts = sentence_starts(words);
@@ -155,6 +156,7 @@ std::vector<TimingNetwork::Features> TimingNetwork::utterance_features(const std
     Sentence sentence(w, p, s == 0, s + 2 < starts.size());
     if (sentence.followed && phonemes.size() == words.size()) sentence.following = parse_phonemes(phonemes[starts[s + 1]]);
     sentence.lengths = lengths;
+    sentence.identity_on_final = identity_on_final;
     for (std::size_t i = 0; i < w.size(); ++i) out.push_back(features(sentence, i));
   }
   return out;
@@ -203,6 +205,7 @@ TimingNetwork::Features TimingNetwork::features(const Sentence& sentence, std::s
   if (next_lead) add(mix(next_lead, 0x710u));
   // A clause's last word is lengthened from its last vowel on: its sounds there, by how the clause ends.
   const bool clause_final = punct != 0 || i + 1 == n;
+  const bool identity = sentence.identity_on_final || !clause_final;
   if (clause_final && !ph.empty()) {
     const std::uint32_t end_kind = i + 1 == n ? (sentence.followed ? 0x810u : 0x820u) : 0x830u + written % 64u;
     std::size_t last_vowel = ph.size();
@@ -211,7 +214,7 @@ TimingNetwork::Features TimingNetwork::features(const Sentence& sentence, std::s
     const std::size_t from = last_vowel == ph.size() ? 0 : last_vowel;
     for (std::size_t k = from; k < ph.size(); ++k)
       add(mix(mix(ph[k].code, static_cast<std::uint32_t>(ph[k].stress)), end_kind + static_cast<std::uint32_t>(k - from) * 0x1000u));
-    add(mix(whole, end_kind));
+    if (identity) add(mix(whole, end_kind));
     // The rhyme as one unit (its sounds from the last vowel on): lengthened together, shared by many words.
     std::uint32_t rhyme = 0x1f00u;
     for (std::size_t k = from; k < ph.size(); ++k) rhyme = mix(rhyme, ph[k].code * 3u + static_cast<std::uint32_t>(ph[k].stress));
@@ -235,12 +238,12 @@ TimingNetwork::Features TimingNetwork::features(const Sentence& sentence, std::s
     if (!next.empty()) add(hash_ngram(next.data(), static_cast<int>(next.size()), 0xa20u));
   }
   if (!ph.empty()) {
-    add(mix(whole, 0x300u));
+    if (identity) add(mix(whole, 0x300u));
     add(mix(mix(ph.back().code, 0x400u), static_cast<std::uint32_t>(punct)));  // the last sound before a pause
     if (!next_ph.empty() && punct == 0) add(mix(mix(ph.back().code, next_ph.front().code), 0x500u));  // linking
     if (!prev_ph.empty() && (i == 0 || punctuation(i - 1) == 0)) add(mix(mix(prev_ph.back().code, ph.front().code), 0x600u));
   }
-  if (!cps.empty()) {
+  if (!cps.empty() && identity) {
     add(hash_ngram(cps.data(), static_cast<int>(cps.size()), 0x5157u));  // the whole word
     // The neighbours as words: stress, reduction and linking depend on them.
     if (!next.empty()) add(hash_ngram(next.data(), static_cast<int>(next.size()), 0x4e58u));
@@ -251,6 +254,8 @@ TimingNetwork::Features TimingNetwork::features(const Sentence& sentence, std::s
     if (!next.empty() && punct == 0) add(hash_ngram(next.data(), std::min<int>(2, static_cast<int>(next.size())), 0x4649u));
     std::uint32_t wp = static_cast<std::uint32_t>(punct) + 0x7000u;
     add(hash_ngram(cps.data(), static_cast<int>(cps.size()), wp));  // the word before its punctuation
+  }
+  if (!cps.empty()) {
     for (int g = 4; g >= 1; --g)
       for (std::size_t k = 0; k + static_cast<std::size_t>(g) <= framed.size(); ++k)
         if (g > 1 || (k > 0 && k + 1 < framed.size())) add(hash_ngram(framed.data() + k, g, static_cast<std::uint32_t>(g)));

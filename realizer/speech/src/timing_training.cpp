@@ -39,6 +39,7 @@ float huber_slope(float e, float delta) { return 2 * std::clamp(e, -delta, delta
 
 void TimingNetwork::train(const std::vector<Utterance>& data, const TrainOptions& o, const Progress& progress) {
   version_ = o.version >= 7 ? 7 : 6;
+  identity_on_final_ = o.identity_on_final;
   h1_ = std::clamp(o.hidden1, 4, 256);
   h2_ = std::clamp(o.hidden2, 2, 256);
   const auto H1 = static_cast<std::size_t>(h1_), H2 = static_cast<std::size_t>(h2_);

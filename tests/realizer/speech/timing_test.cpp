@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <unordered_set>
 
 #include "dubravka/core/paths.hpp"
@@ -160,6 +161,31 @@ TEST(TimingNetwork, ClauseFinalWordsReadTheirVowelsLength) {
     EXPECT_EQ(v7[i].dense[62], i == 7 ? 1.0f : 0.0f) << words[i];      // before a full stop
     EXPECT_NEAR(v7[i].dense[64], i == 4 ? 0.5f : i == 7 ? 1.0f : 0.0f, 1e-6) << words[i];  // the pause, in 300 ms
     EXPECT_GT(v7[i].dense[67], 0.0f) << words[i];
+  }
+}
+
+// TrainOptions::identity_on_final = false (train-timing --validate --no-final-identity): a clause's last
+// word loses its identity inputs (the word, with its punctuation, its neighbours, its phoneme string) and
+// keeps the rest; every other word's inputs are unchanged.
+TEST(TimingNetwork, ClauseFinalWordsWithoutIdentityInputs) {
+  std::vector<std::string> words = {"We", "walk", "by", "the", "sea,", "then", "we", "sit."};
+  TimingNetwork reader;
+  reader.voice = "en+f3";
+  std::vector<std::string> ph = reader.phonemize(words);
+  auto with = TimingNetwork::utterance_features(words, ph), without = TimingNetwork::utterance_features(words, ph, nullptr, false);
+  ASSERT_EQ(without.size(), words.size());
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    const bool final = i == 4 || i == 7;
+    std::multiset<std::uint16_t> a(with[i].sparse.begin(), with[i].sparse.begin() + with[i].n_sparse),
+        b(without[i].sparse.begin(), without[i].sparse.begin() + without[i].n_sparse);
+    EXPECT_EQ(with[i].dense, without[i].dense) << words[i];
+    if (!final) {
+      EXPECT_EQ(a, b) << words[i];
+      continue;
+    }
+    EXPECT_TRUE(std::includes(a.begin(), a.end(), b.begin(), b.end())) << words[i];  // only inputs taken away
+    EXPECT_GE(a.size(), b.size() + 5) << words[i];  // the word, with its punctuation, 2 phoneme strings, a neighbour
+    EXPECT_GE(b.size(), 10u) << words[i];            // its letters, phonemes and rhyme stay
   }
 }
 

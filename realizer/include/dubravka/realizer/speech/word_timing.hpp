@@ -93,6 +93,9 @@ struct TrainOptions {
   // 6: the committed networks' inputs; 7: also espeak-ng's measured lengths on clause-final words
   // (TimingNetwork::Lengths), an experiment: 92.71 % against 92.69 % on train-timing --validate, no gain.
   int version = 6;
+  // An experiment for train-timing --validate (not kept in the weights file): false leaves out a clause's
+  // last word's identity inputs (the word, with its punctuation, its neighbours, its whole phoneme string).
+  bool identity_on_final = true;
 };
 
 // Duration ratio against the reference rate (175 wpm), measured at a few rates and interpolated.
@@ -183,6 +186,7 @@ class TimingNetwork final : public DurationModel {
     // sentence's last word lead into its first sound (a voiceless stop ~35 ms later than a voiced one).
     std::vector<Phoneme> following;
     const Lengths* lengths = nullptr;  // v7 inputs when set
+    bool identity_on_final = true;     // TrainOptions::identity_on_final
   };
   static Features features(const Sentence& sentence, std::size_t i);
   // An utterance's sentences (as espeak-ng ends them: . ? ! but not after "Mr." or a single capital, nor
@@ -192,13 +196,14 @@ class TimingNetwork final : public DurationModel {
   // The features of every word of an utterance, read sentence by sentence.
   // With `lengths` (v7), a clause's last word also reads espeak-ng's measured lengths.
   static std::vector<Features> utterance_features(const std::vector<std::string>& words, const std::vector<std::string>& phonemes,
-                                                  const Lengths* lengths = nullptr);
+                                                  const Lengths* lengths = nullptr, bool identity_on_final = true);
 
  private:
   float forward(const Features& f, std::vector<float>* a1, std::vector<float>* a2) const;
   std::vector<Features> features_of(const std::vector<std::string>& words, const std::vector<std::string>& phonemes) const {
-    return utterance_features(words, phonemes, version_ >= 7 ? &lengths : nullptr);
+    return utterance_features(words, phonemes, version_ >= 7 ? &lengths : nullptr, identity_on_final_);
   }
+  bool identity_on_final_ = true;
   int h1_ = 0, h2_ = 0;
   int version_ = 6;
   std::vector<float> embed_;  // kBuckets x h1
