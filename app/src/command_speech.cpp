@@ -170,6 +170,7 @@ void add_speech_command(CLI::App& root, int& exit_code) {
   t->add_flag("--no-final-identity{false}", train->final_identity,
               "With --validate: a clause's last word without its identity inputs (the word, its neighbours, its phoneme string); "
               "an experiment, not kept in weights files");
+  t->add_option("--seed", train->seed, "Seed of our network's initial weights and batch order (1; another shows run-to-run spread)");
   t->add_flag("--measure-only", train->measure_only,
               "Measure into --cache only (the joined utterances first, then the sentences), train nothing: a second process can fill "
               "the joined utterances' cache while another measures the sentences");

@@ -158,6 +158,7 @@ int run_train(const SpeechTrainArgs& a) {
     options.hidden2 = a.hidden2;
     options.onset_weight = a.onset_weight;
     options.identity_on_final = a.final_identity;
+    options.seed = a.seed;
     net.train(net_data, options, progress);
     bar.finish();
     if (a.validate) {
