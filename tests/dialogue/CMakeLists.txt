@@ -17,4 +17,5 @@ dubravka_test(dialogue_tests
     saved_state_test.cpp
   DEPS dubravka_info_state dubravka_app)
 target_compile_definitions(dialogue_tests PRIVATE DUBRAVKA_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../scripts"
-  DUBRAVKA_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/../data/visitor_questions.tsv")
+  DUBRAVKA_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/../data/visitor_questions.tsv"
+  DUBRAVKA_OUT_OF_SCOPE="${CMAKE_CURRENT_SOURCE_DIR}/../data/visitor_out_of_scope.tsv")

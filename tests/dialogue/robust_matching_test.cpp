@@ -237,6 +237,21 @@ TEST(RobustMatching, TheTourAnswersTheCorpusSubset) {
   }
 }
 
+// Out-of-scope questions that share a tour word ("a pharmacy open tonight", "a taxi to the walls"):
+// typed9b's tuning set, asked without any example that is the question. The classifier's share of
+// the confidence counts only the words some category knows, and a keyword pattern gives way to a
+// confident decline; before, 7 of 83 were answered as a tour topic (8.4 %), now 3 (3.6 %).
+TEST(RobustMatching, OutOfScopeQuestionsSharingTourWordsAreRarelyTakenForATopic) {
+  auto load = load_script(DUBRAVKA_SCRIPTS_DIR "/dubrovnik.aiml");
+  ASSERT_TRUE(load.usable());
+  auto corpus = read_corpus(DUBRAVKA_OUT_OF_SCOPE);
+  ASSERT_GE(corpus.size(), 80u);
+  auto out = evaluate_without_own_examples(load.script, corpus).rates("author", true);
+  ASSERT_EQ(out.total, static_cast<int>(corpus.size()));
+  EXPECT_LE(out.wrong, 3);
+  EXPECT_GE(out.share(out.appropriate + out.clarification), 95);
+}
+
 // The held-out half only measures: none of its questions may stand in the script as an example (80
 // did, word for word, so the typed "held out" figure partly measured memory).
 TEST(RobustMatching, NoHeldOutQuestionIsAnExampleOfTheScript) {

@@ -26,6 +26,9 @@ const std::set<std::string, std::less<>> kStopWords = {
     "just", "really", "excuse", "sorry", "ok", "okay", "well", "maybe", "wonder", "any", "also", "very",
     "s", "yes", "oh", "now", "then", "like", "want", "know", "need", "let", "mind"};
 
+// The d:id of the out-of-scope categories (evaluation.hpp's kDeclineId).
+constexpr std::string_view kDecline = "decline";
+
 // How much of a category's score stands without one of its texts holding the input's words together.
 constexpr double kTogether = 0.5;
 
@@ -169,7 +172,16 @@ Retriever::Routing Retriever::reroute(std::size_t matched, const std::vector<std
                                       const std::string& state, const std::vector<std::string>& that,
                                       const std::vector<std::string>& topic) const {
   auto& m = s_.categories[matched];
-  if (!is_broad(m)) return {};
+  if (!is_broad(m)) {
+    // A keyword pattern ("* PHARMACY *") gives way only to a confident decline: "is a pharmacy
+    // open tonight" is no question about the old pharmacy (issue 18).
+    if (m.trigger != EventKind::Speech || std::none_of(m.pattern.begin(), m.pattern.end(), is_wildcard)) return {};
+    auto guess = best(input, state, that, topic);
+    if (guess && guess->confidence >= s_.match_threshold && s_.categories[guess->category].id == kDecline &&
+        s_.categories[destination_[matched]].id != kDecline)
+      return {guess->category, guess->confidence};
+    return {};
+  }
   auto guess = best(input, state, that, topic);
   Routing r{std::nullopt, guess ? guess->confidence : 0.0};
   if (guess && guess->confidence >= s_.match_threshold) {
@@ -330,6 +342,15 @@ std::vector<Guess> Retriever::rank(const std::vector<std::string>& input, const 
   });
   // Each category's lead over the best category with another answer (several may share a d:id).
   std::vector<Guess> out;
+  // The classifier ignores words it never saw, so "is the opera house open late" is as sure of
+  // the opening hours as "open late": its probability counts only the share of the question's
+  // weight that some category knows (issue 18: out-of-scope questions share a tour word or two).
+  double full = 0, known = 0;
+  for (auto& q : query) {
+    full += idf(q);
+    if (x.df.count(q)) known += idf(q);
+  }
+  const double known_share = full > 0 ? known / full : 1.0;
   for (auto& c : scored) {
     double other = 0;
     for (auto& y : scored) {
@@ -341,7 +362,8 @@ std::vector<Guess> Retriever::rank(const std::vector<std::string>& input, const 
     double coverage = weight > 0 ? c.covered / weight : 0;
     double lead = c.score > 0 ? std::max(0.0, (c.score - other) / c.score) : 0.0;
     double bm25 = coverage * (0.5 + 0.5 * lead);
-    out.push_back(Guess{c.d, mix > 0 ? (1 - mix) * bm25 + mix * p_answer[answer(c.d)] : bm25, c.score});
+    double conf = mix > 0 ? (1 - mix) * bm25 + mix * p_answer[answer(c.d)] * known_share : bm25;
+    out.push_back(Guess{c.d, conf, c.score});
   }
   // With the classifier, the most confident first (ties: the higher BM25 score, then file order).
   if (mix > 0)
