@@ -33,6 +33,7 @@ dubravka_module(dubravka_asr
     src/language_model.cpp
     src/listener.cpp
     src/pipeline.cpp
+    src/pipeline_worker.cpp
     src/portaudio_source.cpp
     src/pass_scoring.cpp
     src/pronunciation.cpp

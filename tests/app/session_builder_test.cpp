@@ -30,18 +30,15 @@ const fs::path kSessions = kData / "recorded_sessions";
 // which is what is matched. Everything else each session expects,
 // situations and agent actions, is met: a regression fails the test. The closing notes give the count.
 const std::map<std::string, std::map<std::string, std::string>> kNotYet = {
-    // Held out (measured only): the visitors' chat heard as a question, the history question misheard.
+    // Held out (measured only, not diagnosed): side talk is no longer answered, but "not interested" is not
+    // said in its window; the history question is met with typed9's examples and kiosk8, not after hesit9 and typed9b.
     {"attention_history", {{"expected.json:88", "utterance not interested 44-60 s"}, {"expected.json:95", "utterance left seventh century 62.42-65.42 s"}}},
     // Held out: "Excuse me, is the old pharmacy still open?" is heard over her now, but misheard ("excuse
     // me evening old are you with the feel open"): she asks to repeat, so no 1317 and no prompt resumption.
     {"interruption", {{"expected.json:49", "utterance right 1317 54.69-57.69 s"}, {"expected.json:62", "utterance right As I was saying 57.69-69.69 s"}}},
-    // "Where is the entrance to the walls?" is a held-out corpus question: since it left the script's
-    // examples (the held-out half must stay unseen), the language model hears "when is the entrance to
-    // the walls", and the matcher asks again ("when" reads as opening hours) instead of answering.
-    {"tour_two_visitors", {{"expected.json:120", "utterance left Pile Gate, on the left 109.7-112.7 s"}}},
-    // Held out: "Um... where is the... the cathedral?" is heard as "home where is the the cathedral" (the
-    // filler as a word, the repeated "the"); the matcher is not sure of it and asks again (disfluencies
-    // are the understanding's, dialogue/; not tuned on this session).
+    // Held out: "Um... where is the... the cathedral?" (heard as "home where is the the cathedral" before).
+    // Answered on main with typed9's examples and kiosk8, not after hesit9's and typed9b's merges (not
+    // diagnosed on this session, to keep it held out).
     {"hesitant_long_stay", {{"expected.json:131", "utterance right behind the Rector's Palace 58.63-61.63 s"}}},
 };
 

@@ -16,7 +16,7 @@ using namespace dubravka::asr::testing;
 
 namespace {
 
-const std::string kScript = std::string(DUBRAVKA_TEST_DATA) + "/../../scripts/dubrovnik.aiml";
+const std::string kHesitantScript = std::string(DUBRAVKA_TEST_DATA) + "/../../scripts/dubrovnik.aiml";
 
 std::string heard(Listener& listener, const std::string& said) {
   std::string text;
@@ -29,7 +29,7 @@ std::string heard(Listener& listener, const std::string& said) {
 
 TEST(AsrHesitation, AFillerBeforeTheQuestionIsHeardAsNothing) {
   Listener listener;
-  listener.set_grammar(kiosk::state_recognition(kScript, "Tour"));
+  listener.set_grammar(kiosk::state_recognition(kHesitantScript, "Tour"));
   for (const std::string said : {"um, where is the, the cathedral"}) {
     const std::string text = heard(listener, said);
     const std::string question = said.substr(said.find(", ") + 2);
