@@ -249,8 +249,10 @@ void Endpointer::analyse(std::int64_t g, std::vector<EndpointEvent>& out) {
       if (own[c]) {
         ch.last_speech = g;
         ++ch.speech_frames;
-        if (frame[c]) ch.level_sum += frame[c]->level;
-        if (frame[c]) ch.peak = std::max(ch.peak, frame[c]->level);
+        if (frame[c]) {
+          ch.level_sum += frame[c]->level;
+          ch.peak = std::max(ch.peak, frame[c]->level);
+        }
         ch.margin_sum += margin;
       }
       if (g - ch.last_speech >= end_frames || g - ch.start_frame + 1 >= max_frames) {

@@ -43,7 +43,7 @@ int speech_attached_to_words(const std::vector<Segment>& segs, Sounding sounding
   const int n = segs.back().end + 1;
   std::vector<char> word(static_cast<std::size_t>(std::max(n, 0)), 0);
   for (auto& s : segs)
-    if (!is_filler(s.word) || is_hesitation(s.word))  // a hesitation was heard, not left out
+    if (!is_filler(s.word) || is_hesitation(base_word(s.word)))  // a hesitation was heard, not left out
       for (int f = std::max(s.start, 0); f <= s.end && f < n; ++f) word[static_cast<std::size_t>(f)] = 1;
   std::vector<char> counted(word.size(), 0);
   int total = 0;

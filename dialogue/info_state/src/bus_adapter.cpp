@@ -184,8 +184,8 @@ void BusAdapter::absorb_users(const Message& m) {
       }
     }
     // Unknown attention (no face seen) leaves the last judgement standing.
-    if (u.present && !u.attention.empty()) side_talk_attention(u.area, u.attention, m.origin);
     if (u.present && !u.attention.empty()) {
+      side_talk_attention(u.area, u.attention, m.origin);
       bool away = u.attention != "agent";
       if (away != seen.away) {
         seen.away = away;

@@ -10,6 +10,7 @@
 #include <mutex>
 #include <string>
 
+#include "dubravka/dialogue/evaluation.hpp"
 #include "pattern.hpp"
 #include "text_util.hpp"
 
@@ -25,9 +26,6 @@ const std::set<std::string, std::less<>> kStopWords = {
     "could", "would", "will", "may", "might", "should", "shall", "some", "something", "bit", "little",
     "just", "really", "excuse", "sorry", "ok", "okay", "well", "maybe", "wonder", "any", "also", "very",
     "s", "yes", "oh", "now", "then", "like", "want", "know", "need", "let", "mind"};
-
-// The d:id of the out-of-scope categories (evaluation.hpp's kDeclineId).
-constexpr std::string_view kDecline = "decline";
 
 // How much of a category's score stands without one of its texts holding the input's words together.
 constexpr double kTogether = 0.5;
@@ -177,8 +175,8 @@ Retriever::Routing Retriever::reroute(std::size_t matched, const std::vector<std
     // open tonight" is no question about the old pharmacy (issue 18).
     if (m.trigger != EventKind::Speech || std::none_of(m.pattern.begin(), m.pattern.end(), is_wildcard)) return {};
     auto guess = best(input, state, that, topic);
-    if (guess && guess->confidence >= s_.match_threshold && s_.categories[guess->category].id == kDecline &&
-        s_.categories[destination_[matched]].id != kDecline)
+    if (guess && guess->confidence >= s_.match_threshold && s_.categories[guess->category].id == kDeclineId &&
+        s_.categories[destination_[matched]].id != kDeclineId)
       return {guess->category, guess->confidence};
     return {};
   }
