@@ -168,8 +168,10 @@ void add_speech_command(CLI::App& root, int& exit_code) {
               "Leave every tenth joined training utterance and its sentences out of training, report the network on them, write nothing "
               "(settings are chosen on this, never on the held-out side)");
   t->add_flag("--no-final-identity{false}", train->final_identity,
-              "With --validate: a clause's last word without its identity inputs (the word, its neighbours, its phoneme string); "
-              "an experiment, not kept in weights files");
+              "A clause's last word without its identity inputs (the word, its neighbours, its phoneme string); kept in the weights "
+              "file (version 8)");
+  t->add_option("--members", train->members,
+                "Networks trained with seeds seed, seed+1, ... on the same data, their predictions averaged (1; more: weights version 8)");
   t->add_option("--seed", train->seed, "Seed of our network's initial weights and batch order (1; another shows run-to-run spread)");
   t->add_flag("--measure-only", train->measure_only,
               "Measure into --cache only (the joined utterances first, then the sentences), train nothing: a second process can fill "

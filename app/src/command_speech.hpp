@@ -59,7 +59,8 @@ struct SpeechTrainArgs {
   bool quiet = false;
   bool validate = false;  // 1 in 10 joined utterances (and their sentences) left out, measured, nothing written
   int version = TrainOptions{}.version;
-  bool final_identity = true;  // --no-final-identity (with --validate): TrainOptions::identity_on_final
+  bool final_identity = true;  // --no-final-identity: TrainOptions::identity_on_final (v8 weights)
+  int members = TrainOptions{}.members;  // --members: networks averaged (v8 weights when more than one)
   std::uint32_t seed = TrainOptions{}.seed;  // of our network's initial weights and batch order
   bool measure_only = false;  // measure into --cache (the joined utterances first) and train nothing
   std::string words_out;  // --validate: every validation word (phonemes, durations, onsets) to this TSV

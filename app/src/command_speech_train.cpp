@@ -89,8 +89,8 @@ std::vector<std::string> whole_texts(const std::vector<std::string>& train, cons
 }  // namespace
 
 int run_train(const SpeechTrainArgs& a) {
-  if (!a.final_identity && !a.validate) {
-    spdlog::error("--no-final-identity is an experiment for --validate (weights files do not keep it)");
+  if (a.version == 7 && (!a.final_identity || a.members > 1)) {
+    spdlog::error("--timing-version 7 keeps neither --no-final-identity nor --members");
     return 1;
   }
   start_measuring();  // before this process synthesizes or phonemizes: every text is measured from a fresh state
@@ -159,6 +159,7 @@ int run_train(const SpeechTrainArgs& a) {
     options.onset_weight = a.onset_weight;
     options.identity_on_final = a.final_identity;
     options.seed = a.seed;
+    options.members = a.members;
     net.train(net_data, options, progress);
     bar.finish();
     if (a.validate) {

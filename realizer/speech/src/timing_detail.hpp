@@ -128,7 +128,10 @@ struct Reader {
 // thesis 2: likewise.
 // 7: v6's inputs and espeak-ng's measured lengths on a clause's last word (8 more dense features), the
 // lengths table after the weights. v6 files are still read (their networks without those inputs).
-inline constexpr char kMagicOurs[8] = {'D', 'B', 'V', 'T', 'N', 'E', 'T', '7'};
+// 8: v6's inputs, a flags word (bit 0: a clause's last word reads its identity inputs) and one or more
+// networks (TrainOptions::members, their outputs averaged). v6 and v7 files are still read.
+inline constexpr char kMagicOurs[8] = {'D', 'B', 'V', 'T', 'N', 'E', 'T', '8'};
+inline constexpr char kMagicOursV7[8] = {'D', 'B', 'V', 'T', 'N', 'E', 'T', '7'};
 inline constexpr char kMagicOursV6[8] = {'D', 'B', 'V', 'T', 'N', 'E', 'T', '6'};
 inline constexpr char kMagicThesis[8] = {'D', 'B', 'V', 'T', 'H', 'S', 'S', '2'};
 

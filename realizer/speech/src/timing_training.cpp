@@ -37,33 +37,17 @@ float huber_slope(float e, float delta) { return 2 * std::clamp(e, -delta, delta
 
 }  // namespace
 
-void TimingNetwork::train(const std::vector<Utterance>& data, const TrainOptions& o, const Progress& progress) {
-  version_ = o.version >= 7 ? 7 : 6;
-  identity_on_final_ = o.identity_on_final;
-  h1_ = std::clamp(o.hidden1, 4, 256);
-  h2_ = std::clamp(o.hidden2, 2, 256);
-  const auto H1 = static_cast<std::size_t>(h1_), H2 = static_cast<std::size_t>(h2_);
-  std::mt19937 rng(o.seed);
-  auto init = [&](std::vector<float>& t, std::size_t n, float sd) {
-    std::normal_distribution<float> g(0, sd);
-    t.resize(n);
-    for (float& v : t) v = g(rng);
-  };
-  init(embed_, kBuckets * H1, 0.05f);
-  lin_.assign(kBuckets, 0.0f);
-  const int dense_inputs = version_ >= 7 ? kDense : kDenseV6;
-  init(dense_, static_cast<std::size_t>(dense_inputs) * H1, 1.0f / std::sqrt(static_cast<float>(dense_inputs)));
-  dense_.resize(kDense * H1, 0.0f);  // v6: the inputs it does not read
-  b1_.assign(H1, 0.1f);
-  init(w2_, H1 * H2, std::sqrt(2.0f / h1_));
-  b2_.assign(H2, 0.1f);
-  init(w3_, H2, std::sqrt(1.0f / h2_));
+// One training item: the features and durations (in network units) of its words.
+struct TimingNetwork::Measured {
+  std::vector<Features> f;
+  std::vector<float> y;
+};
 
-  // One sentence: the features and durations (in network units) of its words.
-  struct Measured {
-    std::vector<Features> f;
-    std::vector<float> y;
-  };
+void TimingNetwork::train(const std::vector<Utterance>& data, const TrainOptions& o, const Progress& progress) {
+  // v6 files when the settings are v6's (the committed networks stay byte for byte), v8 when they are not.
+  version_ = o.version == 7 ? 7 : (o.version >= 8 || !o.identity_on_final || o.members > 1) ? 8 : 6;
+  identity_on_final_ = o.identity_on_final;
+  members_.clear();
   std::vector<Measured> sentences;
   double mean = 0;
   std::size_t n_words = 0;
@@ -84,14 +68,43 @@ void TimingNetwork::train(const std::vector<Utterance>& data, const TrainOptions
     sentences.push_back(std::move(s));
   }
   if (sentences.empty()) return;
-  b3_ = static_cast<float>(mean / static_cast<double>(n_words)) * 0.5f;
+  const int count = std::clamp(o.members, 1, 16);
+  for (int m = 0; m < count; ++m) {
+    Layers& net = members_.emplace_back();
+    net.b3 = static_cast<float>(mean / static_cast<double>(n_words)) * 0.5f;
+    const std::string what = count > 1 ? "network " + std::to_string(m + 1) + "/" + std::to_string(count) + ", " : "";
+    train_member(net, sentences, version_ == 7 ? kDense : kDenseV6, o, o.seed + static_cast<std::uint32_t>(m), what, progress);
+  }
+}
+
+void TimingNetwork::train_member(Layers& net, const std::vector<Measured>& sentences, int dense_inputs, const TrainOptions& o,
+                                 std::uint32_t seed, const std::string& what, const Progress& progress) {
+  net.h1 = std::clamp(o.hidden1, 4, 256);
+  net.h2 = std::clamp(o.hidden2, 2, 256);
+  const auto H1 = static_cast<std::size_t>(net.h1), H2 = static_cast<std::size_t>(net.h2);
+  std::mt19937 rng(seed);
+  auto init = [&](std::vector<float>& t, std::size_t count, float sd) {
+    std::normal_distribution<float> g(0, sd);
+    t.resize(count);
+    for (float& v : t) v = g(rng);
+  };
+  init(net.embed, kBuckets * H1, 0.05f);
+  net.lin.assign(kBuckets, 0.0f);
+  init(net.dense, static_cast<std::size_t>(dense_inputs) * H1, 1.0f / std::sqrt(static_cast<float>(dense_inputs)));
+  net.dense.resize(kDense * H1, 0.0f);  // v6, v8: the inputs they do not read
+  net.b1.assign(H1, 0.1f);
+  init(net.w2, H1 * H2, std::sqrt(2.0f / net.h1));
+  net.b2.assign(H2, 0.1f);
+  init(net.w3, H2, std::sqrt(1.0f / net.h2));
+  std::size_t n_words = 0;
+  for (const Measured& s : sentences) n_words += s.y.size();
   const float delta = static_cast<float>(o.huber) * kOutScale;
   const auto onset_weight = static_cast<float>(o.onset_weight);
 
-  std::vector<float> g_embed(embed_.size()), g_lin(lin_.size()), g_dense(dense_.size()), g_b1(b1_.size()), g_w2(w2_.size()), g_b2(b2_.size()), g_w3(w3_.size());
+  std::vector<float> g_embed(net.embed.size()), g_lin(net.lin.size()), g_dense(net.dense.size()), g_b1(net.b1.size()), g_w2(net.w2.size()), g_b2(net.b2.size()), g_w3(net.w3.size());
   float g_b3 = 0;
   Adam a_embed, a_lin, a_dense, a_b1, a_w2, a_b2, a_w3;
-  a_embed.init(embed_.size()), a_lin.init(lin_.size()), a_dense.init(dense_.size()), a_b1.init(b1_.size()), a_w2.init(w2_.size()), a_b2.init(b2_.size()), a_w3.init(w3_.size());
+  a_embed.init(net.embed.size()), a_lin.init(net.lin.size()), a_dense.init(net.dense.size()), a_b1.init(net.b1.size()), a_w2.init(net.w2.size()), a_b2.init(net.b2.size()), a_w3.init(net.w3.size());
   float m_b3 = 0, v_b3 = 0;
   std::vector<std::uint16_t> touched;
   std::vector<char> is_touched(kBuckets, 0);
@@ -112,14 +125,14 @@ void TimingNetwork::train(const std::vector<Utterance>& data, const TrainOptions
     g_b3 += dy;
     for (std::size_t j = 0; j < H2; ++j) {
       g_w3[j] += dy * x2[j];
-      d2[j] = x2[j] > 0 ? dy * w3_[j] : 0;
+      d2[j] = x2[j] > 0 ? dy * net.w3[j] : 0;
       g_b2[j] += d2[j];
     }
     for (std::size_t i = 0; i < H1; ++i) {
       float acc = 0;
       const float ai = x1[i];
       float* gw = &g_w2[i * H2];
-      const float* w = &w2_[i * H2];
+      const float* w = &net.w2[i * H2];
       for (std::size_t j = 0; j < H2; ++j) {
         gw[j] += ai * d2[j];
         acc += w[j] * d2[j];
@@ -153,21 +166,21 @@ void TimingNetwork::train(const std::vector<Utterance>& data, const TrainOptions
     g_b3 *= scale;
     AdamStep s(lr, t);
     for (std::uint16_t r : touched) {
-      for (std::size_t i = 0; i < H1; ++i) g_embed[r * H1 + i] *= scale, a_embed.step(embed_.data(), g_embed.data(), r * H1 + i, s);
-      g_lin[r] *= scale, a_lin.step(lin_.data(), g_lin.data(), r, s);
+      for (std::size_t i = 0; i < H1; ++i) g_embed[r * H1 + i] *= scale, a_embed.step(net.embed.data(), g_embed.data(), r * H1 + i, s);
+      g_lin[r] *= scale, a_lin.step(net.lin.data(), g_lin.data(), r, s);
       is_touched[r] = 0;
     }
     touched.clear();
-    a_dense.step_all(dense_, g_dense, s);
-    a_b1.step_all(b1_, g_b1, s);
-    a_w2.step_all(w2_, g_w2, s);
-    a_b2.step_all(b2_, g_b2, s);
-    a_w3.step_all(w3_, g_w3, s);
+    a_dense.step_all(net.dense, g_dense, s);
+    a_b1.step_all(net.b1, g_b1, s);
+    a_w2.step_all(net.w2, g_w2, s);
+    a_b2.step_all(net.b2, g_b2, s);
+    a_w3.step_all(net.w3, g_w3, s);
     m_b3 = 0.9f * m_b3 + 0.1f * g_b3;
     v_b3 = 0.999f * v_b3 + 0.001f * g_b3 * g_b3;
-    b3_ -= s.lr * m_b3 * s.c1 / (std::sqrt(v_b3 * s.c2) + 1e-8f);
+    net.b3 -= s.lr * m_b3 * s.c1 / (std::sqrt(v_b3 * s.c2) + 1e-8f);
     g_b3 = 0;
-    if (progress && (++step % 256 == 0)) progress(words_done, total_words, "training epoch " + std::to_string(epoch + 1));
+    if (progress && (++step % 256 == 0)) progress(words_done, total_words, what + "training epoch " + std::to_string(epoch + 1));
   };
 
   for (int epoch = 0; epoch < epochs; ++epoch) {
@@ -177,7 +190,7 @@ void TimingNetwork::train(const std::vector<Utterance>& data, const TrainOptions
       const Measured& sen = sentences[si];
       const std::size_t n = sen.y.size();
       acts1.resize(n), acts2.resize(n), out.resize(n), slope.resize(n);
-      for (std::size_t i = 0; i < n; ++i) out[i] = forward(sen.f[i], &acts1[i], &acts2[i]);
+      for (std::size_t i = 0; i < n; ++i) out[i] = net.forward(sen.f[i], &acts1[i], &acts2[i]);
       // Each word's own error, and the error of every later onset (the running sum up to it), which
       // each earlier word shares: slope_i = l'(r_i) + w/n * sum over k > i of l'(E_k).
       float onset_error = 0, later = 0;
@@ -195,7 +208,7 @@ void TimingNetwork::train(const std::vector<Utterance>& data, const TrainOptions
     }
     if (in_batch > 0) apply(in_batch, epoch);
   }
-  if (progress) progress(total_words, total_words, "training epoch " + std::to_string(epochs));
+  if (progress) progress(total_words, total_words, what + "training epoch " + std::to_string(epochs));
 }
 
 std::unordered_set<std::string> validation_texts(const std::vector<std::string>& sentences, const std::vector<std::string>& joined) {

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -134,6 +135,48 @@ TEST(TimingNetwork, MeasuresEspeakLengthsAndKeepsThemWithTheWeights) {
     for (const Utterance& u : data)
       for (std::size_t i = 0; i < u.words.size(); ++i) EXPECT_NEAR(back.duration(u.words, i), net.duration(u.words, i), 0.002);
   }
+  fs::remove(f);
+}
+
+// v8 files keep what v6 files cannot: several networks averaged (TrainOptions::members) and a clause's
+// last word without its identity inputs. The committed v6 weights still load and save byte for byte.
+TEST(TimingNetwork, KeepsMembersAndTheClauseFinalSettingInItsFile) {
+  std::vector<Utterance> data = tiny_data();
+  fs::path f = fs::temp_directory_path() / ("dubravka_net8_" + std::to_string(::getpid()) + ".net");
+  std::string error;
+  TimingNetwork net, single;
+  net.voice = single.voice = "en+f3";
+  TrainOptions o;
+  o.epochs = 20, o.hidden1 = 16, o.hidden2 = 8, o.identity_on_final = false, o.members = 2;
+  net.train(data, o);
+  o.members = 1;
+  single.train(data, o);  // the first member alone (same seed)
+  ASSERT_TRUE(net.save(f, &error)) << error;
+  TimingNetwork back;
+  ASSERT_TRUE(back.load(f, &error)) << error;
+  EXPECT_EQ(back.version(), 8);
+  EXPECT_EQ(single.version(), 8);  // the setting alone needs v8 too
+  double apart = 0;
+  for (const Utterance& u : data) {
+    std::vector<double> a = back.durations(u.words, 175), b = net.durations(u.words, 175), c = single.durations(u.words, 175);
+    for (std::size_t i = 0; i < u.words.size(); ++i) {
+      EXPECT_NEAR(a[i], b[i], 0.002) << u.words[i];
+      apart = std::max(apart, std::fabs(b[i] - c[i]));
+    }
+  }
+  EXPECT_GT(apart, 0.005);  // two networks averaged are not the first one alone
+
+  fs::path committed = timing_weights_path("en+f3");
+  if (!fs::exists(committed)) GTEST_SKIP() << "no committed weights";
+  TimingNetwork v6;
+  ASSERT_TRUE(v6.load(committed, &error)) << error;
+  EXPECT_EQ(v6.version(), 6);
+  ASSERT_TRUE(v6.save(f, &error)) << error;
+  auto bytes = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_TRUE(bytes(f) == bytes(committed));
   fs::remove(f);
 }
 

@@ -93,9 +93,12 @@ struct TrainOptions {
   // 6: the committed networks' inputs; 7: also espeak-ng's measured lengths on clause-final words
   // (TimingNetwork::Lengths), an experiment: 92.71 % against 92.69 % on train-timing --validate, no gain.
   int version = 6;
-  // An experiment for train-timing --validate (not kept in the weights file): false leaves out a clause's
-  // last word's identity inputs (the word, with its punctuation, its neighbours, its whole phoneme string).
+  // false leaves out a clause's last word's identity inputs (the word, with its punctuation, its
+  // neighbours, its whole phoneme string), so that it leans on its rhyme, phonemes and letters (v8 files).
   bool identity_on_final = true;
+  // Networks trained independently (seeds seed, seed + 1, ...) on the same data; their outputs are
+  // averaged, which lowers the spread on unseen words (v8 files when more than one).
+  int members = 1;
 };
 
 // Duration ratio against the reference rate (175 wpm), measured at a few rates and interpolated.
@@ -130,7 +133,7 @@ class TimingNetwork final : public DurationModel {
 
   bool save(const std::filesystem::path& file, std::string* error = nullptr) const;
   bool load(const std::filesystem::path& file, std::string* error = nullptr);
-  bool trained() const { return h1_ > 0; }
+  bool trained() const { return !members_.empty(); }
   int version() const { return version_; }
 
   std::string voice;  // the voice it was trained for (and phonemizes with)
@@ -199,21 +202,28 @@ class TimingNetwork final : public DurationModel {
                                                   const Lengths* lengths = nullptr, bool identity_on_final = true);
 
  private:
-  float forward(const Features& f, std::vector<float>* a1, std::vector<float>* a2) const;
+  // One network: v6-v7 files hold one, v8 files one or more (their clamped outputs averaged).
+  struct Layers {
+    int h1 = 0, h2 = 0;
+    std::vector<float> embed;  // kBuckets x h1
+    std::vector<float> lin;    // kBuckets: a direct additive path (a duration per phoneme, letter group...)
+    std::vector<float> dense;  // kDense x h1
+    std::vector<float> b1;     // h1
+    std::vector<float> w2;     // h1 x h2
+    std::vector<float> b2;     // h2
+    std::vector<float> w3;     // h2
+    float b3 = 0;
+    float forward(const Features& f, std::vector<float>* a1, std::vector<float>* a2) const;
+  };
+  struct Measured;  // one training item's features and durations (timing_training.cpp)
+  static void train_member(Layers& n, const std::vector<Measured>& data, int dense_inputs, const TrainOptions& o,
+                           std::uint32_t seed, const std::string& what, const Progress& progress);
   std::vector<Features> features_of(const std::vector<std::string>& words, const std::vector<std::string>& phonemes) const {
-    return utterance_features(words, phonemes, version_ >= 7 ? &lengths : nullptr, identity_on_final_);
+    return utterance_features(words, phonemes, version_ >= 7 && version_ < 8 ? &lengths : nullptr, identity_on_final_);
   }
   bool identity_on_final_ = true;
-  int h1_ = 0, h2_ = 0;
   int version_ = 6;
-  std::vector<float> embed_;  // kBuckets x h1
-  std::vector<float> lin_;    // kBuckets: a direct additive path (a duration per phoneme, letter group...)
-  std::vector<float> dense_;  // kDense x h1
-  std::vector<float> b1_;     // h1
-  std::vector<float> w2_;     // h1 x h2
-  std::vector<float> b2_;     // h2
-  std::vector<float> w3_;     // h2
-  float b3_ = 0;
+  std::vector<Layers> members_;
 };
 
 class ThesisNetworks final : public DurationModel {
