@@ -193,6 +193,9 @@ void add_speech_command(CLI::App& root, int& exit_code) {
   e->add_option("--worst", eval->worst, "List the N largest whole-utterance errors of our network per set");
   e->add_option("--words", eval->words_out, "Append every whole-utterance word's onsets (set, utterance, word index, word, espeak-ng's, ours) to this TSV file");
   e->add_flag("--json", eval->json, "One JSON object per table column (whole-utterance columns: \"measure\": \"whole\", \"set\")");
+  e->add_flag("--measure-only", eval->measure_only,
+              "Measure the held-out and whole-utterance texts into --cache and evaluate nothing (no figure is printed): the measuring "
+              "can run while a network trains");
   e->callback([eval, &exit_code] { exit_code = run_eval(*eval); });
 }
 

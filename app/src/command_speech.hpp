@@ -76,6 +76,7 @@ struct SpeechEvalArgs {
   std::size_t worst = 0;
   std::string words_out;
   bool json = false;
+  bool measure_only = false;  // measure into --cache, evaluate nothing
 };
 
 // <dir>/<voice>.<part>.tsv, or nothing when no cache folder was given.

@@ -75,8 +75,7 @@ void write_word_onsets(const std::string& file, const std::string& set, const Ti
 // The whole-utterance sets of a language, each split like the sentences (held_out()): utterances joined
 // from held-out sentences and from training sentences, and for English the tour's own utterances
 // (scripts/dubrovnik.aiml) split by a hash of the utterance. Measured with espeak-ng (or the cache).
-std::vector<WholeColumn> whole_columns(const SpeechEvalArgs& a, const std::string& lang, const Voice& voice, const TimingNetwork& net,
-                                       const ThesisNetworks& thesis, const Corpus& corpus) {
+std::vector<std::pair<std::string, std::vector<std::string>>> whole_sets(const SpeechEvalArgs& a, const std::string& lang, const Corpus& corpus) {
   std::vector<std::pair<std::string, std::vector<std::string>>> sets;
   sets.emplace_back("heldout", capped(joined_utterances(corpus.eval), a.max_utterances));
   if (lang == "en") {
@@ -86,8 +85,13 @@ std::vector<WholeColumn> whole_columns(const SpeechEvalArgs& a, const std::strin
     sets.emplace_back("tour-author", tour_author);
   }
   sets.emplace_back("author", capped(joined_utterances(corpus.train), a.max_utterances));
+  return sets;
+}
+
+std::vector<WholeColumn> whole_columns(const SpeechEvalArgs& a, const std::string& lang, const Voice& voice, const TimingNetwork& net,
+                                       const ThesisNetworks& thesis, const Corpus& corpus) {
   std::vector<WholeColumn> out;
-  for (auto& [name, texts] : sets) {
+  for (auto& [name, texts] : whole_sets(a, lang, corpus)) {
     if (texts.empty()) continue;
     std::string cache_error;
     std::vector<Utterance> data = measure_all_cached(texts, voice, cache_file(a.cache_dir, voice.name, ("whole-" + name).c_str()), {}, &cache_error);
@@ -120,6 +124,15 @@ int run_eval(const SpeechEvalArgs& a) {
     if (corpus.eval.empty()) { status = 1; continue; }
     Voice voice;
     voice.name = default_voice(lang);
+    if (a.measure_only) {  // fills --cache and evaluates nothing: no figure of the held-out side is seen
+      std::string cache_error;
+      measure_all_cached(capped(corpus.eval, a.max_sentences), voice, cache_file(a.cache_dir, voice.name, "eval"), {}, &cache_error);
+      for (auto& [name, texts] : whole_sets(a, lang, corpus))
+        measure_all_cached(texts, voice, cache_file(a.cache_dir, voice.name, ("whole-" + name).c_str()), {}, &cache_error);
+      if (!cache_error.empty()) spdlog::warn("{}", cache_error);
+      spdlog::info("{}: measured into {}", lang, a.cache_dir);
+      continue;
+    }
     std::filesystem::path ours = timing_weights_path(voice.name), theirs = timing_weights_path(voice.name, true);
     if (!a.weights_dir.empty()) ours = std::filesystem::path(a.weights_dir) / ours.filename(), theirs = std::filesystem::path(a.weights_dir) / theirs.filename();
     TimingNetwork net;

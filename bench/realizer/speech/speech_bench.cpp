@@ -1,6 +1,9 @@
 // Time to first audio (espeak-ng, 25-word sentence) and word-timing inference per word.
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
+#include <filesystem>
+
 #include "dubravka/realizer/speech/tts.hpp"
 #include "dubravka/realizer/speech/word_timing.hpp"
 
@@ -27,10 +30,12 @@ void BM_WholeSentence(benchmark::State& state) {
 }
 BENCHMARK(BM_WholeSentence)->Unit(benchmark::kMillisecond);
 
-// The committed network and the bench sentence's tokens.
+// The committed network (or the weights file DUBRAVKA_BENCH_WEIGHTS names, to price a candidate before
+// it is committed) and the bench sentence's tokens.
 bool load_network(TimingNetwork& net, std::vector<std::string>& words, benchmark::State& state) {
   std::string error;
-  if (!net.load(timing_weights_path("en+f3"), &error)) {
+  const char* other = std::getenv("DUBRAVKA_BENCH_WEIGHTS");
+  if (!net.load(other && *other ? std::filesystem::path(other) : timing_weights_path("en+f3"), &error)) {
     state.SkipWithError(error.c_str());
     return false;
   }
