@@ -172,6 +172,7 @@ void add_speech_command(CLI::App& root, int& exit_code) {
               "file (version 8)");
   t->add_option("--members", train->members,
                 "Networks trained with seeds seed, seed+1, ... on the same data, their predictions averaged (1; more: weights version 8)");
+  t->add_flag("--ours-only", train->ours_only, "Train and write our network only (the thesis baseline's file is left as it is)");
   t->add_option("--seed", train->seed, "Seed of our network's initial weights and batch order (1; another shows run-to-run spread)");
   t->add_flag("--measure-only", train->measure_only,
               "Measure into --cache only (the joined utterances first, then the sentences), train nothing: a second process can fill "

@@ -60,6 +60,7 @@ struct SpeechTrainArgs {
   bool validate = false;  // 1 in 10 joined utterances (and their sentences) left out, measured, nothing written
   int version = TrainOptions{}.version;
   bool final_identity = true;  // --no-final-identity: TrainOptions::identity_on_final (v8 weights)
+  bool ours_only = false;  // --ours-only: the thesis baseline is neither trained nor written
   int members = TrainOptions{}.members;  // --members: networks averaged (v8 weights when more than one)
   std::uint32_t seed = TrainOptions{}.seed;  // of our network's initial weights and batch order
   bool measure_only = false;  // measure into --cache (the joined utterances first) and train nothing

@@ -176,18 +176,18 @@ int run_train(const SpeechTrainArgs& a) {
     ThesisNetworks thesis;
     thesis.voice = voice.name;
     thesis.rates = rates;
-    thesis.train(data, a.thesis_epochs, 1, progress);
+    if (!a.ours_only) thesis.train(data, a.thesis_epochs, 1, progress);
     bar.finish();
     spdlog::info("{}: mean duration error on training words {:.1f} ms", lang, net.mean_error(data) * 1000);
 
     std::filesystem::path ours = timing_weights_path(voice.name), theirs = timing_weights_path(voice.name, true);
     if (!a.out_dir.empty()) ours = std::filesystem::path(a.out_dir) / ours.filename(), theirs = std::filesystem::path(a.out_dir) / theirs.filename();
     std::string error;
-    if (!net.save(ours, &error) || !thesis.save(theirs, &error)) {
+    if (!net.save(ours, &error) || (!a.ours_only && !thesis.save(theirs, &error))) {
       spdlog::error("{}", error);
       return 1;
     }
-    spdlog::info("{}: wrote {} and {}", lang, ours.string(), theirs.string());
+    spdlog::info("{}: wrote {}{}", lang, ours.string(), a.ours_only ? "" : " and " + theirs.string());
   }
   return 0;
 }

@@ -311,5 +311,28 @@ TEST(SpeechTrainTiming, MeasureOnlyFillsTheCacheValidateWritesItsWordsAndNetwork
   fs::remove_all(dir);
 }
 
+// The settings a full training can ship (weights version 8): --no-final-identity and --members outside
+// --validate; --ours-only leaves the thesis baseline alone. eval-timing --measure-only fills its cache and
+// prints no figure.
+TEST(SpeechTrainTiming, WritesVersion8WeightsAndEvalMeasuresWithoutFigures) {
+  fs::path dir = temp("train_v8"), cache = dir / "cache";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  auto t = run_stdout("speech train-timing --lang en --quiet --max-sentences 20 --max-utterances 4 --epochs 1 --no-final-identity "
+                      "--members 2 --ours-only --cache " + cache.string() + " --out " + dir.string());
+  ASSERT_EQ(t.status, 0) << t.output;
+  EXPECT_FALSE(fs::exists(dir / "en+f3.thesis.net"));
+  TimingNetwork net;
+  std::string error;
+  ASSERT_TRUE(net.load(dir / "en+f3.net", &error)) << error;
+  EXPECT_EQ(net.version(), 8);
+  auto e = run_stdout("speech eval-timing --lang en --measure-only --max-sentences 6 --max-utterances 2 --cache " + cache.string());
+  ASSERT_EQ(e.status, 0) << e.output;
+  EXPECT_EQ(e.output.find('%'), std::string::npos) << e.output;
+  EXPECT_TRUE(fs::exists(cache / "en+f3.eval.tsv"));
+  EXPECT_TRUE(fs::exists(cache / "en+f3.whole-heldout.tsv"));
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace dubravka::realizer::speech
