@@ -254,6 +254,21 @@ TEST(RobustMatching, OutOfScopeQuestionsSharingTourWordsAreRarelyTakenForATopic)
   EXPECT_GE(out.share(out.appropriate + out.clarification), 95);
 }
 
+// match10: a tour answer only a little surer than a decline asks again (<d:match decline-margin>):
+// "is there a pharmacy open tonight" and "can I pay with euros here" were answered as topics (3 of
+// the 83 without the margin, 1 with it), and no in-scope question of the authoring half is lost.
+TEST(RobustMatching, ATourAnswerNearADeclineAsksAgain) {
+  auto load = load_script(DUBRAVKA_SCRIPTS_DIR "/dubrovnik.aiml");
+  ASSERT_TRUE(load.usable());
+  auto out = evaluate_without_own_examples(load.script, read_corpus(DUBRAVKA_OUT_OF_SCOPE)).rates("author", true);
+  EXPECT_LE(out.wrong, 1);
+  std::vector<CorpusQuestion> author;
+  for (auto& q : read_corpus(DUBRAVKA_CORPUS))
+    if (q.split == "author") author.push_back(q);
+  auto in = evaluate_without_own_examples(load.script, author).rates("author", false);
+  EXPECT_GE(in.share(in.appropriate), 97.5);
+}
+
 // The held-out half only measures: none of its questions may stand in the script as an example (80
 // did, word for word, so the typed "held out" figure partly measured memory).
 TEST(RobustMatching, NoHeldOutQuestionIsAnExampleOfTheScript) {

@@ -166,6 +166,16 @@ const Classifier& Retriever::classifier() const {
   return classifier_;
 }
 
+// The catch-all "*" (no d:fallback) reachable now: it asks again.
+std::optional<std::size_t> Retriever::catch_all(const std::string& state, const std::vector<std::string>& that,
+                                                const std::vector<std::string>& topic) const {
+  for (std::size_t i = 0; i < s_.categories.size(); ++i) {
+    auto& c = s_.categories[i];
+    if (!c.fallback && c.pattern == std::vector<std::string>{"*"} && reachable(c, state, that, topic)) return i;
+  }
+  return std::nullopt;
+}
+
 Retriever::Routing Retriever::reroute(std::size_t matched, const std::vector<std::string>& input,
                                       const std::string& state, const std::vector<std::string>& that,
                                       const std::vector<std::string>& topic) const {
@@ -180,16 +190,24 @@ Retriever::Routing Retriever::reroute(std::size_t matched, const std::vector<std
       return {guess->category, guess->confidence};
     return {};
   }
-  auto guess = best(input, state, that, topic);
+  auto ranked = rank(input, state, that, topic);
+  auto guess = ranked.empty() ? std::nullopt : std::optional<Guess>(ranked.front());
   Routing r{std::nullopt, guess ? guess->confidence : 0.0};
-  if (guess && guess->confidence >= s_.match_threshold) {
+  // A tour answer only a little surer than a decline is not given: the visitor may be asking
+  // about something else that shares a tour word (issue 18: never a topic for out of scope).
+  const bool near_decline =
+      guess && s_.decline_margin > 0 && s_.categories[guess->category].id != kDeclineId &&
+      std::any_of(ranked.begin(), ranked.end(), [&](const Guess& g) {
+        return s_.categories[g.category].id == kDeclineId && g.confidence > guess->confidence - s_.decline_margin;
+      });
+  if (near_decline) {
+    r.category = catch_all(state, that, topic);
+    if (r.category == matched) r.category.reset();
+  } else if (guess && guess->confidence >= s_.match_threshold) {
     r.category = guess->category;
   } else if (m.fallback && guess && guess->category != destination_[matched] &&
              (m.id.empty() || s_.categories[guess->category].id != m.id)) {
-    for (std::size_t i = 0; i < s_.categories.size() && !r.category; ++i) {
-      auto& c = s_.categories[i];
-      if (!c.fallback && c.pattern == std::vector<std::string>{"*"} && reachable(c, state, that, topic)) r.category = i;
-    }
+    r.category = catch_all(state, that, topic);
   }
   return r;
 }
@@ -291,10 +309,16 @@ std::vector<Guess> Retriever::rank(const std::vector<std::string>& input, const 
     double score, covered;
   };
   std::vector<Scored> scored;
+  // With known-share="long-words" a short word that no category knows is left out of the question's
+  // weight: on speech it is mostly a filler heard as a word ("um" as "home", "hmm" as "them").
+  auto ignored = [&](const std::string& q) {
+    return s_.known_share == Script::KnownShare::LongWords && !x.df.count(q) && q.size() < 5;
+  };
   double weight = 0;
   // A word no category knows counts half: visitors add words of their own ("great", "everything"),
   // but a question made mostly of unknown words is still not understood.
-  for (auto& q : query) weight += x.df.count(q) ? idf(q) : 0.5 * idf(q);
+  for (auto& q : query)
+    if (!ignored(q)) weight += x.df.count(q) ? idf(q) : 0.5 * idf(q);
   std::map<std::string, int> qf;
   for (auto& q : query) ++qf[q];
   for (std::size_t k = 0; k < x.category.size(); ++k) {
@@ -345,10 +369,11 @@ std::vector<Guess> Retriever::rank(const std::vector<std::string>& input, const 
   // weight that some category knows (issue 18: out-of-scope questions share a tour word or two).
   double full = 0, known = 0;
   for (auto& q : query) {
+    if (ignored(q)) continue;
     full += idf(q);
     if (x.df.count(q)) known += idf(q);
   }
-  const double known_share = full > 0 ? known / full : 1.0;
+  const double known_share = full > 0 && s_.known_share != Script::KnownShare::Off ? known / full : 1.0;
   for (auto& c : scored) {
     double other = 0;
     for (auto& y : scored) {

@@ -61,6 +61,8 @@ class Retriever {
     std::unordered_map<std::string, int> df;
     double average = 1;
   };
+  std::optional<std::size_t> catch_all(const std::string& state, const std::vector<std::string>& that,
+                                       const std::vector<std::string>& topic) const;
   const Index& index_for(const std::string& state, const std::vector<std::string>& that,
                          const std::vector<std::string>& topic) const;
 

@@ -116,6 +116,14 @@ struct Script {
   std::vector<std::vector<std::vector<std::string>>> synonyms;
   double match_threshold = 0.5;  // <d:match threshold>: least retrieval confidence to answer
   double classifier_weight = 0;  // <d:match classifier>: the learned classifier's share of the confidence
+  // <d:match known-share>: how words that no category knows count against a question (retrieval.cpp):
+  // all of them (On), none (Off), or only those of five letters or more (LongWords), so that a
+  // filler misheard as "them" or "home" does not cost the answer.
+  enum class KnownShare { On, Off, LongWords };
+  KnownShare known_share = KnownShare::On;
+  // <d:match decline-margin>: a tour answer whose lead over the best decline is under this is not
+  // given (the catch-all asks again): "a pharmacy open tonight" is as much a decline as a topic.
+  double decline_margin = 0;
 
   const StateDecl* find_state(const std::string& name) const;
 };

@@ -50,6 +50,23 @@ bool parse_understanding_top(const pugi::xml_node& el, ParserContext& ctx, Scrip
         s.classifier_weight = w;
       }
     }
+    if (auto a = el.attribute("decline-margin")) {
+      std::string m = a.value();
+      double v = -1;
+      auto [mend, mec] = std::from_chars(m.data(), m.data() + m.size(), v);
+      if (mec != std::errc() || mend != m.data() + m.size() || v < 0 || v > 1) {
+        ctx.error(el, "<d:match decline-margin> needs a number from 0 to 1, not '" + m + "'");
+      } else {
+        s.decline_margin = v;
+      }
+    }
+    if (auto a = el.attribute("known-share")) {
+      std::string k = a.value();
+      if (k == "on") s.known_share = Script::KnownShare::On;
+      else if (k == "off") s.known_share = Script::KnownShare::Off;
+      else if (k == "long-words") s.known_share = Script::KnownShare::LongWords;
+      else ctx.error(el, "<d:match known-share> is on, off or long-words, not '" + k + "'");
+    }
     return true;
   }
   if (q.local != "synonyms") return false;
