@@ -65,11 +65,13 @@ bool Engine::Impl::absorb(const InputEvent& e) {
       (e.area == "left" ? left_present : right_present) = here;
       (e.area == "left" ? left_away : right_away) = false;
       away_heard.erase(e.area);
+      away_deferred.erase(e.area);
       break;
     }
     case EventKind::Attention:
       (e.area == "left" ? left_away : right_away) = e.value == "away";
       if (!reraising) away_heard.erase(e.area);
+      if (e.value != "away") away_deferred.erase(e.area);
       break;
     case EventKind::Speech:
       vars["SpeechInput"] = e.text;
@@ -164,14 +166,42 @@ void Engine::Impl::cancel_timer(const std::string& name) {
                timers.end());
 }
 
+// Thesis 5.3.1: on a look away "the agent speaks until the end of the planned utterance" and then asks.
+// The look away is heard then, not when it happened, so that a visitor who looked back meanwhile is
+// not asked whether she is interested, and the conversation does not change state under the utterance.
+void Engine::Impl::hear_deferred_away(TimePoint at, std::vector<Output>& outs) {
+  auto areas = std::move(away_deferred);
+  away_deferred.clear();
+  for (const std::string& area : areas) {
+    const bool still = area == "left" ? left_present && left_away : right_present && right_away;
+    if (!still || away_heard.count(area)) continue;  // looked back, or spoke to her: she is with her
+    InputEvent again;
+    again.kind = EventKind::Attention;
+    again.area = area;
+    again.value = "away";
+    again.time = at;
+    run(again, outs);
+  }
+}
+
 void Engine::Impl::run(const InputEvent& e, std::vector<Output>& outs) {
   now = e.time;
   if (!absorb(e)) return;
+  if (e.kind == EventKind::Finished && !away_deferred.empty()) {
+    hear_deferred_away(e.time, outs);
+    if (!queue.empty()) return;  // she asks now: what the end itself leads to (the next stop) waits
+  }
   std::optional<Choice> choice;
   confidence.reset();
   if (e.kind == EventKind::Speech) choice = understand(heard_words(e.text));
   else choice = choose_event(e);
   if (!choice) return;
+  // A look away while she speaks waits for the end of what she says, unless its template interrupts.
+  if (e.kind == EventKind::Attention && e.value == "away" && !queue.empty() &&
+      (!choice->chosen->priority || *choice->chosen->priority == BmlPriority::Normal)) {
+    away_deferred.insert(e.area);
+    return;
+  }
   // The answer to a look away is for everyone looking away; a visitor who speaks is with her anyway.
   if (e.kind == EventKind::Attention && e.value == "away") {
     if (left_away) away_heard.insert("left");

@@ -60,6 +60,7 @@ struct Engine::Impl : EngineMemory {
   void bind_timers(const std::string& bml_id, const std::vector<std::string>& cut_off);
   void cancel_timer(const std::string& name);
   void run(const InputEvent& e, std::vector<Output>& outs);
+  void hear_deferred_away(TimePoint at, std::vector<Output>& outs);
   void reraise_attention(const InputEvent& cause, const std::string& state_before, std::vector<Output>& outs);
   void hold_timers(bool hold, TimePoint at);
   void fire_timers(TimePoint until, std::vector<Output>& outs);

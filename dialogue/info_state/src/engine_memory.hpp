@@ -76,6 +76,7 @@ struct EngineMemory {
   std::uint64_t timer_order = 0;
   std::optional<TimePoint> held_since;  // timers held while a visitor speaks
   std::set<std::string> away_heard;     // areas whose look away some state answered already
+  std::set<std::string> away_deferred;  // looked away while she spoke: heard when she finishes, if still away
   int bml_count = 0;
   TimePoint now{};
 };

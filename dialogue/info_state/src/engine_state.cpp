@@ -65,6 +65,7 @@ nlohmann::json save_memory(const EngineMemory& m, const Script& script) {
   j["timer_order"] = m.timer_order;
   j["held_since_ns"] = m.held_since ? nlohmann::json(to_ns(*m.held_since)) : nlohmann::json();
   j["away_heard"] = m.away_heard;
+  j["away_deferred"] = m.away_deferred;
   j["bml_count"] = m.bml_count;
   j["now_ns"] = to_ns(m.now);
   std::ostringstream random;
@@ -107,6 +108,8 @@ EngineMemory restore_memory(const nlohmann::json& j, const Script& script, const
     m.timer_order = j.at("timer_order").get<std::uint64_t>();
     if (!j.at("held_since_ns").is_null()) m.held_since = from_ns(j.at("held_since_ns").get<std::int64_t>());
     m.away_heard = j.at("away_heard").get<std::set<std::string>>();
+    // Saved before looks away waited for her to finish: none waiting.
+    m.away_deferred = j.value("away_deferred", std::set<std::string>{});
     m.bml_count = j.at("bml_count").get<int>();
     m.now = from_ns(j.at("now_ns").get<std::int64_t>());
     std::istringstream random(j.at("random").get<std::string>());
