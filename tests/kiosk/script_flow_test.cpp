@@ -176,5 +176,41 @@ TEST(ScriptFlow, AQuestionCutOffByAClarificationIsAskedAgain) {
   EXPECT_EQ(asked->text.rfind("As I was asking: ", 0), 0u) << all(lines);
 }
 
+// Thesis 5.3.1: on a look away she finishes the planned utterance, then asks. A visitor who looked
+// back before the stop ended is not asked whether she is interested: the tour goes on (tour_two_visitors,
+// where "not interested" came 11 s after a 2 s glance at the other visitor, over her question).
+TEST(ScriptFlow, ALookAwayEndedBeforeTheStopEndsIsNotAskedAbout) {
+  const auto lines = chat("glance", R"({"t": 1, "event": "arrive", "area": "left"}
+{"t": 9, "event": "finished"}
+{"t": 10, "event": "speech", "area": "left", "text": "yes"}
+{"t": 13, "event": "finished"}
+{"t": 15, "event": "attention", "area": "left", "value": "away"}
+{"t": 17, "event": "attention", "area": "left", "value": "toward"}
+{"t": 30, "event": "finished"}
+)");
+  bool next_stop = false;
+  for (const Line& l : lines) {
+    EXPECT_EQ(l.text.find("not interested"), std::string::npos) << all(lines);
+    next_stop |= l.t == 30 && l.text.find("Stradun") != std::string::npos;
+  }
+  EXPECT_TRUE(next_stop) << all(lines);
+}
+
+// Still away when the stop ends: asked then, after the stop, not while it is told.
+TEST(ScriptFlow, ALookAwayThatLastsIsAskedAboutWhenTheStopEnds) {
+  const auto lines = chat("away", R"({"t": 1, "event": "arrive", "area": "left"}
+{"t": 9, "event": "finished"}
+{"t": 10, "event": "speech", "area": "left", "text": "yes"}
+{"t": 13, "event": "finished"}
+{"t": 15, "event": "attention", "area": "left", "value": "away"}
+{"t": 30, "event": "finished"}
+)");
+  const Line* asked = nullptr;
+  for (const Line& l : lines)
+    if (l.text.find("not interested") != std::string::npos) asked = &l;
+  ASSERT_TRUE(asked) << all(lines);
+  EXPECT_EQ(asked->t, 30) << all(lines);
+}
+
 }  // namespace
 }  // namespace dubravka
