@@ -206,6 +206,28 @@ TEST(Interruptions, ASentenceMostlySaidIsNotSaidAgain) {
   }
 }
 
+// A stop that waited behind a visitor's question and was replaced before its first sample is said
+// as new afterwards, not as "As I was saying" (tour_two_visitors at 118.6 s said it of a stop never begun).
+TEST(Interruptions, ALineCutOffBeforeItBeganIsSaidAsNew) {
+  const std::string script = aiml(R"(
+    <category><d:event on="arrive"/><template d:if="UserNumber == 1">The walls are almost two kilometres long. They are high.</template><template d:priority="interrupt">Welcome!</template></category>
+    <category><d:event on="finished"/><template d:if="Interrupted == true and InterruptedUnsaid == true"><d:resume/></template><template d:if="Interrupted == true">As I was saying: <d:resume/></template></category>)");
+  for (bool begun : {false, true}) {
+    Harness h(script);
+    auto story = h.send(EventKind::Arrive, "left");
+    ASSERT_EQ(story.size(), 1u);
+    h.engine().progress("another", 0, TimePoint{});  // the realizer reports when lines begin
+    if (begun) h.engine().progress(story[0].utterance.bml_id, 0, TimePoint{});
+    h.advance(0.2);
+    auto welcome = h.send(EventKind::Arrive, "right");
+    ASSERT_EQ(welcome.size(), 1u);
+    EXPECT_EQ(h.engine().variable("InterruptedUnsaid"), begun ? "false" : "true");
+    auto after = h.send(EventKind::Finished, "", "", welcome[0].utterance.bml_id);
+    ASSERT_EQ(after.size(), 1u);
+    EXPECT_EQ(after[0].utterance.text, std::string(begun ? "As I was saying: " : "") + "The walls are almost two kilometres long. They are high.");
+  }
+}
+
 // d:resumable="false": "could you repeat?" cut off by a newcomer's welcome is not asked again as
 // "As I was saying: Sorry, ..." (speech_collision said "As I was saying: Never mind, ..." three times);
 // the story that request had itself cut off still is.

@@ -19,17 +19,20 @@ struct Builtin {
 // GlobalState: the current dialogue state. EventArea: area of the event being handled. FreePlace:
 // an empty user area when exactly one is taken (else none). Interrupted: an utterance waits for d:resume.
 // InterruptedQuestion: and it ends with a question, so it is asked again ("As I was asking"), not narrated.
+// InterruptedUnsaid: and none of it was said yet (cut off before its first sample), so it is said as new.
 constexpr Builtin kBuiltins[] = {
     {"SpeechInput", VarType::String, ""},   {"Speaker", VarType::String, "none"},
     {"UserNumber", VarType::Int, "0"},      {"UserStatus", VarType::String, "none"},
     {"UserAttention", VarType::String, "high"}, {"Addressee", VarType::String, "both"},
     {"GlobalState", VarType::String, ""},   {"EventArea", VarType::String, "none"},
     {"FreePlace", VarType::String, "none"}, {"Interrupted", VarType::Bool, "false"},
-    {"InterruptedQuestion", VarType::Bool, "false"},
+    {"InterruptedQuestion", VarType::Bool, "false"}, {"InterruptedUnsaid", VarType::Bool, "false"},
     {"topic", VarType::String, ""},
 };
 
 }  // namespace
+
+bool is_later_builtin_variable(const std::string& name) { return name == "InterruptedUnsaid"; }
 
 bool is_builtin_variable(const std::string& name) {
   for (auto& b : kBuiltins) {

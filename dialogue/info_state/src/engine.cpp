@@ -247,6 +247,9 @@ void Engine::Impl::run(const InputEvent& e, std::vector<Output>& outs) {
       // A question cut off is asked again, not told on as a story ("As I was saying: ... would you like?").
       const auto kept = squeeze_spaces(interrupted->text);
       vars["InterruptedQuestion"] = !kept.empty() && kept.back() == '?' ? "true" : "false";
+      // Never begun (it waited behind a visitor's question): nothing to go back to, "As I was saying" would lie.
+      // Without the realizer's reports of when lines begin nothing tells it was not begun.
+      vars["InterruptedUnsaid"] = progress_seen && !interrupted->reached_at ? "true" : "false";
     }
     for (const Spoken& s : queue) cut_off.push_back(s.bml_id);
     queue.clear();
@@ -362,6 +365,7 @@ void Engine::progress(const std::string& bml_id, std::size_t word_index) {
 }
 
 void Engine::progress(const std::string& bml_id, std::size_t word_index, TimePoint at) {
+  impl_->progress_seen = true;
   for (Spoken& s : impl_->queue)
     if (s.bml_id == bml_id && (word_index > s.reached || !s.reached_at)) {
       s.reached = std::max(s.reached, word_index);

@@ -101,6 +101,7 @@ struct Engine::Impl : EngineMemory {
   bool priority_open = false;
   std::optional<BmlPriority> srai_priority;
   std::set<std::string> assigned;     // variables the running template set
+  bool progress_seen = false;  // the realizer reports when lines begin (not so in an events file)
   bool reraising = false;               // running an attention event again for a new state
   std::vector<std::string> warnings;
   Retriever retriever;

@@ -3,6 +3,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "builtin_variables.hpp"
 #include "engine_memory.hpp"
 #include "script_model.hpp"
 
@@ -85,8 +86,11 @@ EngineMemory restore_memory(const nlohmann::json& j, const Script& script, const
     m.state = j.at("state").get<std::string>();
     if (m.state != script.initial_state && !script.find_state(m.state)) fail("state '" + m.state + "' is not in the script");
     m.vars = j.at("variables").get<std::map<std::string, std::string>>();
-    for (const auto& [name, value] : fresh.vars)
-      if (!m.vars.count(name)) fail("variable '" + name + "' is missing");
+    for (const auto& [name, value] : fresh.vars) {
+      if (m.vars.count(name)) continue;
+      if (is_later_builtin_variable(name)) m.vars[name] = value;
+      else fail("variable '" + name + "' is missing");
+    }
     m.that = j.at("that").get<std::vector<std::string>>();
     const auto& users = j.at("users");
     m.left_present = users.at("left").at("present").get<bool>();

@@ -88,7 +88,7 @@ std::string Engine::Impl::eval(const Node& n, Frame& f) {
       // What was cut off belonged to the state left behind: it is not resumed in the new one.
       if (n.text != state) {
         interrupted.reset();
-        vars["Interrupted"] = vars["InterruptedQuestion"] = "false";
+        vars["Interrupted"] = vars["InterruptedQuestion"] = vars["InterruptedUnsaid"] = "false";
       }
       set_state(n.text);
       return "";
@@ -106,7 +106,7 @@ std::string Engine::Impl::eval(const Node& n, Frame& f) {
       auto text = interrupted->text;
       resumed_text = text;  // so "As I was saying" does not pile up if this is interrupted too
       interrupted.reset();
-      vars["Interrupted"] = vars["InterruptedQuestion"] = "false";
+      vars["Interrupted"] = vars["InterruptedQuestion"] = vars["InterruptedUnsaid"] = "false";
       return " " + text + " ";
     }
   }
