@@ -3,6 +3,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "builtin_variables.hpp"
 #include "engine_memory.hpp"
 #include "script_model.hpp"
 
@@ -65,6 +66,7 @@ nlohmann::json save_memory(const EngineMemory& m, const Script& script) {
   j["timer_order"] = m.timer_order;
   j["held_since_ns"] = m.held_since ? nlohmann::json(to_ns(*m.held_since)) : nlohmann::json();
   j["away_heard"] = m.away_heard;
+  j["away_deferred"] = m.away_deferred;
   j["bml_count"] = m.bml_count;
   j["now_ns"] = to_ns(m.now);
   std::ostringstream random;
@@ -84,8 +86,11 @@ EngineMemory restore_memory(const nlohmann::json& j, const Script& script, const
     m.state = j.at("state").get<std::string>();
     if (m.state != script.initial_state && !script.find_state(m.state)) fail("state '" + m.state + "' is not in the script");
     m.vars = j.at("variables").get<std::map<std::string, std::string>>();
-    for (const auto& [name, value] : fresh.vars)
-      if (!m.vars.count(name)) fail("variable '" + name + "' is missing");
+    for (const auto& [name, value] : fresh.vars) {
+      if (m.vars.count(name)) continue;
+      if (is_later_builtin_variable(name)) m.vars[name] = value;
+      else fail("variable '" + name + "' is missing");
+    }
     m.that = j.at("that").get<std::vector<std::string>>();
     const auto& users = j.at("users");
     m.left_present = users.at("left").at("present").get<bool>();
@@ -107,6 +112,8 @@ EngineMemory restore_memory(const nlohmann::json& j, const Script& script, const
     m.timer_order = j.at("timer_order").get<std::uint64_t>();
     if (!j.at("held_since_ns").is_null()) m.held_since = from_ns(j.at("held_since_ns").get<std::int64_t>());
     m.away_heard = j.at("away_heard").get<std::set<std::string>>();
+    // Saved before looks away waited for her to finish: none waiting.
+    m.away_deferred = j.value("away_deferred", std::set<std::string>{});
     m.bml_count = j.at("bml_count").get<int>();
     m.now = from_ns(j.at("now_ns").get<std::int64_t>());
     std::istringstream random(j.at("random").get<std::string>());
