@@ -6,6 +6,7 @@
 #include <sndfile.h>
 
 #include "dubravka/core/session.hpp"
+#include "dubravka/core/sound_file.hpp"
 
 namespace dubravka {
 namespace {
@@ -110,8 +111,7 @@ void verify_microphone(MicrophoneSpec& mic, std::vector<Diagnostic>& errors) {
     errors.push_back({mic.file, 0, 0, std::string("microphone '") + mic.id + "': not a readable sound file: " + sf_strerror(nullptr)});
     return;
   }
-  char log[4096] = {};
-  sf_command(sf, SFC_GET_LOG_INFO, log, sizeof log);
+  const bool cut_off = sound_file_cut_off(sf);
   sf_close(sf);
   if (info.samplerate != kSessionSampleRate)
     errors.push_back({mic.file, 0, 0, "microphone '" + mic.id + "': sample rate is " + std::to_string(info.samplerate) +
@@ -120,15 +120,20 @@ void verify_microphone(MicrophoneSpec& mic, std::vector<Diagnostic>& errors) {
     errors.push_back({mic.file, 0, 0, "microphone '" + mic.id + "': has " + std::to_string(info.channels) +
                                          " channels; each microphone file must be mono"});
   if (info.frames <= 0) errors.push_back({mic.file, 0, 0, "microphone '" + mic.id + "': holds no samples"});
-  // libsndfile reads what is there of a cut-off file and says so in its log.
-  const std::string text(log);
-  if (text.find("should be") != std::string::npos || text.find("truncated") != std::string::npos ||
-      text.find("larger than") != std::string::npos)
+  if (cut_off)
     errors.push_back({mic.file, 0, 0, "microphone '" + mic.id + "': truncated (the header promises more data than the file holds)"});
   mic.sample_count = info.frames;
 }
 
 }  // namespace
+
+bool sound_file_cut_off(SNDFILE* sf) {
+  char log[4096] = {};
+  sf_command(sf, SFC_GET_LOG_INFO, log, sizeof log);
+  const std::string text(log);
+  return text.find("should be") != std::string::npos || text.find("truncated") != std::string::npos ||
+         text.find("larger than") != std::string::npos;
+}
 
 void verify_session_media(Session& session, const SessionLoadOptions& options) {
   std::vector<Diagnostic> errors;

@@ -10,6 +10,7 @@
 #include <opencv2/core.hpp>
 #include <sndfile.h>
 
+#include "dubravka/core/sound_file.hpp"
 #include "dubravka/realizer/speech/audio.hpp"
 #include "dubravka/realizer/speech/tts.hpp"
 #include "session_builder_parts.hpp"
@@ -76,6 +77,15 @@ std::vector<double> level(std::vector<double> v, double gain_db) {
 std::vector<double> speak(const scenario::Line& l, const std::filesystem::path& scenario_file) {
   realizer::speech::AudioBuffer buf;
   if (!l.recording.empty()) {
+    // A cut-off recording would be read as far as it goes and the line silently shortened.
+    SF_INFO info{};
+    if (SNDFILE* sf = sf_open(l.recording.c_str(), SFM_READ, &info)) {
+      const bool cut_off = sound_file_cut_off(sf);
+      sf_close(sf);
+      if (cut_off)
+        throw InputError(Diagnostic{scenario_file, l.line, 0,
+                                    "cannot use " + l.recording.string() + ": truncated (the header promises more data than the file holds)"});
+    }
     std::string error;
     auto read = realizer::speech::read_wav(l.recording, &error);
     if (!read) throw InputError(Diagnostic{scenario_file, l.line, 0, "cannot read " + l.recording.string() + ": " + error});

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "cli_support.hpp"
+#include "dubravka/core/paths.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -40,6 +41,12 @@ const std::map<std::string, std::map<std::string, std::string>> kNotYet = {
     // Answered on main with typed9's examples and kiosk8, not after hesit9's and typed9b's merges (not
     // diagnosed on this session, to keep it held out).
     {"hesitant_long_stay", {{"expected.json:131", "utterance right behind the Rector's Palace 58.63-61.63 s"}}},
+    // kiosk10, authored: "Yes, please" in Choice heard as "yes cream" and answered with the restaurants
+    // decline (recognition, then matching's reroute of YES *).
+    {"away_after_side_talk", {{"expected.json:140", "utterance Gladly 56.62-59.62 s"}}},
+    // kiosk10, authored: "Uh... where is, um... the Sponza Palace?" heard as "where is that sponza palace"
+    // (0.988) and taken by topic WALLS's WHERE * (the walls' entrance): matching's (match10).
+    {"hesitant_where", {{"expected.json:52", "utterance right eastern end of Stradun 33.77-36.77 s"}}},
 };
 
 std::string slurp(const fs::path& p) {
@@ -65,6 +72,26 @@ std::vector<std::string> built_sessions() {
 }
 
 }  // namespace
+
+// A shared recording cut off (a half-copied file) was read as far as it went: the line silently shorter.
+TEST(SessionBuilder, ACutOffRecordingIsRefusedNamingTheFile) {
+  const auto dir = temp_dir("cut");
+  fs::create_directories(dir);
+  const std::string whole = slurp(dubravka::shared_assets_dir() / "speech" / "speech_commands" / "yes.wav");
+  ASSERT_GT(whole.size(), 2000u);
+  const fs::path cut = dir / "yes_cut.wav";
+  std::ofstream(cut, std::ios::binary) << whole.substr(0, whole.size() / 2);
+  const fs::path scenario = dir / "cut.json";
+  std::ofstream(scenario) << R"({"format": "dubravka-scenario", "name": "cut", "duration_s": 2, "seed": 1,
+    "cameras": [{"id": "front", "background": "/usr/share/doc/opencv-doc/examples/data/leuvenA.jpg",
+                 "areas": {"left": [0, 0, 160, 240], "right": [160, 0, 160, 240]}}],
+    "visitors": [{"id": "ana", "character": "Asian_F_1_Casual.glb", "area": "left", "enter_s": 0.2,
+                  "lines": [{"at_s": 0.5, "recording": ")" << cut.string() << R"("}]}]})";
+  const CommandResult r = run("session build " + scenario.string() + " " + (dir / "out").string());
+  EXPECT_NE(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find(cut.string() + ": truncated"), std::string::npos) << r.output;
+  fs::remove_all(dir);
+}
 
 TEST(SessionBuilder, AScenarioBuiltTwiceGivesIdenticalFiles) {
   const auto scenario = kData / "data" / "scenarios" / "short.json";

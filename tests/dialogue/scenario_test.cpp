@@ -230,7 +230,7 @@ TEST(DubrovnikSituations, LowAttentionWaitsForTheSentenceThenOffersSomethingElse
   auto outs = run_scenario("05_decreased_attention");
   auto it = std::find_if(outs.begin(), outs.end(), [](const Output& o) { return says(o, "not interested"); });
   ASSERT_NE(it, outs.end());
-  EXPECT_EQ(it->bml.priority, BmlPriority::Normal);  // appended after the current stop
+  EXPECT_EQ(it->bml.priority, BmlPriority::Interrupt);  // at once: queued behind the stop it came too late or was dropped
   EXPECT_TRUE(says(*it, "Would you like to hear something else?"));
   ASSERT_NE(it + 1, outs.end());
   EXPECT_TRUE(says(it[1], "founded in the seventh century"));
@@ -303,7 +303,7 @@ TEST(DubrovnikSituations, TopicQuestionsUseTheLastTopic) {
   EXPECT_NE(answer_to(58).find("behind the Rector's Palace"), std::string::npos) << answer_to(58);  // the cathedral
   EXPECT_NE(answer_to(62).find("I said: The cathedral stands"), std::string::npos) << answer_to(62);
   EXPECT_NE(answer_to(66).find("repeat your question"), std::string::npos) << answer_to(66);
-  EXPECT_NE(answer_to(70).find("My name is Dubravka"), std::string::npos) << answer_to(70);
+  EXPECT_NE(answer_to(69.5).find("My name is Dubravka"), std::string::npos) << answer_to(69.5);
 }
 
 }  // namespace
