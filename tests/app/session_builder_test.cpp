@@ -33,13 +33,15 @@ const fs::path kSessions = kData / "recorded_sessions";
 const std::map<std::string, std::map<std::string, std::string>> kNotYet = {
     // Held out (measured only, not diagnosed): side talk is no longer answered, but "not interested" is not
     // said in its window; the history question is met with typed9's examples and kiosk8, not after hesit9 and typed9b.
+    // kiosk10 (the offer interrupts; Choice offers again): both still not met.
     {"attention_history", {{"expected.json:88", "utterance not interested 44-60 s"}, {"expected.json:95", "utterance left seventh century 62.42-65.42 s"}}},
     // Held out: "Excuse me, is the old pharmacy still open?" is heard over her now, but misheard ("excuse
     // me evening old are you with the feel open"): she asks to repeat, so no 1317 and no prompt resumption.
+    // kiosk10 (a 4 s resume timer after "please repeat"): both still not met.
     {"interruption", {{"expected.json:49", "utterance right 1317 54.69-57.69 s"}, {"expected.json:62", "utterance right As I was saying 57.69-69.69 s"}}},
     // Held out: "Um... where is the... the cathedral?" (heard as "home where is the the cathedral" before).
     // Answered on main with typed9's examples and kiosk8, not after hesit9's and typed9b's merges (not
-    // diagnosed on this session, to keep it held out).
+    // diagnosed on this session, to keep it held out). kiosk10: hesitant_where shows the kind (matching's).
     {"hesitant_long_stay", {{"expected.json:131", "utterance right behind the Rector's Palace 58.63-61.63 s"}}},
     // kiosk10, authored: "Yes, please" in Choice heard as "yes cream" and answered with the restaurants
     // decline (recognition, then matching's reroute of YES *).
