@@ -69,8 +69,16 @@ void add_language_model(Recognizer::Impl& d, const std::string& search, const st
   // The words heard are the second (flat-lexicon) pass's, which weighs the language model by -fwdflatlw
   // (pocketsphinx scales the first pass's scores by fwdflatlw / lw): that is the weight that counts.
   cmd_ln_set_float_r(ps_get_config(d.ps), "-fwdflatlw", d.options.lm_flat_weight);
+  // The n-gram search takes its pruning (-maxhmmpf, -maxwpf) when it is created, not when it runs
+  // (Recognizer::Impl::run sets -maxhmmpf for the grammar searches only): without this it kept
+  // whatever the last pass searched had left, 3000 for a state's first grammar.
+  cmd_ln_set_int32_r(ps_get_config(d.ps), "-maxhmmpf", static_cast<int32>(d.options.lm_max_hmms));
+  const int32 max_wpf = cmd_ln_int32_r(ps_get_config(d.ps), "-maxwpf");
+  if (d.options.lm_max_wpf > 0) cmd_ln_set_int32_r(ps_get_config(d.ps), "-maxwpf", static_cast<int32>(d.options.lm_max_wpf));
   const int rc = ps_set_lm_file(d.ps, search.c_str(), tmpl);
   cmd_ln_set_float_r(ps_get_config(d.ps), "-lw", 6.5);  // the grammars' default
+  cmd_ln_set_int32_r(ps_get_config(d.ps), "-maxhmmpf", kSentenceMaxHmms);
+  cmd_ln_set_int32_r(ps_get_config(d.ps), "-maxwpf", max_wpf);
   std::filesystem::remove(tmpl);
   if (rc < 0) throw InputError(Diagnostic{source, 0, 0, "pocketsphinx refused the language model: " + take_errors()});
 }

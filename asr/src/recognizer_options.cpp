@@ -23,7 +23,7 @@ std::map<std::string, double*> known_options(RecognizerOptions& o) {
           {"lm_nbest_paths", &o.lm_nbest_paths},         {"lm_alternatives_always", &o.lm_alternatives_always},
           {"noise_floor", &o.noise_floor},               {"noise_floor_db", &o.noise_floor_db},
           {"sentence_pairs", &o.sentence_pairs},         {"lm_plain_log_prob", &o.lm_plain_log_prob},
-          {"lm_hesitation_prob", &o.lm_hesitation_prob}};
+          {"lm_hesitation_prob", &o.lm_hesitation_prob}, {"lm_max_wpf", &o.lm_max_wpf}};
 }
 
 }  // namespace

@@ -5,6 +5,10 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+#include <vector>
 #include <mutex>
 #include <thread>
 
@@ -22,6 +26,8 @@ using namespace dubravka::asr::testing;
 
 namespace {
 
+RecognizerOptions recognizer_options;  // from --asr-option
+
 RecognitionGrammar tour() {
   RecognitionGrammar g;
   g.name = "Tour";
@@ -38,7 +44,7 @@ RecognitionGrammar tour_state() { return kiosk::state_recognition(DUBRAVKA_SOURC
 
 void decode_both(benchmark::State& state, const std::vector<std::string>& left_texts, const std::vector<std::string>& right_texts,
                  const RecognitionGrammar& grammar = tour()) {
-  Recognizer left, right;
+  Recognizer left(recognizer_options), right(recognizer_options);
   left.set_grammar(grammar);
   right.set_grammar(grammar);
   std::vector<Samples> l, r;
@@ -143,6 +149,7 @@ void latency_from_the_end_of_speech(benchmark::State& state, const RecognitionGr
       if (m.type == "input.speech.recognized" || m.type == "input.speech.unrecognized") results.push_back(m.created);
     }, inline_delivery);
     AsrOptions options;
+    options.recognizer = recognizer_options;
     options.endpoint.end_silence = 0.5;
     options.decode_ahead = state.range(0) != 0;  // /1: decoded during the end silence (the kiosk's default)
     AsrPipeline asr(bus, clock, options);
@@ -182,4 +189,24 @@ BENCHMARK(BM_LatencyFromTheEndOfSpeechDialogueState)->Arg(0)->Arg(1)->Unit(bench
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  std::vector<char*> rest;
+  for (int i = 0; i < argc; ++i) {
+    if (std::string(argv[i]) == "--asr-option" && i + 1 < argc) {
+      try {
+        set_recognizer_option(recognizer_options, argv[++i]);
+      } catch (const std::invalid_argument& e) {
+        std::fprintf(stderr, "%s\n", e.what());
+        return 2;
+      }
+      continue;
+    }
+    rest.push_back(argv[i]);
+  }
+  int n = static_cast<int>(rest.size());
+  benchmark::Initialize(&n, rest.data());
+  if (benchmark::ReportUnrecognizedArguments(n, rest.data())) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

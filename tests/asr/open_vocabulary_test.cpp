@@ -265,3 +265,27 @@ TEST(OpenVocabulary, APlainEnglishReadingWithoutAnAnchorIsHeardWhenNothingElseIs
   EXPECT_EQ(heard(strict, audio), "") << "without the general model's judgement it has no anchor";
   EXPECT_EQ(heard(plain, audio), said);
 }
+
+// pocketsphinx's n-gram search takes its HMM cap (-maxhmmpf) when it is made, not when it runs, and
+// the recognizer set it only before each grammar search: a state's language model kept what the last
+// pass had left, 3000 for a recognizer's first grammar and `lm_max_hmms` (1000) once a language model
+// had been searched. So the same question in the same state was heard differently after another
+// state's speech (and the option did nothing for the first state). Now the cap is set with the model.
+TEST(OpenVocabulary, TheLanguageModelsSearchDoesNotDependOnWhatWasSearchedBeforeIt) {
+  const auto tour = kiosk::state_recognition(kScript, "Tour");
+  // An utterance whose reading the cap changes (bench_asr's DecodeBothChannelsDialogueState).
+  const Samples audio = add_noise(pad(trim(speak("is there a good restaurant near here", {"en-us+f3", 170, 60})), 0.25, 0.15), 30, 1);
+  auto lm_attempt = [](const Decoded& d) {
+    for (auto& a : d.attempts)
+      if (a.pass == "lm") return a.text + " " + std::to_string(a.whole_llr);
+    return std::string("(no language-model pass)");
+  };
+  Recognizer fresh;
+  fresh.set_grammar(tour);
+  const std::string first = lm_attempt(fresh.decode(audio));
+  Recognizer after;
+  after.set_grammar(kiosk::state_recognition(kScript, "FirstTime"));
+  after.decode(question("no i have been here before"));
+  after.set_grammar(tour);
+  EXPECT_EQ(lm_attempt(after.decode(audio)), first);
+}

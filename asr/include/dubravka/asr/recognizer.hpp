@@ -67,6 +67,7 @@ struct RecognizerOptions {
   // thumps have none, nearly every spoken question some (16 of 384 author-half items had none).
   double lm_min_hiss_fraction = 0.01;
   double lm_max_hmms = 1000;            // -maxhmmpf while the language model is searched
+  double lm_max_wpf = -1;               // -maxwpf of its search: word exits kept a frame (-1: all)
   // The language model's lattice read back (N-best): up to `lm_alternatives` other word sequences that
   // hold an anchor (of its first `lm_nbest` distinct ones, `lm_nbest_paths` paths looked at) are
   // aligned on the audio and put to the same tests. When the best path fails, the first that passes
