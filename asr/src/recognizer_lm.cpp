@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include <sphinxbase/fsg_model.h>
 #include <sphinxbase/jsgf.h>
@@ -75,7 +76,15 @@ void add_language_model(Recognizer::Impl& d, const std::string& search, const st
   cmd_ln_set_int32_r(ps_get_config(d.ps), "-maxhmmpf", static_cast<int32>(d.options.lm_max_hmms));
   const int32 max_wpf = cmd_ln_int32_r(ps_get_config(d.ps), "-maxwpf");
   if (d.options.lm_max_wpf > 0) cmd_ln_set_int32_r(ps_get_config(d.ps), "-maxwpf", static_cast<int32>(d.options.lm_max_wpf));
+  // Its own beams, when set (0 keeps the configuration's): -wbeam is the grammar searches' too.
+  const std::pair<const char*, double> beams[] = {{"-wbeam", d.options.lm_wbeam}, {"-lpbeam", d.options.lm_lpbeam}, {"-lponlybeam", d.options.lm_lponlybeam}};
+  double kept[3];
+  for (int i = 0; i < 3; ++i) {
+    kept[i] = cmd_ln_float64_r(ps_get_config(d.ps), beams[i].first);
+    if (beams[i].second > 0) cmd_ln_set_float_r(ps_get_config(d.ps), beams[i].first, beams[i].second);
+  }
   const int rc = ps_set_lm_file(d.ps, search.c_str(), tmpl);
+  for (int i = 0; i < 3; ++i) cmd_ln_set_float_r(ps_get_config(d.ps), beams[i].first, kept[i]);
   cmd_ln_set_float_r(ps_get_config(d.ps), "-lw", 6.5);  // the grammars' default
   cmd_ln_set_int32_r(ps_get_config(d.ps), "-maxhmmpf", kSentenceMaxHmms);
   cmd_ln_set_int32_r(ps_get_config(d.ps), "-maxwpf", max_wpf);

@@ -23,7 +23,9 @@ std::map<std::string, double*> known_options(RecognizerOptions& o) {
           {"lm_nbest_paths", &o.lm_nbest_paths},         {"lm_alternatives_always", &o.lm_alternatives_always},
           {"noise_floor", &o.noise_floor},               {"noise_floor_db", &o.noise_floor_db},
           {"sentence_pairs", &o.sentence_pairs},         {"lm_plain_log_prob", &o.lm_plain_log_prob},
-          {"lm_hesitation_prob", &o.lm_hesitation_prob}, {"lm_max_wpf", &o.lm_max_wpf}};
+          {"lm_hesitation_prob", &o.lm_hesitation_prob}, {"lm_max_wpf", &o.lm_max_wpf},
+          {"lm_wbeam", &o.lm_wbeam},                     {"lm_lpbeam", &o.lm_lpbeam},
+          {"lm_lponlybeam", &o.lm_lponlybeam}};
 }
 
 }  // namespace
