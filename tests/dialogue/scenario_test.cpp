@@ -230,7 +230,8 @@ TEST(DubrovnikSituations, LowAttentionWaitsForTheSentenceThenOffersSomethingElse
   auto outs = run_scenario("05_decreased_attention");
   auto it = std::find_if(outs.begin(), outs.end(), [](const Output& o) { return says(o, "not interested"); });
   ASSERT_NE(it, outs.end());
-  EXPECT_EQ(it->bml.priority, BmlPriority::Interrupt);  // at once: queued behind the stop it came too late or was dropped
+  EXPECT_EQ(it->bml.priority, BmlPriority::Normal);  // heard when the stop ends (they were still away), then said
+  EXPECT_EQ(it->time, TimePoint{} + std::chrono::seconds(45));
   EXPECT_TRUE(says(*it, "Would you like to hear something else?"));
   ASSERT_NE(it + 1, outs.end());
   EXPECT_TRUE(says(it[1], "founded in the seventh century"));
