@@ -46,9 +46,6 @@ const std::map<std::string, std::map<std::string, std::string>> kNotYet = {
     // kiosk10, authored: "Yes, please" in Choice heard as "yes cream" and answered with the restaurants
     // decline (recognition, then matching's reroute of YES *).
     {"away_after_side_talk", {{"expected.json:140", "utterance Gladly 56.62-59.62 s"}}},
-    // kiosk10, authored: "Uh... where is, um... the Sponza Palace?" heard as "where is that sponza palace"
-    // (0.988) and taken by topic WALLS's WHERE * (the walls' entrance): matching's (match10).
-    {"hesitant_where", {{"expected.json:52", "utterance right eastern end of Stradun 33.77-36.77 s"}}},
 };
 
 std::string slurp(const fs::path& p) {

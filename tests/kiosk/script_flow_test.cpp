@@ -212,5 +212,25 @@ TEST(ScriptFlow, ALookAwayThatLastsIsAskedAboutWhenTheStopEnds) {
   EXPECT_EQ(asked->t, 30) << all(lines);
 }
 
+// A topic's "where is it?" (WHERE * while the walls are the topic) does not take a question that names
+// another sight: hesitant_where's "where is that sponza palace" got the walls' entrance.
+TEST(ScriptFlow, ATopicsWhereGivesWayToASightNamedInTheQuestion) {
+  const auto lines = chat("where", R"({"t": 1, "event": "arrive", "area": "left"}
+{"t": 9, "event": "finished"}
+{"t": 10, "event": "speech", "area": "left", "text": "yes"}
+{"t": 13, "event": "finished"}
+{"t": 15, "event": "speech", "area": "left", "text": "where is that sponza palace"}
+{"t": 20, "event": "finished"}
+{"t": 22, "event": "speech", "area": "left", "text": "where is it"}
+)");
+  bool sponza = false, still = false;
+  for (const Line& l : lines) {
+    sponza |= l.t == 15 && l.text.find("Sponza Palace is on") != std::string::npos;
+    still |= l.t == 22 && l.text.find("Sponza Palace is on") != std::string::npos;  // the topic is Sponza now
+  }
+  EXPECT_TRUE(sponza) << all(lines);
+  EXPECT_TRUE(still) << all(lines);
+}
+
 }  // namespace
 }  // namespace dubravka
