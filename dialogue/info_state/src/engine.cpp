@@ -166,24 +166,6 @@ void Engine::Impl::cancel_timer(const std::string& name) {
                timers.end());
 }
 
-// Thesis 5.3.1: on a look away "the agent speaks until the end of the planned utterance" and then asks.
-// The look away is heard then, not when it happened, so that a visitor who looked back meanwhile is
-// not asked whether she is interested, and the conversation does not change state under the utterance.
-void Engine::Impl::hear_deferred_away(TimePoint at, std::vector<Output>& outs) {
-  auto areas = std::move(away_deferred);
-  away_deferred.clear();
-  for (const std::string& area : areas) {
-    const bool still = area == "left" ? left_present && left_away : right_present && right_away;
-    if (!still || away_heard.count(area)) continue;  // looked back, or spoke to her: she is with her
-    InputEvent again;
-    again.kind = EventKind::Attention;
-    again.area = area;
-    again.value = "away";
-    again.time = at;
-    run(again, outs);
-  }
-}
-
 void Engine::Impl::run(const InputEvent& e, std::vector<Output>& outs) {
   now = e.time;
   if (!absorb(e)) return;
@@ -281,26 +263,6 @@ void Engine::Impl::run(const InputEvent& e, std::vector<Output>& outs) {
   if (text.empty()) bind_timers("", cut_off);
   outs.push_back(std::move(out));
   reraise_attention(e, state_before, outs);
-}
-
-// A visitor who looked away while no state had an answer for it is still away when the conversation
-// reaches a new state: that state hears it as if it happened now (its "not interested" question),
-// once per look away.
-void Engine::Impl::reraise_attention(const InputEvent& cause, const std::string& state_before, std::vector<Output>& outs) {
-  if (state == state_before || reraising) return;
-  for (const char* area : {"left", "right"}) {
-    const bool here = area == std::string_view("left") ? left_present && left_away : right_present && right_away;
-    if (!here || away_heard.count(area)) continue;
-    InputEvent again;
-    again.kind = EventKind::Attention;
-    again.area = area;
-    again.value = "away";
-    again.time = cause.time;
-    reraising = true;
-    run(again, outs);
-    reraising = false;
-    return;
-  }
 }
 
 // While a visitor speaks the timers stand still: a silence is not counted while someone talks.
