@@ -284,7 +284,7 @@ TEST(Interruptions, CheckRefusesAResumableMarkThatIsNotTrueOrFalse) {
 
 TEST(Attention, AVisitorAwayWhenANewStateBeginsIsHeardThere) {
   // He looked away while she greeted him (no question about it there); when the tour begins he is
-  // still away, and the tour's "not interested" question comes then, once.
+  // still away, and the tour's "not interested" question comes when its first line ends, once.
   Harness h(aiml(R"(
     <d:state name="Greeting" initial="true">
       <category><d:event on="arrive"/><template><d:timer name="answer" after="20s"/>Hello!</template></category>
@@ -297,10 +297,14 @@ TEST(Attention, AVisitorAwayWhenANewStateBeginsIsHeardThere) {
   h.send(EventKind::Arrive, "left");
   EXPECT_TRUE(h.send(EventKind::Attention, "left", "", "away").empty());
   auto outs = h.wait(20);
-  ASSERT_EQ(outs.size(), 2u);
+  ASSERT_EQ(outs.size(), 1u);
   EXPECT_EQ(outs[0].utterance.text, "Let us go.");
-  EXPECT_EQ(outs[1].utterance.text, "Seems you are not interested.");
+  EXPECT_EQ(h.engine().state(), "Tour");  // heard when "Let us go." ends (thesis 5.3.1)
+  auto asked = h.send(EventKind::Finished, "", "", outs[0].utterance.bml_id);
+  ASSERT_EQ(asked.size(), 1u);
+  EXPECT_EQ(asked[0].utterance.text, "Seems you are not interested.");
   EXPECT_EQ(h.engine().state(), "Choice");
+  EXPECT_TRUE(h.send(EventKind::Finished, "", "", asked[0].utterance.bml_id).empty());  // once
   // A visitor who speaks is with her: his look away is not asked about when a state begins.
   Harness spoke(aiml(R"(
     <d:state name="Greeting" initial="true">
