@@ -43,7 +43,10 @@ ctest --preset ci
 # open-vocabulary search cannot keep up, which says nothing about the code; it runs in the optimized pass),
 # and RenderedPose.YawErrorAndAttention... (40 s under ASan; the product code it runs is run under the
 # sanitizers by shorter tests: the visitor renderer by RenderVisitor.* and TwoCameras.*, the face analyzer by
-# FaceDetection.* and HeadPose.*, the pose evaluation by GroundTruth.EvaluatesLabelledImages). The
+# FaceDetection.* and HeadPose.*, the pose evaluation by GroundTruth.EvaluatesLabelledImages), and
+# RobustMatching.ATourAnswerNearADeclineAsksAgain (two leave-one-out corpus runs: 8 s optimized, over 120 s
+# under ASan; the decline margin it checks runs there in RobustMatching.OutOfScopeQuestionsSharing... and
+# TheTourAnswersTheCorpusSubset, on the same script). The
 # split-process tests (MqttSplit, MqttRender) are not run there, so their programs are not built there.
 echo "== AddressSanitizer + UndefinedBehaviorSanitizer"
 cmake --preset sanitize "${unity_flags[@]}" >/dev/null
