@@ -27,39 +27,25 @@ bool parse_understanding_child(const pugi::xml_node& child, ParserContext& ctx, 
   return true;
 }
 
+// A <d:match> attribute that holds a number from 0 to 1: stored in `out`, or an error naming it.
+static void read_fraction(const pugi::xml_node& el, const char* name, ParserContext& ctx, double& out) {
+  std::string v = el.attribute(name).value();
+  double x = -1;
+  auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
+  if (ec != std::errc() || end != v.data() + v.size() || x < 0 || x > 1)
+    ctx.error(el, std::string("<d:match ") + name + "> needs a number from 0 to 1, not '" + v + "'");
+  else
+    out = x;
+}
+
 bool parse_understanding_top(const pugi::xml_node& el, ParserContext& ctx, Script& s) {
   auto q = ctx.name_of(el);
   if (q.space != Space::Extension) return false;
   if (q.local == "match") {
-    std::string v = el.attribute("threshold").value();
-    double t = -1;
-    auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), t);
-    if (ec != std::errc() || end != v.data() + v.size() || t < 0 || t > 1) {
-      ctx.error(el, "<d:match threshold> needs a number from 0 to 1, not '" + v + "'");
-    } else {
-      s.match_threshold = t;
-    }
+    read_fraction(el, "threshold", ctx, s.match_threshold);
     // classifier="0.5": the learned classifier's share of the confidence (0, the default: BM25 alone).
-    if (auto a = el.attribute("classifier")) {
-      std::string c = a.value();
-      double w = -1;
-      auto [cend, cec] = std::from_chars(c.data(), c.data() + c.size(), w);
-      if (cec != std::errc() || cend != c.data() + c.size() || w < 0 || w > 1) {
-        ctx.error(el, "<d:match classifier> needs a number from 0 to 1, not '" + c + "'");
-      } else {
-        s.classifier_weight = w;
-      }
-    }
-    if (auto a = el.attribute("decline-margin")) {
-      std::string m = a.value();
-      double v = -1;
-      auto [mend, mec] = std::from_chars(m.data(), m.data() + m.size(), v);
-      if (mec != std::errc() || mend != m.data() + m.size() || v < 0 || v > 1) {
-        ctx.error(el, "<d:match decline-margin> needs a number from 0 to 1, not '" + m + "'");
-      } else {
-        s.decline_margin = v;
-      }
-    }
+    if (el.attribute("classifier")) read_fraction(el, "classifier", ctx, s.classifier_weight);
+    if (el.attribute("decline-margin")) read_fraction(el, "decline-margin", ctx, s.decline_margin);
     if (auto a = el.attribute("known-share")) {
       std::string k = a.value();
       if (k == "on") s.known_share = Script::KnownShare::On;
