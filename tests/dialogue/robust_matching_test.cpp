@@ -269,6 +269,19 @@ TEST(RobustMatching, ATourAnswerNearADeclineAsksAgain) {
   EXPECT_GE(in.share(in.appropriate), 97.5);
 }
 
+// match11: a tour answer to a question less than half of whose weight the script knows loses
+// confidence (<d:match known-floor>): "a museum of modern art open late" got the sights' opening hours
+// (0.46), the one question of typed9b's out-of-scope set still answered as a topic. A question in the
+// script's own words is answered as before.
+TEST(RobustMatching, AQuestionMostlyOfWordsNoAnswerKnowsIsNoTopic) {
+  auto load = load_script(DUBRAVKA_SCRIPTS_DIR "/dubrovnik.aiml");
+  ASSERT_TRUE(load.usable());
+  auto out = ask(load.script, {"is there a museum of modern art open late", "decline", "author", 0});
+  EXPECT_NE(out.verdict, Verdict::Wrong) << out.reply;
+  auto in = ask(load.script, {"are the museums open in the evening", "hours", "author", 0});
+  EXPECT_EQ(in.verdict, Verdict::Appropriate) << in.reply;
+}
+
 // The held-out half only measures: none of its questions may stand in the script as an example (80
 // did, word for word, so the typed "held out" figure partly measured memory).
 TEST(RobustMatching, NoHeldOutQuestionIsAnExampleOfTheScript) {

@@ -386,6 +386,9 @@ std::vector<Guess> Retriever::rank(const std::vector<std::string>& input, const 
     double lead = c.score > 0 ? std::max(0.0, (c.score - other) / c.score) : 0.0;
     double bm25 = coverage * (0.5 + 0.5 * lead);
     double conf = mix > 0 ? (1 - mix) * bm25 + mix * p_answer[answer(c.d)] * known_share : bm25;
+    // Mostly words that no answer knows, and one or two tour words: a question about something else
+    // (out of scope is never answered as a topic); a decline keeps its confidence.
+    if (known_share < s_.known_floor && s_.categories[c.d].id != kDeclineId) conf *= known_share / s_.known_floor;
     out.push_back(Guess{c.d, conf, c.score});
   }
   // With the classifier, the most confident first (ties: the higher BM25 score, then file order).

@@ -124,6 +124,10 @@ struct Script {
   // <d:match decline-margin>: a tour answer whose lead over the best decline is under this is not
   // given (the catch-all asks again): "a pharmacy open tonight" is as much a decline as a topic.
   double decline_margin = 0;
+  // <d:match known-floor>: a tour answer (not a decline) to a question of which less than this share
+  // of the weight is known to some category loses confidence in proportion ("a museum of modern art
+  // open late" is not about the opening hours of the sights).
+  double known_floor = 0;
 
   const StateDecl* find_state(const std::string& name) const;
 };

@@ -46,6 +46,7 @@ bool parse_understanding_top(const pugi::xml_node& el, ParserContext& ctx, Scrip
     // classifier="0.5": the learned classifier's share of the confidence (0, the default: BM25 alone).
     if (el.attribute("classifier")) read_fraction(el, "classifier", ctx, s.classifier_weight);
     if (el.attribute("decline-margin")) read_fraction(el, "decline-margin", ctx, s.decline_margin);
+    if (el.attribute("known-floor")) read_fraction(el, "known-floor", ctx, s.known_floor);
     if (auto a = el.attribute("known-share")) {
       std::string k = a.value();
       if (k == "on") s.known_share = Script::KnownShare::On;
