@@ -43,9 +43,6 @@ const std::map<std::string, std::map<std::string, std::string>> kNotYet = {
     // Answered on main with typed9's examples and kiosk8, not after hesit9's and typed9b's merges (not
     // diagnosed on this session, to keep it held out). kiosk10: hesitant_where shows the kind (matching's).
     {"hesitant_long_stay", {{"expected.json:131", "utterance right behind the Rector's Palace 58.63-61.63 s"}}},
-    // kiosk10, authored: "Yes, please" in Choice heard as "yes cream" and answered with the restaurants
-    // decline (recognition, then matching's reroute of YES *).
-    {"away_after_side_talk", {{"expected.json:140", "utterance Gladly 56.62-59.62 s"}}},
 };
 
 std::string slurp(const fs::path& p) {
