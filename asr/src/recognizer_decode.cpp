@@ -77,7 +77,9 @@ Decoded Recognizer::decode(std::span<const std::int16_t> samples) {
   if (std::getenv("DUBRAVKA_ASR_DEBUG"))
     std::fprintf(stderr, "likeness: spectral change %.2f dB, formant change %.2f dB, voiced %.3f, hiss %.3f (%d loud frames)%s\n", out.spectral_change_db,
                  out.formant_change_db, out.voiced_fraction, out.hiss_fraction, likeness.loud_frames, gate ? "" : " (not applied)");
-  if (gate && (out.spectral_change_db < d.options.min_spectral_change_db || out.formant_change_db < d.options.min_formant_change_db || out.voiced_fraction < d.options.min_voiced_fraction ||
+  const double min_change = out.hiss_fraction >= d.options.speech_hiss_fraction ? d.options.min_spectral_change_hiss_db
+                                                                              : d.options.min_spectral_change_db;
+  if (gate && (out.spectral_change_db < min_change || out.formant_change_db < d.options.min_formant_change_db || out.voiced_fraction < d.options.min_voiced_fraction ||
                out.hiss_fraction < d.options.min_hiss_fraction)) {
     out.non_speech = true;
     out.cpu_seconds = thread_cpu_seconds() - cpu0;

@@ -25,7 +25,8 @@ std::map<std::string, double*> known_options(RecognizerOptions& o) {
           {"sentence_pairs", &o.sentence_pairs},         {"lm_plain_log_prob", &o.lm_plain_log_prob},
           {"lm_hesitation_prob", &o.lm_hesitation_prob}, {"lm_max_wpf", &o.lm_max_wpf},
           {"lm_wbeam", &o.lm_wbeam},                     {"lm_lpbeam", &o.lm_lpbeam},
-          {"lm_lponlybeam", &o.lm_lponlybeam}};
+          {"lm_lponlybeam", &o.lm_lponlybeam},           {"min_change", &o.min_spectral_change_db},
+          {"min_change_hiss", &o.min_spectral_change_hiss_db}, {"speech_hiss", &o.speech_hiss_fraction}};
 }
 
 }  // namespace

@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
     else if (a == "--verbose") verbose = true;
     else if (a == "--no-lm") no_lm = true;  // the grammar alone (bounded word loop), for comparison
     else if (a == "--min-hiss") ro.min_hiss_fraction = std::stod(next());
-    else if (a == "--no-nonspeech-test") ro.min_spectral_change_db = ro.min_voiced_fraction = 0;
+    else if (a == "--no-nonspeech-test") ro.min_spectral_change_db = ro.min_spectral_change_hiss_db = ro.min_voiced_fraction = 0;
     else if (a == "--lm") {  // weight bigram unigram common-words wip
       std::istringstream in(next());
       in >> ro.lm_weight >> ro.lm_script_bigram >> ro.lm_script_unigram >> ro.common_words >> ro.lm_wip;

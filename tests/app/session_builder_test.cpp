@@ -43,6 +43,13 @@ const std::map<std::string, std::map<std::string, std::string>> kNotYet = {
     // Answered on main with typed9's examples and kiosk8, not after hesit9's and typed9b's merges (not
     // diagnosed on this session, to keep it held out). kiosk10: hesitant_where shows the kind (matching's).
     {"hesitant_long_stay", {{"expected.json:131", "utterance right behind the Rector's Palace 58.63-61.63 s"}}},
+    // lead11, authored, voices never used before: recognition. "Yes, it is." (en-029+f4) heard as "i am
+    // leaving"; "Excuse me, when was the Minceta tower built?" as "... the means that tell ambulance" (in
+    // FirstTime, still); the hesitant ticket question heard (no longer dropped as a tone) but misheard.
+    {"midstop_questions", {{"expected.json:52", "utterance left treat 16.74-19.74 s"}, {"expected.json:59", "utterance left 1464 32.92-35.92 s"},
+                           {"expected.json:66", "utterance As I was saying 32.92-52.92 s"}, {"expected.json:72", "utterance left thirty-five 66.5-69.5 s"}}},
+    // lead11, authored (en-us+m2): "No, I was here last year." fitted as "who was the rector" and rejected.
+    {"history_after_offer", {{"expected.json:59", "utterance right Welcome back 17.5-20.5 s"}}},
 };
 
 std::string slurp(const fs::path& p) {

@@ -248,6 +248,23 @@ TEST(NonSpeech, ALowVoicesShortAnswerIsSpeech) {
   EXPECT_TRUE(results[0].recognized);
 }
 
+// Slow or accented speech changes its spectral shape less than espeak-ng's usual voices (1.27-1.8 dB
+// between frames 20 ms apart, under the 1.8 dB asked of a sound): midstop_questions' Caribbean voice
+// asking hesitantly "Um... how much is, er, a ticket for the walls?" at 130 words/min (1.77 dB) was
+// ignored as a tone; so were 16 of 120 espeak-ng utterances of five voices at 120-165 words/min. Its fricatives (hiss, which tones and held notes have none of) now let a lower
+// change pass; the generated tones and music are still rejected (asr_open_eval --nonspeech).
+TEST(NonSpeech, SlowOrAccentedSpeechWithFricativesIsSpeech) {
+  Listener listener;
+  listener.set_grammar(kiosk::state_recognition(kScript, "Tour"));
+  for (auto [start, length] : {std::pair{61.5, 6.0}}) {
+    const auto results = listener.listen(session_cut("midstop_questions", "mic_left.wav", start, length));
+    ASSERT_EQ(results.size(), 1u) << start;
+    EXPECT_FALSE(results[0].non_speech) << start << " s: spectral change " << results[0].spectral_change_db << " dB, hiss "
+                                        << results[0].hiss_fraction;
+    EXPECT_LT(results[0].spectral_change_db, 1.8) << start << " s: no longer a case of slow change";
+  }
+}
+
 // A question in plain words holds no uncommon script word (no anchor), and its reading used to be
 // thrown away though the script understands it. Heard now when nothing else is and the general en-us
 // model finds it ordinary English. The question's own example is left out of the grammar: a visitor's

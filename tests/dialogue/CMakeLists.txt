@@ -5,6 +5,8 @@ dubravka_test(dialogue_tests
     matching_test.cpp
     template_test.cpp
     states_timers_test.cpp
+    interruptions_test.cpp
+    yes_with_a_wish_test.cpp
     bad_script_test.cpp
     bml_output_test.cpp
     grammar_test.cpp

@@ -219,12 +219,23 @@ void Engine::Impl::run(const InputEvent& e, std::vector<Output>& outs) {
     // Keep what was cut off for d:resume, unless an older interruption still waits or the
     // template moved to another state (then it no longer belongs to the conversation).
     // An answer cut off by the next question is not resumed: that question is answered instead.
-    const bool superseded = queue.front().reply && (e.kind == EventKind::Speech || e.kind == EventKind::Unrecognized);
-    std::string rest = queue.front().rest(e.time);
+    const bool spoken = e.kind == EventKind::Speech || e.kind == EventKind::Unrecognized;
+    const bool superseded = queue.front().reply && spoken;
+    std::string rest = superseded || !queue.front().resumable ? std::string() : queue.front().rest(e.time);
+    // The lines queued behind it never began: what she meant to say next is said after the resumed part,
+    // not lost while their templates' effects (a new state, a question's timers) stay.
+    std::string waiting;
+    const Spoken* first_waiting = nullptr;
+    for (auto s = queue.begin() + 1; s != queue.end(); ++s) {
+      if (!s->resumable || (s->reply && spoken)) continue;
+      if (!first_waiting) first_waiting = &*s;
+      waiting += (waiting.empty() ? "" : " ") + s->text;
+    }
+    if (interrupted && state == state_before && !waiting.empty()) interrupted->text += " " + waiting;
     // A line marked d:resumable="false" is dropped; an older interruption it cut off still waits.
-    if (!interrupted && state == state_before && !superseded && queue.front().resumable && !rest.empty()) {
-      interrupted = queue.front();
-      interrupted->text = std::move(rest);
+    if (!interrupted && state == state_before && (!rest.empty() || first_waiting)) {
+      interrupted = rest.empty() ? *first_waiting : queue.front();
+      interrupted->text = rest.empty() ? waiting : waiting.empty() ? rest : rest + " " + waiting;
       vars["Interrupted"] = "true";
       // A question cut off is asked again, not told on as a story ("As I was saying: ... would you like?").
       const auto kept = squeeze_spaces(interrupted->text);

@@ -201,11 +201,12 @@ Retriever::Routing Retriever::reroute(std::size_t matched, const std::vector<std
         return s_.categories[g.category].id == kDeclineId && g.confidence > guess->confidence - s_.decline_margin;
       });
   if (near_decline) {
+    if (m.fallback_keeps) return r;  // "yes" and a doubtful wish: still a yes
     r.category = catch_all(state, that, topic);
     if (r.category == matched) r.category.reset();
   } else if (guess && guess->confidence >= s_.match_threshold) {
     r.category = guess->category;
-  } else if (m.fallback && guess && guess->category != destination_[matched] &&
+  } else if (m.fallback && !m.fallback_keeps && guess && guess->category != destination_[matched] &&
              (m.id.empty() || s_.categories[guess->category].id != m.id)) {
     r.category = catch_all(state, that, topic);
   }

@@ -96,6 +96,7 @@ struct Category {
   };
   std::vector<Example> examples;
   bool fallback = false;
+  bool fallback_keeps = false;  // d:fallback="keep": answers itself when retrieval is not confident
 };
 
 struct StateDecl {

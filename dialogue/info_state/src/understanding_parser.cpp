@@ -12,7 +12,12 @@ void read_understanding_attributes(const pugi::xml_node& category, ParserContext
     c.id = squeeze_spaces(a.value());
     if (c.id.empty() || c.id.find(' ') != std::string::npos) ctx.error(category, "d:id needs one word, e.g. d:id=\"walls.length\"");
   }
-  if (auto a = ctx.ext_attribute(category, "fallback")) c.fallback = a.as_bool();
+  if (auto a = ctx.ext_attribute(category, "fallback")) {
+    const std::string v = a.value();
+    if (v != "true" && v != "false" && v != "keep") ctx.error(category, "d:fallback='" + v + "' must be true, false or keep");
+    c.fallback = v == "true" || v == "keep";
+    c.fallback_keeps = v == "keep";
+  }
 }
 
 bool parse_understanding_child(const pugi::xml_node& child, ParserContext& ctx, Category& c) {

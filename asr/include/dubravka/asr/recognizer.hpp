@@ -105,6 +105,12 @@ struct RecognizerOptions {
   // Non-speech: an utterance whose spectral shape changes less than this (dB between loud frames
   // 20 ms apart) is a tone, a held note or a buzz, and is not decoded; 0 turns the test off.
   double min_spectral_change_db = 1.8;
+  // ... unless it has hiss (fricatives: at least this SpeechLikeness::hiss_fraction, which tones and held
+  // notes have none of): then this lower change is enough. Slow or accented speech ("Yes, it is." at
+  // 120 words/min, espeak's Caribbean and West Midlands voices) changes by 1.27-1.8 dB, so 13-15 % of
+  // such utterances were dropped as non-speech (bench/README.md, lead11).
+  double min_spectral_change_hiss_db = 1.2;
+  double speech_hiss_fraction = 0.03;
   double min_formant_change_db = 0.0;   // over wide bands 50 ms apart: a buzz with fixed formants
   double min_voiced_fraction = 0.15;
   double min_hiss_fraction = 0.0;       // SpeechLikeness::hiss_fraction: a buzz of harmonics has none
