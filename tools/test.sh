@@ -46,7 +46,8 @@ ctest --preset ci
 # FaceDetection.* and HeadPose.*, the pose evaluation by GroundTruth.EvaluatesLabelledImages), and
 # RobustMatching.ATourAnswerNearADeclineAsksAgain (two leave-one-out corpus runs: 8 s optimized, over 120 s
 # under ASan; the decline margin it checks runs there in RobustMatching.OutOfScopeQuestionsSharing... and
-# TheTourAnswersTheCorpusSubset, on the same script). The
+# TheTourAnswersTheCorpusSubset, on the same script), and TheTourAnswersTheCorpusSubset itself (34 s under ASan;
+# retrieval and the classifier run there in OutOfScopeQuestionsSharing... and YesWithAWish.*). The
 # split-process tests (MqttSplit, MqttRender) are not run there, so their programs are not built there.
 echo "== AddressSanitizer + UndefinedBehaviorSanitizer"
 cmake --preset sanitize "${unity_flags[@]}" >/dev/null
