@@ -143,7 +143,7 @@ TEST(RecognizerOptions, AreSetByNameAndBadItemsAreRefused) {
   EXPECT_DOUBLE_EQ(o.lm_plain_log_prob, 0.0);
   set_recognizer_option(o, "lm_hesitation_prob=0");  // "um" in the language model, on by default
   EXPECT_DOUBLE_EQ(o.lm_hesitation_prob, 0.0);
-  set_recognizer_option(o, "lm_max_wpf=20");  // the language model's word exits a frame, all (-1) by default
-  EXPECT_DOUBLE_EQ(o.lm_max_wpf, 20.0);
+  set_recognizer_option(o, "lm_max_wpf=-1");  // the language model's word exits a frame, 20 by default
+  EXPECT_DOUBLE_EQ(o.lm_max_wpf, -1.0);
   EXPECT_EQ(recognizer_option_names().size(), 33u);
 }

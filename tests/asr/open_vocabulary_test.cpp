@@ -289,3 +289,20 @@ TEST(OpenVocabulary, TheLanguageModelsSearchDoesNotDependOnWhatWasSearchedBefore
   after.set_grammar(tour);
   EXPECT_EQ(lm_attempt(after.decode(audio)), first);
 }
+
+// The language model is searched with narrower beams than pocketsphinx's and at most 20 word exits a
+// frame (asr11: about 10 % of a channel's CPU, the spoken evaluation's author half unchanged), and
+// still hears a question that needs the open vocabulary.
+TEST(OpenVocabulary, TheLanguageModelIsSearchedWithNarrowBeamsAndStillHears) {
+  const RecognizerOptions narrow;
+  EXPECT_GT(narrow.lm_wbeam, 7e-29);  // pocketsphinx's -wbeam, -lpbeam, -lponlybeam
+  EXPECT_GT(narrow.lm_lpbeam, 1e-40);
+  EXPECT_GT(narrow.lm_lponlybeam, 7e-29);
+  EXPECT_GT(narrow.lm_max_wpf, 0.0);  // -1: every word exit
+  Recognizer r(narrow);
+  r.set_grammar(kiosk::state_recognition(kScript, "Tour"));
+  std::string text;
+  for (auto& a : r.decode(question("how can i get up on the walls")).attempts)
+    if (a.pass == "lm") text = a.text;
+  EXPECT_EQ(text, "how can i get up on the walls");
+}

@@ -67,13 +67,13 @@ struct RecognizerOptions {
   // thumps have none, nearly every spoken question some (16 of 384 author-half items had none).
   double lm_min_hiss_fraction = 0.01;
   double lm_max_hmms = 1000;            // -maxhmmpf while the language model is searched
-  double lm_max_wpf = -1;               // -maxwpf of its search: word exits kept a frame (-1: all)
-  // Its -wbeam, -lpbeam, -lponlybeam (0: pocketsphinx's 7e-29, 1e-40, 7e-29). 1e-20 / 1e-30 / 1e-20 cut
-  // its CPU by about 60 % with the bench's 8 readings unchanged; not measured on the spoken corpus yet
-  // (bench/README.md, asr10), so off.
-  double lm_wbeam = 0;
-  double lm_lpbeam = 0;
-  double lm_lponlybeam = 0;
+  double lm_max_wpf = 20;               // -maxwpf of its search: word exits kept a frame (-1: all)
+  // Its -wbeam, -lpbeam, -lponlybeam (0: pocketsphinx's 7e-29, 1e-40, 7e-29). Author half, en-us:
+  // 1e-20 / 1e-30 / 1e-20 lost 4 of 168 answers (83.9 -> 81.5 %), 1e-24 / 1e-35 / 1e-24 none, and
+  // -maxwpf 20 changed nothing; together about 10 % of a channel's CPU (bench/README.md, asr11).
+  double lm_wbeam = 1e-24;
+  double lm_lpbeam = 1e-35;
+  double lm_lponlybeam = 1e-24;
   // The language model's lattice read back (N-best): up to `lm_alternatives` other word sequences that
   // hold an anchor (of its first `lm_nbest` distinct ones, `lm_nbest_paths` paths looked at) are
   // aligned on the audio and put to the same tests. When the best path fails, the first that passes
