@@ -166,6 +166,13 @@ TEST(OpenVocabulary, TheLanguageModelsOtherReadingsGoOnAsAlternatives) {
   RecognizerOptions on, off;
   on.lm_alternatives = 3;  // off by default (asr/README.md)
   off.lm_alternatives = 0;
+  // The lattice the alternatives come from, as wide as pocketsphinx makes it (the default beams since
+  // asr11 prune "how old is this town" out of it).
+  for (auto* o : {&on, &off}) {
+    o->lm_wbeam = o->lm_lponlybeam = 7e-29;
+    o->lm_lpbeam = 1e-40;
+    o->lm_max_wpf = -1;
+  }
   Listener with({}, on), without({}, off);
   with.set_grammar(kiosk::state_recognition(kScript, "Tour"));
   without.set_grammar(kiosk::state_recognition(kScript, "Tour"));
