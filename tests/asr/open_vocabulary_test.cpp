@@ -166,6 +166,13 @@ TEST(OpenVocabulary, TheLanguageModelsOtherReadingsGoOnAsAlternatives) {
   RecognizerOptions on, off;
   on.lm_alternatives = 3;  // off by default (asr/README.md)
   off.lm_alternatives = 0;
+  // The lattice the alternatives come from, as wide as pocketsphinx makes it (the default beams since
+  // asr11 prune "how old is this town" out of it).
+  for (auto* o : {&on, &off}) {
+    o->lm_wbeam = o->lm_lponlybeam = 7e-29;
+    o->lm_lpbeam = 1e-40;
+    o->lm_max_wpf = -1;
+  }
   Listener with({}, on), without({}, off);
   with.set_grammar(kiosk::state_recognition(kScript, "Tour"));
   without.set_grammar(kiosk::state_recognition(kScript, "Tour"));
@@ -305,4 +312,21 @@ TEST(OpenVocabulary, TheLanguageModelsSearchDoesNotDependOnWhatWasSearchedBefore
   after.decode(question("no i have been here before"));
   after.set_grammar(tour);
   EXPECT_EQ(lm_attempt(after.decode(audio)), first);
+}
+
+// The language model is searched with narrower beams than pocketsphinx's and at most 20 word exits a
+// frame (asr11: about 10 % of a channel's CPU, the spoken evaluation's author half unchanged), and
+// still hears a question that needs the open vocabulary.
+TEST(OpenVocabulary, TheLanguageModelIsSearchedWithNarrowBeamsAndStillHears) {
+  const RecognizerOptions narrow;
+  EXPECT_GT(narrow.lm_wbeam, 7e-29);  // pocketsphinx's -wbeam, -lpbeam, -lponlybeam
+  EXPECT_GT(narrow.lm_lpbeam, 1e-40);
+  EXPECT_GT(narrow.lm_lponlybeam, 7e-29);
+  EXPECT_GT(narrow.lm_max_wpf, 0.0);  // -1: every word exit
+  Recognizer r(narrow);
+  r.set_grammar(kiosk::state_recognition(kScript, "Tour"));
+  std::string text;
+  for (auto& a : r.decode(question("how can i get up on the walls")).attempts)
+    if (a.pass == "lm") text = a.text;
+  EXPECT_EQ(text, "how can i get up on the walls");
 }
