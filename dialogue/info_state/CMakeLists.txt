@@ -10,6 +10,7 @@ dubravka_module(dubravka_info_state
     src/bus_adapter_state.cpp
     src/condition.cpp
     src/engine.cpp
+    src/engine_feedback.cpp
     src/engine_attention.cpp
     src/engine_choice.cpp
     src/engine_state.cpp

@@ -6,6 +6,7 @@ dubravka_test(dialogue_tests
     template_test.cpp
     states_timers_test.cpp
     interruptions_test.cpp
+    dropped_lines_test.cpp
     yes_with_a_wish_test.cpp
     bad_script_test.cpp
     bml_output_test.cpp

@@ -98,7 +98,8 @@ TEST(DubrovnikSituations, SecondVisitorIsWelcomedThenTheStopIsToldAgain) {
   EXPECT_EQ(outs[3].utterance.addressee, "right");
   EXPECT_EQ(outs[3].bml.priority, BmlPriority::Interrupt);
   EXPECT_TRUE(says(outs[3], "the city walls"));
-  EXPECT_TRUE(says(outs[4], "As I was saying: We are standing at the Pile Gate"));
+  // Cut 7 s in: its first sentence (4.9 s at her pace) was said, the rest is told again.
+  EXPECT_TRUE(says(outs[4], "As I was saying: Around us run the city walls"));
   EXPECT_EQ(outs[4].utterance.addressee, "both");
   EXPECT_TRUE(says(outs[5], "Stradun"));  // then the tour goes on
 }
@@ -110,7 +111,7 @@ TEST(DubrovnikSituations, TwoStageRecovery) {
   ASSERT_GE(texts.size(), 8u);
   EXPECT_TRUE(says(outs[3], "Could you repeat your question"));
   EXPECT_TRUE(says(outs[4], "between one and a half and two hours"));
-  EXPECT_TRUE(says(outs[5], "As I was saying: We are standing"));
+  EXPECT_TRUE(says(outs[5], "As I was saying: Most of what you see"));  // from the sentence cut off
   EXPECT_TRUE(says(outs[6], "Could you repeat your question"));
   EXPECT_TRUE(says(outs[7], "I'm sorry. I don't know a response to your question."));
   for (int i : {3, 4, 6, 7}) EXPECT_EQ(outs[i].utterance.addressee, "left");
@@ -130,7 +131,7 @@ TEST(DubrovnikSituations, CollisionGivesTheTurnToOneVisitorThenTheOther) {
   EXPECT_EQ(it[2].utterance.addressee, "right");
   EXPECT_TRUE(says(it[3], "thirty-five to forty euros"));
   EXPECT_EQ(it[3].utterance.addressee, "right");
-  EXPECT_TRUE(says(it[4], "As I was saying: We are standing"));
+  EXPECT_TRUE(says(it[4], "As I was saying: Most of what you see"));  // from the sentence cut off
 }
 
 // speech_collision: "one by one ... You can be the first one" ended, and at once (before the first
@@ -247,7 +248,7 @@ TEST(DubrovnikSituations, OneLeavesAndGetsAGoodbyeTwoSecondsLater) {
   EXPECT_EQ(it->utterance.addressee, "right");
   EXPECT_EQ(it->bml.priority, BmlPriority::Interrupt);
   ASSERT_NE(it + 1, outs.end());
-  EXPECT_TRUE(says(it[1], "As I was saying: Dubrovnik was founded"));
+  EXPECT_TRUE(says(it[1], "As I was saying: For centuries the city was called Ragusa"));
   EXPECT_EQ(it[1].utterance.addressee, "left");
 }
 

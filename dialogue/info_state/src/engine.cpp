@@ -89,12 +89,19 @@ bool Engine::Impl::absorb(const InputEvent& e) {
       if (e.value.empty()) {
         start_timers_after(queue.front().bml_id, e.time);
         queue.pop_front();
+        if (!queue.empty() && !queue.front().front_since) queue.front().front_since = e.time;
         return queue.empty();
       }
       auto it = std::find_if(queue.begin(), queue.end(), [&](const Spoken& s) { return s.bml_id == e.value; });
       if (it == queue.end()) return false;  // a block that was replaced: it did not really finish
+      if (it->dropped) {  // never said: kept to be said, its timers wait for the next line
+        keep_unsaid(*it);
+        queue.erase(it);
+        return queue.empty();
+      }
       for (auto done = queue.begin(); done != it + 1; ++done) start_timers_after(done->bml_id, e.time);
       queue.erase(queue.begin(), it + 1);
+      if (!queue.empty() && !queue.front().front_since) queue.front().front_since = e.time;
       // Only the end of the last queued block means the agent has stopped talking.
       return queue.empty();
     }
@@ -221,7 +228,7 @@ void Engine::Impl::run(const InputEvent& e, std::vector<Output>& outs) {
     // An answer cut off by the next question is not resumed: that question is answered instead.
     const bool spoken = e.kind == EventKind::Speech || e.kind == EventKind::Unrecognized;
     const bool superseded = queue.front().reply && spoken;
-    std::string rest = superseded || !queue.front().resumable ? std::string() : queue.front().rest(e.time);
+    std::string rest = superseded || !queue.front().resumable ? std::string() : queue.front().rest(e.time, progress_seen);
     // The lines queued behind it never began: what she meant to say next is said after the resumed part,
     // not lost while their templates' effects (a new state, a question's timers) stay.
     std::string waiting;
@@ -247,6 +254,10 @@ void Engine::Impl::run(const InputEvent& e, std::vector<Output>& outs) {
     for (const Spoken& s : queue) cut_off.push_back(s.bml_id);
     queue.clear();
   }
+  if (!text.empty()) {
+    cut_off.insert(cut_off.end(), orphaned.begin(), orphaned.end());
+    orphaned.clear();
+  }
 
   Output out;
   out.time = e.time;
@@ -262,7 +273,8 @@ void Engine::Impl::run(const InputEvent& e, std::vector<Output>& outs) {
   out.bml.xml = build_bml({out.utterance.bml_id, text, addressee, priority, t.author_bml});
   if (!text.empty()) {
     const bool reply = e.kind == EventKind::Speech || e.kind == EventKind::Unrecognized;
-    queue.push_back({out.utterance.bml_id, resumed_text.value_or(text), text, 0, std::nullopt, reply, t.resumable});
+    const auto front_since = queue.empty() ? std::optional<TimePoint>(e.time) : std::nullopt;
+    queue.push_back({out.utterance.bml_id, resumed_text.value_or(text), text, 0, std::nullopt, reply, t.resumable, front_since, false, std::nullopt});
     bind_timers(out.utterance.bml_id, cut_off);
     last_text = text;
     that = normalise_input(last_sentence(text));
@@ -330,24 +342,6 @@ std::vector<Output> Engine::poll() {
   std::vector<Output> outs;
   impl_->fire_timers(impl_->clock.now(), outs);
   return outs;
-}
-
-void Engine::progress(const std::string& bml_id, std::size_t word_index) {
-  for (Spoken& s : impl_->queue)
-    if (s.bml_id == bml_id) s.reached = std::max(s.reached, word_index);
-}
-
-void Engine::progress(const std::string& bml_id, std::size_t word_index, TimePoint at) {
-  impl_->progress_seen = true;
-  for (Spoken& s : impl_->queue)
-    if (s.bml_id == bml_id && (word_index > s.reached || !s.reached_at)) {
-      s.reached = std::max(s.reached, word_index);
-      // Only a sentence's start times it (a beat's mark inside a sentence is not where it began).
-      const auto words = split_words(s.full_text);
-      const bool starts = word_index == 0 || (word_index < words.size() && !words[word_index - 1].empty() &&
-                                              std::string_view(".?!").find(words[word_index - 1].back()) != std::string_view::npos);
-      if (starts) s.reached_at = at;
-    }
 }
 
 void Engine::hold_timers(bool hold) { impl_->hold_timers(hold, impl_->clock.now()); }

@@ -51,6 +51,7 @@ struct Engine::Impl : EngineMemory {
   void set_state(const std::string& name);
   void refresh_users();
   bool absorb(const InputEvent& e);
+  void keep_unsaid(const Spoken& s);
   std::optional<std::string> lookup(const std::string& name) const;
   void assign(const std::string& name, const std::string& value, Position where);
   void reset_after_speech();
@@ -101,6 +102,7 @@ struct Engine::Impl : EngineMemory {
   bool priority_open = false;
   std::optional<BmlPriority> srai_priority;
   std::set<std::string> assigned;     // variables the running template set
+  std::vector<std::string> orphaned;  // dropped lines whose timers wait for the next line's end
   bool progress_seen = false;  // the realizer reports when lines begin (not so in an events file)
   bool reraising = false;               // running an attention event again for a new state
   std::vector<std::string> warnings;

@@ -26,11 +26,20 @@ struct Spoken {
   std::optional<TimePoint> reached_at;  // when that sentence began (its first sample), when reported
   bool reply = false;       // an answer to a visitor: a newer question replaces it, it is not resumed
   bool resumable = true;    // false: its template says d:resumable="false", never resumed
+  // When it became the first in the queue (decided with nothing queued, or its predecessor's end): when
+  // it began, as far as the engine knows without the realizer's reports of sentence starts.
+  std::optional<TimePoint> front_since;
+  bool dropped = false;  // the realizer removed it before it began (transient: consumed at once)
+  // Paused by the realizer since (a visitor speaking over her): she stopped there, not at the answer.
+  std::optional<TimePoint> paused_at;
 
   // After an interruption at `cut`: the sentence that was cut off and all after it. A sentence cut off
   // once most of it was said (by the time its words take at her pace) counts as said: the rest starts
   // after it, and "" when that was the last one. A sentence not yet begun resumes the whole part.
-  std::string rest(TimePoint cut) const {
+  // `reports`: the realizer reports each sentence it begins, so the one cut off is the last reported;
+  // without them the sentences are counted off at her pace from when the line began (front_since).
+  std::string rest(TimePoint cut, bool reports = true) const {
+    if (paused_at && *paused_at < cut) cut = *paused_at;
     auto words = split_words(full_text);
     if (reached >= words.size()) return text;
     // The realizer reports every mark it passes, beats on single words too: back to the sentence's start.
@@ -39,11 +48,18 @@ struct Spoken {
     while (from > 0 && !ends_sentence(words[from - 1])) --from;
     // The resumable part is the end of full_text (a resumed utterance also says "As I was saying: ").
     const std::size_t resumable_from = words.size() - std::min(words.size(), split_words(text).size());
-    if (reached_at) {
-      std::size_t to = reached;
-      while (to < words.size() && !ends_sentence(words[to])) ++to;
-      const double said = to_seconds(cut - *reached_at), takes = kSecondsPerWord * static_cast<double>(to + 1 - from);
-      if (said >= 0.5 * takes) from = to + 1;
+    const auto began = reached_at ? reached_at : reports ? std::nullopt : front_since;
+    if (began) {
+      double said = to_seconds(cut - *began);
+      while (from < words.size()) {
+        std::size_t to = from;
+        while (to < words.size() && !ends_sentence(words[to])) ++to;
+        const double takes = kSecondsPerWord * static_cast<double>(to + 1 - from);
+        if (said >= 0.5 * takes) from = to + 1;
+        // A reported sentence start is where she is: the next sentence has not begun before its report.
+        if (reached_at || said < takes) break;
+        said -= takes;
+      }
     }
     if (from <= resumable_from) return text;
     std::string out;

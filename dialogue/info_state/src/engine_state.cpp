@@ -20,7 +20,9 @@ nlohmann::json spoken_json(const Spoken& s) {
           {"reached", s.reached},
           {"reached_at_ns", s.reached_at ? nlohmann::json(to_ns(*s.reached_at)) : nlohmann::json()},
           {"reply", s.reply},
-          {"resumable", s.resumable}};
+          {"resumable", s.resumable},
+          {"front_since_ns", s.front_since ? nlohmann::json(to_ns(*s.front_since)) : nlohmann::json()},
+          {"paused_at_ns", s.paused_at ? nlohmann::json(to_ns(*s.paused_at)) : nlohmann::json()}};
 }
 
 Spoken spoken_of(const nlohmann::json& j) {
@@ -32,6 +34,8 @@ Spoken spoken_of(const nlohmann::json& j) {
   if (!j.at("reached_at_ns").is_null()) s.reached_at = from_ns(j.at("reached_at_ns").get<std::int64_t>());
   s.reply = j.at("reply").get<bool>();
   s.resumable = j.value("resumable", true);  // a state saved before d:resumable: every line was
+  if (j.contains("front_since_ns") && !j.at("front_since_ns").is_null()) s.front_since = from_ns(j.at("front_since_ns").get<std::int64_t>());
+  if (j.contains("paused_at_ns") && !j.at("paused_at_ns").is_null()) s.paused_at = from_ns(j.at("paused_at_ns").get<std::int64_t>());
   return s;
 }
 

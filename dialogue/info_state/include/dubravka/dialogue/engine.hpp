@@ -72,6 +72,17 @@ class Engine {
   // cut off once most of it was said is then not said again.
   void progress(const std::string& bml_id, std::size_t word_index, TimePoint at);
 
+  // The realizer removed block `bml_id` before it began (its warningFeedback "removed before it started":
+  // a REPLACE the engine did not make, or a block it could not plan). Its line was never said: it is
+  // said later as new (d:resume, InterruptedUnsaid) and its timers wait for the next line; with nothing
+  // else queued she is silent, so the script hears `finished`. Returns what she says then.
+  std::vector<Output> dropped(const std::string& bml_id);
+
+  // The realizer paused block `bml_id` at `at` (its blockPaused: a visitor speaking over her), or let it
+  // go on (paused false, its blockResumed). A line replaced while paused was cut where it paused, not
+  // when the answer came; one that goes on has its sentences' times moved by the pause.
+  void paused(const std::string& bml_id, bool paused, TimePoint at);
+
   // While a visitor speaks, the script's timers stand still (true); they go on from where they were
   // when the speech ends (false). A timer started by a template that speaks runs from the end of that
   // utterance with EngineOptions::timers_after_speech.
