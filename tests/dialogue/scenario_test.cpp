@@ -21,9 +21,17 @@ std::shared_ptr<const Script> dubrovnik() {
   return load.script;
 }
 
+// As the kiosk runs it (kiosk/src/kiosk.cpp): a timer its template starts with a line runs from the end of
+// that line (the events files' `finished`), not from the decision.
+EngineOptions as_in_the_kiosk() {
+  EngineOptions o;
+  o.timers_after_speech = true;
+  return o;
+}
+
 std::vector<Output> run_scenario(const std::string& name) {
   VirtualClock clock;
-  Engine engine(dubrovnik(), clock);
+  Engine engine(dubrovnik(), clock, as_in_the_kiosk());
   std::ifstream in(kData + name + ".events.jsonl");
   EXPECT_TRUE(in) << "missing " << name;
   auto run = run_events(engine, clock, in, name, TimePoint{}, std::chrono::seconds(60));
@@ -88,6 +96,8 @@ TEST(DubrovnikSituations, WelcomeApproachesAsksAndStartsTheTourUnanswered) {
   EXPECT_TRUE(bml_has(outs[1], R"(<locomotion id="approach" target="near.user.left" manner="WALK"/>)")) << outs[1].bml.xml;
   EXPECT_TRUE(bml_has(outs[1], "WAVE"));
   EXPECT_EQ(outs[2].trigger, "timer answer");  // nobody answered within 20 s
+  // As in the kiosk: from the end of her question (22 s), not from when it was decided (10 s).
+  EXPECT_EQ(outs[2].time, TimePoint{} + std::chrono::seconds(42));
   EXPECT_TRUE(says(outs[3], "Pile Gate"));     // the first stop
 }
 
@@ -138,7 +148,7 @@ TEST(DubrovnikSituations, CollisionGivesTheTurnToOneVisitorThenTheOther) {
 // visitor had asked anything) she turned to the other: "And now you, please".
 TEST(DubrovnikSituations, AfterACollisionTheSecondVisitorIsAskedOnlyOnceTheFirstWasAnswered) {
   VirtualClock clock;
-  Engine engine(dubrovnik(), clock);
+  Engine engine(dubrovnik(), clock, as_in_the_kiosk());
   std::istringstream in(R"({"t":0,"event":"arrive","area":"left"}
 {"t":1,"event":"arrive","area":"right"}
 {"t":12,"event":"finished"}
@@ -167,6 +177,7 @@ TEST(DubrovnikSituations, AfterACollisionTheSecondVisitorIsAskedOnlyOnceTheFirst
 // saying: What was your question?" at 71 s): the line is d:resumable="false". The tour goes on instead.
 TEST(DubrovnikSituations, AnInvitationToAskThatTheVisitorTookIsNotResumed) {
   VirtualClock clock;
+  // Its events were timed for timers that run from the decision (before kiosk12): not re-timed yet.
   Engine engine(dubrovnik(), clock);
   std::istringstream in(R"({"t":0,"event":"arrive","area":"left"}
 {"t":5,"event":"arrive","area":"right"}
@@ -209,6 +220,7 @@ TEST(DubrovnikSituations, AnInvitationToAskThatTheVisitorTookIsNotResumed) {
 // left to resume and no line was ending to take the tour on).
 TEST(DubrovnikSituations, NoRepeatAfterAnInterruptedNeverMindTakesTheTourOn) {
   VirtualClock clock;
+  // Its events were timed for timers that run from the decision (before kiosk12): not re-timed yet.
   Engine engine(dubrovnik(), clock);
   std::istringstream in(R"({"t":0,"event":"arrive","area":"left"}
 {"t":12,"event":"finished"}
