@@ -7,6 +7,7 @@
 #include "dubravka/core/paths.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -48,8 +49,6 @@ const std::map<std::string, std::map<std::string, std::string>> kNotYet = {
     // FirstTime, still); the hesitant ticket question heard (no longer dropped as a tone) but misheard.
     {"midstop_questions", {{"expected.json:52", "utterance left treat 16.74-19.74 s"}, {"expected.json:59", "utterance left 1464 32.92-35.92 s"},
                            {"expected.json:66", "utterance As I was saying 32.92-52.92 s"}, {"expected.json:72", "utterance left thirty-five 66.5-69.5 s"}}},
-    // lead11, authored (en-us+m2): "No, I was here last year." fitted as "who was the rector" and rejected.
-    {"history_after_offer", {{"expected.json:59", "utterance right Welcome back 17.5-20.5 s"}}},
 };
 
 std::string slurp(const fs::path& p) {
@@ -191,7 +190,7 @@ TEST_P(BuiltSessionReplay, MeetsItsExpectations) {
   ASSERT_NE(at, std::string::npos) << r.output;
   std::istringstream lines(r.output.substr(at));
   std::string line;
-  int checked = 0;
+  int checked = 0, met = 0;
   const auto known = kNotYet.find(GetParam());
   while (std::getline(lines, line)) {
     if (line.rfind("expected.json:", 0) != 0) continue;
@@ -203,6 +202,7 @@ TEST_P(BuiltSessionReplay, MeetsItsExpectations) {
       for (const auto& [at, what] : known->second)
         if (line.find(": " + what + ": ") != std::string::npos) listed = true;
     if (line.find(": met") != std::string::npos) {
+      ++met;
       // A replay is deterministic: an entry that is met now must leave the list, or a later
       // regression on it would go unseen.
       if (listed) ADD_FAILURE() << GetParam() << ": " << line << " (listed in kNotYet: remove it)";
@@ -212,6 +212,9 @@ TEST_P(BuiltSessionReplay, MeetsItsExpectations) {
     ADD_FAILURE() << GetParam() << ": " << line;
   }
   EXPECT_GT(checked, 0) << r.output;
+  // The count only (a held-out session's lines are not to be read): the closing notes sum them per half.
+  const bool heldout = nlohmann::json::parse(slurp(dir / "session.json")).value("heldout", false);
+  std::printf("%s %s: %d of %d expectations met\n", heldout ? "held out" : "authored", GetParam().c_str(), met, checked);
 }
 
 INSTANTIATE_TEST_SUITE_P(RecordedSessions, BuiltSessionReplay, ::testing::ValuesIn(built_sessions()),

@@ -237,6 +237,9 @@ TEST(OpenVocabulary, AFixedSentenceFollowedByAnotherIsHeardWhereTheScriptTakesTh
     EXPECT_EQ(heard(pairs, audio), "no i have been here before") << session;
     EXPECT_NE(heard(no_pairs, audio), "no i have been here before") << session << ": heard so without the pairs";
   }
+  // history_after_offer's "No, I was here last year." (en-us+m2): fitted as "who was the rector" while
+  // the script took its tail only through NO *; I WAS HERE LAST YEAR is a fixed sentence now (kiosk12).
+  EXPECT_EQ(heard(pairs, session_cut("history_after_offer", "mic_right.wav", 15.0, 4.0)), "no i was here last year");
   // A short answer stays itself: in the closed grammar the pairs took passer_behind's "Yes, it is."
   // away ("yes" and its silence pruned for "yes" and a longer tail; nothing heard).
   EXPECT_EQ(heard(pairs, session_cut("passer_behind", "mic_left.wav", 28.0, 3.0)), "yes");
