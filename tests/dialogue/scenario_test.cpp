@@ -21,9 +21,17 @@ std::shared_ptr<const Script> dubrovnik() {
   return load.script;
 }
 
+// As the kiosk runs it (kiosk/src/kiosk.cpp): a timer its template starts with a line runs from the end of
+// that line (the events files' `finished`), not from the decision.
+EngineOptions as_in_the_kiosk() {
+  EngineOptions o;
+  o.timers_after_speech = true;
+  return o;
+}
+
 std::vector<Output> run_scenario(const std::string& name) {
   VirtualClock clock;
-  Engine engine(dubrovnik(), clock);
+  Engine engine(dubrovnik(), clock, as_in_the_kiosk());
   std::ifstream in(kData + name + ".events.jsonl");
   EXPECT_TRUE(in) << "missing " << name;
   auto run = run_events(engine, clock, in, name, TimePoint{}, std::chrono::seconds(60));
@@ -88,6 +96,8 @@ TEST(DubrovnikSituations, WelcomeApproachesAsksAndStartsTheTourUnanswered) {
   EXPECT_TRUE(bml_has(outs[1], R"(<locomotion id="approach" target="near.user.left" manner="WALK"/>)")) << outs[1].bml.xml;
   EXPECT_TRUE(bml_has(outs[1], "WAVE"));
   EXPECT_EQ(outs[2].trigger, "timer answer");  // nobody answered within 20 s
+  // As in the kiosk: from the end of her question (22 s), not from when it was decided (10 s).
+  EXPECT_EQ(outs[2].time, TimePoint{} + std::chrono::seconds(42));
   EXPECT_TRUE(says(outs[3], "Pile Gate"));     // the first stop
 }
 
@@ -98,7 +108,8 @@ TEST(DubrovnikSituations, SecondVisitorIsWelcomedThenTheStopIsToldAgain) {
   EXPECT_EQ(outs[3].utterance.addressee, "right");
   EXPECT_EQ(outs[3].bml.priority, BmlPriority::Interrupt);
   EXPECT_TRUE(says(outs[3], "the city walls"));
-  EXPECT_TRUE(says(outs[4], "As I was saying: We are standing at the Pile Gate"));
+  // Cut 7 s in: its first sentence (4.9 s at her pace) was said, the rest is told again.
+  EXPECT_TRUE(says(outs[4], "As I was saying: Around us run the city walls"));
   EXPECT_EQ(outs[4].utterance.addressee, "both");
   EXPECT_TRUE(says(outs[5], "Stradun"));  // then the tour goes on
 }
@@ -110,7 +121,7 @@ TEST(DubrovnikSituations, TwoStageRecovery) {
   ASSERT_GE(texts.size(), 8u);
   EXPECT_TRUE(says(outs[3], "Could you repeat your question"));
   EXPECT_TRUE(says(outs[4], "between one and a half and two hours"));
-  EXPECT_TRUE(says(outs[5], "As I was saying: We are standing"));
+  EXPECT_TRUE(says(outs[5], "As I was saying: Most of what you see"));  // from the sentence cut off
   EXPECT_TRUE(says(outs[6], "Could you repeat your question"));
   EXPECT_TRUE(says(outs[7], "I'm sorry. I don't know a response to your question."));
   for (int i : {3, 4, 6, 7}) EXPECT_EQ(outs[i].utterance.addressee, "left");
@@ -130,14 +141,14 @@ TEST(DubrovnikSituations, CollisionGivesTheTurnToOneVisitorThenTheOther) {
   EXPECT_EQ(it[2].utterance.addressee, "right");
   EXPECT_TRUE(says(it[3], "thirty-five to forty euros"));
   EXPECT_EQ(it[3].utterance.addressee, "right");
-  EXPECT_TRUE(says(it[4], "As I was saying: We are standing"));
+  EXPECT_TRUE(says(it[4], "As I was saying: Most of what you see"));  // from the sentence cut off
 }
 
 // speech_collision: "one by one ... You can be the first one" ended, and at once (before the first
 // visitor had asked anything) she turned to the other: "And now you, please".
 TEST(DubrovnikSituations, AfterACollisionTheSecondVisitorIsAskedOnlyOnceTheFirstWasAnswered) {
   VirtualClock clock;
-  Engine engine(dubrovnik(), clock);
+  Engine engine(dubrovnik(), clock, as_in_the_kiosk());
   std::istringstream in(R"({"t":0,"event":"arrive","area":"left"}
 {"t":1,"event":"arrive","area":"right"}
 {"t":12,"event":"finished"}
@@ -166,6 +177,7 @@ TEST(DubrovnikSituations, AfterACollisionTheSecondVisitorIsAskedOnlyOnceTheFirst
 // saying: What was your question?" at 71 s): the line is d:resumable="false". The tour goes on instead.
 TEST(DubrovnikSituations, AnInvitationToAskThatTheVisitorTookIsNotResumed) {
   VirtualClock clock;
+  // Its events were timed for timers that run from the decision (before kiosk12): not re-timed yet.
   Engine engine(dubrovnik(), clock);
   std::istringstream in(R"({"t":0,"event":"arrive","area":"left"}
 {"t":5,"event":"arrive","area":"right"}
@@ -208,6 +220,7 @@ TEST(DubrovnikSituations, AnInvitationToAskThatTheVisitorTookIsNotResumed) {
 // left to resume and no line was ending to take the tour on).
 TEST(DubrovnikSituations, NoRepeatAfterAnInterruptedNeverMindTakesTheTourOn) {
   VirtualClock clock;
+  // Its events were timed for timers that run from the decision (before kiosk12): not re-timed yet.
   Engine engine(dubrovnik(), clock);
   std::istringstream in(R"({"t":0,"event":"arrive","area":"left"}
 {"t":12,"event":"finished"}
@@ -247,7 +260,7 @@ TEST(DubrovnikSituations, OneLeavesAndGetsAGoodbyeTwoSecondsLater) {
   EXPECT_EQ(it->utterance.addressee, "right");
   EXPECT_EQ(it->bml.priority, BmlPriority::Interrupt);
   ASSERT_NE(it + 1, outs.end());
-  EXPECT_TRUE(says(it[1], "As I was saying: Dubrovnik was founded"));
+  EXPECT_TRUE(says(it[1], "As I was saying: For centuries the city was called Ragusa"));
   EXPECT_EQ(it[1].utterance.addressee, "left");
 }
 
