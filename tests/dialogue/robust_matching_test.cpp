@@ -282,6 +282,21 @@ TEST(RobustMatching, AQuestionMostlyOfWordsNoAnswerKnowsIsNoTopic) {
   EXPECT_EQ(in.verdict, Verdict::Appropriate) << in.reply;
 }
 
+// match12: an answer barely surer than another (<d:match lead-margin>) is a coin toss: the catch-all
+// asks again. The same question is answered without the margin, and a clear lead still answers.
+TEST(RobustMatching, AnAnswerBarelySurerThanAnotherAsksAgain) {
+  const std::string two = R"(
+    <category d:id="gate"><pattern>TELL ME ABOUT THE GATE</pattern><template>the Pile Gate</template></category>
+    <category d:id="gate.tower"><pattern>TELL ME ABOUT THE GATE TOWER</pattern><template>the tower</template></category>
+    <category d:id="clarify"><pattern>*</pattern><template>pardon?</template></category>)";
+  Harness plain(aiml(R"(<d:match threshold="0.3"/>)" + two));
+  Harness margin(aiml(R"(<d:match threshold="0.3" lead-margin="0.2"/>)" + two));
+  // "gate" is in both: the shorter text is ahead, but only just.
+  EXPECT_EQ(plain.say("the gate"), "the Pile Gate");
+  EXPECT_EQ(margin.say("the gate"), "pardon?");
+  EXPECT_EQ(margin.say("about the gate tower"), "the tower") << "a clear lead still answers";
+}
+
 // The held-out half only measures: none of its questions may stand in the script as an example (80
 // did, word for word, so the typed "held out" figure partly measured memory).
 TEST(RobustMatching, NoHeldOutQuestionIsAnExampleOfTheScript) {

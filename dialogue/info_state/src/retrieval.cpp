@@ -200,7 +200,12 @@ Retriever::Routing Retriever::reroute(std::size_t matched, const std::vector<std
       std::any_of(ranked.begin(), ranked.end(), [&](const Guess& g) {
         return s_.categories[g.category].id == kDeclineId && g.confidence > guess->confidence - s_.decline_margin;
       });
-  if (near_decline) {
+  // Two answers nearly as sure: asking again beats a coin toss between them (match12).
+  const bool close_second =
+      guess && s_.lead_margin > 0 && std::any_of(ranked.begin(), ranked.end(), [&](const Guess& g) {
+        return answer_of(g.category) != answer_of(guess->category) && g.confidence > guess->confidence - s_.lead_margin;
+      });
+  if (near_decline || (close_second && guess->confidence >= s_.match_threshold)) {
     if (m.fallback_keeps) return r;  // "yes" and a doubtful wish: still a yes
     r.category = catch_all(state, that, topic);
     if (r.category == matched) r.category.reset();
@@ -211,6 +216,10 @@ Retriever::Routing Retriever::reroute(std::size_t matched, const std::vector<std
     r.category = catch_all(state, that, topic);
   }
   return r;
+}
+
+std::string Retriever::answer_of(std::size_t d) const {
+  return s_.categories[d].id.empty() ? "#" + std::to_string(d) : s_.categories[d].id;
 }
 
 bool Retriever::is_broad(const Category& c) const {
@@ -347,7 +356,7 @@ std::vector<Guess> Retriever::rank(const std::vector<std::string>& input, const 
   // The classifier's probability of each answer (summed over the categories that give it).
   const double mix = s_.classifier_weight;
   std::map<std::string, double> p_answer;
-  auto answer = [&](std::size_t d) { return s_.categories[d].id.empty() ? "#" + std::to_string(d) : s_.categories[d].id; };
+  auto answer = [&](std::size_t d) { return answer_of(d); };
   if (mix > 0) {
     std::vector<std::size_t> among;
     for (auto d : x.category) among.push_back(class_of_[d]);

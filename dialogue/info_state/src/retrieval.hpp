@@ -63,6 +63,8 @@ class Retriever {
   };
   std::optional<std::size_t> catch_all(const std::string& state, const std::vector<std::string>& that,
                                        const std::vector<std::string>& topic) const;
+  // The answer a category gives: its d:id, or the category itself when it has none.
+  std::string answer_of(std::size_t category) const;
   const Index& index_for(const std::string& state, const std::vector<std::string>& that,
                          const std::vector<std::string>& topic) const;
 

@@ -129,6 +129,9 @@ struct Script {
   // of the weight is known to some category loses confidence in proportion ("a museum of modern art
   // open late" is not about the opening hours of the sights).
   double known_floor = 0;
+  // <d:match lead-margin>: an answer whose confidence is not more than this above the best other
+  // answer's is not given (the catch-all asks again): two answers nearly as likely (match12).
+  double lead_margin = 0;
 
   const StateDecl* find_state(const std::string& name) const;
 };

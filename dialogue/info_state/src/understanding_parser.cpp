@@ -52,6 +52,7 @@ bool parse_understanding_top(const pugi::xml_node& el, ParserContext& ctx, Scrip
     if (el.attribute("classifier")) read_fraction(el, "classifier", ctx, s.classifier_weight);
     if (el.attribute("decline-margin")) read_fraction(el, "decline-margin", ctx, s.decline_margin);
     if (el.attribute("known-floor")) read_fraction(el, "known-floor", ctx, s.known_floor);
+    if (el.attribute("lead-margin")) read_fraction(el, "lead-margin", ctx, s.lead_margin);
     if (auto a = el.attribute("known-share")) {
       std::string k = a.value();
       if (k == "on") s.known_share = Script::KnownShare::On;
