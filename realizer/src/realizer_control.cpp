@@ -18,7 +18,7 @@ void Realizer::end_now(Scheduled& b, const std::string& why) {
     emit(&b, block_progress(b.plan.id(), false, global_seconds(now), b.character));
   } else {
     emit(&b, warning_feedback(b.plan.id(), {b.plan.id(), std::string(warning::kImpossibleToSchedule),
-                                            "block " + b.plan.id() + " removed before it started: " + why, {}},
+                                            "block " + b.plan.id() + " " + std::string(RealizerFeedback::kRemovedBeforeStarted) + ": " + why, {}},
                               global_seconds(now), b.character));
   }
   b.state = BlockState::Done;

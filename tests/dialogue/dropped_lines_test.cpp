@@ -47,7 +47,7 @@ class DroppedLineTest : public ::testing::Test {
     bus_.publish(make_message(std::move(value), "test", clock_.now(), clock_));
     adapter_->poll();
   }
-  // The realizer's feedback, as it words it (realizer/src/realizer_control.cpp).
+  // The realizer's feedback, as it words it (realizer/src/realizer_control.cpp, Realizer::end_now).
   void feedback(const std::string& kind, const std::string& block, const std::string& id, const std::string& xml, double at) {
     RealizerFeedback f;
     f.kind = kind;
@@ -61,13 +61,21 @@ class DroppedLineTest : public ::testing::Test {
   void removed(const std::string& block, const std::string& by, double at) {
     feedback("warningFeedback", block, block,
              "<warningFeedback id=\"" + block + "\" type=\"IMPOSSIBLE_TO_SCHEDULE\">block " + block +
-                 " removed before it started: replaced by " + by + "</warningFeedback>",
+                 " " + std::string(RealizerFeedback::kRemovedBeforeStarted) + ": replaced by " + by + "</warningFeedback>",
              at);
   }
-  std::vector<std::string> texts() const {
-    std::vector<std::string> out;
-    for (const auto& u : said_) out.push_back(u.text);
-    return out;
+  // Time passes to `t` s: the timers due by then run.
+  void at(double t) {
+    clock_.set(TimePoint{} + from_seconds(t));
+    adapter_->poll();
+  }
+  // One visitor arrives at 1 s; the stop's timer runs out at 1.1 s.
+  void one_visitor_arrives() {
+    Users one;
+    one.count = 1;
+    one.users = {{"left", true, "agent", 1}, {"right", false, "", -1}};
+    send(one, 1.0);
+    at(1.1);
   }
 
   LocalBus bus_;
@@ -79,16 +87,10 @@ class DroppedLineTest : public ::testing::Test {
 };
 
 TEST_F(DroppedLineTest, AQueuedLineAnotherBlockReplacedBeforeItBeganIsSaidLaterAndItsTimerWaitsForIt) {
-  Users one;
-  one.count = 1;
-  one.users = {{"left", true, "agent", 1}, {"right", false, "", -1}};
-  send(one, 1.0);
-  clock_.set(TimePoint{} + from_seconds(1.1));
-  adapter_->poll();
+  one_visitor_arrives();
   ASSERT_EQ(said_.size(), 1u);
   started("bml1", 1.2);
-  clock_.set(TimePoint{} + from_seconds(2.0));
-  adapter_->poll();  // the offer's timer: queued behind the stop
+  at(2.0);  // the offer's timer: queued behind the stop
   ASSERT_EQ(said_.size(), 2u);
   EXPECT_EQ(said_[1].text, "Would you like to hear something else?");
   // Another block REPLACEs hers at 2.5 s: the stop ends, the offer never began.
@@ -98,24 +100,17 @@ TEST_F(DroppedLineTest, AQueuedLineAnotherBlockReplacedBeforeItBeganIsSaidLaterA
   EXPECT_EQ(said_[2].text, "Would you like to hear something else?");  // as new: none of it was said
   const std::string again = said_[2].bml_id;
   // Its timer (5 s after the offer's end) did not run from the drop: it waits for the offer said again.
-  clock_.set(TimePoint{} + from_seconds(9.0));
-  adapter_->poll();
+  at(9.0);
   EXPECT_EQ(said_.size(), 3u) << said_.back().text;
   started(again, 9.1);
   ended(again, 11.0);
-  clock_.set(TimePoint{} + from_seconds(16.5));
-  adapter_->poll();
+  at(16.5);
   ASSERT_EQ(said_.size(), 4u);
   EXPECT_EQ(said_[3].text, "Then let us go on.");
 }
 
 TEST_F(DroppedLineTest, ABlockTheEngineReplacedItselfIsNotSaidTwice) {
-  Users one;
-  one.count = 1;
-  one.users = {{"left", true, "agent", 1}, {"right", false, "", -1}};
-  send(one, 1.0);
-  clock_.set(TimePoint{} + from_seconds(1.1));
-  adapter_->poll();
+  one_visitor_arrives();
   ASSERT_EQ(said_.size(), 1u);
   started("bml1", 1.2);
   ended("bml1", 1.5);

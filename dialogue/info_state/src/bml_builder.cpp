@@ -27,10 +27,6 @@ std::string bare(const std::string& word) {
   return to_lower(out);
 }
 
-bool ends_sentence(const std::string& word) {
-  return !word.empty() && (word.back() == '.' || word.back() == '?' || word.back() == '!');
-}
-
 bool is_greeting(const std::vector<std::string>& words) {
   static const std::set<std::string> greetings = {"hello", "hi", "welcome", "goodbye", "bye"};
   if (words.empty()) return false;

@@ -143,7 +143,7 @@ void BusAdapter::dispatch(const Message& m) {
     // Paused for a visitor speaking over her, and going on again: where a cut-off line stopped.
     if (f->kind == "blockPaused" || f->kind == "blockResumed") engine_.paused(f->block, f->kind == "blockPaused", m.origin);
     // A block removed before it began (a REPLACE, or one that could not be planned): its line was never said.
-    if (f->kind == "warningFeedback" && f->id == f->block && f->xml.find("removed before it started") != std::string::npos) {
+    if (f->kind == "warningFeedback" && f->id == f->block && f->xml.find(RealizerFeedback::kRemovedBeforeStarted) != std::string::npos) {
       unspoken_.erase(f->block);
       speak(engine_.dropped(f->block));
       publish_grammar_if_changed();

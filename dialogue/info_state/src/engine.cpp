@@ -86,13 +86,9 @@ bool Engine::Impl::absorb(const InputEvent& e) {
       break;
     case EventKind::Finished: {
       if (queue.empty()) return false;
-      if (e.value.empty()) {
-        start_timers_after(queue.front().bml_id, e.time);
-        queue.pop_front();
-        if (!queue.empty() && !queue.front().front_since) queue.front().front_since = e.time;
-        return queue.empty();
-      }
-      auto it = std::find_if(queue.begin(), queue.end(), [&](const Spoken& s) { return s.bml_id == e.value; });
+      // No block named: the first in the queue finished.
+      auto it = e.value.empty() ? queue.begin()
+                                : std::find_if(queue.begin(), queue.end(), [&](const Spoken& s) { return s.bml_id == e.value; });
       if (it == queue.end()) return false;  // a block that was replaced: it did not really finish
       if (it->dropped) {  // never said: kept to be said, its timers wait for the next line
         keep_unsaid(*it);

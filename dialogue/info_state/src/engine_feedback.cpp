@@ -1,7 +1,6 @@
 // The realizer's feedback on the lines the engine sent: how far each got (sentence starts, for resuming
 // an interrupted line from the sentence that was cut off) and lines it dropped before they began.
 #include <algorithm>
-#include <string_view>
 
 #include "engine_impl.hpp"
 
@@ -34,8 +33,7 @@ void Engine::progress(const std::string& bml_id, std::size_t word_index, TimePoi
       s.reached = std::max(s.reached, word_index);
       // Only a sentence's start times it (a beat's mark inside a sentence is not where it began).
       const auto words = split_words(s.full_text);
-      const bool starts = word_index == 0 || (word_index < words.size() && !words[word_index - 1].empty() &&
-                                              std::string_view(".?!").find(words[word_index - 1].back()) != std::string_view::npos);
+      const bool starts = word_index == 0 || (word_index < words.size() && ends_sentence(words[word_index - 1]));
       if (starts) s.reached_at = at;
     }
 }

@@ -43,7 +43,6 @@ struct Spoken {
     auto words = split_words(full_text);
     if (reached >= words.size()) return text;
     // The realizer reports every mark it passes, beats on single words too: back to the sentence's start.
-    auto ends_sentence = [](const std::string& w) { return !w.empty() && (w.back() == '.' || w.back() == '?' || w.back() == '!'); };
     std::size_t from = reached;
     while (from > 0 && !ends_sentence(words[from - 1])) --from;
     // The resumable part is the end of full_text (a resumed utterance also says "As I was saying: ").

@@ -13,16 +13,25 @@ namespace {
 
 constexpr const char* kFormat = "dubravka.dialogue.engine/1";
 
+// A time that may be unknown: nanoseconds, or null.
+nlohmann::json ns_or_null(const std::optional<TimePoint>& t) { return t ? nlohmann::json(to_ns(*t)) : nlohmann::json(); }
+
+// A time saved under `key`, or none when null or (a state saved before the field existed) absent.
+std::optional<TimePoint> time_or_none(const nlohmann::json& j, const char* key) {
+  if (!j.contains(key) || j.at(key).is_null()) return std::nullopt;
+  return from_ns(j.at(key).get<std::int64_t>());
+}
+
 nlohmann::json spoken_json(const Spoken& s) {
   return {{"bml_id", s.bml_id},
           {"text", s.text},
           {"full_text", s.full_text},
           {"reached", s.reached},
-          {"reached_at_ns", s.reached_at ? nlohmann::json(to_ns(*s.reached_at)) : nlohmann::json()},
+          {"reached_at_ns", ns_or_null(s.reached_at)},
           {"reply", s.reply},
           {"resumable", s.resumable},
-          {"front_since_ns", s.front_since ? nlohmann::json(to_ns(*s.front_since)) : nlohmann::json()},
-          {"paused_at_ns", s.paused_at ? nlohmann::json(to_ns(*s.paused_at)) : nlohmann::json()}};
+          {"front_since_ns", ns_or_null(s.front_since)},
+          {"paused_at_ns", ns_or_null(s.paused_at)}};
 }
 
 Spoken spoken_of(const nlohmann::json& j) {
@@ -34,8 +43,8 @@ Spoken spoken_of(const nlohmann::json& j) {
   if (!j.at("reached_at_ns").is_null()) s.reached_at = from_ns(j.at("reached_at_ns").get<std::int64_t>());
   s.reply = j.at("reply").get<bool>();
   s.resumable = j.value("resumable", true);  // a state saved before d:resumable: every line was
-  if (j.contains("front_since_ns") && !j.at("front_since_ns").is_null()) s.front_since = from_ns(j.at("front_since_ns").get<std::int64_t>());
-  if (j.contains("paused_at_ns") && !j.at("paused_at_ns").is_null()) s.paused_at = from_ns(j.at("paused_at_ns").get<std::int64_t>());
+  s.front_since = time_or_none(j, "front_since_ns");
+  s.paused_at = time_or_none(j, "paused_at_ns");
   return s;
 }
 

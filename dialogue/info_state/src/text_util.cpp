@@ -41,6 +41,10 @@ std::string join_words(const std::vector<std::string>& words, std::size_t from, 
 
 std::string squeeze_spaces(std::string_view s) { return join_words(split_words(s)); }
 
+bool ends_sentence(std::string_view word) {
+  return !word.empty() && (word.back() == '.' || word.back() == '?' || word.back() == '!');
+}
+
 std::vector<std::string> normalise_input(std::string_view s) {
   std::string cleaned;
   cleaned.reserve(s.size());

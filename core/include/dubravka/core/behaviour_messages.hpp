@@ -39,6 +39,9 @@ struct RealizerFeedback {
   std::string block;  // BML block id
   std::string id;     // e.g. "bml1:start", "bml1:speech1:s1", or a warning type
   std::string xml;
+  // The words of a block's warningFeedback when it was removed before it began (a REPLACE, or a plan
+  // that failed): the dialogue reads them to know that its line was never said.
+  static constexpr std::string_view kRemovedBeforeStarted = "removed before it started";
 };
 void to_json(nlohmann::json& j, const RealizerFeedback& f);
 void from_json(const nlohmann::json& j, RealizerFeedback& f);
