@@ -175,26 +175,27 @@ TEST(DubrovnikSituations, AfterACollisionTheSecondVisitorIsAskedOnlyOnceTheFirst
 // speech_collision: "And now you, please. What was your question?" cut off in its second sentence by
 // that visitor's question. Once he is answered, the invitation he took is not said again ("As I was
 // saying: What was your question?" at 71 s): the line is d:resumable="false". The tour goes on instead.
+// Both visitors answered first, so the collision cuts the first stop.
 TEST(DubrovnikSituations, AnInvitationToAskThatTheVisitorTookIsNotResumed) {
   VirtualClock clock;
-  // Its events were timed for timers that run from the decision (before kiosk12): not re-timed yet.
-  Engine engine(dubrovnik(), clock);
+  Engine engine(dubrovnik(), clock, as_in_the_kiosk());
   std::istringstream in(R"({"t":0,"event":"arrive","area":"left"}
 {"t":5,"event":"arrive","area":"right"}
 {"t":16,"event":"finished"}
 {"t":18,"event":"speech","area":"left","text":"no"}
-{"t":21,"event":"unrecognized","area":"right"}
-{"t":24,"event":"finished"}
-{"t":26,"event":"collision"}
-{"t":30,"event":"finished"}
-{"t":31,"event":"speech","area":"left","text":"How high are the walls?"}
-{"t":36,"event":"finished"}
+{"t":22,"event":"finished"}
+{"t":23,"event":"speech","area":"right","text":"yes"}
+{"t":27,"event":"finished"}
+{"t":30,"event":"collision"}
+{"t":34,"event":"finished"}
+{"t":35,"event":"speech","area":"left","text":"How high are the walls?"}
+{"t":40,"event":"finished"}
 )");
   auto run = run_events(engine, clock, in, "invitation", TimePoint{}, std::chrono::seconds(1));
   auto it = std::find_if(run.outputs.begin(), run.outputs.end(), [](const Output& o) { return says(o, "And now you, please"); });
   ASSERT_NE(it, run.outputs.end()) << transcript(run.outputs);
   const std::string invitation = it->utterance.bml_id;
-  engine.progress(invitation, 4, TimePoint{} + from_seconds(37.2));  // "What was your question?" begun
+  engine.progress(invitation, 4, TimePoint{} + from_seconds(41.2));  // "What was your question?" begun
   clock.advance(from_seconds(0.3));
   InputEvent question;
   question.kind = EventKind::Speech;
@@ -212,7 +213,8 @@ TEST(DubrovnikSituations, AnInvitationToAskThatTheVisitorTookIsNotResumed) {
   auto after = engine.handle(finished);
   for (const Output& o : after) EXPECT_FALSE(says(o, "What was your question")) << o.utterance.text;
   ASSERT_FALSE(after.empty());
-  EXPECT_TRUE(says(after[0], "We are standing at the Pile Gate")) << after[0].utterance.text;  // the tour begins
+  // The stop the collision cut off goes on from its cut sentence.
+  EXPECT_TRUE(says(after[0], "As I was saying: Around us run the city walls")) << after[0].utterance.text;
 }
 
 // tour_two_visitors: "Never mind, let me simply show you around" cut off at once by speech that was
@@ -220,13 +222,13 @@ TEST(DubrovnikSituations, AnInvitationToAskThatTheVisitorTookIsNotResumed) {
 // left to resume and no line was ending to take the tour on).
 TEST(DubrovnikSituations, NoRepeatAfterAnInterruptedNeverMindTakesTheTourOn) {
   VirtualClock clock;
-  // Its events were timed for timers that run from the decision (before kiosk12): not re-timed yet.
-  Engine engine(dubrovnik(), clock);
+  Engine engine(dubrovnik(), clock, as_in_the_kiosk());
+  // The answer timer runs 20 s from the end of her question (12 s): "Never mind" at 32 s.
   std::istringstream in(R"({"t":0,"event":"arrive","area":"left"}
 {"t":12,"event":"finished"}
-{"t":20.5,"event":"unrecognized","area":"left"}
-{"t":24,"event":"finished"}
-{"t":33,"event":"finished"}
+{"t":32.5,"event":"unrecognized","area":"left"}
+{"t":36,"event":"finished"}
+{"t":49,"event":"finished"}
 )");
   auto run = run_events(engine, clock, in, "no repeat", TimePoint{}, std::chrono::seconds(5));
   std::vector<std::string> said;
@@ -235,7 +237,8 @@ TEST(DubrovnikSituations, NoRepeatAfterAnInterruptedNeverMindTakesTheTourOn) {
   EXPECT_TRUE(says(run.outputs[1], "Never mind"));
   EXPECT_TRUE(says(run.outputs[2], "Could you repeat"));
   EXPECT_TRUE(says(run.outputs[3], "go on with the tour"));
-  EXPECT_EQ(run.outputs[3].time, TimePoint{} + std::chrono::milliseconds(30500));
+  EXPECT_EQ(run.outputs[1].time, TimePoint{} + std::chrono::seconds(32));
+  EXPECT_EQ(run.outputs[3].time, TimePoint{} + std::chrono::seconds(46));  // 10 s after "could you repeat" ended
   EXPECT_TRUE(says(run.outputs[4], "We are standing at the Pile Gate"));
 }
 

@@ -2,6 +2,8 @@
 // Builds small scripts and drives an engine on a virtual clock.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "dubravka/dialogue/engine.hpp"
@@ -60,5 +62,27 @@ class Harness {
   VirtualClock clock_;
   Engine engine_;
 };
+
+#ifdef DUBRAVKA_SCRIPTS_DIR
+// The tour script's text (scripts/dubrovnik.aiml).
+inline std::string tour_script() {
+  std::ifstream in(DUBRAVKA_SCRIPTS_DIR "/dubrovnik.aiml");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The tour with one visitor on the right who answered "no", then looked away in the first stop: she has
+// just offered "Would you like to hear something else?" (state Choice; the offer not yet finished).
+inline void reach_the_offer(Harness& h) {
+  h.send(EventKind::Arrive, "right");
+  h.send(EventKind::Finished);
+  h.say("no", "right");
+  h.send(EventKind::Finished);
+  h.send(EventKind::Finished);
+  h.send(EventKind::Attention, "right", "", "away");
+  h.send(EventKind::Finished);
+}
+#endif
 
 }  // namespace dubravka::dialogue::testing

@@ -1,20 +1,10 @@
 // d:fallback="keep": a broad pattern that retrieval may override when it is confident, and that
 // otherwise answers itself (never the catch-all). The tour's Choice state: "Yes, tell me about the
 // walls" was answered "Gladly. I can tell you about ... the walls ..." (YES * took every yes).
-#include <fstream>
-#include <sstream>
-
 #include "test_support.hpp"
 
 namespace dubravka::dialogue::testing {
 namespace {
-
-std::string tour_script() {
-  std::ifstream in(DUBRAVKA_SCRIPTS_DIR "/dubrovnik.aiml");
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 std::string choice_script(const std::string& fallback) {
   return aiml(R"(<d:match threshold="0.6"/>
@@ -49,13 +39,7 @@ TEST(YesWithAWish, CheckRefusesAFallbackThatIsNotTrueFalseOrKeep) {
 TEST(YesWithAWish, TheToursOfferTakesAYesThatNamesASight) {
   auto offer = [](const std::string& answer) {
     Harness h(tour_script());
-    h.send(EventKind::Arrive, "right");
-    h.send(EventKind::Finished);
-    h.say("no", "right");
-    h.send(EventKind::Finished);
-    h.send(EventKind::Finished);
-    h.send(EventKind::Attention, "right", "", "away");
-    h.send(EventKind::Finished);
+    reach_the_offer(h);
     EXPECT_EQ(h.engine().state(), "Choice");
     return h.say(answer, "right");
   };

@@ -20,6 +20,7 @@ struct Builtin {
 // an empty user area when exactly one is taken (else none). Interrupted: an utterance waits for d:resume.
 // InterruptedQuestion: and it ends with a question, so it is asked again ("As I was asking"), not narrated.
 // InterruptedUnsaid: and none of it was said yet (cut off before its first sample), so it is said as new.
+// Speaking: a line of hers was being said or waited when the event came (a reply will cut it off).
 constexpr Builtin kBuiltins[] = {
     {"SpeechInput", VarType::String, ""},   {"Speaker", VarType::String, "none"},
     {"UserNumber", VarType::Int, "0"},      {"UserStatus", VarType::String, "none"},
@@ -27,12 +28,12 @@ constexpr Builtin kBuiltins[] = {
     {"GlobalState", VarType::String, ""},   {"EventArea", VarType::String, "none"},
     {"FreePlace", VarType::String, "none"}, {"Interrupted", VarType::Bool, "false"},
     {"InterruptedQuestion", VarType::Bool, "false"}, {"InterruptedUnsaid", VarType::Bool, "false"},
-    {"topic", VarType::String, ""},
+    {"Speaking", VarType::Bool, "false"},   {"topic", VarType::String, ""},
 };
 
 }  // namespace
 
-bool is_later_builtin_variable(const std::string& name) { return name == "InterruptedUnsaid"; }
+bool is_later_builtin_variable(const std::string& name) { return name == "InterruptedUnsaid" || name == "Speaking"; }
 
 bool is_builtin_variable(const std::string& name) {
   for (auto& b : kBuiltins) {

@@ -9,10 +9,10 @@ namespace dubravka::dialogue {
 
 bool is_builtin_variable(const std::string& name);
 // A built-in variable newer than saved states already in use (InterruptedUnsaid): a state saved
-// without it is still read, the variable at its initial value.
+// without it is still read, the variable at its initial value (Speaking too).
 bool is_later_builtin_variable(const std::string& name);
 // Adds SpeechInput, Speaker, UserNumber, UserStatus, UserAttention, Addressee, GlobalState, EventArea,
-// FreePlace, Interrupted, InterruptedQuestion, InterruptedUnsaid and topic to the script's declarations.
+// FreePlace, Interrupted, InterruptedQuestion, InterruptedUnsaid, Speaking and topic to the script's declarations.
 void add_builtin_variables(Script& script);
 bool fits_type(VarType type, const std::string& value);
 // "true"/"false" for Bool (accepting yes/no/1/0), the number for Int, the text for String.

@@ -172,6 +172,7 @@ void Engine::Impl::cancel_timer(const std::string& name) {
 void Engine::Impl::run(const InputEvent& e, std::vector<Output>& outs) {
   now = e.time;
   if (!absorb(e)) return;
+  vars["Speaking"] = queue.empty() ? "false" : "true";
   if (e.kind == EventKind::Finished && !away_deferred.empty()) {
     hear_deferred_away(e.time, outs);
     if (!queue.empty()) return;  // she asks now: what the end itself leads to (the next stop) waits
