@@ -58,6 +58,25 @@ TEST(BmlOutput, AuthorBmlReplacesTheRules) {
   EXPECT_FALSE(has(xml, "user.left")) << "the author's gaze replaces the rule's: " << xml;
 }
 
+// {speaker}, {addressee} and {sentenceN} in the author's BML; a template reached by srai brings its BML.
+TEST(BmlOutput, AuthorMarksNameWhoSpokeWhoIsAddressedAndWhereASentenceStarts) {
+  Harness h(aiml(R"(
+  <category><pattern>YES</pattern><template d:to="other">Lovely! And you, my friend? Say it.<d:bml><gazeShift id="g1" target="{speaker}" start="{sentence1}"/><gazeShift id="g2" target="{addressee}" start="{sentence2}"/><head id="h" lexeme="NOD" start="{sentence9}"/><gaze id="g3" target="{sentencex}"/></d:bml></template></category>
+  <category><pattern>YES *</pattern><template><srai>YES</srai></template></category>)"));
+  h.send(EventKind::Arrive, "left");
+  h.send(EventKind::Arrive, "right");
+  for (const char* said : {"yes", "yes indeed"}) {
+    const auto outs = h.send(EventKind::Speech, "left", said);
+    ASSERT_EQ(outs.size(), 1u) << said;
+    const auto& xml = outs[0].bml.xml;
+    EXPECT_EQ(outs[0].utterance.addressee, "right");
+    EXPECT_TRUE(has(xml, R"(<gazeShift id="g1" target="user.left" start="speech1:start"/>)")) << said << ": " << xml;
+    EXPECT_TRUE(has(xml, R"(<gazeShift id="g2" target="user.right" start="speech1:w1"/>)")) << said << ": " << xml;
+    EXPECT_TRUE(has(xml, R"(<head id="h" lexeme="NOD" start="speech1:w5"/>)")) << "past the last sentence: its start: " << xml;
+    EXPECT_TRUE(has(xml, R"(target="{sentencex}")")) << "not a mark: left as written: " << xml;
+  }
+}
+
 TEST(BmlOutput, NonverbalOnlyBlockHasNoSpeech) {
   Harness h(kScript);
   auto outs = h.send(EventKind::Speech, "left", "nod");

@@ -144,6 +144,17 @@ TEST(DubrovnikSituations, CollisionGivesTheTurnToOneVisitorThenTheOther) {
   EXPECT_TRUE(says(it[4], "As I was saying: Most of what you see"));  // from the sentence cut off
 }
 
+// With two visitors she answers the one who said it was a first visit looking at him, and turns to the
+// other for her question at its second sentence.
+TEST(DubrovnikSituations, TheFirstAnswerIsTakenLookingAtItsSpeakerThenTheOtherIsAsked) {
+  auto outs = run_scenario("04_speech_collision");
+  auto it = std::find_if(outs.begin(), outs.end(), [](const Output& o) { return says(o, "Wonderful, a first visit!"); });
+  ASSERT_NE(it, outs.end());
+  EXPECT_EQ(it->utterance.addressee, "right");
+  EXPECT_TRUE(bml_has(*it, R"(<gazeShift id="gaze1" target="user.left" influence="HEAD" start="speech1:start"/>)")) << it->bml.xml;
+  EXPECT_TRUE(bml_has(*it, R"(<gazeShift id="gaze2" target="user.right" influence="HEAD" start="speech1:w4"/>)")) << it->bml.xml;
+}
+
 // speech_collision: "one by one ... You can be the first one" ended, and at once (before the first
 // visitor had asked anything) she turned to the other: "And now you, please".
 TEST(DubrovnikSituations, AfterACollisionTheSecondVisitorIsAskedOnlyOnceTheFirstWasAnswered) {

@@ -1,5 +1,6 @@
 #include "bml_builder.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <set>
 #include <vector>
@@ -55,6 +56,34 @@ bool is_stressed(const std::vector<std::string>& words, std::size_t i) {
 
 std::string gaze_target(const std::string& area) { return "user." + area; }
 
+namespace {
+
+void replace_all(std::string& text, const std::string& mark, const std::string& by) {
+  for (auto at = text.find(mark); at != std::string::npos; at = text.find(mark, at + by.size())) text.replace(at, mark.size(), by);
+}
+
+// The author aims at whoever the line is for ({addressee}: user.left, user.right, user.both) or whoever
+// spoke ({speaker}), and times behaviours by sentence ({sentence2}: where the second one starts; past the
+// last, the last one's start) without counting words.
+std::string fill_author_marks(const BmlSpec& spec, const std::vector<std::size_t>& sentence_starts) {
+  std::string own = spec.author_bml;
+  replace_all(own, "{addressee}", gaze_target(spec.addressee));
+  replace_all(own, "{speaker}", gaze_target(spec.speaker.empty() ? spec.addressee : spec.speaker));
+  const std::string mark = "{sentence";
+  for (auto at = own.find(mark); at != std::string::npos; at = own.find(mark, at + 1)) {
+    const auto close = own.find('}', at);
+    if (close == std::string::npos) break;
+    const std::string digits = own.substr(at + mark.size(), close - at - mark.size());
+    if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 3) continue;
+    const std::size_t n = std::stoul(digits);
+    const std::size_t k = std::min(n, sentence_starts.size() + 1);
+    own.replace(at, close + 1 - at, k <= 1 ? std::string("speech1:start") : "speech1:w" + std::to_string(sentence_starts[k - 2]));
+  }
+  return own;
+}
+
+}  // namespace
+
 std::string build_bml(const BmlSpec& spec) {
   auto words = split_words(spec.text);
   bool author = !spec.author_bml.empty();
@@ -100,13 +129,7 @@ std::string build_bml(const BmlSpec& spec) {
     }
   }
   if (author) {
-    // "{addressee}" lets the author aim at whoever the utterance is for (user.left, user.right, user.both).
-    std::string own = spec.author_bml;
-    const std::string mark = "{addressee}";
-    for (auto at = own.find(mark); at != std::string::npos; at = own.find(mark, at)) {
-      own.replace(at, mark.size(), gaze_target(spec.addressee));
-    }
-    out += own;
+    out += fill_author_marks(spec, sentence_starts);
   } else {
     if (is_greeting(words)) out += "<gesture id=\"wave1\" lexeme=\"WAVE\" mode=\"RIGHT_HAND\"" + start + "/>";
     if (is_affirmation(words)) out += "<head id=\"nod1\" lexeme=\"NOD\"" + start + "/>";

@@ -207,12 +207,13 @@ void Engine::Impl::run(const InputEvent& e, std::vector<Output>& outs) {
   srai_addressee.reset();
   priority_open = !t.priority.has_value();
   srai_priority.reset();
+  srai_bml.reset();
   auto text = squeeze_spaces(eval(t.body, frame));
   answering = nullptr;
   priority_open = false;
   if (srai_addressee) addressee = *srai_addressee;  // srai() set Addressee already
   if (e.kind == EventKind::Speech) reset_after_speech();
-  if (text.empty() && t.author_bml.empty()) {  // effects only: nothing is cut off
+  if (text.empty() && t.author_bml.empty() && !srai_bml) {  // effects only: nothing is cut off
     bind_timers("", {});
     reraise_attention(e, state_before, outs);
     return;
@@ -267,7 +268,10 @@ void Engine::Impl::run(const InputEvent& e, std::vector<Output>& outs) {
   out.utterance.state = state_before;
   out.utterance.bml_id = "bml" + std::to_string(++bml_count);
   out.bml.priority = priority;
-  out.bml.xml = build_bml({out.utterance.bml_id, text, addressee, priority, t.author_bml});
+  // A template reached by srai brings its own BML when the chosen one has none.
+  const std::string& author_bml = t.author_bml.empty() && srai_bml ? *srai_bml : t.author_bml;
+  const bool spoke = e.kind == EventKind::Speech || e.kind == EventKind::Unrecognized;
+  out.bml.xml = build_bml({out.utterance.bml_id, text, addressee, priority, author_bml, spoke ? e.area : ""});
   if (!text.empty()) {
     const bool reply = e.kind == EventKind::Speech || e.kind == EventKind::Unrecognized;
     const auto front_since = queue.empty() ? std::optional<TimePoint>(e.time) : std::nullopt;

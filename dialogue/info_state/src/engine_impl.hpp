@@ -101,6 +101,7 @@ struct Engine::Impl : EngineMemory {
   // Its d:priority likewise, unless the forwarding template sets one (`priority_open` is false then).
   bool priority_open = false;
   std::optional<BmlPriority> srai_priority;
+  std::optional<std::string> srai_bml;  // d:bml of the first template reached by srai that has one
   std::set<std::string> assigned;     // variables the running template set
   std::vector<std::string> orphaned;  // dropped lines whose timers wait for the next line's end
   bool progress_seen = false;  // the realizer reports when lines begin (not so in an events file)

@@ -36,6 +36,7 @@ std::string Engine::Impl::srai(const std::string& text, Frame& f, Position where
   if (!choice->chosen->addressee.empty() && answering && !srai_addressee)
     srai_addressee = vars["Addressee"] = resolve_addressee(choice->chosen->addressee, *answering);
   if (choice->chosen->priority && priority_open && !srai_priority) srai_priority = choice->chosen->priority;
+  if (!choice->chosen->author_bml.empty() && !srai_bml) srai_bml = choice->chosen->author_bml;
   Frame inner{choice->category, std::move(choice->captures), f.depth + 1};
   return eval(choice->chosen->body, inner);
 }
