@@ -183,6 +183,61 @@ TEST(DubrovnikSituations, AfterACollisionTheSecondVisitorIsAskedOnlyOnceTheFirst
   EXPECT_EQ(it[2].time, TimePoint{} + std::chrono::seconds(40));
 }
 
+// speech_collision: "And now you, please. What was your question?" ended, and at once, before that
+// visitor could ask, she went on with the stop ("As I was saying", cut off by his question 1 s later).
+// She waits for the question she asked for; with no question, the other's turn or the tour goes on.
+std::vector<Output> after_a_collision(const std::string& then) {
+  VirtualClock clock;
+  Engine engine(dubrovnik(), clock, as_in_the_kiosk());
+  std::istringstream in(R"({"t":0,"event":"arrive","area":"left"}
+{"t":1,"event":"arrive","area":"right"}
+{"t":12,"event":"finished"}
+{"t":14,"event":"speech","area":"left","text":"yes"}
+{"t":17,"event":"finished"}
+{"t":18,"event":"speech","area":"right","text":"no"}
+{"t":22,"event":"finished"}
+{"t":30,"event":"collision"}
+{"t":34,"event":"finished"}
+)" + then);
+  auto run = run_events(engine, clock, in, "turns", TimePoint{}, std::chrono::seconds(8));
+  for (auto& d : run.problems) ADD_FAILURE() << d.to_string();
+  return run.outputs;
+}
+
+std::string said_from(const std::vector<Output>& outs, double from_s) {
+  std::string out;
+  for (const Output& o : outs)
+    if (o.time >= TimePoint{} + from_seconds(from_s))
+      out += std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(o.time - TimePoint{}).count()) + " " +
+             o.utterance.addressee + ": " + o.utterance.text.substr(0, 24) + "\n";
+  return out;
+}
+
+TEST(DubrovnikSituations, SheWaitsForTheQuestionSheAskedFor) {
+  auto outs = after_a_collision(R"({"t":36,"event":"speech","area":"left","text":"How high are the walls?"}
+{"t":40,"event":"finished"}
+{"t":43,"event":"finished"}
+{"t":46.5,"event":"speech","area":"right","text":"when were the walls built"}
+{"t":51,"event":"finished"}
+)");
+  const auto said = said_from(outs, 36);
+  EXPECT_EQ(said, "36000 left: On the land side the wal\n"
+                  "40000 right: And now you, please. Wha\n"
+                  "46500 right: The first walls were bui\n"
+                  "51000 both: As I was saying: Most of\n") << said;
+}
+
+TEST(DubrovnikSituations, WithNoQuestionTheOtherGetsTheTurnThenTheTourGoesOn) {
+  auto outs = after_a_collision(R"({"t":43,"event":"finished"}
+{"t":51,"event":"finished"}
+)");
+  const auto said = said_from(outs, 34);
+  // 6 s after "You can be the first one" ended, 5 s after "Then you" ended.
+  EXPECT_EQ(said, "40000 right: Then you, please. What w\n"
+                  "48000 both: Well then, let us go on.\n"
+                  "51000 both: As I was saying: Most of\n") << said;
+}
+
 // speech_collision: "And now you, please. What was your question?" cut off in its second sentence by
 // that visitor's question. Once he is answered, the invitation he took is not said again ("As I was
 // saying: What was your question?" at 71 s): the line is d:resumable="false". The tour goes on instead.
