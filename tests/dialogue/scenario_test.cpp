@@ -238,6 +238,23 @@ TEST(DubrovnikSituations, WithNoQuestionTheOtherGetsTheTurnThenTheTourGoesOn) {
                   "51000 both: As I was saying: Most of\n") << said;
 }
 
+// A collision while she asks whether it is a first visit, and then nobody speaks: "Never mind" and the
+// tour. Before, the first stop waited for ever for the first visitor's turn.
+TEST(DubrovnikSituations, ACollisionBeforeTheTourDoesNotHoldTheTourForEver) {
+  VirtualClock clock;
+  Engine engine(dubrovnik(), clock, as_in_the_kiosk());
+  std::istringstream in(R"({"t":0,"event":"arrive","area":"left"}
+{"t":1,"event":"arrive","area":"right"}
+{"t":5,"event":"collision"}
+{"t":9,"event":"finished"}
+{"t":32,"event":"finished"}
+)");
+  auto run = run_events(engine, clock, in, "collision first", TimePoint{}, std::chrono::seconds(2));
+  const auto said = said_from(run.outputs, 9);
+  EXPECT_EQ(said, "29000 both: Never mind, let me simpl\n"
+                  "32000 both: We are standing at the P\n") << said;
+}
+
 // speech_collision: "And now you, please. What was your question?" cut off in its second sentence by
 // that visitor's question. Once he is answered, the invitation he took is not said again ("As I was
 // saying: What was your question?" at 71 s): the line is d:resumable="false". The tour goes on instead.
