@@ -9,6 +9,7 @@ dubravka_test(dialogue_tests
     dropped_lines_test.cpp
     yes_with_a_wish_test.cpp
     unheard_answer_test.cpp
+    liveness_test.cpp
     bad_script_test.cpp
     bml_output_test.cpp
     grammar_test.cpp

@@ -56,6 +56,7 @@ class Harness {
     return engine_.poll();
   }
   void advance(double seconds) { clock_.advance(from_seconds(seconds)); }
+  TimePoint now() const { return clock_.now(); }
   Engine& engine() { return engine_; }
 
  private:
