@@ -202,8 +202,8 @@ int run_input_component(const ComponentOptions& o) {
                              {"clock", mqtt::ClockSkew{o.name, link->skew()}}});
   for (const auto& d : stats.problems) std::cerr << d.to_string() << "\n";
   link->close(subs, std::cerr, who);
-  std::cerr << who << ": " << stats.frames << " frames, " << stats.audio_blocks << " audio blocks, " << stepping.steps()
-            << " lockstep steps\n";
+  std::cerr << fmt::format("{}: {} frames, {} audio blocks, {} lockstep steps\n", who, stats.frames, stats.audio_blocks,
+                           stepping.steps());
   return status != 0 ? status : stats.problems.empty() ? 0 : 1;
 }
 

@@ -149,8 +149,11 @@ BusStats SplitLink::stats() const { return bus_->stats(); }
 
 void SplitLink::report(std::ostream& out, const std::string& who) const {
   const mqtt::MqttStats s = bus_->mqtt_stats();
-  out << who << ": mqtt: " << s.sent << " sent, " << s.received << " received, " << s.lost << " lost (gaps), "
-      << s.unconfirmed << " unconfirmed, " << s.queue_dropped << " dropped, " << s.connects << " connection(s)\n";
+  // One write: the components share the replay's standard error, and a line written piece by piece
+  // came out mixed with another component's ("dubravka component inputsdubravka component dialogue: ...").
+  out << fmt::format("{}: mqtt: {} sent, {} received, {} lost (gaps), {} unconfirmed, {} dropped, {} connection(s)\n", who,
+                     s.sent, s.received, s.lost, s.unconfirmed, s.queue_dropped, s.connects)
+      << std::flush;
 }
 
 void SplitLink::carry_agent_voice_out() {

@@ -255,9 +255,10 @@ nlohmann::json stage_end_detail(kiosk::Kiosk& kiosk, bool is_dialogue, SplitLink
 }
 
 void say_stage_done(kiosk::Kiosk& kiosk, bool is_dialogue, const std::string& who) {
-  std::cerr << who << ": done";
-  if (is_dialogue) std::cerr << ", " << kiosk.spoken_count() << " utterance(s), state " << kiosk.dialogue_state();
-  std::cerr << "\n";
+  // One write (the components share standard error: see SplitLink::report).
+  std::string line = who + ": done";
+  if (is_dialogue) line += fmt::format(", {} utterance(s), state {}", kiosk.spoken_count(), kiosk.dialogue_state());
+  std::cerr << line + "\n";
 }
 
 }  // namespace dubravka::app
