@@ -6,6 +6,7 @@
 // read the diff before committing it.
 #include <cstdlib>
 #include <fstream>
+#include <memory>
 #include <sstream>
 
 #include "dubravka/dialogue/transcript.hpp"
@@ -29,15 +30,32 @@ EngineOptions as_in_the_kiosk() {
   return o;
 }
 
-std::vector<Output> run_scenario(const std::string& name) {
+// Events run as the kiosk runs them; the engine and its clock stay for what a test does next.
+struct KioskRun {
   VirtualClock clock;
-  Engine engine(dubrovnik(), clock, as_in_the_kiosk());
+  Engine engine{dubrovnik(), clock, as_in_the_kiosk()};
+  std::vector<Output> outputs;
+};
+
+std::unique_ptr<KioskRun> run_in_the_kiosk(std::istream& events, const std::string& name, Duration tail) {
+  auto k = std::make_unique<KioskRun>();
+  auto run = run_events(k->engine, k->clock, events, name, TimePoint{}, tail);
+  for (auto& d : run.problems) ADD_FAILURE() << d.to_string();
+  k->outputs = std::move(run.outputs);
+  return k;
+}
+
+std::unique_ptr<KioskRun> run_in_the_kiosk(const std::string& events, const std::string& name, Duration tail) {
+  std::istringstream in(events);
+  return run_in_the_kiosk(in, name, tail);
+}
+
+std::vector<Output> run_scenario(const std::string& name) {
   std::ifstream in(kData + name + ".events.jsonl");
   EXPECT_TRUE(in) << "missing " << name;
-  auto run = run_events(engine, clock, in, name, TimePoint{}, std::chrono::seconds(60));
-  for (auto& d : run.problems) ADD_FAILURE() << d.to_string();
-  for (auto& w : engine.warnings()) ADD_FAILURE() << "run-time warning: " << w;
-  return run.outputs;
+  auto k = run_in_the_kiosk(in, name, std::chrono::seconds(60));
+  for (auto& w : k->engine.warnings()) ADD_FAILURE() << "run-time warning: " << w;
+  return k->outputs;
 }
 
 std::string transcript(const std::vector<Output>& outputs) {
@@ -158,9 +176,7 @@ TEST(DubrovnikSituations, TheFirstAnswerIsTakenLookingAtItsSpeakerThenTheOtherIs
 // speech_collision: "one by one ... You can be the first one" ended, and at once (before the first
 // visitor had asked anything) she turned to the other: "And now you, please".
 TEST(DubrovnikSituations, AfterACollisionTheSecondVisitorIsAskedOnlyOnceTheFirstWasAnswered) {
-  VirtualClock clock;
-  Engine engine(dubrovnik(), clock, as_in_the_kiosk());
-  std::istringstream in(R"({"t":0,"event":"arrive","area":"left"}
+  auto run = run_in_the_kiosk(R"({"t":0,"event":"arrive","area":"left"}
 {"t":1,"event":"arrive","area":"right"}
 {"t":12,"event":"finished"}
 {"t":14,"event":"speech","area":"left","text":"yes"}
@@ -171,9 +187,8 @@ TEST(DubrovnikSituations, AfterACollisionTheSecondVisitorIsAskedOnlyOnceTheFirst
 {"t":34,"event":"finished"}
 {"t":36,"event":"speech","area":"left","text":"How high are the walls?"}
 {"t":40,"event":"finished"}
-)");
-  auto run = run_events(engine, clock, in, "collision", TimePoint{}, std::chrono::seconds(5));
-  auto& outs = run.outputs;
+)", "collision", std::chrono::seconds(5));
+  auto& outs = run->outputs;
   auto it = std::find_if(outs.begin(), outs.end(), [](const Output& o) { return says(o, "one by one"); });
   ASSERT_NE(it, outs.end());
   ASSERT_GE(outs.end() - it, 3);
@@ -187,9 +202,7 @@ TEST(DubrovnikSituations, AfterACollisionTheSecondVisitorIsAskedOnlyOnceTheFirst
 // visitor could ask, she went on with the stop ("As I was saying", cut off by his question 1 s later).
 // She waits for the question she asked for; with no question, the other's turn or the tour goes on.
 std::vector<Output> after_a_collision(const std::string& then) {
-  VirtualClock clock;
-  Engine engine(dubrovnik(), clock, as_in_the_kiosk());
-  std::istringstream in(R"({"t":0,"event":"arrive","area":"left"}
+  auto run = run_in_the_kiosk(R"({"t":0,"event":"arrive","area":"left"}
 {"t":1,"event":"arrive","area":"right"}
 {"t":12,"event":"finished"}
 {"t":14,"event":"speech","area":"left","text":"yes"}
@@ -198,10 +211,8 @@ std::vector<Output> after_a_collision(const std::string& then) {
 {"t":22,"event":"finished"}
 {"t":30,"event":"collision"}
 {"t":34,"event":"finished"}
-)" + then);
-  auto run = run_events(engine, clock, in, "turns", TimePoint{}, std::chrono::seconds(8));
-  for (auto& d : run.problems) ADD_FAILURE() << d.to_string();
-  return run.outputs;
+)" + then, "turns", std::chrono::seconds(8));
+  return std::move(run->outputs);
 }
 
 std::string said_from(const std::vector<Output>& outs, double from_s) {
@@ -241,16 +252,13 @@ TEST(DubrovnikSituations, WithNoQuestionTheOtherGetsTheTurnThenTheTourGoesOn) {
 // A collision while she asks whether it is a first visit, and then nobody speaks: "Never mind" and the
 // tour. Before, the first stop waited for ever for the first visitor's turn.
 TEST(DubrovnikSituations, ACollisionBeforeTheTourDoesNotHoldTheTourForEver) {
-  VirtualClock clock;
-  Engine engine(dubrovnik(), clock, as_in_the_kiosk());
-  std::istringstream in(R"({"t":0,"event":"arrive","area":"left"}
+  auto run = run_in_the_kiosk(R"({"t":0,"event":"arrive","area":"left"}
 {"t":1,"event":"arrive","area":"right"}
 {"t":5,"event":"collision"}
 {"t":9,"event":"finished"}
 {"t":32,"event":"finished"}
-)");
-  auto run = run_events(engine, clock, in, "collision first", TimePoint{}, std::chrono::seconds(2));
-  const auto said = said_from(run.outputs, 9);
+)", "collision first", std::chrono::seconds(2));
+  const auto said = said_from(run->outputs, 9);
   EXPECT_EQ(said, "29000 both: Never mind, let me simpl\n"
                   "32000 both: We are standing at the P\n") << said;
 }
@@ -260,9 +268,7 @@ TEST(DubrovnikSituations, ACollisionBeforeTheTourDoesNotHoldTheTourForEver) {
 // saying: What was your question?" at 71 s): the line is d:resumable="false". The tour goes on instead.
 // Both visitors answered first, so the collision cuts the first stop.
 TEST(DubrovnikSituations, AnInvitationToAskThatTheVisitorTookIsNotResumed) {
-  VirtualClock clock;
-  Engine engine(dubrovnik(), clock, as_in_the_kiosk());
-  std::istringstream in(R"({"t":0,"event":"arrive","area":"left"}
+  auto run = run_in_the_kiosk(R"({"t":0,"event":"arrive","area":"left"}
 {"t":5,"event":"arrive","area":"right"}
 {"t":16,"event":"finished"}
 {"t":18,"event":"speech","area":"left","text":"no"}
@@ -273,27 +279,26 @@ TEST(DubrovnikSituations, AnInvitationToAskThatTheVisitorTookIsNotResumed) {
 {"t":34,"event":"finished"}
 {"t":35,"event":"speech","area":"left","text":"How high are the walls?"}
 {"t":40,"event":"finished"}
-)");
-  auto run = run_events(engine, clock, in, "invitation", TimePoint{}, std::chrono::seconds(1));
-  auto it = std::find_if(run.outputs.begin(), run.outputs.end(), [](const Output& o) { return says(o, "And now you, please"); });
-  ASSERT_NE(it, run.outputs.end()) << transcript(run.outputs);
+)", "invitation", std::chrono::seconds(1));
+  auto it = std::find_if(run->outputs.begin(), run->outputs.end(), [](const Output& o) { return says(o, "And now you, please"); });
+  ASSERT_NE(it, run->outputs.end()) << transcript(run->outputs);
   const std::string invitation = it->utterance.bml_id;
-  engine.progress(invitation, 4, TimePoint{} + from_seconds(41.2));  // "What was your question?" begun
-  clock.advance(from_seconds(0.3));
+  run->engine.progress(invitation, 4, TimePoint{} + from_seconds(41.2));  // "What was your question?" begun
+  run->clock.advance(from_seconds(0.3));
   InputEvent question;
   question.kind = EventKind::Speech;
   question.area = "right";
   question.text = "when were the walls built";
-  question.time = clock.now();
-  auto answer = engine.handle(question);
+  question.time = run->clock.now();
+  auto answer = run->engine.handle(question);
   ASSERT_EQ(answer.size(), 1u);
   EXPECT_EQ(answer[0].bml.priority, BmlPriority::Interrupt);
-  clock.advance(from_seconds(6));
+  run->clock.advance(from_seconds(6));
   InputEvent finished;
   finished.kind = EventKind::Finished;
   finished.value = answer[0].utterance.bml_id;
-  finished.time = clock.now();
-  auto after = engine.handle(finished);
+  finished.time = run->clock.now();
+  auto after = run->engine.handle(finished);
   for (const Output& o : after) EXPECT_FALSE(says(o, "What was your question")) << o.utterance.text;
   ASSERT_FALSE(after.empty());
   // The stop the collision cut off goes on from its cut sentence.
@@ -304,25 +309,22 @@ TEST(DubrovnikSituations, AnInvitationToAskThatTheVisitorTookIsNotResumed) {
 // not understood; "could you repeat?" got no repeat, and she then stood silent for 40 s (nothing was
 // left to resume and no line was ending to take the tour on).
 TEST(DubrovnikSituations, NoRepeatAfterAnInterruptedNeverMindTakesTheTourOn) {
-  VirtualClock clock;
-  Engine engine(dubrovnik(), clock, as_in_the_kiosk());
   // The answer timer runs 20 s from the end of her question (12 s): "Never mind" at 32 s.
-  std::istringstream in(R"({"t":0,"event":"arrive","area":"left"}
+  auto run = run_in_the_kiosk(R"({"t":0,"event":"arrive","area":"left"}
 {"t":12,"event":"finished"}
 {"t":32.5,"event":"unrecognized","area":"left"}
 {"t":36,"event":"finished"}
 {"t":49,"event":"finished"}
-)");
-  auto run = run_events(engine, clock, in, "no repeat", TimePoint{}, std::chrono::seconds(5));
+)", "no repeat", std::chrono::seconds(5));
   std::vector<std::string> said;
-  for (const Output& o : run.outputs) said.push_back(o.utterance.text.substr(0, 30));
+  for (const Output& o : run->outputs) said.push_back(o.utterance.text.substr(0, 30));
   ASSERT_EQ(said.size(), 5u) << ::testing::PrintToString(said);
-  EXPECT_TRUE(says(run.outputs[1], "Never mind"));
-  EXPECT_TRUE(says(run.outputs[2], "Could you repeat"));
-  EXPECT_TRUE(says(run.outputs[3], "go on with the tour"));
-  EXPECT_EQ(run.outputs[1].time, TimePoint{} + std::chrono::seconds(32));
-  EXPECT_EQ(run.outputs[3].time, TimePoint{} + std::chrono::seconds(46));  // 10 s after "could you repeat" ended
-  EXPECT_TRUE(says(run.outputs[4], "We are standing at the Pile Gate"));
+  EXPECT_TRUE(says(run->outputs[1], "Never mind"));
+  EXPECT_TRUE(says(run->outputs[2], "Could you repeat"));
+  EXPECT_TRUE(says(run->outputs[3], "go on with the tour"));
+  EXPECT_EQ(run->outputs[1].time, TimePoint{} + std::chrono::seconds(32));
+  EXPECT_EQ(run->outputs[3].time, TimePoint{} + std::chrono::seconds(46));  // 10 s after "could you repeat" ended
+  EXPECT_TRUE(says(run->outputs[4], "We are standing at the Pile Gate"));
 }
 
 TEST(DubrovnikSituations, LowAttentionWaitsForTheSentenceThenOffersSomethingElse) {

@@ -193,7 +193,8 @@ void Engine::Impl::run(const InputEvent& e, std::vector<Output>& outs) {
     if (left_away) away_heard.insert("left");
     if (right_away) away_heard.insert("right");
   }
-  if (e.kind == EventKind::Speech || e.kind == EventKind::Unrecognized) away_heard.insert(e.area);
+  const bool spoken = e.kind == EventKind::Speech || e.kind == EventKind::Unrecognized;  // a visitor spoke to her
+  if (spoken) away_heard.insert(e.area);
   answer_ids.clear();
   if (!choice->category->id.empty()) answer_ids.push_back(choice->category->id);
   std::string state_before = state;
@@ -224,7 +225,6 @@ void Engine::Impl::run(const InputEvent& e, std::vector<Output>& outs) {
     // Keep what was cut off for d:resume, unless an older interruption still waits or the
     // template moved to another state (then it no longer belongs to the conversation).
     // An answer cut off by the next question is not resumed: that question is answered instead.
-    const bool spoken = e.kind == EventKind::Speech || e.kind == EventKind::Unrecognized;
     const bool superseded = queue.front().reply && spoken;
     std::string rest = superseded || !queue.front().resumable ? std::string() : queue.front().rest(e.time, progress_seen);
     // The lines queued behind it never began: what she meant to say next is said after the resumed part,
@@ -270,12 +270,10 @@ void Engine::Impl::run(const InputEvent& e, std::vector<Output>& outs) {
   out.bml.priority = priority;
   // A template reached by srai brings its own BML when the chosen one has none.
   const std::string& author_bml = t.author_bml.empty() && srai_bml ? *srai_bml : t.author_bml;
-  const bool spoke = e.kind == EventKind::Speech || e.kind == EventKind::Unrecognized;
-  out.bml.xml = build_bml({out.utterance.bml_id, text, addressee, priority, author_bml, spoke ? e.area : ""});
+  out.bml.xml = build_bml({out.utterance.bml_id, text, addressee, priority, author_bml, spoken ? e.area : ""});
   if (!text.empty()) {
-    const bool reply = e.kind == EventKind::Speech || e.kind == EventKind::Unrecognized;
     const auto front_since = queue.empty() ? std::optional<TimePoint>(e.time) : std::nullopt;
-    queue.push_back({out.utterance.bml_id, resumed_text.value_or(text), text, 0, std::nullopt, reply, t.resumable, front_since, false, std::nullopt});
+    queue.push_back({out.utterance.bml_id, resumed_text.value_or(text), text, 0, std::nullopt, spoken, t.resumable, front_since, false, std::nullopt});
     bind_timers(out.utterance.bml_id, cut_off);
     last_text = text;
     that = normalise_input(last_sentence(text));
